@@ -1,0 +1,104 @@
+//! Geometry of record: parts as triangle meshes plus convex pieces, the contact
+//! tolerance, and the blocking cone of a pair of pieces.
+//!
+//! Start at [`Assembly`]; [`cone::blocking_cone`] is the one geometric query the
+//! blocking graphs are built from.
+
+pub mod cone;
+pub mod convex;
+pub mod mesh;
+
+pub use cone::{blocking_cone, Cone, PairRelation};
+pub use convex::ConvexPiece;
+pub use mesh::TriMesh;
+
+/// Vectors and points (f64), the type parry uses.
+pub type Vec3 = parry3d_f64::math::Vector;
+
+/// The default length tolerance, relative to the assembly's bounding-box diagonal.
+pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-6;
+
+/// One part: its mesh as given and the convex pieces whose union it is.
+#[derive(Clone, Debug)]
+pub struct Part {
+    pub name: String,
+    pub mesh: TriMesh,
+    pub pieces: Vec<ConvexPiece>,
+}
+
+/// The contact tolerance, one number in two units.
+///
+/// `length` decides contact versus gap versus overlap: interference of at most `length`
+/// is contact. `angle` = `length / diagonal` is the same rule for directions: a sweep
+/// along a direction within `angle` of a contact plane penetrates at most about
+/// `length` over the size of the assembly, so it counts as sliding, not blocked.
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerance {
+    pub length: f64,
+    pub angle: f64,
+}
+
+impl Tolerance {
+    pub fn relative(relative: f64, diagonal: f64) -> Tolerance {
+        Tolerance {
+            length: relative * diagonal,
+            angle: relative,
+        }
+    }
+}
+
+/// An assembled product: parts in their assembled pose.
+#[derive(Clone, Debug)]
+pub struct Assembly {
+    pub name: String,
+    pub parts: Vec<Part>,
+    /// Things the loader chose on the user's behalf (e.g. joints taken at zero).
+    pub notes: Vec<String>,
+}
+
+impl Assembly {
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        self.parts
+            .iter()
+            .flat_map(|p| p.pieces.iter())
+            .map(|p| p.bounds())
+            .fold(
+                (Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)),
+                |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
+            )
+    }
+
+    /// The bounding-box diagonal, the length every tolerance is relative to.
+    pub fn diagonal(&self) -> f64 {
+        let (lo, hi) = self.bounds();
+        (hi - lo).length()
+    }
+
+    pub fn tolerance(&self, relative: f64) -> Tolerance {
+        Tolerance::relative(relative, self.diagonal())
+    }
+
+    pub fn piece_count(&self) -> usize {
+        self.parts.iter().map(|p| p.pieces.len()).sum()
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.parts.iter().map(|p| p.mesh.triangles.len()).sum()
+    }
+
+    pub fn part_names(&self) -> Vec<String> {
+        self.parts.iter().map(|p| p.name.clone()).collect()
+    }
+
+    /// Applies a rigid motion (or any map) to every vertex of every part and piece.
+    pub fn map_vertices(&mut self, f: impl Fn(Vec3) -> Vec3 + Copy) {
+        for part in &mut self.parts {
+            part.mesh.map_vertices(f);
+            for piece in &mut part.pieces {
+                for v in &mut piece.vertices {
+                    *v = f(*v);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,198 @@
+//! Loading assemblies: a URDF, a folder of STL/OBJ parts, or an `assembly.json`
+//! manifest, all through [`load`], which picks the reader by path.
+//!
+//! Every reader produces [`RawPart`]s (a mesh plus optional convex-piece candidates);
+//! [`build_assembly`] turns them into checked [`Part`]s with convex pieces.
+
+mod manifest;
+mod mesh_file;
+pub mod primitives;
+mod urdf;
+
+pub use mesh_file::{read_mesh_file, MeshGroup};
+
+use crate::error::{Error, Result};
+use crate::geom::{convex::convexity_defect, Assembly, ConvexPiece, Part, TriMesh, DEFAULT_RELATIVE_TOLERANCE};
+use std::path::{Path, PathBuf};
+
+/// Choices a user makes about how input is read.
+#[derive(Clone, Debug)]
+pub struct LoadOptions {
+    /// Multiplies every coordinate (unit conversion, e.g. 0.001 for mm → m).
+    pub scale: f64,
+    /// Sides of tessellated URDF cylinders and spheres.
+    pub segments: usize,
+    /// `package://NAME/...` roots given by the user.
+    pub packages: Vec<(String, PathBuf)>,
+    /// The contact tolerance relative to the bounding-box diagonal.
+    pub relative_tolerance: f64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            scale: 1.0,
+            segments: 16,
+            packages: Vec::new(),
+            relative_tolerance: DEFAULT_RELATIVE_TOLERANCE,
+        }
+    }
+}
+
+/// A part as a reader found it, before its pieces are checked.
+pub struct RawPart {
+    pub name: String,
+    /// Where it came from, for error messages.
+    pub source: PathBuf,
+    pub mesh: TriMesh,
+    /// Convex-piece candidates; empty means the part must be convex itself.
+    pub pieces: Vec<TriMesh>,
+}
+
+impl RawPart {
+    /// A part read from one mesh file: its OBJ groups, if several, are its pieces.
+    fn from_groups(name: String, source: PathBuf, groups: Vec<MeshGroup>) -> RawPart {
+        let mut mesh = TriMesh::default();
+        for g in &groups {
+            mesh.append(&g.mesh);
+        }
+        let pieces = if groups.len() > 1 {
+            groups.into_iter().map(|g| g.mesh).collect()
+        } else {
+            Vec::new()
+        };
+        RawPart {
+            name,
+            source,
+            mesh,
+            pieces,
+        }
+    }
+}
+
+/// Loads an assembly from a URDF file, a folder of mesh files, or a manifest.
+pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
+    let (name, raw, notes) = if path.is_dir() {
+        (mesh_file::stem(path), read_folder(path)?, Vec::new())
+    } else if !path.exists() {
+        return Err(Error::input(path, "no such file or folder"));
+    } else {
+        match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+            Some("urdf") => urdf::read_urdf(path, options)?,
+            Some("json") => manifest::read_manifest(path)?,
+            _ => {
+                return Err(Error::input(
+                    path,
+                    "not an assembly: expected a .urdf file, an assembly.json manifest, or a folder of .stl/.obj parts",
+                ))
+            }
+        }
+    };
+    build_assembly(name, raw, notes, options)
+}
+
+fn read_folder(dir: &Path) -> Result<Vec<RawPart>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| Error::input(dir, e.to_string()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.is_file()
+                && matches!(
+                    p.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref(),
+                    Some("stl" | "obj")
+                )
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(Error::input(dir, "folder holds no .stl or .obj files"));
+    }
+    files
+        .into_iter()
+        .map(|f| Ok(RawPart::from_groups(mesh_file::stem(&f), f.clone(), read_mesh_file(&f)?)))
+        .collect()
+}
+
+/// Checks raw parts and gives each its convex pieces.
+pub fn build_assembly(name: String, mut raw: Vec<RawPart>, notes: Vec<String>, options: &LoadOptions) -> Result<Assembly> {
+    if raw.is_empty() {
+        return Err(Error::Usage(format!("assembly '{name}' has no parts")));
+    }
+    let mut names = std::collections::HashSet::new();
+    for part in &mut raw {
+        if !names.insert(part.name.clone()) {
+            return Err(Error::part(&part.name, format!("duplicate part name (from {})", part.source.display())));
+        }
+        if part.mesh.triangles.is_empty() {
+            return Err(Error::part(&part.name, format!("empty part (no triangles in {})", part.source.display())));
+        }
+        let s = options.scale;
+        if s != 1.0 {
+            part.mesh.map_vertices(|v| v * s);
+            for p in &mut part.pieces {
+                p.map_vertices(|v| v * s);
+            }
+        }
+        if let Some(i) = part.mesh.non_finite_vertex() {
+            return Err(Error::part(&part.name, format!("vertex {i} is not finite in {}", part.source.display())));
+        }
+    }
+    let (lo, hi) = raw
+        .iter()
+        .flat_map(|p| p.mesh.vertices.iter())
+        .fold((crate::geom::Vec3::splat(f64::INFINITY), crate::geom::Vec3::splat(f64::NEG_INFINITY)), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    let length_tol = options.relative_tolerance * (hi - lo).length();
+    let parts = raw
+        .into_iter()
+        .map(|p| build_part(p, length_tol))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Assembly { name, parts, notes })
+}
+
+fn build_part(raw: RawPart, length_tol: f64) -> Result<Part> {
+    let pieces = if raw.pieces.is_empty() {
+        raw.mesh.welded().check_closed_manifold().map_err(|m| {
+            Error::part(&raw.name, format!("{} ({}) and no convex pieces are given", m, raw.source.display()))
+        })?;
+        let piece = convex_piece(&raw.name, 0, &raw.mesh, length_tol)?;
+        vec![piece.map_err(|defect| {
+            Error::part(
+                &raw.name,
+                format!(
+                    "not convex (hull exceeds the mesh by {defect:.3e} on average) and no convex pieces are given; \
+                     exact decomposition of non-convex meshes is not implemented yet: give the pieces as OBJ groups, \
+                     URDF collision elements, or manifest convex_pieces ({})",
+                    raw.source.display()
+                ),
+            )
+        })?]
+    } else {
+        raw.pieces
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                convex_piece(&raw.name, k, m, length_tol)?.map_err(|defect| {
+                    Error::part(
+                        &raw.name,
+                        format!("convex piece {k} is not convex (defect {defect:.3e}) in {}", raw.source.display()),
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>>>()?
+    };
+    Ok(Part {
+        name: raw.name,
+        mesh: raw.mesh,
+        pieces,
+    })
+}
+
+/// The hull of a mesh that should be convex, or the convexity defect when it is not.
+fn convex_piece(part: &str, k: usize, mesh: &TriMesh, length_tol: f64) -> Result<std::result::Result<ConvexPiece, f64>> {
+    let hull = ConvexPiece::hull(&mesh.vertices)
+        .ok_or_else(|| Error::part(part, format!("piece {k} is flat or degenerate (no volume)")))?;
+    let defect = convexity_defect(mesh, &hull);
+    Ok(if defect <= length_tol { Ok(hull) } else { Err(defect) })
+}

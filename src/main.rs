@@ -1,0 +1,298 @@
+//! The `ndbg` command line: a thin layer over the library.
+
+use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use ndbg::geom::{Assembly, DEFAULT_RELATIVE_TOLERANCE};
+use ndbg::io::{load, LoadOptions};
+use ndbg::ndbg::Ndbg;
+use ndbg::plan::{self, Context, Plan, Strategy};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(name = "ndbg", version, about = "Assembly planning with non-directional blocking graphs")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// A complete disassembly plan (read backwards: an assembly sequence).
+    Plan {
+        #[command(flatten)]
+        input: Input,
+        /// How to choose among the splits of a subassembly.
+        #[arg(long, value_enum, default_value_t = Strategy::Single)]
+        strategy: Strategy,
+    },
+    /// Every minimal subassembly that can be translated away from the rest.
+    Partitions {
+        #[command(flatten)]
+        input: Input,
+    },
+    /// Replays a plan (JSON from `ndbg plan --json`) and reports any interpenetration.
+    Validate {
+        #[command(flatten)]
+        input: Input,
+        /// The plan to replay.
+        plan: PathBuf,
+    },
+    /// Parts, pieces, triangles and cells of an assembly, with timings.
+    Info {
+        #[command(flatten)]
+        input: Input,
+    },
+}
+
+#[derive(Args)]
+struct Input {
+    /// A .urdf file, an assembly.json manifest, or a folder of .stl/.obj parts.
+    input: PathBuf,
+    /// Print JSON on stdout instead of a human summary.
+    #[arg(long)]
+    json: bool,
+    /// No progress output on stderr.
+    #[arg(long)]
+    quiet: bool,
+    /// Multiply all coordinates (e.g. 0.001 for mm to m).
+    #[arg(long, default_value_t = 1.0)]
+    scale: f64,
+    /// Contact tolerance relative to the bounding-box diagonal.
+    #[arg(long, default_value_t = DEFAULT_RELATIVE_TOLERANCE)]
+    tolerance: f64,
+    /// Sides of tessellated URDF cylinders and spheres.
+    #[arg(long, default_value_t = 16)]
+    segments: usize,
+    /// Resolve package://NAME/ to DIR (repeatable).
+    #[arg(long = "package", value_name = "NAME=DIR")]
+    packages: Vec<String>,
+}
+
+/// Exit codes: 0 success/feasible, 1 error, 2 infeasible (or validation failed).
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+struct Loaded {
+    assembly: Assembly,
+    ndbg: Ndbg,
+    load_s: f64,
+    ndbg_s: f64,
+}
+
+impl Input {
+    fn options(&self) -> ndbg::Result<LoadOptions> {
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) || !(self.scale > 0.0 && self.scale.is_finite()) {
+            return Err(ndbg::Error::Usage("--tolerance must be in (0, 1) and --scale positive".into()));
+        }
+        let packages = self
+            .packages
+            .iter()
+            .map(|p| {
+                p.split_once('=')
+                    .map(|(n, d)| (n.to_string(), PathBuf::from(d)))
+                    .ok_or_else(|| ndbg::Error::Usage(format!("--package expects NAME=DIR, got '{p}'")))
+            })
+            .collect::<ndbg::Result<Vec<_>>>()?;
+        Ok(LoadOptions {
+            scale: self.scale,
+            segments: self.segments,
+            packages,
+            relative_tolerance: self.tolerance,
+        })
+    }
+
+    fn progress(&self) -> ProgressBar {
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return ProgressBar::hidden();
+        }
+        let bar = ProgressBar::new_spinner();
+        bar.set_style(ProgressStyle::with_template("{spinner} {elapsed} {msg}").expect("valid template"));
+        bar.enable_steady_tick(std::time::Duration::from_millis(100));
+        bar
+    }
+
+    fn load(&self) -> ndbg::Result<Loaded> {
+        let bar = self.progress();
+        bar.set_message(format!("loading {}", self.input.display()));
+        let t = Instant::now();
+        let assembly = load(&self.input, &self.options()?)?;
+        let load_s = t.elapsed().as_secs_f64();
+        bar.set_message(format!(
+            "blocking cones and arrangement: {} parts, {} pieces",
+            assembly.parts.len(),
+            assembly.piece_count()
+        ));
+        let t = Instant::now();
+        let ndbg = Ndbg::build(&assembly, assembly.tolerance(self.tolerance))?;
+        let ndbg_s = t.elapsed().as_secs_f64();
+        bar.finish_and_clear();
+        if !self.quiet {
+            for note in &assembly.notes {
+                eprintln!("note: {note}");
+            }
+        }
+        Ok(Loaded {
+            assembly,
+            ndbg,
+            load_s,
+            ndbg_s,
+        })
+    }
+}
+
+fn weights(a: &Assembly) -> Vec<f64> {
+    a.parts.iter().map(|p| p.pieces.iter().map(|q| q.volume()).sum()).collect()
+}
+
+fn print_json(value: &impl serde::Serialize) {
+    println!("{}", serde_json::to_string_pretty(value).expect("serializable"));
+}
+
+fn fmt_dir(d: [f64; 3]) -> String {
+    format!("({:+.4}, {:+.4}, {:+.4})", d[0], d[1], d[2])
+}
+
+fn run(cli: Cli) -> ndbg::Result<ExitCode> {
+    match cli.command {
+        Command::Plan { input, strategy } => {
+            let l = input.load()?;
+            let names = l.assembly.part_names();
+            let w = weights(&l.assembly);
+            let ctx = Context {
+                ndbg: &l.ndbg,
+                names: &names,
+                weights: &w,
+            };
+            let plan = plan::plan(&ctx, strategy);
+            if input.json {
+                print_json(&plan);
+            } else {
+                print_plan(&plan);
+            }
+            Ok(ExitCode::from(if plan.feasible { 0 } else { 2 }))
+        }
+        Command::Partitions { input } => {
+            let l = input.load()?;
+            let names = l.assembly.part_names();
+            let w = weights(&l.assembly);
+            let ctx = Context {
+                ndbg: &l.ndbg,
+                names: &names,
+                weights: &w,
+            };
+            let partitions = plan::partitions(&ctx);
+            if input.json {
+                print_json(&serde_json::json!({
+                    "parts": names,
+                    "partitions": partitions,
+                    "cells": l.ndbg.counts(),
+                }));
+            } else {
+                let c = l.ndbg.counts();
+                println!(
+                    "{} parts; {} cells ({} vertices, {} edges, {} faces); {} partitions",
+                    names.len(),
+                    c.vertices + c.edges + c.faces,
+                    c.vertices,
+                    c.edges,
+                    c.faces,
+                    partitions.len()
+                );
+                for p in &partitions {
+                    println!("  {{{}}} along {} ({:?})", p.moving.join(", "), fmt_dir(p.direction), p.cell);
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Validate { input, plan } => {
+            let assembly = load(&input.input, &input.options()?)?;
+            let text = std::fs::read_to_string(&plan).map_err(|e| ndbg::Error::input(&plan, e.to_string()))?;
+            let parsed: Plan = serde_json::from_str(&text)
+                .map_err(|e| ndbg::Error::input(&plan, format!("not a plan: {e}")))?;
+            let failures = ndbg::validate::replay(&assembly, &parsed.steps, assembly.tolerance(input.tolerance))?;
+            if input.json {
+                print_json(&serde_json::json!({"steps": parsed.steps.len(), "failures": failures}));
+            } else if failures.is_empty() {
+                println!("{} steps replayed: no interpenetration", parsed.steps.len());
+            } else {
+                for f in &failures {
+                    println!(
+                        "step {}: '{}' penetrates '{}' by {:.3e}",
+                        f.step, f.moving, f.staying, f.depth
+                    );
+                }
+            }
+            Ok(ExitCode::from(if failures.is_empty() { 0 } else { 2 }))
+        }
+        Command::Info { input } => {
+            let l = input.load()?;
+            let c = l.ndbg.counts();
+            let info = serde_json::json!({
+                "name": l.assembly.name,
+                "parts": l.assembly.parts.len(),
+                "pieces": l.assembly.piece_count(),
+                "triangles": l.assembly.triangle_count(),
+                "regions": l.ndbg.regions.len(),
+                "cells": c,
+                "distinct_dbgs": l.ndbg.dbgs.len(),
+                "contacts": l.ndbg.contacts.len(),
+                "seconds": {"load": l.load_s, "ndbg": l.ndbg_s},
+            });
+            if input.json {
+                print_json(&info);
+            } else {
+                println!(
+                    "{}: {} parts, {} pieces, {} triangles, {} contacts; cells V={} E={} F={} ({} distinct DBGs); load {:.3} s, NDBG {:.3} s",
+                    l.assembly.name,
+                    l.assembly.parts.len(),
+                    l.assembly.piece_count(),
+                    l.assembly.triangle_count(),
+                    l.ndbg.contacts.len(),
+                    c.vertices,
+                    c.edges,
+                    c.faces,
+                    l.ndbg.dbgs.len(),
+                    l.load_s,
+                    l.ndbg_s
+                );
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn print_plan(plan: &Plan) {
+    println!(
+        "{}: {} parts, {} steps",
+        if plan.feasible { "feasible" } else { "infeasible" },
+        plan.parts.len(),
+        plan.steps.len()
+    );
+    for (k, s) in plan.steps.iter().enumerate() {
+        println!(
+            "  {:>3}. move {{{}}} along {} ({:?}), leaving {} parts",
+            k + 1,
+            s.moving.join(", "),
+            fmt_dir(s.direction),
+            s.cell,
+            s.from.len() - s.moving.len()
+        );
+    }
+    for s in &plan.stuck {
+        println!(
+            "  stuck: {{{}}}: interlocked, their blocking graph is strongly connected in every direction",
+            s.join(", ")
+        );
+    }
+}

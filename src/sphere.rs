@@ -1,0 +1,248 @@
+//! The arrangement on the sphere of directions of the boundaries of open convex cones.
+//!
+//! Each cone facet lies on a great circle (its unit normal); facets of different cones
+//! on the same circle (within the angle tolerance) share it. A vertex is a point where
+//! arcs of two circles meet, an edge the part of a circle between consecutive vertices
+//! that some cone's facet covers. Faces are counted with Euler's formula on the
+//! sphere, V − E + F = 1 + C, and reached from the edges beside them.
+//!
+//! The arrangement knows nothing about parts: it sees cones, as CGAL's arrangements
+//! see curves.
+
+use crate::geom::{Cone, Vec3};
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+/// A point where arcs of at least two circles meet.
+#[derive(Clone, Debug)]
+pub struct Vertex {
+    pub direction: Vec3,
+    pub circles: Vec<u32>,
+}
+
+/// A piece of a great circle between two consecutive vertices (equal for a loop).
+#[derive(Clone, Debug)]
+pub struct Edge {
+    pub circle: u32,
+    pub ends: [u32; 2],
+    /// The point of the edge halfway between its ends.
+    pub midpoint: Vec3,
+    /// The angle the edge spans.
+    pub length: f64,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Arrangement {
+    /// Unit normals of the distinct great circles.
+    pub circles: Vec<Vec3>,
+    pub vertices: Vec<Vertex>,
+    pub edges: Vec<Edge>,
+    /// Connected components of the graph of vertices and edges.
+    pub components: usize,
+}
+
+impl Arrangement {
+    /// Faces, from Euler's formula on the sphere.
+    pub fn face_count(&self) -> usize {
+        if self.vertices.is_empty() {
+            1
+        } else {
+            1 + self.components + self.edges.len() - self.vertices.len()
+        }
+    }
+
+    /// Builds the arrangement of the boundaries of `cones`.
+    pub fn build(cones: &[&Cone], angle_tol: f64) -> Arrangement {
+        let (circles, members) = distinct_circles(cones, angle_tol);
+        let on_arc = |c: usize, p: Vec3| members[c].iter().any(|&k| cones[k as usize].touches(p, angle_tol));
+
+        let raw: Vec<(Vec3, u32, u32)> = (0..circles.len())
+            .into_par_iter()
+            .flat_map_iter(|a| {
+                let on_arc = &on_arc;
+                let circles = &circles;
+                (a + 1..circles.len()).flat_map(move |b| {
+                    let x = circles[a].cross(circles[b]);
+                    let len = x.length();
+                    let mut out = Vec::new();
+                    if len > angle_tol {
+                        for p in [x / len, -x / len] {
+                            if on_arc(a, p) && on_arc(b, p) {
+                                out.push((p, a as u32, b as u32));
+                            }
+                        }
+                    }
+                    out
+                })
+            })
+            .collect();
+        let mut vertices = merge_vertices(&raw, angle_tol);
+
+        let mut on_circle: Vec<Vec<u32>> = vec![Vec::new(); circles.len()];
+        for (i, v) in vertices.iter().enumerate() {
+            for &c in &v.circles {
+                on_circle[c as usize].push(i as u32);
+            }
+        }
+        let mut edges = Vec::new();
+        for (c, normal) in circles.iter().enumerate() {
+            let (u, w) = basis(*normal);
+            let at = |a: f64| u * a.cos() + w * a.sin();
+            let mut around: Vec<(f64, u32)> = on_circle[c]
+                .iter()
+                .map(|&i| {
+                    let d = vertices[i as usize].direction;
+                    (d.dot(w).atan2(d.dot(u)), i)
+                })
+                .collect();
+            if around.is_empty() {
+                // A whole circle with no vertex (a half-space's boundary): give it one.
+                if on_arc(c, u) {
+                    vertices.push(Vertex {
+                        direction: u,
+                        circles: vec![c as u32],
+                    });
+                    around.push((0.0, vertices.len() as u32 - 1));
+                } else {
+                    continue;
+                }
+            }
+            around.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for k in 0..around.len() {
+                let (a0, v0) = around[k];
+                let (mut a1, v1) = around[(k + 1) % around.len()];
+                if k + 1 == around.len() {
+                    a1 += std::f64::consts::TAU;
+                }
+                let mid = at((a0 + a1) / 2.0);
+                if on_arc(c, mid) {
+                    edges.push(Edge {
+                        circle: c as u32,
+                        ends: [v0, v1],
+                        midpoint: mid,
+                        length: a1 - a0,
+                    });
+                }
+            }
+        }
+        let components = count_components(vertices.len(), &edges);
+        Arrangement {
+            circles,
+            vertices,
+            edges,
+            components,
+        }
+    }
+}
+
+/// Groups cone facets into distinct great circles; returns the circles' unit normals
+/// and, per circle, the cones with a facet on it.
+fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> (Vec<Vec3>, Vec<Vec<u32>>) {
+    let cell = angle_tol.max(1e-12) * 4.0;
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut circles: Vec<Vec3> = Vec::new();
+    let mut members: Vec<Vec<u32>> = Vec::new();
+    for (k, cone) in cones.iter().enumerate() {
+        for &m in &cone.normals {
+            let n = canonical_sign(m);
+            let key = (n / cell).floor().as_i64vec3().to_array();
+            // Near a tie of components the canonical sign may flip: look on both sides.
+            let found = [n, -n].into_iter().find_map(|s| {
+                let key = (s / cell).floor().as_i64vec3().to_array();
+                neighbours(key).find_map(|g| {
+                    grid.get(&g)?
+                        .iter()
+                        .copied()
+                        .find(|&c| (circles[c as usize] - s).length() <= angle_tol)
+                })
+            });
+            let c = found.unwrap_or_else(|| {
+                circles.push(n);
+                members.push(Vec::new());
+                let c = circles.len() as u32 - 1;
+                grid.entry(key).or_default().push(c);
+                c
+            });
+            let list = &mut members[c as usize];
+            if list.last() != Some(&(k as u32)) {
+                list.push(k as u32);
+            }
+        }
+    }
+    (circles, members)
+}
+
+/// Merges intersection points closer than `angle_tol` into vertices.
+fn merge_vertices(raw: &[(Vec3, u32, u32)], angle_tol: f64) -> Vec<Vertex> {
+    let cell = angle_tol.max(1e-12) * 2.0;
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut vertices: Vec<Vertex> = Vec::new();
+    for &(p, a, b) in raw {
+        let key = (p / cell).floor().as_i64vec3().to_array();
+        let found = neighbours(key).find_map(|g| {
+            grid.get(&g)?
+                .iter()
+                .copied()
+                .find(|&v| (vertices[v as usize].direction - p).length() <= angle_tol)
+        });
+        let v = found.unwrap_or_else(|| {
+            vertices.push(Vertex {
+                direction: p,
+                circles: Vec::new(),
+            });
+            let v = vertices.len() as u32 - 1;
+            grid.entry(key).or_default().push(v);
+            v
+        });
+        let circles = &mut vertices[v as usize].circles;
+        for c in [a, b] {
+            if !circles.contains(&c) {
+                circles.push(c);
+            }
+        }
+    }
+    vertices
+}
+
+fn neighbours(key: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
+    (0..27).map(move |i| [key[0] + i % 3 - 1, key[1] + (i / 3) % 3 - 1, key[2] + i / 9 - 1])
+}
+
+/// The sign of a circle normal that makes its largest component positive.
+fn canonical_sign(n: Vec3) -> Vec3 {
+    let a = n.abs();
+    let big = if a.x >= a.y && a.x >= a.z {
+        n.x
+    } else if a.y >= a.z {
+        n.y
+    } else {
+        n.z
+    };
+    if big < 0.0 {
+        -n
+    } else {
+        n
+    }
+}
+
+/// Two unit vectors completing `n` to a right-handed orthonormal frame.
+pub fn basis(n: Vec3) -> (Vec3, Vec3) {
+    let u = n.any_orthonormal_vector();
+    (u, n.cross(u))
+}
+
+fn count_components(n: usize, edges: &[Edge]) -> usize {
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for e in edges {
+        let (a, b) = (find(&mut parent, e.ends[0] as usize), find(&mut parent, e.ends[1] as usize));
+        parent[a] = b;
+    }
+    (0..n).filter(|&x| find(&mut parent, x) == x).count()
+}
