@@ -9,7 +9,7 @@
 
 use crate::error::{Error, Result};
 use crate::geom::{blocking_cone, Assembly, Cone, PairRelation, Tolerance, Vec3};
-use crate::sphere::Arrangement;
+use crate::sphere::{Arrangement, ConeIndex};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -72,6 +72,7 @@ pub struct Ndbg {
     pub tolerance: Tolerance,
     pub regions: Vec<Region>,
     pub arrangement: Arrangement,
+    pub index: ConeIndex,
     pub cells: Vec<Cell>,
     pub dbgs: Vec<Dbg>,
     /// Unordered part pairs in contact (some pair of pieces within the tolerance).
@@ -82,7 +83,10 @@ impl Ndbg {
     pub fn build(assembly: &Assembly, tolerance: Tolerance) -> Result<Ndbg> {
         let (regions, contacts) = blocking_regions(assembly, tolerance)?;
         let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
-        let arrangement = Arrangement::build(&cones, tolerance.angle);
+        let n = assembly.parts.len() as u32;
+        let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
+        let index = ConeIndex::build(&cones, tolerance.angle);
+        let arrangement = Arrangement::build(&cones, &unions, &index, tolerance.angle);
         let mut cells: Vec<(CellKind, Vec3, Vec3, f64)> = Vec::new();
         for v in &arrangement.vertices {
             cells.push((CellKind::Vertex, v.direction, Vec3::ZERO, 0.0));
@@ -103,8 +107,10 @@ impl Ndbg {
         let graphs: Vec<Dbg> = cells
             .par_iter()
             .map(|&(kind, p, side, _)| {
-                let mut arcs: Vec<(u32, u32)> = regions
+                let mut arcs: Vec<(u32, u32)> = index
+                    .near(p)
                     .iter()
+                    .map(|&k| &regions[k as usize])
                     .filter(|r| match kind {
                         CellKind::Face if side != Vec3::ZERO => r.cone.contains_beside(p, side, angle),
                         _ => r.cone.contains(p, angle),
@@ -116,13 +122,13 @@ impl Ndbg {
                 Dbg { arcs }
             })
             .collect();
-        let mut index: HashMap<Dbg, u32> = HashMap::new();
+        let mut distinct: HashMap<Dbg, u32> = HashMap::new();
         let mut dbgs = Vec::new();
         let cells = cells
             .into_iter()
             .zip(graphs)
             .map(|((kind, point, side, reach), g)| {
-                let dbg = *index.entry(g.clone()).or_insert_with(|| {
+                let dbg = *distinct.entry(g.clone()).or_insert_with(|| {
                     dbgs.push(g);
                     dbgs.len() as u32 - 1
                 });
@@ -140,6 +146,7 @@ impl Ndbg {
             tolerance,
             regions,
             arrangement,
+            index,
             cells,
             dbgs,
             contacts,
@@ -149,8 +156,10 @@ impl Ndbg {
     /// The DBG at an arbitrary direction, from the cones themselves.
     pub fn dbg_at(&self, d: Vec3) -> Dbg {
         let mut arcs: Vec<(u32, u32)> = self
-            .regions
+            .index
+            .near(d)
             .iter()
+            .map(|&k| &self.regions[k as usize])
             .filter(|r| r.cone.contains(d, self.tolerance.angle))
             .map(|r| (r.blocked, r.blocker))
             .collect();

@@ -5,7 +5,7 @@
 //! part `p` is `p`'s closure under "blocked by". Subassemblies are planned from the same
 //! cells (the arrangement of all cones refines the arrangement of any subset).
 
-use crate::ndbg::{CellKind, Dbg, Ndbg};
+use crate::ndbg::{Cell, CellKind, Dbg, Ndbg};
 use crate::geom::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -112,22 +112,29 @@ impl Context<'_> {
             .map(|g| !g.arcs.iter().any(|&(a, b)| mov[a as usize] && stay[b as usize]))
             .collect();
         let mut candidates: Vec<_> = self.ndbg.cells.iter().filter(|c| free[c.dbg as usize]).collect();
-        // Faces are robust witnesses; vertices (exact fits) only when nothing wider is free.
-        candidates.sort_by_key(|c| match c.kind {
+        // Faces are robust witnesses, then long edges; vertices (exact fits) only when
+        // nothing wider is free.
+        let rank = |k: CellKind| match k {
             CellKind::Face => 0,
             CellKind::Edge => 1,
             CellKind::Vertex => 2,
-        });
+        };
+        candidates.sort_by(|a, b| rank(a.kind).cmp(&rank(b.kind)).then(b.reach.total_cmp(&a.reach)));
         let tol = self.ndbg.tolerance.angle;
         let stride = (candidates.len() / 256).max(1);
-        candidates
+        let scored: Vec<(f64, Vec3, &Cell)> = candidates
             .iter()
             .step_by(stride)
-            .flat_map(|c| c.witnesses().into_iter().map(move |d| (d, c.kind)))
-            .map(|(d, k)| (self.ndbg.clearance(d, &mov, &stay), d, k))
+            .flat_map(|c| c.witnesses().into_iter().map(move |d| (d, *c)))
+            .map(|(d, c)| (self.ndbg.clearance(d, &mov, &stay), d, c))
             .filter(|(m, _, _)| *m >= -tol)
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(_, d, k)| (d, k))
+            .collect();
+        let best = scored.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max);
+        // Margins equal within the tolerance are ties, decided by the order above.
+        scored
+            .into_iter()
+            .find(|s| s.0 >= best - tol)
+            .map(|(_, d, c)| (d, c.kind))
     }
 }
 

@@ -6,8 +6,8 @@
 //! that some cone's facet covers. Faces are counted with Euler's formula on the
 //! sphere, V − E + F = 1 + C, and reached from the edges beside them.
 //!
-//! The arrangement knows nothing about parts: it sees cones, as CGAL's arrangements
-//! see curves.
+//! The arrangement knows nothing about parts: it sees cones and which of them form one
+//! union, as CGAL's arrangements see curves.
 
 use crate::geom::{Cone, Vec3};
 use rayon::prelude::*;
@@ -51,28 +51,32 @@ impl Arrangement {
         }
     }
 
-    /// Builds the arrangement of the boundaries of `cones`.
-    pub fn build(cones: &[&Cone], angle_tol: f64) -> Arrangement {
+    /// Builds the arrangement of the boundaries of unions of cones: `union[k]` names the
+    /// union cone `k` belongs to, and only the boundary of each union counts (an arc of
+    /// one cone inside another of its union separates nothing).
+    pub fn build(cones: &[&Cone], union: &[u32], index: &ConeIndex, angle_tol: f64) -> Arrangement {
         let (circles, members) = distinct_circles(cones, angle_tol);
-        let on_arc = |c: usize, p: Vec3| members[c].iter().any(|&k| cones[k as usize].touches(p, angle_tol));
+        let on_boundary = |k: u32, p: Vec3| {
+            cones[k as usize].touches(p, angle_tol)
+                && !index
+                    .near(p)
+                    .iter()
+                    .any(|&o| o != k && union[o as usize] == union[k as usize] && cones[o as usize].contains(p, angle_tol))
+        };
+        let on_arc = |c: usize, p: Vec3| members[c].iter().any(|&k| on_boundary(k, p));
 
         let raw: Vec<(Vec3, u32, u32)> = (0..circles.len())
             .into_par_iter()
             .flat_map_iter(|a| {
-                let on_arc = &on_arc;
-                let circles = &circles;
+                let (on_arc, circles) = (&on_arc, &circles);
                 (a + 1..circles.len()).flat_map(move |b| {
                     let x = circles[a].cross(circles[b]);
                     let len = x.length();
-                    let mut out = Vec::new();
-                    if len > angle_tol {
-                        for p in [x / len, -x / len] {
-                            if on_arc(a, p) && on_arc(b, p) {
-                                out.push((p, a as u32, b as u32));
-                            }
-                        }
-                    }
-                    out
+                    let points = if len > angle_tol { vec![x / len, -x / len] } else { Vec::new() };
+                    points
+                        .into_iter()
+                        .filter(move |&p| on_arc(a, p) && on_arc(b, p))
+                        .map(move |p| (p, a as u32, b as u32))
                 })
             })
             .collect();
@@ -245,4 +249,79 @@ fn count_components(n: usize, edges: &[Edge]) -> usize {
         parent[a] = b;
     }
     (0..n).filter(|&x| find(&mut parent, x) == x).count()
+}
+
+/// A cube-map grid over the sphere listing, per grid cell, the cones that may meet it:
+/// point queries then test a few cones instead of all of them.
+pub struct ConeIndex {
+    resolution: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
+    (Vec3::X, Vec3::Y, Vec3::Z),
+    (Vec3::NEG_X, Vec3::Y, Vec3::Z),
+    (Vec3::Y, Vec3::Z, Vec3::X),
+    (Vec3::NEG_Y, Vec3::Z, Vec3::X),
+    (Vec3::Z, Vec3::X, Vec3::Y),
+    (Vec3::NEG_Z, Vec3::X, Vec3::Y),
+];
+
+impl ConeIndex {
+    pub fn build(cones: &[&Cone], angle_tol: f64) -> ConeIndex {
+        let resolution = ((cones.len() as f64 / 8.0).sqrt() as usize).clamp(2, 48);
+        let g = resolution as f64;
+        let caps: Vec<(Vec3, f64)> = (0..6 * resolution * resolution)
+            .map(|i| {
+                let (f, r, c) = (i / (resolution * resolution), (i / resolution) % resolution, i % resolution);
+                let at = |u: f64, v: f64| {
+                    let (axis, a, b) = CUBE_FACES[f];
+                    (axis + a * (2.0 * u / g - 1.0) + b * (2.0 * v / g - 1.0)).normalize()
+                };
+                let centre = at(r as f64 + 0.5, c as f64 + 0.5);
+                let radius = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+                    .iter()
+                    .map(|(du, dv)| centre.dot(at(r as f64 + du, c as f64 + dv)).clamp(-1.0, 1.0).acos())
+                    .fold(0.0, f64::max);
+                (centre, (radius + 1e-9).sin() + 2.0 * angle_tol)
+            })
+            .collect();
+        let per_cone: Vec<Vec<u32>> = cones
+            .par_iter()
+            .map(|cone| {
+                caps.iter()
+                    .enumerate()
+                    .filter(|(_, (c, s))| cone.normals.iter().all(|m| m.dot(*c) > -s))
+                    .map(|(i, _)| i as u32)
+                    .collect()
+            })
+            .collect();
+        let mut cells = vec![Vec::new(); caps.len()];
+        for (k, list) in per_cone.iter().enumerate() {
+            for &i in list {
+                cells[i as usize].push(k as u32);
+            }
+        }
+        ConeIndex { resolution, cells }
+    }
+
+    /// The cones that may contain or touch `d` (a superset).
+    pub fn near(&self, d: Vec3) -> &[u32] {
+        &self.cells[self.cell_of(d)]
+    }
+
+    /// The grid cell holding direction `d`.
+    fn cell_of(&self, d: Vec3) -> usize {
+        let a = d.abs();
+        let (face, u, v) = if a.x >= a.y && a.x >= a.z {
+            (if d.x >= 0.0 { 0 } else { 1 }, d.y / a.x, d.z / a.x)
+        } else if a.y >= a.z {
+            (if d.y >= 0.0 { 2 } else { 3 }, d.z / a.y, d.x / a.y)
+        } else {
+            (if d.z >= 0.0 { 4 } else { 5 }, d.x / a.z, d.y / a.z)
+        };
+        let g = self.resolution;
+        let cell = |t: f64| (((t + 1.0) / 2.0 * g as f64) as usize).min(g - 1);
+        face * g * g + cell(u) * g + cell(v)
+    }
 }
