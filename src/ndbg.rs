@@ -44,13 +44,15 @@ pub struct Cell {
 
 impl Cell {
     /// Directions inside the cell to try, best-placed first: a face offers points at
-    /// decreasing distances from its edge; vertices and edges their one point.
-    pub fn witnesses(&self) -> Vec<Vec3> {
+    /// decreasing distances from its edge, but never closer than 16 angle tolerances
+    /// (nearer, a direction is as good as on the edge); vertices and edges their point.
+    pub fn witnesses(&self, angle_tol: f64) -> Vec<Vec3> {
         match self.kind {
             CellKind::Face => {
-                let mut step = (self.reach / 2.0).clamp(1e-6, 0.5);
+                let closest = 16.0 * angle_tol;
+                let mut step = (self.reach / 2.0).min(0.5);
                 let mut out = Vec::new();
-                while step >= 1e-7 {
+                while step >= closest {
                     out.push((self.point + self.side * step.tan()).normalize());
                     step /= 4.0;
                 }

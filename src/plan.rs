@@ -125,7 +125,7 @@ impl Context<'_> {
         let scored: Vec<(f64, Vec3, &Cell)> = candidates
             .iter()
             .step_by(stride)
-            .flat_map(|c| c.witnesses().into_iter().map(move |d| (d, *c)))
+            .flat_map(|c| c.witnesses(tol).into_iter().map(move |d| (d, *c)))
             .map(|(d, c)| (self.ndbg.clearance(d, &mov, &stay), d, c))
             .filter(|(m, _, _)| *m >= -tol)
             .collect();

@@ -1,11 +1,12 @@
-//! Replaying a plan with parry: every moving piece is swept along its step's direction
-//! (the hull of the piece and its far translate) and tested against every staying piece
-//! of the same subassembly. Independent of the cones the plan was made from.
+//! Replaying a plan: every moving piece is swept along its step's direction (the hull of
+//! the piece and its far translate, by parry's quickhull) and its exact penetration depth
+//! into every staying piece of the same subassembly is found by the separating-axis
+//! theorem. Independent of the cones the plan was made from. (parry's EPA depth was
+//! tried first and reports 0 for long sweeps that do intersect.)
 
 use crate::error::{Error, Result};
-use crate::geom::{Assembly, ConvexPiece, Tolerance, Vec3};
+use crate::geom::{convex::convex_hull, Assembly, ConvexPiece, Tolerance, Vec3};
 use crate::plan::Step;
-use parry3d_f64::{math::Pose, query, shape::ConvexPolyhedron};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -49,11 +50,7 @@ pub fn replay(assembly: &Assembly, steps: &[Step], tolerance: Tolerance) -> Resu
     let failures: Vec<Option<Failure>> = checks
         .par_iter()
         .map(|&(k, m, s, d)| {
-            let depth = assembly.parts[m]
-                .pieces
-                .iter()
-                .flat_map(|a| assembly.parts[s].pieces.iter().map(move |b| sweep_depth(a, d, b)))
-                .fold(0.0, f64::max);
+            let depth = part_sweep_depth(assembly, m, s, d);
             (depth > tolerance.length).then(|| Failure {
                 step: k,
                 moving: assembly.parts[m].name.clone(),
@@ -65,6 +62,16 @@ pub fn replay(assembly: &Assembly, steps: &[Step], tolerance: Tolerance) -> Resu
     Ok(failures.into_iter().flatten().collect())
 }
 
+/// The deepest penetration of part `moving` swept by `d` (a translation vector) into
+/// part `staying`, over all their piece pairs.
+pub fn part_sweep_depth(assembly: &Assembly, moving: usize, staying: usize, d: Vec3) -> f64 {
+    assembly.parts[moving]
+        .pieces
+        .iter()
+        .flat_map(|a| assembly.parts[staying].pieces.iter().map(move |b| sweep_depth(a, d, b)))
+        .fold(0.0, f64::max)
+}
+
 /// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart).
 fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
     let swept: Vec<Vec3> = a.vertices.iter().flat_map(|v| [*v, *v + d]).collect();
@@ -73,13 +80,74 @@ fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
     if (bl - sh).max(sl - bh).max_element() > 0.0 {
         return 0.0;
     }
-    let (Some(sa), Some(sb)) = (ConvexPolyhedron::from_convex_hull(&swept), ConvexPolyhedron::from_convex_hull(&b.vertices)) else {
+    match (Axes::of(&swept), Axes::of(&b.vertices)) {
+        (Some(sa), Some(sb)) => penetration_depth(&sa, &sb),
         // Solid pieces always have hulls; fail loudly rather than pass silently.
-        return f64::INFINITY;
-    };
-    match query::contact(&Pose::IDENTITY, &sa, &Pose::IDENTITY, &sb, 0.0) {
-        Ok(Some(c)) => (-c.dist).max(0.0),
-        Ok(None) => 0.0,
-        Err(_) => f64::INFINITY,
+        _ => f64::INFINITY,
     }
+}
+
+/// A convex hull's vertices, facet normals and edge directions: the separating-axis
+/// candidates of a polytope.
+struct Axes {
+    vertices: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    edges: Vec<Vec3>,
+}
+
+impl Axes {
+    fn of(points: &[Vec3]) -> Option<Axes> {
+        let (vertices, triangles) = convex_hull(points)?;
+        let mut normals = Vec::new();
+        let mut edges = Vec::new();
+        for t in &triangles {
+            let [p, q, r] = t.map(|i| vertices[i as usize]);
+            push_direction(&mut normals, (q - p).cross(r - p));
+            for (u, v) in [(p, q), (q, r), (r, p)] {
+                push_direction(&mut edges, v - u);
+            }
+        }
+        Some(Axes { vertices, normals, edges })
+    }
+}
+
+/// Adds the unit direction of `v` unless it (or its opposite) is there already.
+fn push_direction(list: &mut Vec<Vec3>, v: Vec3) {
+    let len = v.length();
+    if len < 1e-300 {
+        return;
+    }
+    let u = v / len;
+    if !list.iter().any(|w| w.dot(u).abs() > 1.0 - 1e-12) {
+        list.push(u);
+    }
+}
+
+/// The exact penetration depth of two convex polytopes by the separating-axis theorem:
+/// the smallest overlap of their projections over facet normals and edge-edge cross
+/// products (0 when some axis separates them).
+fn penetration_depth(a: &Axes, b: &Axes) -> f64 {
+    let span = |pts: &[Vec3], n: Vec3| {
+        pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            let x = p.dot(n);
+            (lo.min(x), hi.max(x))
+        })
+    };
+    let cross: Vec<Vec3> = a
+        .edges
+        .iter()
+        .flat_map(|e| b.edges.iter().map(move |f| e.cross(*f)))
+        .filter(|n| n.length() > 1e-9)
+        .map(|n| n.normalize())
+        .collect();
+    a.normals
+        .iter()
+        .chain(&b.normals)
+        .chain(&cross)
+        .map(|&n| {
+            let ((al, ah), (bl, bh)) = (span(&a.vertices, n), span(&b.vertices, n));
+            (ah - bl).min(bh - al)
+        })
+        .fold(f64::INFINITY, f64::min)
+        .max(0.0)
 }

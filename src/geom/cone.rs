@@ -3,16 +3,16 @@
 //! Piece `a` translated along `d` to infinity meets the interior of piece `b` iff the ray
 //! `t·d, t > 0` meets the interior of the Minkowski difference `M = b ⊖ a`, the hull of
 //! the vertex differences. Those directions form the open cone over `M`, whose facets
-//! through the origin are the facets of `conv(M ∪ {0})` that contain the origin: one
-//! computation covers gaps (a pointed cone), face contact (a half-space), edge contact
-//! (a wedge) and vertex contact (a tangent cone).
+//! When the origin is on `M` (contact), the cone is `M`'s tangent cone there: the facets
+//! of `M` through the origin give a half-space (face contact), a wedge (edge contact) or
+//! a pointed cone (vertex contact). With a gap, the cone's facets come from the 2D hull
+//! of `M`'s vertices projected along a separating direction.
 //!
-//! The one tolerance rule: facets passing within the length tolerance of the origin
-//! count as through it, so pieces whose only interference is a graze (or a CAD overlap)
-//! of at most the tolerance are in contact, not blocking.
+//! The one tolerance rule: facets of `M` passing within the length tolerance of the
+//! origin count as through it, so pieces that are apart or interfere (a CAD overlap) by
+//! at most the tolerance are in contact.
 
 use super::{convex::convex_hull, ConvexPiece, Vec3};
-use std::collections::HashSet;
 
 /// An open convex cone `{d : m·d > 0 for every normal m}` of blocked directions.
 #[derive(Clone, Debug, PartialEq)]
@@ -69,44 +69,101 @@ impl Cone {
 /// The relation of `moving` to `staying`, with `length_tol` the contact tolerance.
 /// Returns `None` only for degenerate (flat) input.
 pub fn blocking_cone(moving: &ConvexPiece, staying: &ConvexPiece, length_tol: f64) -> Option<PairRelation> {
-    let mut seen = HashSet::with_capacity(moving.vertices.len() * staying.vertices.len() + 1);
-    let mut points = vec![Vec3::ZERO];
-    seen.insert(key(Vec3::ZERO));
-    for b in &staying.vertices {
-        for a in &moving.vertices {
-            let d = *b - *a;
-            if seen.insert(key(d)) {
-                points.push(d);
-            }
-        }
+    let differences: Vec<Vec3> = staying
+        .vertices
+        .iter()
+        .flat_map(|b| moving.vertices.iter().map(move |a| *b - *a))
+        .collect();
+    let (vertices, triangles) = convex_hull(&differences)?;
+    // Facets of M = b ⊖ a as (outward unit normal, offset): M lies on n·x <= h, and h
+    // is the origin's depth behind the facet's plane.
+    let facets: Vec<(Vec3, f64)> = triangles
+        .iter()
+        .filter_map(|t| {
+            let [p, q, r] = t.map(|i| vertices[i as usize]);
+            let n = (q - p).cross(r - p);
+            let len = n.length();
+            // Slivers (nearly collinear corners, as quickhull leaves on flat faces)
+            // bound no facet and have meaningless normals.
+            (len > 1e-7 * (q - p).length() * (r - p).length()).then(|| {
+                let n = n / len;
+                (n, (n.dot(p) + n.dot(q) + n.dot(r)) / 3.0)
+            })
+        })
+        .collect();
+    let (nearest, outside) = facets
+        .iter()
+        .copied()
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    if outside >= -length_tol {
+        let depth = outside;
+        // The origin is on M (within the tolerance) or inside it.
+        let normals = dedup(facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0));
+        return Some(if depth > length_tol {
+            PairRelation::Overlap { depth }
+        } else {
+            PairRelation::Blocks(Cone { normals })
+        });
     }
-    let (vertices, triangles) = convex_hull(&points)?;
-    let mut normals: Vec<Vec3> = Vec::new();
-    let mut depth = f64::INFINITY;
-    for t in &triangles {
-        let [p, q, r] = t.map(|i| vertices[i as usize]);
-        let n = (q - p).cross(r - p);
-        let len = n.length();
-        if len == 0.0 || !len.is_finite() {
-            continue;
-        }
-        let n = n / len;
-        // The hull lies on n·x <= h; the origin is inside, so h >= 0 up to rounding.
-        let h = (n.dot(p) + n.dot(q) + n.dot(r)) / 3.0;
-        depth = depth.min(h);
-        if h <= length_tol {
-            let m = -n;
-            if !normals.iter().any(|o| (*o - m).length() < 1e-12) {
-                normals.push(m);
-            }
-        }
-    }
-    if normals.is_empty() {
-        return Some(PairRelation::Overlap { depth });
-    }
-    Some(PairRelation::Blocks(Cone { normals }))
+    // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
+    Some(PairRelation::Blocks(Cone {
+        normals: pointed_cone(&vertices, -nearest),
+    }))
 }
 
-fn key(v: Vec3) -> [u64; 3] {
-    [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
+/// The facets of the cone over `points`, all strictly on the positive side of `s`:
+/// project them onto the plane s·x = 1 and take their 2D hull (exact orientation
+/// predicates); each hull edge spans one facet with the origin.
+fn pointed_cone(points: &[Vec3], s: Vec3) -> Vec<Vec3> {
+    let (u, w) = crate::sphere::basis(s);
+    let mut projected: Vec<(robust::Coord<f64>, Vec3)> = points
+        .iter()
+        .map(|x| {
+            let y = *x / s.dot(*x);
+            (robust::Coord { x: y.dot(u), y: y.dot(w) }, *x)
+        })
+        .collect();
+    projected.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
+    projected.dedup_by(|a, b| a.0.x == b.0.x && a.0.y == b.0.y);
+    // Andrew's monotone chain, counter-clockwise, collinear points dropped.
+    let mut hull: Vec<(robust::Coord<f64>, Vec3)> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &(robust::Coord<f64>, Vec3)>> = if pass == 0 {
+            Box::new(projected.iter())
+        } else {
+            Box::new(projected.iter().rev())
+        };
+        for p in iter {
+            while hull.len() >= start + 2 && robust::orient2d(hull[hull.len() - 2].0, hull[hull.len() - 1].0, p.0) <= 0.0 {
+                hull.pop();
+            }
+            hull.push(*p);
+        }
+        hull.pop();
+    }
+    let centre = hull.iter().map(|h| h.1.normalize()).sum::<Vec3>();
+    dedup((0..hull.len()).filter_map(|k| {
+        let (a, b) = (hull[k].1, hull[(k + 1) % hull.len()].1);
+        let m = a.cross(b);
+        let len = m.length();
+        (len > 1e-12 * a.length() * b.length()).then(|| {
+            let m = m / len;
+            if m.dot(centre) < 0.0 {
+                -m
+            } else {
+                m
+            }
+        })
+    }))
+}
+
+fn dedup(normals: impl Iterator<Item = Vec3>) -> Vec<Vec3> {
+    let mut out: Vec<Vec3> = Vec::new();
+    for m in normals {
+        if !out.iter().any(|o| (*o - m).length() < 1e-12) {
+            out.push(m);
+        }
+    }
+    out
 }

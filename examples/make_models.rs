@@ -1,0 +1,238 @@
+//! Writes the bundled example assemblies into `meshes/` and `urdf/`.
+//!
+//! `cargo run --example make_models` regenerates them byte for byte. Every part is a
+//! union of axis-aligned boxes, written as one OBJ per part with one group per box
+//! (its convex pieces), plus an `assembly.json` manifest and a URDF per model.
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::Path;
+
+/// An axis-aligned box `[x0, y0, z0, x1, y1, z1]`.
+type Cuboid = [f64; 6];
+
+struct Model {
+    name: &'static str,
+    about: &'static str,
+    parts: Vec<(&'static str, Vec<Cuboid>)>,
+}
+
+fn obj(name: &str, boxes: &[Cuboid]) -> String {
+    let mut s = format!("# ndbg example part '{name}': {} convex pieces, one group each\n", boxes.len());
+    for (k, b) in boxes.iter().enumerate() {
+        let base = 8 * k;
+        writeln!(s, "o {name}_{k}").unwrap();
+        for i in 0..8 {
+            let x = if i & 1 == 0 { b[0] } else { b[3] };
+            let y = if i & 2 == 0 { b[1] } else { b[4] };
+            let z = if i & 4 == 0 { b[2] } else { b[5] };
+            writeln!(s, "v {x:?} {y:?} {z:?}").unwrap();
+        }
+        // Counter-clockwise seen from outside.
+        for f in [
+            [0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
+            [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5],
+        ] {
+            writeln!(s, "f {} {} {}", base + f[0] + 1, base + f[1] + 1, base + f[2] + 1).unwrap();
+        }
+    }
+    s
+}
+
+/// A square tube along x from `x0` to `x1`, hole half-width `r`, wall `w`.
+fn square_tube(x0: f64, x1: f64, r: f64, w: f64) -> Vec<Cuboid> {
+    let o = r + w;
+    vec![
+        [x0, r, -o, x1, o, o],
+        [x0, -o, -o, x1, -r, o],
+        [x0, -r, r, x1, r, o],
+        [x0, -r, -o, x1, r, -r],
+    ]
+}
+
+/// A plate `[x0,x1]×[y0,y1]×[z0,z1]` with square holes (given as `[x0,y0,x1,y1]`),
+/// cut into boxes along the grid of hole edges.
+fn plate_with_holes(outer: Cuboid, holes: &[[f64; 4]]) -> Vec<Cuboid> {
+    let mut xs = vec![outer[0], outer[3]];
+    let mut ys = vec![outer[1], outer[4]];
+    for h in holes {
+        xs.extend([h[0], h[2]]);
+        ys.extend([h[1], h[3]]);
+    }
+    xs.sort_by(f64::total_cmp);
+    xs.dedup();
+    ys.sort_by(f64::total_cmp);
+    ys.dedup();
+    let mut out = Vec::new();
+    for x in xs.windows(2) {
+        for y in ys.windows(2) {
+            let (cx, cy) = ((x[0] + x[1]) / 2.0, (y[0] + y[1]) / 2.0);
+            if !holes.iter().any(|h| cx > h[0] && cx < h[2] && cy > h[1] && cy < h[3]) {
+                out.push([x[0], y[0], outer[2], x[1], y[1], outer[5]]);
+            }
+        }
+    }
+    out
+}
+
+fn flashlight() -> Model {
+    // Along x: a square receptacle tube, the stick (batteries) filling it, and a cap
+    // and a handle that fit over its ends like cups. Sanderson et al.'s Fig. 2.
+    let cup = |plate: [f64; 2], rim: [f64; 2]| {
+        let mut b = vec![[plate[0], -3.0, -3.0, plate[1], 3.0, 3.0]];
+        b.extend(square_tube(rim[0], rim[1], 2.0, 1.0));
+        b
+    };
+    Model {
+        name: "flashlight",
+        about: "flashlight of Sanderson, Zhang & Homem de Mello (1989): receptacle, stick, cap, handle",
+        parts: vec![
+            ("receptacle", square_tube(0.0, 10.0, 1.0, 1.0)),
+            ("stick", vec![[0.0, -1.0, -1.0, 10.0, 1.0, 1.0]]),
+            ("cap", cup([10.0, 11.0], [9.0, 10.0])),
+            ("handle", cup([-1.0, 0.0], [0.0, 1.0])),
+        ],
+    }
+}
+
+fn peg_in_hole() -> Model {
+    // A square peg in an exact-fit blind hole: it leaves only straight up (+z).
+    let mut block = square_tube(0.0, 4.0, 1.0, 2.0);
+    block.push([-1.0, -3.0, -3.0, 0.0, 3.0, 3.0]);
+    let rotate = |b: &Cuboid| [b[1], b[2], b[0], b[4], b[5], b[3]];
+    Model {
+        name: "peg_in_hole",
+        about: "square peg in an exact-fit blind hole: free along +z only (a vertex cell)",
+        parts: vec![
+            ("block", block.iter().map(rotate).collect()),
+            ("peg", vec![[-1.0, -1.0, 0.0, 1.0, 1.0, 6.0]]),
+        ],
+    }
+}
+
+fn t_peg() -> Model {
+    // A T-shaped peg in a stepped hole (counterbore): it leaves only along +z.
+    let mut block = plate_with_holes([-4.0, -4.0, 0.0, 4.0, 4.0, 3.0], &[[-1.0, -1.0, 1.0, 1.0]]);
+    block.extend(plate_with_holes([-4.0, -4.0, 3.0, 4.0, 4.0, 4.0], &[[-2.0, -2.0, 2.0, 2.0]]));
+    block.push([-4.0, -4.0, -1.0, 4.0, 4.0, 0.0]);
+    Model {
+        name: "t_peg",
+        about: "T-peg in a stepped hole: one free direction, +z",
+        parts: vec![
+            ("block", block),
+            ("t_peg", vec![[-1.0, -1.0, 0.0, 1.0, 1.0, 3.0], [-2.0, -2.0, 3.0, 2.0, 2.0, 4.0]]),
+        ],
+    }
+}
+
+fn rings() -> Model {
+    // Two square chain links through each other: no translation separates them.
+    let a = vec![
+        [-3.0, -0.5, -3.0, -2.0, 0.5, 3.0],
+        [2.0, -0.5, -3.0, 3.0, 0.5, 3.0],
+        [-2.0, -0.5, 2.0, 2.0, 0.5, 3.0],
+        [-2.0, -0.5, -3.0, 2.0, 0.5, -2.0],
+    ];
+    let b = vec![
+        [1.0, -3.0, -0.5, 2.0, 3.0, 0.5],
+        [5.0, -3.0, -0.5, 6.0, 3.0, 0.5],
+        [2.0, 2.0, -0.5, 5.0, 3.0, 0.5],
+        [2.0, -3.0, -0.5, 5.0, -2.0, 0.5],
+    ];
+    Model {
+        name: "rings",
+        about: "two interlocked square rings: no plan exists",
+        parts: vec![("ring_a", a), ("ring_b", b)],
+    }
+}
+
+fn write(path: &Path, text: &str) {
+    fs::create_dir_all(path.parent().unwrap()).unwrap();
+    fs::write(path, text).unwrap();
+}
+
+/// A model in its assembled pose: OBJ parts, manifest, and a URDF with fixed joints.
+fn write_model(root: &Path, m: &Model) {
+    let dir = root.join("meshes").join(m.name);
+    let mut manifest = format!("{{\n  \"name\": \"{}\",\n  \"about\": \"{}\",\n  \"parts\": [\n", m.name, m.about);
+    let mut urdf = format!("<?xml version=\"1.0\"?>\n<!-- {} -->\n<robot name=\"{}\">\n", m.about, m.name);
+    for (k, (name, boxes)) in m.parts.iter().enumerate() {
+        write(&dir.join(format!("{name}.obj")), &obj(name, boxes));
+        let comma = if k + 1 < m.parts.len() { "," } else { "" };
+        writeln!(manifest, "    {{\"name\": \"{name}\", \"mesh\": \"{name}.obj\"}}{comma}").unwrap();
+        writeln!(
+            urdf,
+            "  <link name=\"{name}\">\n    <collision>\n      <geometry><mesh filename=\"package://meshes/{}/{name}.obj\"/></geometry>\n    </collision>\n  </link>",
+            m.name
+        )
+        .unwrap();
+        if k > 0 {
+            writeln!(
+                urdf,
+                "  <joint name=\"{}_{name}\" type=\"fixed\">\n    <parent link=\"{}\"/>\n    <child link=\"{name}\"/>\n  </joint>",
+                m.parts[0].0, m.parts[0].0
+            )
+            .unwrap();
+        }
+    }
+    manifest.push_str("  ]\n}\n");
+    urdf.push_str("</robot>\n");
+    write(&dir.join("assembly.json"), &manifest);
+    write(&root.join("urdf").join(format!("{}.urdf", m.name)), &urdf);
+}
+
+/// A bolted stack in millimetres: a base plate, three plates, four bolts with heads and
+/// four nuts. Meshes are in each part's own frame; the URDF places them with joint
+/// origins in metres and scales the meshes by 0.001.
+fn write_stack(root: &Path) {
+    let dir = root.join("meshes").join("stack");
+    let holes = [[15.0, 15.0, 25.0, 25.0], [75.0, 15.0, 85.0, 25.0], [15.0, 75.0, 25.0, 85.0], [75.0, 75.0, 85.0, 85.0]];
+    let plate = plate_with_holes([0.0, 0.0, 0.0, 100.0, 100.0, 10.0], &holes);
+    let base = plate_with_holes([-10.0, -10.0, 0.0, 110.0, 110.0, 15.0], &holes);
+    let bolt = vec![[-5.0, -5.0, 0.0, 5.0, 5.0, 55.0], [-10.0, -10.0, 55.0, 10.0, 10.0, 62.0]];
+    let nut = plate_with_holes([-10.0, -10.0, 0.0, 10.0, 10.0, 8.0], &[[-5.0, -5.0, 5.0, 5.0]]);
+    write(&dir.join("base.obj"), &obj("base", &base));
+    write(&dir.join("plate.obj"), &obj("plate", &plate));
+    write(&dir.join("bolt.obj"), &obj("bolt", &bolt));
+    write(&dir.join("nut.obj"), &obj("nut", &nut));
+    let mut urdf = String::from(
+        "<?xml version=\"1.0\"?>\n<!-- bolted stack: base, 3 plates, 4 bolts, 4 nuts; meshes in mm, placed in m -->\n<robot name=\"stack\">\n",
+    );
+    let mesh = |file: &str| {
+        format!("<geometry><mesh filename=\"package://meshes/stack/{file}.obj\" scale=\"0.001 0.001 0.001\"/></geometry>")
+    };
+    let link = |name: &str, file: &str| format!("  <link name=\"{name}\">\n    <collision>{}</collision>\n  </link>\n", mesh(file));
+    let joint = |name: &str, xyz: [f64; 3], rpy: [f64; 3]| {
+        format!(
+            "  <joint name=\"base_{name}\" type=\"fixed\">\n    <parent link=\"base\"/>\n    <child link=\"{name}\"/>\n    <origin xyz=\"{:?} {:?} {:?}\" rpy=\"{:?} {:?} {:?}\"/>\n  </joint>\n",
+            xyz[0], xyz[1], xyz[2], rpy[0], rpy[1], rpy[2]
+        )
+    };
+    urdf.push_str(&link("base", "base"));
+    for k in 0..3 {
+        let name = format!("plate{}", k + 1);
+        urdf.push_str(&link(&name, "plate"));
+        urdf.push_str(&joint(&name, [0.0, 0.0, 0.015 + 0.010 * k as f64], [0.0; 3]));
+    }
+    for (k, h) in holes.iter().enumerate() {
+        let (cx, cy) = ((h[0] + h[2]) / 2000.0, (h[1] + h[3]) / 2000.0);
+        let bolt = format!("bolt{}", k + 1);
+        urdf.push_str(&link(&bolt, "bolt"));
+        urdf.push_str(&joint(&bolt, [cx, cy, -0.008], [0.0; 3]));
+        let nut = format!("nut{}", k + 1);
+        urdf.push_str(&link(&nut, "nut"));
+        // Square nuts turned a quarter: the same shape, a real rotation to load.
+        urdf.push_str(&joint(&nut, [cx, cy, -0.008], [0.0, 0.0, std::f64::consts::FRAC_PI_2]));
+    }
+    urdf.push_str("</robot>\n");
+    write(&root.join("urdf").join("stack.urdf"), &urdf);
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for m in [flashlight(), peg_in_hole(), t_peg(), rings()] {
+        write_model(root, &m);
+    }
+    write_stack(root);
+    println!("wrote meshes/ and urdf/ under {}", root.display());
+}

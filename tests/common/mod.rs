@@ -1,0 +1,78 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use ndbg::geom::{Assembly, Vec3};
+use ndbg::io::{load, LoadOptions};
+use parry3d_f64::glamx::DQuat;
+use std::path::{Path, PathBuf};
+
+pub fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// `../shared/data`, or `None` (with a message) when it is absent. With
+/// `NDBG_REQUIRE_SHARED=1` (as in CI) its absence fails the test instead.
+pub fn shared_data() -> Option<PathBuf> {
+    let dir = repo("../shared/data");
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    if std::env::var("NDBG_REQUIRE_SHARED").as_deref() == Ok("1") {
+        panic!("NDBG_REQUIRE_SHARED=1 but {} is missing", dir.display());
+    }
+    eprintln!("SKIPPED: {} is absent (set NDBG_REQUIRE_SHARED=1 to make this a failure)", dir.display());
+    None
+}
+
+/// The SGAL puzzle folders listed in `index.json`.
+pub fn sgal_puzzles(data: &Path) -> Vec<(String, serde_json::Value)> {
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(data.join("sgal/index.json")).unwrap()).unwrap();
+    index["puzzles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p["dir"].as_str().unwrap().to_string(), p.clone()))
+        .collect()
+}
+
+pub fn load_path(path: &Path) -> Assembly {
+    load(path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The bundled models, by manifest.
+pub fn bundled() -> Vec<(String, Assembly)> {
+    ["flashlight", "peg_in_hole", "t_peg", "rings"]
+        .iter()
+        .map(|m| (m.to_string(), load_path(&repo(&format!("meshes/{m}/assembly.json")))))
+        .chain(std::iter::once(("stack".to_string(), load_path(&repo("urdf/stack.urdf")))))
+        .collect()
+}
+
+/// A deterministic pseudo-random unit quaternion (xorshift on `seed`).
+pub fn rotation(seed: u64) -> DQuat {
+    let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    loop {
+        let q = DQuat::from_xyzw(next(), next(), next(), next());
+        if q.length() > 0.1 && q.length() <= 1.0 {
+            return q.normalize();
+        }
+    }
+}
+
+pub fn rotated(a: &Assembly, q: DQuat) -> Assembly {
+    let mut r = a.clone();
+    r.map_vertices(|v: Vec3| q * v);
+    r
+}
+
+/// A deterministic pseudo-random unit vector.
+pub fn direction(seed: u64) -> Vec3 {
+    rotation(seed) * Vec3::Z
+}

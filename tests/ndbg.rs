@@ -1,0 +1,211 @@
+//! The NDBG against independent geometry: parry sweeps, rotations, known answers.
+
+mod common;
+
+use common::*;
+use ndbg::geom::{Assembly, Vec3};
+use ndbg::ndbg::{CellKind, Ndbg};
+use ndbg::plan::{partitions, Context, Partition};
+use std::collections::BTreeSet;
+
+fn build(a: &Assembly) -> Ndbg {
+    Ndbg::build(a, a.tolerance(1e-6)).unwrap()
+}
+
+fn parts_of(a: &Assembly, n: &Ndbg) -> Vec<Partition> {
+    let names = a.part_names();
+    let weights: Vec<f64> = a.parts.iter().map(|p| p.pieces.iter().map(|q| q.volume()).sum()).collect();
+    partitions(&Context {
+        ndbg: n,
+        names: &names,
+        weights: &weights,
+    })
+}
+
+fn moving_sets(p: &[Partition]) -> BTreeSet<Vec<String>> {
+    p.iter()
+        .map(|p| {
+            let mut m = p.moving.clone();
+            m.sort();
+            m
+        })
+        .collect()
+}
+
+/// Small SGAL puzzles (fast enough to rotate 20 times).
+fn small_sgal() -> Vec<(String, Assembly)> {
+    let Some(data) = shared_data() else { return Vec::new() };
+    ["cage", "cage_all_on", "split_star_decomposed", "peg_in_the_hole_decomposed", "knot"]
+        .iter()
+        .map(|m| (m.to_string(), load_path(&data.join(format!("sgal/{m}/assembly.json")))))
+        .collect()
+}
+
+#[test]
+fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
+    let mut compared = 0;
+    for (name, a) in bundled().into_iter().chain(small_sgal()) {
+        let n = build(&a);
+        let reach = 3.0 * a.diagonal();
+        let tol = a.tolerance(1e-6);
+        for seed in 0..40 {
+            let d = direction(seed + 1000);
+            // Only directions clearly inside or outside every cone.
+            if n.regions.iter().any(|r| r.cone.normals.iter().map(|m| m.dot(d)).fold(f64::INFINITY, f64::min).abs() < 1e-3) {
+                continue;
+            }
+            let dbg = n.dbg_at(d);
+            for i in 0..a.parts.len() {
+                for j in 0..a.parts.len() {
+                    if i == j {
+                        continue;
+                    }
+                    let swept = ndbg::validate::part_sweep_depth(&a, i, j, d * reach) > 2.0 * tol.length;
+                    let arc = dbg.arcs.binary_search(&(i as u32, j as u32)).is_ok();
+                    assert_eq!(arc, swept, "{name}: {} blocked by {} along {d:?}", a.parts[i].name, a.parts[j].name);
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 500, "too few directions compared: {compared}");
+}
+
+#[test]
+fn rotations_preserve_cells_and_partitions() {
+    for (name, a) in bundled().into_iter().chain(small_sgal()) {
+        let n = build(&a);
+        let (counts, sets) = (n.counts(), moving_sets(&parts_of(&a, &n)));
+        for seed in 0..20 {
+            let r = rotated(&a, rotation(seed));
+            let nr = build(&r);
+            let c = nr.counts();
+            assert_eq!(
+                (c.vertices, c.edges, c.faces),
+                (counts.vertices, counts.edges, counts.faces),
+                "{name}: cell counts change under rotation {seed}"
+            );
+            assert_eq!(moving_sets(&parts_of(&r, &nr)), sets, "{name}: partitions change under rotation {seed}");
+        }
+    }
+}
+
+#[test]
+fn exact_fits_are_free_only_along_their_axis() {
+    for (model, part) in [("peg_in_hole", "peg"), ("t_peg", "t_peg")] {
+        let a = load_path(&repo(&format!("meshes/{model}/assembly.json")));
+        for seed in 0..5 {
+            let q = rotation(seed + 77);
+            let r = rotated(&a, q);
+            let n = build(&r);
+            let p = parts_of(&r, &n);
+            assert_eq!(p.len(), 1, "{model}: {p:?}");
+            assert_eq!(p[0].moving, vec![part.to_string()]);
+            assert_eq!(p[0].cell, CellKind::Vertex);
+            let axis = q * Vec3::Z;
+            assert!((Vec3::from(p[0].direction) - axis).length() < 1e-9, "{model}: {:?}", p[0].direction);
+            // A thousandth of a radian off the axis, the peg is blocked.
+            let off = (axis + q * Vec3::X * 1e-3).normalize();
+            let peg = r.parts.iter().position(|x| x.name == part).unwrap() as u32;
+            assert!(n.dbg_at(off).arcs.iter().any(|&(i, _)| i == peg));
+        }
+    }
+}
+
+#[test]
+fn a_block_in_a_slot_slides_along_an_arc() {
+    use ndbg::io::{build_assembly, primitives::cuboid, LoadOptions, RawPart};
+    let boxed = |lo: [f64; 3], hi: [f64; 3]| {
+        let mut m = cuboid([hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]]);
+        let c = (Vec3::from(lo) + Vec3::from(hi)) / 2.0;
+        m.map_vertices(|v| v + c);
+        m
+    };
+    let slot = vec![
+        boxed([0.0, -2.0, -1.0], [10.0, 2.0, 0.0]),
+        boxed([0.0, -2.0, 0.0], [10.0, -1.0, 1.0]),
+        boxed([0.0, 1.0, 0.0], [10.0, 2.0, 1.0]),
+    ];
+    let block = boxed([2.0, -1.0, 0.0], [4.0, 1.0, 1.0]);
+    let mut mesh = ndbg::geom::TriMesh::default();
+    slot.iter().for_each(|p| mesh.append(p));
+    let raw = vec![
+        RawPart { name: "slot".into(), source: "test".into(), mesh, pieces: slot },
+        RawPart { name: "block".into(), source: "test".into(), mesh: block, pieces: Vec::new() },
+    ];
+    let a = build_assembly("slot".into(), raw, Vec::new(), &LoadOptions::default()).unwrap();
+    for seed in 0..5 {
+        let q = rotation(seed + 5);
+        let r = rotated(&a, q);
+        let n = build(&r);
+        let p = parts_of(&r, &n);
+        assert_eq!(p.len(), 1);
+        assert_eq!(p[0].moving, vec!["block".to_string()]);
+        assert_eq!(p[0].cell, CellKind::Edge, "the free set is an arc");
+        let d = q.inverse() * Vec3::from(p[0].direction);
+        assert!(d.y.abs() < 1e-9 && d.z >= -1e-9, "{d:?}");
+    }
+}
+
+#[test]
+fn flashlight_partitions_are_the_papers_four() {
+    let a = load_path(&repo("meshes/flashlight/assembly.json"));
+    let got = moving_sets(&parts_of(&a, &build(&a)));
+    let want: BTreeSet<Vec<String>> = [vec!["cap"], vec!["handle"], vec!["cap", "stick"], vec!["handle", "stick"]]
+        .iter()
+        .map(|v| v.iter().map(|s| s.to_string()).collect())
+        .collect();
+    assert_eq!(got, want);
+}
+
+#[test]
+fn sgal_single_part_axis_freedom_matches_the_converter() {
+    let Some(data) = shared_data() else { return };
+    let axes = [("+x", Vec3::X), ("-x", Vec3::NEG_X), ("+y", Vec3::Y), ("-y", Vec3::NEG_Y), ("+z", Vec3::Z), ("-z", Vec3::NEG_Z)];
+    for (dir, entry) in sgal_puzzles(&data) {
+        if dir.starts_with("stick_maze_16") || dir.starts_with("stick_maze_32") {
+            continue; // the same answers as N = 4, 8 (checked through the CLI test)
+        }
+        let a = load_path(&data.join(format!("sgal/{dir}/assembly.json")));
+        let n = build(&a);
+        let stated = &entry["converter_single_part_free_axis_translations"];
+        for (i, part) in a.parts.iter().enumerate() {
+            for (label, axis) in axes {
+                let free = !n.dbg_at(axis).arcs.iter().any(|&(b, _)| b == i as u32);
+                let listed = stated[&part.name]
+                    .as_array()
+                    .map(|l| l.iter().any(|x| x == label))
+                    .unwrap_or(false);
+                assert_eq!(free, listed, "{dir}: part {} along {label}", part.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn sgal_stick_maze_separates_only_p15_along_y() {
+    let Some(data) = shared_data() else { return };
+    for n in [4, 8] {
+        let a = load_path(&data.join(format!("sgal/stick_maze_{n}_separable/assembly.json")));
+        let p = parts_of(&a, &build(&a));
+        assert_eq!(moving_sets(&p), BTreeSet::from([vec!["p15".to_string()]]), "N = {n}");
+        assert!((Vec3::from(p[0].direction) - Vec3::Y).length() < 1e-9, "{:?}", p[0].direction);
+        let a = load_path(&data.join(format!("sgal/stick_maze_{n}_interlocked/assembly.json")));
+        assert!(parts_of(&a, &build(&a)).is_empty(), "N = {n} interlocked");
+    }
+}
+
+#[test]
+fn split_star_partitions_do_not_depend_on_the_decomposition() {
+    let Some(data) = shared_data() else { return };
+    let sets: Vec<_> = ["split_star_decomposed", "split_star_decomposed-5", "split_star_decomposed-8"]
+        .iter()
+        .map(|m| {
+            let a = load_path(&data.join(format!("sgal/{m}/assembly.json")));
+            let n = build(&a);
+            (moving_sets(&parts_of(&a, &n)), n.counts().faces, n.dbgs.len())
+        })
+        .collect();
+    assert!(!sets[0].0.is_empty());
+    assert!(sets.windows(2).all(|w| w[0] == w[1]), "{sets:?}");
+}
