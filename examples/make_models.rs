@@ -18,7 +18,10 @@ struct Model {
 }
 
 fn obj(name: &str, boxes: &[Cuboid]) -> String {
-    let mut s = format!("# ndbg example part '{name}': {} convex pieces, one group each\n", boxes.len());
+    let mut s = format!(
+        "# ndbg example part '{name}': {} convex pieces, one group each\n",
+        boxes.len()
+    );
     for (k, b) in boxes.iter().enumerate() {
         let base = 8 * k;
         writeln!(s, "o {name}_{k}").unwrap();
@@ -30,10 +33,27 @@ fn obj(name: &str, boxes: &[Cuboid]) -> String {
         }
         // Counter-clockwise seen from outside.
         for f in [
-            [0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
-            [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5],
+            [0, 2, 3],
+            [0, 3, 1],
+            [4, 5, 7],
+            [4, 7, 6],
+            [0, 1, 5],
+            [0, 5, 4],
+            [2, 6, 7],
+            [2, 7, 3],
+            [0, 4, 6],
+            [0, 6, 2],
+            [1, 3, 7],
+            [1, 7, 5],
         ] {
-            writeln!(s, "f {} {} {}", base + f[0] + 1, base + f[1] + 1, base + f[2] + 1).unwrap();
+            writeln!(
+                s,
+                "f {} {} {}",
+                base + f[0] + 1,
+                base + f[1] + 1,
+                base + f[2] + 1
+            )
+            .unwrap();
         }
     }
     s
@@ -67,7 +87,10 @@ fn plate_with_holes(outer: Cuboid, holes: &[[f64; 4]]) -> Vec<Cuboid> {
     for x in xs.windows(2) {
         for y in ys.windows(2) {
             let (cx, cy) = ((x[0] + x[1]) / 2.0, (y[0] + y[1]) / 2.0);
-            if !holes.iter().any(|h| cx > h[0] && cx < h[2] && cy > h[1] && cy < h[3]) {
+            if !holes
+                .iter()
+                .any(|h| cx > h[0] && cx < h[2] && cy > h[1] && cy < h[3])
+            {
                 out.push([x[0], y[0], outer[2], x[1], y[1], outer[5]]);
             }
         }
@@ -85,7 +108,8 @@ fn flashlight() -> Model {
     };
     Model {
         name: "flashlight",
-        about: "flashlight of Sanderson, Zhang & Homem de Mello (1989): receptacle, stick, cap, handle",
+        about:
+            "flashlight of Sanderson, Zhang & Homem de Mello (1989): receptacle, stick, cap, handle",
         parts: vec![
             ("receptacle", square_tube(0.0, 10.0, 1.0, 1.0)),
             ("stick", vec![[0.0, -1.0, -1.0, 10.0, 1.0, 1.0]]),
@@ -113,14 +137,23 @@ fn peg_in_hole() -> Model {
 fn t_peg() -> Model {
     // A T-shaped peg in a stepped hole (counterbore): it leaves only along +z.
     let mut block = plate_with_holes([-4.0, -4.0, 0.0, 4.0, 4.0, 3.0], &[[-1.0, -1.0, 1.0, 1.0]]);
-    block.extend(plate_with_holes([-4.0, -4.0, 3.0, 4.0, 4.0, 4.0], &[[-2.0, -2.0, 2.0, 2.0]]));
+    block.extend(plate_with_holes(
+        [-4.0, -4.0, 3.0, 4.0, 4.0, 4.0],
+        &[[-2.0, -2.0, 2.0, 2.0]],
+    ));
     block.push([-4.0, -4.0, -1.0, 4.0, 4.0, 0.0]);
     Model {
         name: "t_peg",
         about: "T-peg in a stepped hole: one free direction, +z",
         parts: vec![
             ("block", block),
-            ("t_peg", vec![[-1.0, -1.0, 0.0, 1.0, 1.0, 3.0], [-2.0, -2.0, 3.0, 2.0, 2.0, 4.0]]),
+            (
+                "t_peg",
+                vec![
+                    [-1.0, -1.0, 0.0, 1.0, 1.0, 3.0],
+                    [-2.0, -2.0, 3.0, 2.0, 2.0, 4.0],
+                ],
+            ),
         ],
     }
 }
@@ -154,12 +187,22 @@ fn write(path: &Path, text: &str) {
 /// A model in its assembled pose: OBJ parts, manifest, and a URDF with fixed joints.
 fn write_model(root: &Path, m: &Model) {
     let dir = root.join("meshes").join(m.name);
-    let mut manifest = format!("{{\n  \"name\": \"{}\",\n  \"about\": \"{}\",\n  \"parts\": [\n", m.name, m.about);
-    let mut urdf = format!("<?xml version=\"1.0\"?>\n<!-- {} -->\n<robot name=\"{}\">\n", m.about, m.name);
+    let mut manifest = format!(
+        "{{\n  \"name\": \"{}\",\n  \"about\": \"{}\",\n  \"parts\": [\n",
+        m.name, m.about
+    );
+    let mut urdf = format!(
+        "<?xml version=\"1.0\"?>\n<!-- {} -->\n<robot name=\"{}\">\n",
+        m.about, m.name
+    );
     for (k, (name, boxes)) in m.parts.iter().enumerate() {
         write(&dir.join(format!("{name}.obj")), &obj(name, boxes));
         let comma = if k + 1 < m.parts.len() { "," } else { "" };
-        writeln!(manifest, "    {{\"name\": \"{name}\", \"mesh\": \"{name}.obj\"}}{comma}").unwrap();
+        writeln!(
+            manifest,
+            "    {{\"name\": \"{name}\", \"mesh\": \"{name}.obj\"}}{comma}"
+        )
+        .unwrap();
         writeln!(
             urdf,
             "  <link name=\"{name}\">\n    <collision>\n      <geometry><mesh filename=\"package://meshes/{}/{name}.obj\"/></geometry>\n    </collision>\n  </link>",
@@ -186,11 +229,22 @@ fn write_model(root: &Path, m: &Model) {
 /// origins in metres and scales the meshes by 0.001.
 fn write_stack(root: &Path) {
     let dir = root.join("meshes").join("stack");
-    let holes = [[15.0, 15.0, 25.0, 25.0], [75.0, 15.0, 85.0, 25.0], [15.0, 75.0, 25.0, 85.0], [75.0, 75.0, 85.0, 85.0]];
+    let holes = [
+        [15.0, 15.0, 25.0, 25.0],
+        [75.0, 15.0, 85.0, 25.0],
+        [15.0, 75.0, 25.0, 85.0],
+        [75.0, 75.0, 85.0, 85.0],
+    ];
     let plate = plate_with_holes([0.0, 0.0, 0.0, 100.0, 100.0, 10.0], &holes);
     let base = plate_with_holes([-10.0, -10.0, 0.0, 110.0, 110.0, 15.0], &holes);
-    let bolt = vec![[-5.0, -5.0, 0.0, 5.0, 5.0, 55.0], [-10.0, -10.0, 55.0, 10.0, 10.0, 62.0]];
-    let nut = plate_with_holes([-10.0, -10.0, 0.0, 10.0, 10.0, 8.0], &[[-5.0, -5.0, 5.0, 5.0]]);
+    let bolt = vec![
+        [-5.0, -5.0, 0.0, 5.0, 5.0, 55.0],
+        [-10.0, -10.0, 55.0, 10.0, 10.0, 62.0],
+    ];
+    let nut = plate_with_holes(
+        [-10.0, -10.0, 0.0, 10.0, 10.0, 8.0],
+        &[[-5.0, -5.0, 5.0, 5.0]],
+    );
     write(&dir.join("base.obj"), &obj("base", &base));
     write(&dir.join("plate.obj"), &obj("plate", &plate));
     write(&dir.join("bolt.obj"), &obj("bolt", &bolt));
@@ -201,7 +255,12 @@ fn write_stack(root: &Path) {
     let mesh = |file: &str| {
         format!("<geometry><mesh filename=\"package://meshes/stack/{file}.obj\" scale=\"0.001 0.001 0.001\"/></geometry>")
     };
-    let link = |name: &str, file: &str| format!("  <link name=\"{name}\">\n    <collision>{}</collision>\n  </link>\n", mesh(file));
+    let link = |name: &str, file: &str| {
+        format!(
+            "  <link name=\"{name}\">\n    <collision>{}</collision>\n  </link>\n",
+            mesh(file)
+        )
+    };
     let joint = |name: &str, xyz: [f64; 3], rpy: [f64; 3]| {
         format!(
             "  <joint name=\"base_{name}\" type=\"fixed\">\n    <parent link=\"base\"/>\n    <child link=\"{name}\"/>\n    <origin xyz=\"{:?} {:?} {:?}\" rpy=\"{:?} {:?} {:?}\"/>\n  </joint>\n",
@@ -212,7 +271,11 @@ fn write_stack(root: &Path) {
     for k in 0..3 {
         let name = format!("plate{}", k + 1);
         urdf.push_str(&link(&name, "plate"));
-        urdf.push_str(&joint(&name, [0.0, 0.0, 0.015 + 0.010 * k as f64], [0.0; 3]));
+        urdf.push_str(&joint(
+            &name,
+            [0.0, 0.0, 0.015 + 0.010 * k as f64],
+            [0.0; 3],
+        ));
     }
     for (k, h) in holes.iter().enumerate() {
         let (cx, cy) = ((h[0] + h[2]) / 2000.0, (h[1] + h[3]) / 2000.0);
@@ -222,7 +285,11 @@ fn write_stack(root: &Path) {
         let nut = format!("nut{}", k + 1);
         urdf.push_str(&link(&nut, "nut"));
         // Square nuts turned a quarter: the same shape, a real rotation to load.
-        urdf.push_str(&joint(&nut, [cx, cy, -0.008], [0.0, 0.0, std::f64::consts::FRAC_PI_2]));
+        urdf.push_str(&joint(
+            &nut,
+            [cx, cy, -0.008],
+            [0.0, 0.0, std::f64::consts::FRAC_PI_2],
+        ));
     }
     urdf.push_str("</robot>\n");
     write(&root.join("urdf").join("stack.urdf"), &urdf);

@@ -12,7 +12,11 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 #[derive(Parser)]
-#[command(name = "ndbg", version, about = "Assembly planning with non-directional blocking graphs")]
+#[command(
+    name = "ndbg",
+    version,
+    about = "Assembly planning with non-directional blocking graphs"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -92,8 +96,12 @@ struct Loaded {
 
 impl Input {
     fn options(&self) -> ndbg::Result<LoadOptions> {
-        if !(self.tolerance > 0.0 && self.tolerance < 1.0) || !(self.scale > 0.0 && self.scale.is_finite()) {
-            return Err(ndbg::Error::Usage("--tolerance must be in (0, 1) and --scale positive".into()));
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0)
+            || !(self.scale > 0.0 && self.scale.is_finite())
+        {
+            return Err(ndbg::Error::Usage(
+                "--tolerance must be in (0, 1) and --scale positive".into(),
+            ));
         }
         let packages = self
             .packages
@@ -101,7 +109,9 @@ impl Input {
             .map(|p| {
                 p.split_once('=')
                     .map(|(n, d)| (n.to_string(), PathBuf::from(d)))
-                    .ok_or_else(|| ndbg::Error::Usage(format!("--package expects NAME=DIR, got '{p}'")))
+                    .ok_or_else(|| {
+                        ndbg::Error::Usage(format!("--package expects NAME=DIR, got '{p}'"))
+                    })
             })
             .collect::<ndbg::Result<Vec<_>>>()?;
         Ok(LoadOptions {
@@ -117,7 +127,9 @@ impl Input {
             return ProgressBar::hidden();
         }
         let bar = ProgressBar::new_spinner();
-        bar.set_style(ProgressStyle::with_template("{spinner} {elapsed} {msg}").expect("valid template"));
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} {elapsed} {msg}").expect("valid template"),
+        );
         bar.enable_steady_tick(std::time::Duration::from_millis(100));
         bar
     }
@@ -152,11 +164,17 @@ impl Input {
 }
 
 fn weights(a: &Assembly) -> Vec<f64> {
-    a.parts.iter().map(|p| p.pieces.iter().map(|q| q.volume()).sum()).collect()
+    a.parts
+        .iter()
+        .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
+        .collect()
 }
 
 fn print_json(value: &impl serde::Serialize) {
-    println!("{}", serde_json::to_string_pretty(value).expect("serializable"));
+    println!(
+        "{}",
+        serde_json::to_string_pretty(value).expect("serializable")
+    );
 }
 
 fn fmt_dir(d: [f64; 3]) -> String {
@@ -210,17 +228,27 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     partitions.len()
                 );
                 for p in &partitions {
-                    println!("  {{{}}} along {} ({:?})", p.moving.join(", "), fmt_dir(p.direction), p.cell);
+                    println!(
+                        "  {{{}}} along {} ({:?})",
+                        p.moving.join(", "),
+                        fmt_dir(p.direction),
+                        p.cell
+                    );
                 }
             }
             Ok(ExitCode::SUCCESS)
         }
         Command::Validate { input, plan } => {
             let assembly = load(&input.input, &input.options()?)?;
-            let text = std::fs::read_to_string(&plan).map_err(|e| ndbg::Error::input(&plan, e.to_string()))?;
+            let text = std::fs::read_to_string(&plan)
+                .map_err(|e| ndbg::Error::input(&plan, e.to_string()))?;
             let parsed: Plan = serde_json::from_str(&text)
                 .map_err(|e| ndbg::Error::input(&plan, format!("not a plan: {e}")))?;
-            let failures = ndbg::validate::replay(&assembly, &parsed.steps, assembly.tolerance(input.tolerance))?;
+            let failures = ndbg::validate::replay(
+                &assembly,
+                &parsed.steps,
+                assembly.tolerance(input.tolerance),
+            )?;
             if input.json {
                 print_json(&serde_json::json!({"steps": parsed.steps.len(), "failures": failures}));
             } else if failures.is_empty() {
@@ -275,7 +303,11 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
 fn print_plan(plan: &Plan) {
     println!(
         "{}: {} parts, {} steps",
-        if plan.feasible { "feasible" } else { "infeasible" },
+        if plan.feasible {
+            "feasible"
+        } else {
+            "infeasible"
+        },
         plan.parts.len(),
         plan.steps.len()
     );

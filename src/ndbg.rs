@@ -114,7 +114,9 @@ impl Ndbg {
                     .iter()
                     .map(|&k| &regions[k as usize])
                     .filter(|r| match kind {
-                        CellKind::Face if side != Vec3::ZERO => r.cone.contains_beside(p, side, angle),
+                        CellKind::Face if side != Vec3::ZERO => {
+                            r.cone.contains_beside(p, side, angle)
+                        }
                         _ => r.cone.contains(p, angle),
                     })
                     .map(|r| (r.blocked, r.blocker))
@@ -198,9 +200,14 @@ pub struct CellCounts {
 
 /// The blocking cones of every pair of pieces of different parts, both ways, and the
 /// part pairs in contact. Interpenetration deeper than the tolerance is an error.
-fn blocking_regions(assembly: &Assembly, tolerance: Tolerance) -> Result<(Vec<Region>, Vec<(u32, u32)>)> {
+fn blocking_regions(
+    assembly: &Assembly,
+    tolerance: Tolerance,
+) -> Result<(Vec<Region>, Vec<(u32, u32)>)> {
     let n = assembly.parts.len();
-    let pairs: Vec<(usize, usize)> = (0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))).collect();
+    let pairs: Vec<(usize, usize)> = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .collect();
     let results: Vec<Result<(Vec<Region>, bool)>> = pairs
         .par_iter()
         .map(|&(i, j)| {
@@ -232,7 +239,10 @@ fn blocking_regions(assembly: &Assembly, tolerance: Tolerance) -> Result<(Vec<Re
                             })
                         }
                         None => {
-                            return Err(Error::part(&a.name, format!("degenerate piece pair with part '{}'", b.name)))
+                            return Err(Error::part(
+                                &a.name,
+                                format!("degenerate piece pair with part '{}'", b.name),
+                            ))
                         }
                     }
                 }
@@ -261,8 +271,13 @@ fn is_contact(a: &crate::geom::ConvexPiece, b: &crate::geom::ConvexPiece, tol: f
         return false;
     }
     use parry3d_f64::{math::Pose, query, shape::ConvexPolyhedron};
-    match (ConvexPolyhedron::from_convex_hull(&a.vertices), ConvexPolyhedron::from_convex_hull(&b.vertices)) {
-        (Some(ca), Some(cb)) => query::distance(&Pose::IDENTITY, &ca, &Pose::IDENTITY, &cb).map(|d| d.distance <= tol).unwrap_or(true),
+    match (
+        ConvexPolyhedron::from_convex_hull(&a.vertices),
+        ConvexPolyhedron::from_convex_hull(&b.vertices),
+    ) {
+        (Some(ca), Some(cb)) => query::distance(&Pose::IDENTITY, &ca, &Pose::IDENTITY, &cb)
+            .map(|d| d.distance <= tol)
+            .unwrap_or(true),
         _ => true,
     }
 }

@@ -5,8 +5,8 @@
 //! part `p` is `p`'s closure under "blocked by". Subassemblies are planned from the same
 //! cells (the arrangement of all cones refines the arrangement of any subset).
 
-use crate::ndbg::{Cell, CellKind, Dbg, Ndbg};
 use crate::geom::Vec3;
+use crate::ndbg::{Cell, CellKind, Dbg, Ndbg};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 
@@ -71,7 +71,9 @@ impl Context<'_> {
     }
 
     fn names_of(&self, set: &[u32]) -> Vec<String> {
-        set.iter().map(|&p| self.names[p as usize].clone()).collect()
+        set.iter()
+            .map(|&p| self.names[p as usize].clone())
+            .collect()
     }
 
     /// Every distinct closure `M ⊊ S` over all cells, as sorted part lists.
@@ -90,9 +92,15 @@ impl Context<'_> {
 
     /// The side of a split that moves: the one without the heaviest part.
     fn mover(&self, set: &[u32], side: &[u32]) -> Vec<u32> {
+        // Weights equal within 1e-9 (relative) tie, and the lowest index wins, so that
+        // rounding (e.g. of a rotation) cannot flip the choice.
+        let top = set
+            .iter()
+            .map(|&p| self.weights[p as usize])
+            .fold(f64::NEG_INFINITY, f64::max);
         let heaviest = *set
             .iter()
-            .max_by(|a, b| self.weights[**a as usize].total_cmp(&self.weights[**b as usize]).then(b.cmp(a)))
+            .find(|&&p| self.weights[p as usize] >= top - 1e-9 * top.abs())
             .expect("non-empty set");
         if side.contains(&heaviest) {
             set.iter().copied().filter(|p| !side.contains(p)).collect()
@@ -104,14 +112,28 @@ impl Context<'_> {
     /// The direction with the widest angular margin along which `moving` leaves `set`.
     fn direction(&self, set: &[u32], moving: &[u32]) -> Option<(Vec3, CellKind)> {
         let mov = self.mask(moving);
-        let stay: Vec<bool> = self.mask(set).iter().zip(&mov).map(|(s, m)| *s && !m).collect();
+        let stay: Vec<bool> = self
+            .mask(set)
+            .iter()
+            .zip(&mov)
+            .map(|(s, m)| *s && !m)
+            .collect();
         let free: Vec<bool> = self
             .ndbg
             .dbgs
             .iter()
-            .map(|g| !g.arcs.iter().any(|&(a, b)| mov[a as usize] && stay[b as usize]))
+            .map(|g| {
+                !g.arcs
+                    .iter()
+                    .any(|&(a, b)| mov[a as usize] && stay[b as usize])
+            })
             .collect();
-        let mut candidates: Vec<_> = self.ndbg.cells.iter().filter(|c| free[c.dbg as usize]).collect();
+        let mut candidates: Vec<_> = self
+            .ndbg
+            .cells
+            .iter()
+            .filter(|c| free[c.dbg as usize])
+            .collect();
         // Faces are robust witnesses, then long edges; vertices (exact fits) only when
         // nothing wider is free.
         let rank = |k: CellKind| match k {
@@ -119,7 +141,11 @@ impl Context<'_> {
             CellKind::Edge => 1,
             CellKind::Vertex => 2,
         };
-        candidates.sort_by(|a, b| rank(a.kind).cmp(&rank(b.kind)).then(b.reach.total_cmp(&a.reach)));
+        candidates.sort_by(|a, b| {
+            rank(a.kind)
+                .cmp(&rank(b.kind))
+                .then(b.reach.total_cmp(&a.reach))
+        });
         let tol = self.ndbg.tolerance.angle;
         let stride = (candidates.len() / 256).max(1);
         let scored: Vec<(f64, Vec3, &Cell)> = candidates
@@ -178,9 +204,16 @@ pub fn partitions(ctx: &Context) -> Vec<Partition> {
     let minimal: BTreeSet<Vec<u32>> = all
         .iter()
         .flat_map(|p| {
-            let mine: Vec<&Vec<u32>> = splits.iter().filter(|c| c.binary_search(p).is_ok()).collect();
+            let mine: Vec<&Vec<u32>> = splits
+                .iter()
+                .filter(|c| c.binary_search(p).is_ok())
+                .collect();
             mine.iter()
-                .filter(|c| !mine.iter().any(|o| o.len() < c.len() && o.iter().all(|x| c.binary_search(x).is_ok())))
+                .filter(|c| {
+                    !mine
+                        .iter()
+                        .any(|o| o.len() < c.len() && o.iter().all(|x| c.binary_search(x).is_ok()))
+                })
                 .map(|c| ctx.mover(&all, c))
                 .collect::<Vec<_>>()
         })
@@ -222,7 +255,11 @@ pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
             .and_then(|m| Some((ctx.direction(&set, &m)?, m)));
         match choice {
             Some(((d, cell), moving)) => {
-                let rest: Vec<u32> = set.iter().copied().filter(|p| !moving.contains(p)).collect();
+                let rest: Vec<u32> = set
+                    .iter()
+                    .copied()
+                    .filter(|p| !moving.contains(p))
+                    .collect();
                 steps.push(Step {
                     from: ctx.names_of(&set),
                     moving: ctx.names_of(&moving),

@@ -58,10 +58,11 @@ impl Arrangement {
         let (circles, members) = distinct_circles(cones, angle_tol);
         let on_boundary = |k: u32, p: Vec3| {
             cones[k as usize].touches(p, angle_tol)
-                && !index
-                    .near(p)
-                    .iter()
-                    .any(|&o| o != k && union[o as usize] == union[k as usize] && cones[o as usize].contains(p, angle_tol))
+                && !index.near(p).iter().any(|&o| {
+                    o != k
+                        && union[o as usize] == union[k as usize]
+                        && cones[o as usize].contains(p, angle_tol)
+                })
         };
         let on_arc = |c: usize, p: Vec3| members[c].iter().any(|&k| on_boundary(k, p));
 
@@ -72,7 +73,11 @@ impl Arrangement {
                 (a + 1..circles.len()).flat_map(move |b| {
                     let x = circles[a].cross(circles[b]);
                     let len = x.length();
-                    let points = if len > angle_tol { vec![x / len, -x / len] } else { Vec::new() };
+                    let points = if len > angle_tol {
+                        vec![x / len, -x / len]
+                    } else {
+                        Vec::new()
+                    };
                     points
                         .into_iter()
                         .filter(move |&p| on_arc(a, p) && on_arc(b, p))
@@ -209,7 +214,13 @@ fn merge_vertices(raw: &[(Vec3, u32, u32)], angle_tol: f64) -> Vec<Vertex> {
 }
 
 fn neighbours(key: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
-    (0..27).map(move |i| [key[0] + i % 3 - 1, key[1] + (i / 3) % 3 - 1, key[2] + i / 9 - 1])
+    (0..27).map(move |i| {
+        [
+            key[0] + i % 3 - 1,
+            key[1] + (i / 3) % 3 - 1,
+            key[2] + i / 9 - 1,
+        ]
+    })
 }
 
 /// The sign of a circle normal that makes its largest component positive.
@@ -245,7 +256,10 @@ fn count_components(n: usize, edges: &[Edge]) -> usize {
         x
     }
     for e in edges {
-        let (a, b) = (find(&mut parent, e.ends[0] as usize), find(&mut parent, e.ends[1] as usize));
+        let (a, b) = (
+            find(&mut parent, e.ends[0] as usize),
+            find(&mut parent, e.ends[1] as usize),
+        );
         parent[a] = b;
     }
     (0..n).filter(|&x| find(&mut parent, x) == x).count()
@@ -273,7 +287,11 @@ impl ConeIndex {
         let g = resolution as f64;
         let caps: Vec<(Vec3, f64)> = (0..6 * resolution * resolution)
             .map(|i| {
-                let (f, r, c) = (i / (resolution * resolution), (i / resolution) % resolution, i % resolution);
+                let (f, r, c) = (
+                    i / (resolution * resolution),
+                    (i / resolution) % resolution,
+                    i % resolution,
+                );
                 let at = |u: f64, v: f64| {
                     let (axis, a, b) = CUBE_FACES[f];
                     (axis + a * (2.0 * u / g - 1.0) + b * (2.0 * v / g - 1.0)).normalize()
@@ -281,7 +299,12 @@ impl ConeIndex {
                 let centre = at(r as f64 + 0.5, c as f64 + 0.5);
                 let radius = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
                     .iter()
-                    .map(|(du, dv)| centre.dot(at(r as f64 + du, c as f64 + dv)).clamp(-1.0, 1.0).acos())
+                    .map(|(du, dv)| {
+                        centre
+                            .dot(at(r as f64 + du, c as f64 + dv))
+                            .clamp(-1.0, 1.0)
+                            .acos()
+                    })
                     .fold(0.0, f64::max);
                 (centre, (radius + 1e-9).sin() + 2.0 * angle_tol)
             })

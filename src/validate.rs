@@ -26,19 +26,31 @@ pub fn replay(assembly: &Assembly, steps: &[Step], tolerance: Tolerance) -> Resu
             .parts
             .iter()
             .position(|p| &p.name == name)
-            .ok_or_else(|| Error::Usage(format!("plan names part '{name}', which the assembly does not have")))
+            .ok_or_else(|| {
+                Error::Usage(format!(
+                    "plan names part '{name}', which the assembly does not have"
+                ))
+            })
     };
     let reach = 3.0 * assembly.diagonal();
     let mut checks = Vec::new();
     for (k, step) in steps.iter().enumerate() {
         let from = step.from.iter().map(index).collect::<Result<Vec<_>>>()?;
         let moving = step.moving.iter().map(index).collect::<Result<Vec<_>>>()?;
-        if moving.is_empty() || moving.len() >= from.len() || moving.iter().any(|m| !from.contains(m)) {
-            return Err(Error::Usage(format!("step {k}: 'moving' must be a non-empty proper subset of 'from'")));
+        if moving.is_empty()
+            || moving.len() >= from.len()
+            || moving.iter().any(|m| !from.contains(m))
+        {
+            return Err(Error::Usage(format!(
+                "step {k}: 'moving' must be a non-empty proper subset of 'from'"
+            )));
         }
         let d = Vec3::from(step.direction);
         if !d.is_finite() || d.length() < 1e-12 {
-            return Err(Error::Usage(format!("step {k}: invalid direction {:?}", step.direction)));
+            return Err(Error::Usage(format!(
+                "step {k}: invalid direction {:?}",
+                step.direction
+            )));
         }
         let d = d.normalize() * reach;
         for &m in &moving {
@@ -68,7 +80,12 @@ pub fn part_sweep_depth(assembly: &Assembly, moving: usize, staying: usize, d: V
     assembly.parts[moving]
         .pieces
         .iter()
-        .flat_map(|a| assembly.parts[staying].pieces.iter().map(move |b| sweep_depth(a, d, b)))
+        .flat_map(|a| {
+            assembly.parts[staying]
+                .pieces
+                .iter()
+                .map(move |b| sweep_depth(a, d, b))
+        })
         .fold(0.0, f64::max)
 }
 
@@ -107,7 +124,11 @@ impl Axes {
                 push_direction(&mut edges, v - u);
             }
         }
-        Some(Axes { vertices, normals, edges })
+        Some(Axes {
+            vertices,
+            normals,
+            edges,
+        })
     }
 }
 
@@ -128,10 +149,11 @@ fn push_direction(list: &mut Vec<Vec3>, v: Vec3) {
 /// products (0 when some axis separates them).
 fn penetration_depth(a: &Axes, b: &Axes) -> f64 {
     let span = |pts: &[Vec3], n: Vec3| {
-        pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-            let x = p.dot(n);
-            (lo.min(x), hi.max(x))
-        })
+        pts.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                let x = p.dot(n);
+                (lo.min(x), hi.max(x))
+            })
     };
     let cross: Vec<Vec3> = a
         .edges

@@ -14,7 +14,11 @@ fn build(a: &Assembly) -> Ndbg {
 
 fn parts_of(a: &Assembly, n: &Ndbg) -> Vec<Partition> {
     let names = a.part_names();
-    let weights: Vec<f64> = a.parts.iter().map(|p| p.pieces.iter().map(|q| q.volume()).sum()).collect();
+    let weights: Vec<f64> = a
+        .parts
+        .iter()
+        .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
+        .collect();
     partitions(&Context {
         ndbg: n,
         names: &names,
@@ -34,11 +38,24 @@ fn moving_sets(p: &[Partition]) -> BTreeSet<Vec<String>> {
 
 /// Small SGAL puzzles (fast enough to rotate 20 times).
 fn small_sgal() -> Vec<(String, Assembly)> {
-    let Some(data) = shared_data() else { return Vec::new() };
-    ["cage", "cage_all_on", "split_star_decomposed", "peg_in_the_hole_decomposed", "knot"]
-        .iter()
-        .map(|m| (m.to_string(), load_path(&data.join(format!("sgal/{m}/assembly.json")))))
-        .collect()
+    let Some(data) = shared_data() else {
+        return Vec::new();
+    };
+    [
+        "cage",
+        "cage_all_on",
+        "split_star_decomposed",
+        "peg_in_the_hole_decomposed",
+        "knot",
+    ]
+    .iter()
+    .map(|m| {
+        (
+            m.to_string(),
+            load_path(&data.join(format!("sgal/{m}/assembly.json"))),
+        )
+    })
+    .collect()
 }
 
 #[test]
@@ -51,7 +68,15 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
         for seed in 0..40 {
             let d = direction(seed + 1000);
             // Only directions clearly inside or outside every cone.
-            if n.regions.iter().any(|r| r.cone.normals.iter().map(|m| m.dot(d)).fold(f64::INFINITY, f64::min).abs() < 1e-3) {
+            if n.regions.iter().any(|r| {
+                r.cone
+                    .normals
+                    .iter()
+                    .map(|m| m.dot(d))
+                    .fold(f64::INFINITY, f64::min)
+                    .abs()
+                    < 1e-3
+            }) {
                 continue;
             }
             let dbg = n.dbg_at(d);
@@ -60,9 +85,14 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
                     if i == j {
                         continue;
                     }
-                    let swept = ndbg::validate::part_sweep_depth(&a, i, j, d * reach) > 2.0 * tol.length;
+                    let swept =
+                        ndbg::validate::part_sweep_depth(&a, i, j, d * reach) > 2.0 * tol.length;
                     let arc = dbg.arcs.binary_search(&(i as u32, j as u32)).is_ok();
-                    assert_eq!(arc, swept, "{name}: {} blocked by {} along {d:?}", a.parts[i].name, a.parts[j].name);
+                    assert_eq!(
+                        arc, swept,
+                        "{name}: {} blocked by {} along {d:?}",
+                        a.parts[i].name, a.parts[j].name
+                    );
                     compared += 1;
                 }
             }
@@ -85,7 +115,11 @@ fn rotations_preserve_cells_and_partitions() {
                 (counts.vertices, counts.edges, counts.faces),
                 "{name}: cell counts change under rotation {seed}"
             );
-            assert_eq!(moving_sets(&parts_of(&r, &nr)), sets, "{name}: partitions change under rotation {seed}");
+            assert_eq!(
+                moving_sets(&parts_of(&r, &nr)),
+                sets,
+                "{name}: partitions change under rotation {seed}"
+            );
         }
     }
 }
@@ -103,7 +137,11 @@ fn exact_fits_are_free_only_along_their_axis() {
             assert_eq!(p[0].moving, vec![part.to_string()]);
             assert_eq!(p[0].cell, CellKind::Vertex);
             let axis = q * Vec3::Z;
-            assert!((Vec3::from(p[0].direction) - axis).length() < 1e-9, "{model}: {:?}", p[0].direction);
+            assert!(
+                (Vec3::from(p[0].direction) - axis).length() < 1e-9,
+                "{model}: {:?}",
+                p[0].direction
+            );
             // A thousandth of a radian off the axis, the peg is blocked.
             let off = (axis + q * Vec3::X * 1e-3).normalize();
             let peg = r.parts.iter().position(|x| x.name == part).unwrap() as u32;
@@ -130,8 +168,18 @@ fn a_block_in_a_slot_slides_along_an_arc() {
     let mut mesh = ndbg::geom::TriMesh::default();
     slot.iter().for_each(|p| mesh.append(p));
     let raw = vec![
-        RawPart { name: "slot".into(), source: "test".into(), mesh, pieces: slot },
-        RawPart { name: "block".into(), source: "test".into(), mesh: block, pieces: Vec::new() },
+        RawPart {
+            name: "slot".into(),
+            source: "test".into(),
+            mesh,
+            pieces: slot,
+        },
+        RawPart {
+            name: "block".into(),
+            source: "test".into(),
+            mesh: block,
+            pieces: Vec::new(),
+        },
     ];
     let a = build_assembly("slot".into(), raw, Vec::new(), &LoadOptions::default()).unwrap();
     for seed in 0..5 {
@@ -151,17 +199,29 @@ fn a_block_in_a_slot_slides_along_an_arc() {
 fn flashlight_partitions_are_the_papers_four() {
     let a = load_path(&repo("meshes/flashlight/assembly.json"));
     let got = moving_sets(&parts_of(&a, &build(&a)));
-    let want: BTreeSet<Vec<String>> = [vec!["cap"], vec!["handle"], vec!["cap", "stick"], vec!["handle", "stick"]]
-        .iter()
-        .map(|v| v.iter().map(|s| s.to_string()).collect())
-        .collect();
+    let want: BTreeSet<Vec<String>> = [
+        vec!["cap"],
+        vec!["handle"],
+        vec!["cap", "stick"],
+        vec!["handle", "stick"],
+    ]
+    .iter()
+    .map(|v| v.iter().map(|s| s.to_string()).collect())
+    .collect();
     assert_eq!(got, want);
 }
 
 #[test]
 fn sgal_single_part_axis_freedom_matches_the_converter() {
     let Some(data) = shared_data() else { return };
-    let axes = [("+x", Vec3::X), ("-x", Vec3::NEG_X), ("+y", Vec3::Y), ("-y", Vec3::NEG_Y), ("+z", Vec3::Z), ("-z", Vec3::NEG_Z)];
+    let axes = [
+        ("+x", Vec3::X),
+        ("-x", Vec3::NEG_X),
+        ("+y", Vec3::Y),
+        ("-y", Vec3::NEG_Y),
+        ("+z", Vec3::Z),
+        ("-z", Vec3::NEG_Z),
+    ];
     for (dir, entry) in sgal_puzzles(&data) {
         if dir.starts_with("stick_maze_16") || dir.starts_with("stick_maze_32") {
             continue; // the same answers as N = 4, 8 (checked through the CLI test)
@@ -188,8 +248,16 @@ fn sgal_stick_maze_separates_only_p15_along_y() {
     for n in [4, 8] {
         let a = load_path(&data.join(format!("sgal/stick_maze_{n}_separable/assembly.json")));
         let p = parts_of(&a, &build(&a));
-        assert_eq!(moving_sets(&p), BTreeSet::from([vec!["p15".to_string()]]), "N = {n}");
-        assert!((Vec3::from(p[0].direction) - Vec3::Y).length() < 1e-9, "{:?}", p[0].direction);
+        assert_eq!(
+            moving_sets(&p),
+            BTreeSet::from([vec!["p15".to_string()]]),
+            "N = {n}"
+        );
+        assert!(
+            (Vec3::from(p[0].direction) - Vec3::Y).length() < 1e-9,
+            "{:?}",
+            p[0].direction
+        );
         let a = load_path(&data.join(format!("sgal/stick_maze_{n}_interlocked/assembly.json")));
         assert!(parts_of(&a, &build(&a)).is_empty(), "N = {n} interlocked");
     }
@@ -198,14 +266,22 @@ fn sgal_stick_maze_separates_only_p15_along_y() {
 #[test]
 fn split_star_partitions_do_not_depend_on_the_decomposition() {
     let Some(data) = shared_data() else { return };
-    let sets: Vec<_> = ["split_star_decomposed", "split_star_decomposed-5", "split_star_decomposed-8"]
-        .iter()
-        .map(|m| {
-            let a = load_path(&data.join(format!("sgal/{m}/assembly.json")));
-            let n = build(&a);
-            (moving_sets(&parts_of(&a, &n)), n.counts().faces, n.dbgs.len())
-        })
-        .collect();
+    let sets: Vec<_> = [
+        "split_star_decomposed",
+        "split_star_decomposed-5",
+        "split_star_decomposed-8",
+    ]
+    .iter()
+    .map(|m| {
+        let a = load_path(&data.join(format!("sgal/{m}/assembly.json")));
+        let n = build(&a);
+        (
+            moving_sets(&parts_of(&a, &n)),
+            n.counts().faces,
+            n.dbgs.len(),
+        )
+    })
+    .collect();
     assert!(!sets[0].0.is_empty());
     assert!(sets.windows(2).all(|w| w[0] == w[1]), "{sets:?}");
 }

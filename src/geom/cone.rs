@@ -12,7 +12,7 @@
 //! origin count as through it, so pieces that are apart or interfere (a CAD overlap) by
 //! at most the tolerance are in contact.
 
-use super::{convex::convex_hull, ConvexPiece, Vec3};
+use super::{ConvexPiece, Vec3};
 
 /// An open convex cone `{d : m·d > 0 for every normal m}` of blocked directions.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,46 +68,56 @@ impl Cone {
 
 /// The relation of `moving` to `staying`, with `length_tol` the contact tolerance.
 /// Returns `None` only for degenerate (flat) input.
-pub fn blocking_cone(moving: &ConvexPiece, staying: &ConvexPiece, length_tol: f64) -> Option<PairRelation> {
+pub fn blocking_cone(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    length_tol: f64,
+) -> Option<PairRelation> {
+    // By the separating-axis theorem, M's facet normals are among the pieces' facet
+    // normals and the cross products of their edges; each candidate n supports M at
+    // offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h).
+    let mut axes: Vec<Vec3> = staying.normals.clone();
+    axes.extend(moving.normals.iter().map(|n| -*n));
+    for e in &staying.edges {
+        for f in &moving.edges {
+            let n = e.cross(*f);
+            if n.length() > 1e-9 {
+                let n = n.normalize();
+                axes.extend([n, -n]);
+            }
+        }
+    }
+    let support = |n: Vec3| {
+        let hi = staying
+            .vertices
+            .iter()
+            .map(|y| n.dot(*y))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let lo = moving
+            .vertices
+            .iter()
+            .map(|x| n.dot(*x))
+            .fold(f64::INFINITY, f64::min);
+        hi - lo
+    };
+    let facets: Vec<(Vec3, f64)> = axes.into_iter().map(|n| (n, support(n))).collect();
+    let (nearest, outside) = facets.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
+    if outside >= -length_tol {
+        // The origin is on M (within the tolerance) or inside it, by `outside`.
+        if outside > length_tol {
+            return Some(PairRelation::Overlap { depth: outside });
+        }
+        let normals = dedup(facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0));
+        return Some(PairRelation::Blocks(Cone { normals }));
+    }
+    // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
     let differences: Vec<Vec3> = staying
         .vertices
         .iter()
         .flat_map(|b| moving.vertices.iter().map(move |a| *b - *a))
         .collect();
-    let (vertices, triangles) = convex_hull(&differences)?;
-    // Facets of M = b ⊖ a as (outward unit normal, offset): M lies on n·x <= h, and h
-    // is the origin's depth behind the facet's plane.
-    let facets: Vec<(Vec3, f64)> = triangles
-        .iter()
-        .filter_map(|t| {
-            let [p, q, r] = t.map(|i| vertices[i as usize]);
-            let n = (q - p).cross(r - p);
-            let len = n.length();
-            // Slivers (nearly collinear corners, as quickhull leaves on flat faces)
-            // bound no facet and have meaningless normals.
-            (len > 1e-7 * (q - p).length() * (r - p).length()).then(|| {
-                let n = n / len;
-                (n, (n.dot(p) + n.dot(q) + n.dot(r)) / 3.0)
-            })
-        })
-        .collect();
-    let (nearest, outside) = facets
-        .iter()
-        .copied()
-        .min_by(|a, b| a.1.total_cmp(&b.1))?;
-    if outside >= -length_tol {
-        let depth = outside;
-        // The origin is on M (within the tolerance) or inside it.
-        let normals = dedup(facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0));
-        return Some(if depth > length_tol {
-            PairRelation::Overlap { depth }
-        } else {
-            PairRelation::Blocks(Cone { normals })
-        });
-    }
-    // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
     Some(PairRelation::Blocks(Cone {
-        normals: pointed_cone(&vertices, -nearest),
+        normals: pointed_cone(&differences, -nearest),
     }))
 }
 
@@ -120,7 +130,13 @@ fn pointed_cone(points: &[Vec3], s: Vec3) -> Vec<Vec3> {
         .iter()
         .map(|x| {
             let y = *x / s.dot(*x);
-            (robust::Coord { x: y.dot(u), y: y.dot(w) }, *x)
+            (
+                robust::Coord {
+                    x: y.dot(u),
+                    y: y.dot(w),
+                },
+                *x,
+            )
         })
         .collect();
     projected.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
@@ -135,7 +151,9 @@ fn pointed_cone(points: &[Vec3], s: Vec3) -> Vec<Vec3> {
             Box::new(projected.iter().rev())
         };
         for p in iter {
-            while hull.len() >= start + 2 && robust::orient2d(hull[hull.len() - 2].0, hull[hull.len() - 1].0, p.0) <= 0.0 {
+            while hull.len() >= start + 2
+                && robust::orient2d(hull[hull.len() - 2].0, hull[hull.len() - 1].0, p.0) <= 0.0
+            {
                 hull.pop();
             }
             hull.push(*p);

@@ -3,18 +3,47 @@
 use super::{TriMesh, Vec3};
 use parry3d_f64::transformation::try_convex_hull;
 
-/// A convex polytope given by its hull vertices and hull triangles.
+/// A convex polytope given by its hull vertices and hull triangles, with the unit
+/// facet normals and edge directions (up to sign) that separating-axis tests need.
 #[derive(Clone, Debug)]
 pub struct ConvexPiece {
     pub vertices: Vec<Vec3>,
     pub triangles: Vec<[u32; 3]>,
+    pub normals: Vec<Vec3>,
+    pub edges: Vec<Vec3>,
 }
 
 impl ConvexPiece {
     /// The convex hull of `points`, or `None` when they span no volume.
     pub fn hull(points: &[Vec3]) -> Option<ConvexPiece> {
         let (vertices, triangles) = convex_hull(points)?;
-        let piece = ConvexPiece { vertices, triangles };
+        let mut normals = Vec::new();
+        let mut edges = Vec::new();
+        let mut facet_of_edge = std::collections::HashMap::new();
+        for t in &triangles {
+            let [p, q, r] = t.map(|i| vertices[i as usize]);
+            let n = (q - p).cross(r - p).normalize_or_zero();
+            push_direction(&mut normals, n, false);
+            for k in 0..3 {
+                let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+                if let Some(m) = facet_of_edge.insert((a, b), n) {
+                    // A real edge between two facets, not a diagonal of a flat face.
+                    if m.dot(n) < 1.0 - 1e-9 {
+                        push_direction(
+                            &mut edges,
+                            (vertices[b as usize] - vertices[a as usize]).normalize_or_zero(),
+                            true,
+                        );
+                    }
+                }
+            }
+        }
+        let piece = ConvexPiece {
+            vertices,
+            triangles,
+            normals,
+            edges,
+        };
         (piece.volume() > 0.0).then_some(piece)
     }
 
@@ -65,4 +94,18 @@ pub fn convexity_defect(mesh: &TriMesh, hull: &ConvexPiece) -> f64 {
         })
         .sum();
     (hull.volume() - mesh.volume()).abs() / area.max(f64::MIN_POSITIVE)
+}
+
+/// Adds unit vector `u` unless it is there already (or its opposite, if `up_to_sign`).
+pub fn push_direction(list: &mut Vec<Vec3>, u: Vec3, up_to_sign: bool) {
+    if u == Vec3::ZERO {
+        return;
+    }
+    let same = |w: &Vec3| {
+        let c = w.dot(u);
+        c > 1.0 - 1e-12 || (up_to_sign && c < -1.0 + 1e-12)
+    };
+    if !list.iter().any(same) {
+        list.push(u);
+    }
 }

@@ -37,7 +37,9 @@ impl TriMesh {
         }
         for (&(a, b), &n) in &edges {
             if n > 1 {
-                return Err(format!("non-manifold: edge {a}-{b} is used {n} times in the same direction"));
+                return Err(format!(
+                    "non-manifold: edge {a}-{b} is used {n} times in the same direction"
+                ));
             }
             if !edges.contains_key(&(b, a)) {
                 return Err(format!("open: edge {a}-{b} has no opposite edge"));
@@ -68,7 +70,10 @@ impl TriMesh {
             .map(|t| t.map(|i| remap[i as usize]))
             .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
             .collect();
-        TriMesh { vertices, triangles }
+        TriMesh {
+            vertices,
+            triangles,
+        }
     }
 
     /// Appends another mesh (indices shifted).

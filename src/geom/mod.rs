@@ -95,9 +95,8 @@ impl Assembly {
         for part in &mut self.parts {
             part.mesh.map_vertices(f);
             for piece in &mut part.pieces {
-                for v in &mut piece.vertices {
-                    *v = f(*v);
-                }
+                let moved: Vec<Vec3> = piece.vertices.iter().map(|v| f(*v)).collect();
+                *piece = ConvexPiece::hull(&moved).expect("a rigid motion keeps a solid solid");
             }
         }
     }

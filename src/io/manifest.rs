@@ -45,8 +45,8 @@ fn identity() -> [f64; 4] {
 
 pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
-    let manifest: Manifest =
-        serde_json::from_str(&text).map_err(|e| Error::input(path, format!("malformed manifest: {e}")))?;
+    let manifest: Manifest = serde_json::from_str(&text)
+        .map_err(|e| Error::input(path, format!("malformed manifest: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let parts = manifest
         .parts
@@ -56,8 +56,14 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
                 Some(pose) => {
                     let [x, y, z, w] = pose.quaternion;
                     let q = DQuat::from_xyzw(x, y, z, w);
-                    if !(q.length() > 1e-12) || !q.is_finite() || !Vec3::from(pose.translation).is_finite() {
-                        return Err(Error::input(path, format!("part '{}': invalid pose", p.name)));
+                    if !(q.length() > 1e-12)
+                        || !q.is_finite()
+                        || !Vec3::from(pose.translation).is_finite()
+                    {
+                        return Err(Error::input(
+                            path,
+                            format!("part '{}': invalid pose", p.name),
+                        ));
                     }
                     DAffine3::from_rotation_translation(q.normalize(), pose.translation.into())
                 }
@@ -65,7 +71,11 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
             };
             let place = |m: &mut TriMesh| m.map_vertices(|v| pose.transform_point3(v));
             let mesh_path = dir.join(&p.mesh);
-            let mut raw = RawPart::from_groups(p.name.clone(), mesh_path.clone(), read_mesh_file(&mesh_path)?);
+            let mut raw = RawPart::from_groups(
+                p.name.clone(),
+                mesh_path.clone(),
+                read_mesh_file(&mesh_path)?,
+            );
             if !p.convex_pieces.is_empty() {
                 raw.pieces = p
                     .convex_pieces

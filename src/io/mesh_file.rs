@@ -22,14 +22,31 @@ pub fn read_mesh_file(path: &Path) -> Result<Vec<MeshGroup>> {
     let groups = match ext.as_deref() {
         Some("stl") => vec![read_stl(path)?],
         Some("obj") => read_obj(path)?,
-        _ => return Err(Error::input(path, "unsupported mesh format (expected .stl or .obj)")),
+        _ => {
+            return Err(Error::input(
+                path,
+                "unsupported mesh format (expected .stl or .obj)",
+            ))
+        }
     };
     for g in &groups {
         if let Some(i) = g.mesh.non_finite_vertex() {
-            return Err(Error::input(path, format!("vertex {} is not finite ({:?})", i + 1, g.mesh.vertices[i])));
+            return Err(Error::input(
+                path,
+                format!("vertex {} is not finite ({:?})", i + 1, g.mesh.vertices[i]),
+            ));
         }
-        if let Some(t) = g.mesh.triangles.iter().flatten().find(|&&i| i as usize >= g.mesh.vertices.len()) {
-            return Err(Error::input(path, format!("triangle refers to missing vertex {}", t + 1)));
+        if let Some(t) = g
+            .mesh
+            .triangles
+            .iter()
+            .flatten()
+            .find(|&&i| i as usize >= g.mesh.vertices.len())
+        {
+            return Err(Error::input(
+                path,
+                format!("triangle refers to missing vertex {}", t + 1),
+            ));
         }
     }
     if groups.iter().all(|g| g.mesh.triangles.is_empty()) {
@@ -40,14 +57,19 @@ pub fn read_mesh_file(path: &Path) -> Result<Vec<MeshGroup>> {
 
 fn read_stl(path: &Path) -> Result<MeshGroup> {
     let mut file = std::fs::File::open(path).map_err(|e| Error::input(path, e.to_string()))?;
-    let stl = stl_io::read_stl(&mut file).map_err(|e| Error::input(path, format!("malformed STL: {e}")))?;
+    let stl = stl_io::read_stl(&mut file)
+        .map_err(|e| Error::input(path, format!("malformed STL: {e}")))?;
     let mesh = TriMesh {
         vertices: stl
             .vertices
             .iter()
             .map(|v| Vec3::new(v.0[0] as f64, v.0[1] as f64, v.0[2] as f64))
             .collect(),
-        triangles: stl.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect(),
+        triangles: stl
+            .faces
+            .iter()
+            .map(|f| f.vertices.map(|i| i as u32))
+            .collect(),
     };
     Ok(MeshGroup {
         name: stem(path),
@@ -61,7 +83,8 @@ fn read_obj(path: &Path) -> Result<Vec<MeshGroup>> {
         single_index: true,
         ..Default::default()
     };
-    let (models, _) = tobj::load_obj(path, &options).map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
+    let (models, _) = tobj::load_obj(path, &options)
+        .map_err(|e| Error::input(path, format!("malformed OBJ: {e}")))?;
     let mut groups: Vec<MeshGroup> = Vec::new();
     for model in models {
         let m = &model.mesh;
@@ -69,8 +92,16 @@ fn read_obj(path: &Path) -> Result<Vec<MeshGroup>> {
             continue;
         }
         let mesh = TriMesh {
-            vertices: m.positions.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect(),
-            triangles: m.indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            vertices: m
+                .positions
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2]))
+                .collect(),
+            triangles: m
+                .indices
+                .chunks_exact(3)
+                .map(|c| [c[0], c[1], c[2]])
+                .collect(),
         };
         match groups.last_mut() {
             // `o x` followed by `g x` names one group twice.

@@ -12,7 +12,9 @@ mod urdf;
 pub use mesh_file::{read_mesh_file, MeshGroup};
 
 use crate::error::{Error, Result};
-use crate::geom::{convex::convexity_defect, Assembly, ConvexPiece, Part, TriMesh, DEFAULT_RELATIVE_TOLERANCE};
+use crate::geom::{
+    convex::convexity_defect, Assembly, ConvexPiece, Part, TriMesh, DEFAULT_RELATIVE_TOLERANCE,
+};
 use std::path::{Path, PathBuf};
 
 /// Choices a user makes about how input is read.
@@ -98,7 +100,10 @@ fn read_folder(dir: &Path) -> Result<Vec<RawPart>> {
         .filter(|p| {
             p.is_file()
                 && matches!(
-                    p.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref(),
+                    p.extension()
+                        .and_then(|e| e.to_str())
+                        .map(|e| e.to_ascii_lowercase())
+                        .as_deref(),
                     Some("stl" | "obj")
                 )
         })
@@ -109,22 +114,39 @@ fn read_folder(dir: &Path) -> Result<Vec<RawPart>> {
     }
     files
         .into_iter()
-        .map(|f| Ok(RawPart::from_groups(mesh_file::stem(&f), f.clone(), read_mesh_file(&f)?)))
+        .map(|f| {
+            Ok(RawPart::from_groups(
+                mesh_file::stem(&f),
+                f.clone(),
+                read_mesh_file(&f)?,
+            ))
+        })
         .collect()
 }
 
 /// Checks raw parts and gives each its convex pieces.
-pub fn build_assembly(name: String, mut raw: Vec<RawPart>, notes: Vec<String>, options: &LoadOptions) -> Result<Assembly> {
+pub fn build_assembly(
+    name: String,
+    mut raw: Vec<RawPart>,
+    notes: Vec<String>,
+    options: &LoadOptions,
+) -> Result<Assembly> {
     if raw.is_empty() {
         return Err(Error::Usage(format!("assembly '{name}' has no parts")));
     }
     let mut names = std::collections::HashSet::new();
     for part in &mut raw {
         if !names.insert(part.name.clone()) {
-            return Err(Error::part(&part.name, format!("duplicate part name (from {})", part.source.display())));
+            return Err(Error::part(
+                &part.name,
+                format!("duplicate part name (from {})", part.source.display()),
+            ));
         }
         if part.mesh.triangles.is_empty() {
-            return Err(Error::part(&part.name, format!("empty part (no triangles in {})", part.source.display())));
+            return Err(Error::part(
+                &part.name,
+                format!("empty part (no triangles in {})", part.source.display()),
+            ));
         }
         let s = options.scale;
         if s != 1.0 {
@@ -134,15 +156,19 @@ pub fn build_assembly(name: String, mut raw: Vec<RawPart>, notes: Vec<String>, o
             }
         }
         if let Some(i) = part.mesh.non_finite_vertex() {
-            return Err(Error::part(&part.name, format!("vertex {i} is not finite in {}", part.source.display())));
+            return Err(Error::part(
+                &part.name,
+                format!("vertex {i} is not finite in {}", part.source.display()),
+            ));
         }
     }
-    let (lo, hi) = raw
-        .iter()
-        .flat_map(|p| p.mesh.vertices.iter())
-        .fold((crate::geom::Vec3::splat(f64::INFINITY), crate::geom::Vec3::splat(f64::NEG_INFINITY)), |(lo, hi), v| {
-            (lo.min(*v), hi.max(*v))
-        });
+    let (lo, hi) = raw.iter().flat_map(|p| p.mesh.vertices.iter()).fold(
+        (
+            crate::geom::Vec3::splat(f64::INFINITY),
+            crate::geom::Vec3::splat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+    );
     let length_tol = options.relative_tolerance * (hi - lo).length();
     let parts = raw
         .into_iter()
@@ -154,7 +180,14 @@ pub fn build_assembly(name: String, mut raw: Vec<RawPart>, notes: Vec<String>, o
 fn build_part(raw: RawPart, length_tol: f64) -> Result<Part> {
     let pieces = if raw.pieces.is_empty() {
         raw.mesh.welded().check_closed_manifold().map_err(|m| {
-            Error::part(&raw.name, format!("{} ({}) and no convex pieces are given", m, raw.source.display()))
+            Error::part(
+                &raw.name,
+                format!(
+                    "{} ({}) and no convex pieces are given",
+                    m,
+                    raw.source.display()
+                ),
+            )
         })?;
         let piece = convex_piece(&raw.name, 0, &raw.mesh, length_tol)?;
         vec![piece.map_err(|defect| {
@@ -176,7 +209,10 @@ fn build_part(raw: RawPart, length_tol: f64) -> Result<Part> {
                 convex_piece(&raw.name, k, m, length_tol)?.map_err(|defect| {
                     Error::part(
                         &raw.name,
-                        format!("convex piece {k} is not convex (defect {defect:.3e}) in {}", raw.source.display()),
+                        format!(
+                            "convex piece {k} is not convex (defect {defect:.3e}) in {}",
+                            raw.source.display()
+                        ),
                     )
                 })
             })
@@ -190,9 +226,18 @@ fn build_part(raw: RawPart, length_tol: f64) -> Result<Part> {
 }
 
 /// The hull of a mesh that should be convex, or the convexity defect when it is not.
-fn convex_piece(part: &str, k: usize, mesh: &TriMesh, length_tol: f64) -> Result<std::result::Result<ConvexPiece, f64>> {
+fn convex_piece(
+    part: &str,
+    k: usize,
+    mesh: &TriMesh,
+    length_tol: f64,
+) -> Result<std::result::Result<ConvexPiece, f64>> {
     let hull = ConvexPiece::hull(&mesh.vertices)
         .ok_or_else(|| Error::part(part, format!("piece {k} is flat or degenerate (no volume)")))?;
     let defect = convexity_defect(mesh, &hull);
-    Ok(if defect <= length_tol { Ok(hull) } else { Err(defect) })
+    Ok(if defect <= length_tol {
+        Ok(hull)
+    } else {
+        Err(defect)
+    })
 }

@@ -4,7 +4,9 @@ use crate::geom::{ConvexPiece, TriMesh, Vec3};
 use std::f64::consts::TAU;
 
 fn hull_mesh(points: &[Vec3]) -> TriMesh {
-    ConvexPiece::hull(points).map(|p| p.as_mesh()).unwrap_or_default()
+    ConvexPiece::hull(points)
+        .map(|p| p.as_mesh())
+        .unwrap_or_default()
 }
 
 /// An axis-aligned box centred at the origin.

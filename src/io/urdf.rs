@@ -9,21 +9,32 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use urdf_rs::{Geometry, JointType, Pose};
 
-pub fn read_urdf(path: &Path, options: &LoadOptions) -> Result<(String, Vec<RawPart>, Vec<String>)> {
+pub fn read_urdf(
+    path: &Path,
+    options: &LoadOptions,
+) -> Result<(String, Vec<RawPart>, Vec<String>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
-    let robot = urdf_rs::read_from_string(&text).map_err(|e| Error::input(path, format!("malformed URDF: {e}")))?;
+    let robot = urdf_rs::read_from_string(&text)
+        .map_err(|e| Error::input(path, format!("malformed URDF: {e}")))?;
     let mut notes = Vec::new();
-    let link_names: std::collections::HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+    let link_names: std::collections::HashSet<&str> =
+        robot.links.iter().map(|l| l.name.as_str()).collect();
     let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
     let mut has_parent = std::collections::HashSet::new();
     for j in &robot.joints {
         for end in [&j.parent.link, &j.child.link] {
             if !link_names.contains(end.as_str()) {
-                return Err(Error::input(path, format!("joint '{}' refers to unknown link '{end}'", j.name)));
+                return Err(Error::input(
+                    path,
+                    format!("joint '{}' refers to unknown link '{end}'", j.name),
+                ));
             }
         }
         if j.joint_type != JointType::Fixed {
-            notes.push(format!("joint '{}' ({:?}) taken at its zero position", j.name, j.joint_type));
+            notes.push(format!(
+                "joint '{}' ({:?}) taken at its zero position",
+                j.name, j.joint_type
+            ));
         }
         children.entry(j.parent.link.as_str()).or_default().push(j);
         has_parent.insert(j.child.link.as_str());
@@ -37,7 +48,10 @@ pub fn read_urdf(path: &Path, options: &LoadOptions) -> Result<(String, Vec<RawP
         .collect();
     while let Some((link, pose)) = stack.pop() {
         if pose_of.insert(link, pose).is_some() {
-            return Err(Error::input(path, format!("link '{link}' is reached twice: the joints do not form a tree")));
+            return Err(Error::input(
+                path,
+                format!("link '{link}' is reached twice: the joints do not form a tree"),
+            ));
         }
         for j in children.get(link).into_iter().flatten() {
             stack.push((j.child.link.as_str(), pose * affine(&j.origin)));
@@ -47,12 +61,21 @@ pub fn read_urdf(path: &Path, options: &LoadOptions) -> Result<(String, Vec<RawP
     let mut parts = Vec::new();
     for link in &robot.links {
         let Some(link_pose) = pose_of.get(link.name.as_str()) else {
-            return Err(Error::input(path, format!("link '{}' is in a joint cycle", link.name)));
+            return Err(Error::input(
+                path,
+                format!("link '{}' is in a joint cycle", link.name),
+            ));
         };
         let elements: Vec<(&Pose, &Geometry)> = if link.collision.is_empty() {
-            link.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+            link.visual
+                .iter()
+                .map(|v| (&v.origin, &v.geometry))
+                .collect()
         } else {
-            link.collision.iter().map(|c| (&c.origin, &c.geometry)).collect()
+            link.collision
+                .iter()
+                .map(|c| (&c.origin, &c.geometry))
+                .collect()
         };
         if elements.is_empty() {
             continue;
@@ -85,10 +108,19 @@ pub fn read_urdf(path: &Path, options: &LoadOptions) -> Result<(String, Vec<RawP
 
 fn affine(pose: &Pose) -> DAffine3 {
     let [r, p, y] = pose.rpy.0;
-    DAffine3::from_rotation_translation(DQuat::from_euler(EulerRot::ZYX, y, p, r), DVec3::from(pose.xyz.0))
+    DAffine3::from_rotation_translation(
+        DQuat::from_euler(EulerRot::ZYX, y, p, r),
+        DVec3::from(pose.xyz.0),
+    )
 }
 
-fn geometry_meshes(urdf: &Path, dir: &Path, link: &str, g: &Geometry, options: &LoadOptions) -> Result<Vec<TriMesh>> {
+fn geometry_meshes(
+    urdf: &Path,
+    dir: &Path,
+    link: &str,
+    g: &Geometry,
+    options: &LoadOptions,
+) -> Result<Vec<TriMesh>> {
     let n = options.segments.max(3);
     Ok(match g {
         Geometry::Box { size } => vec![primitives::cuboid(size.0)],
@@ -115,7 +147,13 @@ fn geometry_meshes(urdf: &Path, dir: &Path, link: &str, g: &Geometry, options: &
 
 /// Resolves a mesh `filename`: relative to the URDF, `file://`, or `package://NAME/…`
 /// through `--package NAME=DIR` or a folder NAME found upward from the URDF.
-fn resolve(urdf: &Path, dir: &Path, link: &str, filename: &str, options: &LoadOptions) -> Result<PathBuf> {
+fn resolve(
+    urdf: &Path,
+    dir: &Path,
+    link: &str,
+    filename: &str,
+    options: &LoadOptions,
+) -> Result<PathBuf> {
     if let Some(rest) = filename.strip_prefix("package://") {
         let (package, sub) = rest.split_once('/').unwrap_or((rest, ""));
         if let Some((_, root)) = options.packages.iter().find(|(n, _)| n == package) {

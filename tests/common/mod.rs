@@ -20,14 +20,18 @@ pub fn shared_data() -> Option<PathBuf> {
     if std::env::var("NDBG_REQUIRE_SHARED").as_deref() == Ok("1") {
         panic!("NDBG_REQUIRE_SHARED=1 but {} is missing", dir.display());
     }
-    eprintln!("SKIPPED: {} is absent (set NDBG_REQUIRE_SHARED=1 to make this a failure)", dir.display());
+    eprintln!(
+        "SKIPPED: {} is absent (set NDBG_REQUIRE_SHARED=1 to make this a failure)",
+        dir.display()
+    );
     None
 }
 
 /// The SGAL puzzle folders listed in `index.json`.
 pub fn sgal_puzzles(data: &Path) -> Vec<(String, serde_json::Value)> {
     let index: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(data.join("sgal/index.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(data.join("sgal/index.json")).unwrap())
+            .unwrap();
     index["puzzles"]
         .as_array()
         .unwrap()
@@ -44,8 +48,16 @@ pub fn load_path(path: &Path) -> Assembly {
 pub fn bundled() -> Vec<(String, Assembly)> {
     ["flashlight", "peg_in_hole", "t_peg", "rings"]
         .iter()
-        .map(|m| (m.to_string(), load_path(&repo(&format!("meshes/{m}/assembly.json")))))
-        .chain(std::iter::once(("stack".to_string(), load_path(&repo("urdf/stack.urdf")))))
+        .map(|m| {
+            (
+                m.to_string(),
+                load_path(&repo(&format!("meshes/{m}/assembly.json"))),
+            )
+        })
+        .chain(std::iter::once((
+            "stack".to_string(),
+            load_path(&repo("urdf/stack.urdf")),
+        )))
         .collect()
 }
 
