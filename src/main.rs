@@ -96,9 +96,11 @@ struct Loaded {
 
 impl Input {
     fn options(&self) -> ndbg::Result<LoadOptions> {
-        if !(self.tolerance > 0.0 && self.tolerance < 1.0)
-            || !(self.scale > 0.0 && self.scale.is_finite())
-        {
+        let valid = self.tolerance > 0.0
+            && self.tolerance < 1.0
+            && self.scale > 0.0
+            && self.scale.is_finite();
+        if !valid {
             return Err(ndbg::Error::Usage(
                 "--tolerance must be in (0, 1) and --scale positive".into(),
             ));

@@ -13,6 +13,9 @@ use crate::sphere::{Arrangement, ConeIndex};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
+/// Two part indices.
+type PartPair = (u32, u32);
+
 /// Part `blocked` is blocked by part `blocker` along every direction in `cone`.
 #[derive(Clone, Debug)]
 pub struct Region {
@@ -203,7 +206,7 @@ pub struct CellCounts {
 fn blocking_regions(
     assembly: &Assembly,
     tolerance: Tolerance,
-) -> Result<(Vec<Region>, Vec<(u32, u32)>)> {
+) -> Result<(Vec<Region>, Vec<PartPair>)> {
     let n = assembly.parts.len();
     let pairs: Vec<(usize, usize)> = (0..n)
         .flat_map(|i| (i + 1..n).map(move |j| (i, j)))

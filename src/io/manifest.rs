@@ -56,10 +56,10 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
                 Some(pose) => {
                     let [x, y, z, w] = pose.quaternion;
                     let q = DQuat::from_xyzw(x, y, z, w);
-                    if !(q.length() > 1e-12)
-                        || !q.is_finite()
-                        || !Vec3::from(pose.translation).is_finite()
-                    {
+                    let valid = q.is_finite()
+                        && q.length() > 1e-12
+                        && Vec3::from(pose.translation).is_finite();
+                    if !valid {
                         return Err(Error::input(
                             path,
                             format!("part '{}': invalid pose", p.name),

@@ -1,0 +1,138 @@
+//! End to end through the `ndbg` binary: plans replay clean, exit codes, JSON shape.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+use std::process::Command;
+
+fn ndbg(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ndbg"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Plans `input`, replays the plan, and returns the plan's JSON.
+fn plan_and_validate(input: &Path, strategy: &str) -> serde_json::Value {
+    let i = input.to_str().unwrap();
+    let (code, out, err) = ndbg(&["plan", i, "--json", "--quiet", "--strategy", strategy]);
+    assert!(code == 0 || code == 2, "{i}: exit {code}: {err}");
+    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(plan["feasible"].as_bool().unwrap(), code == 0, "{i}");
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let file = std::env::temp_dir().join(format!("ndbg-plan-{}-{k}.json", std::process::id()));
+    std::fs::write(&file, &out).unwrap();
+    let (code, out, err) = ndbg(&["validate", i, file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{i}: replay failed: {out}{err}");
+    plan
+}
+
+#[test]
+fn bundled_plans_replay_clean_in_every_form_and_strategy() {
+    for m in ["flashlight", "peg_in_hole", "t_peg", "rings"] {
+        for input in [
+            format!("urdf/{m}.urdf"),
+            format!("meshes/{m}/assembly.json"),
+            format!("meshes/{m}"),
+        ] {
+            for strategy in ["single", "min-moving", "balanced"] {
+                let plan = plan_and_validate(&repo(&input), strategy);
+                let feasible = plan["feasible"].as_bool().unwrap();
+                assert_eq!(feasible, m != "rings", "{input}");
+                if feasible {
+                    assert_eq!(
+                        plan["steps"].as_array().unwrap().len(),
+                        plan["parts"].as_array().unwrap().len() - 1
+                    );
+                }
+            }
+        }
+    }
+    plan_and_validate(&repo("urdf/stack.urdf"), "single");
+}
+
+#[test]
+fn interlocked_rings_are_stuck_together() {
+    let (code, out, _) = ndbg(&["plan", repo("urdf/rings.urdf").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(out.contains("stuck: {ring_a, ring_b}"), "{out}");
+    let (_, out, _) = ndbg(&["plan", repo("urdf/rings.urdf").to_str().unwrap(), "--json"]);
+    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(plan["stuck"], serde_json::json!([["ring_a", "ring_b"]]));
+}
+
+#[test]
+fn partitions_json_has_the_documented_shape() {
+    let (code, out, _) = ndbg(&[
+        "partitions",
+        repo("urdf/flashlight.urdf").to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["partitions"].as_array().unwrap().len(), 4);
+    for p in v["partitions"].as_array().unwrap() {
+        assert_eq!(p["direction"].as_array().unwrap().len(), 3);
+        assert!(["face", "edge", "vertex"].contains(&p["cell"].as_str().unwrap()));
+    }
+    assert!(v["cells"]["faces"].as_u64().unwrap() >= 1);
+}
+
+#[test]
+fn errors_exit_1_with_a_message() {
+    let (code, _, err) = ndbg(&["plan", "no/such/file.urdf"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("no/such/file.urdf") && err.contains("no such file"),
+        "{err}"
+    );
+    let (code, _, err) = ndbg(&[
+        "plan",
+        repo("urdf/stack.urdf").to_str().unwrap(),
+        "--package",
+        "bad",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("NAME=DIR"), "{err}");
+}
+
+#[test]
+fn a_tampered_plan_fails_validation() {
+    let input = repo("urdf/peg_in_hole.urdf");
+    let (_, out, _) = ndbg(&["plan", input.to_str().unwrap(), "--json"]);
+    let mut plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    plan["steps"][0]["direction"] = serde_json::json!([1.0, 0.0, 0.0]);
+    let file = std::env::temp_dir().join(format!("ndbg-tampered-{}.json", std::process::id()));
+    std::fs::write(&file, plan.to_string()).unwrap();
+    let (code, out, _) = ndbg(&["validate", input.to_str().unwrap(), file.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(out.contains("'peg' penetrates 'block'"), "{out}");
+}
+
+#[test]
+fn every_sgal_puzzle_plans_and_replays_clean() {
+    let Some(data) = shared_data() else { return };
+    for (dir, entry) in sgal_puzzles(&data) {
+        let plan = plan_and_validate(&data.join(format!("sgal/{dir}/assembly.json")), "single");
+        let steps = plan["steps"].as_array().unwrap();
+        if dir.starts_with("stick_maze") {
+            if dir.ends_with("_interlocked") {
+                assert!(steps.is_empty(), "{dir}: interlocked, yet {steps:?}");
+            } else {
+                assert_eq!(steps[0]["moving"], serde_json::json!(["p15"]), "{dir}");
+            }
+        }
+        // A part free alone along an axis (per the converter) means a first step exists.
+        let any_free = entry["converter_single_part_free_axis_translations"]
+            .as_object()
+            .is_some_and(|o| o.values().any(|v| !v.as_array().unwrap().is_empty()));
+        assert!(!any_free || !steps.is_empty(), "{dir}");
+    }
+}
