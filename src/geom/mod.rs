@@ -6,6 +6,7 @@
 
 pub mod cone;
 pub mod convex;
+pub mod decompose;
 pub mod mesh;
 
 pub use cone::{blocking_cone, Cone, PairRelation};

@@ -12,6 +12,7 @@ mod urdf;
 pub use mesh_file::{read_mesh_file, MeshGroup};
 
 use crate::error::{Error, Result};
+use crate::geom::decompose::exact_convex_decomposition;
 use crate::geom::{
     convex::convexity_defect, Assembly, ConvexPiece, Part, TriMesh, DEFAULT_RELATIVE_TOLERANCE,
 };
@@ -189,18 +190,18 @@ fn build_part(raw: RawPart, length_tol: f64) -> Result<Part> {
                 ),
             )
         })?;
-        let piece = convex_piece(&raw.name, 0, &raw.mesh, length_tol)?;
-        vec![piece.map_err(|defect| {
-            Error::part(
-                &raw.name,
-                format!(
-                    "not convex (hull exceeds the mesh by {defect:.3e} on average) and no convex pieces are given; \
-                     exact decomposition of non-convex meshes is not implemented yet: give the pieces as OBJ groups, \
-                     URDF collision elements, or manifest convex_pieces ({})",
-                    raw.source.display()
-                ),
-            )
-        })?]
+        match convex_piece(&raw.name, 0, &raw.mesh, length_tol)? {
+            Ok(piece) => vec![piece],
+            Err(_) => exact_convex_decomposition(&raw.mesh, length_tol).map_err(|why| {
+                Error::part(
+                    &raw.name,
+                    format!(
+                        "not convex, and exact decomposition failed: {why} ({})",
+                        raw.source.display()
+                    ),
+                )
+            })?,
+        }
     } else {
         raw.pieces
             .iter()

@@ -88,3 +88,38 @@ pub fn rotated(a: &Assembly, q: DQuat) -> Assembly {
 pub fn direction(seed: u64) -> Vec3 {
     rotation(seed) * Vec3::Z
 }
+
+/// The closed boundary of a union of unit voxels (no two voxels may meet only along an
+/// edge), outward triangles.
+pub fn voxel_mesh(cells: &[[i32; 3]]) -> ndbg::geom::TriMesh {
+    let set: std::collections::HashSet<[i32; 3]> = cells.iter().copied().collect();
+    let mut m = ndbg::geom::TriMesh::default();
+    for c in cells {
+        for axis in 0..3 {
+            for dir in [-1i32, 1] {
+                let mut n = *c;
+                n[axis] += dir;
+                if set.contains(&n) {
+                    continue;
+                }
+                let (a1, a2) = ((axis + 1) % 3, (axis + 2) % 3);
+                let base = m.vertices.len() as u32;
+                for (s, t) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+                    let mut p = [c[0] as f64, c[1] as f64, c[2] as f64];
+                    p[axis] += if dir > 0 { 1.0 } else { 0.0 };
+                    p[a1] += s;
+                    p[a2] += t;
+                    m.vertices.push(Vec3::from(p));
+                }
+                if dir > 0 {
+                    m.triangles
+                        .extend([[base, base + 1, base + 2], [base, base + 2, base + 3]]);
+                } else {
+                    m.triangles
+                        .extend([[base, base + 2, base + 1], [base, base + 3, base + 2]]);
+                }
+            }
+        }
+    }
+    m.welded()
+}
