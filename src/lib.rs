@@ -5,6 +5,7 @@
 //! directions → [`ndbg`] holds the directional blocking graph of every cell → [`plan`]
 //! finds partitions and disassembly plans → [`validate`] replays plans.
 
+pub mod andor;
 pub mod error;
 pub mod geom;
 pub mod io;

@@ -44,6 +44,22 @@ enum Command {
         /// The plan to replay.
         plan: PathBuf,
     },
+    /// The AND/OR graph of all feasible assembly sequences, with counts.
+    Andor {
+        #[command(flatten)]
+        input: Input,
+        /// Allow decompositions whose halves are not connected by contacts.
+        #[arg(long)]
+        allow_disconnected: bool,
+        /// Give up beyond this many AND/OR nodes.
+        #[arg(long, default_value_t = 100_000)]
+        max_nodes: usize,
+    },
+    /// The graph of connections: part pairs in contact (within the tolerance).
+    Connections {
+        #[command(flatten)]
+        input: Input,
+    },
     /// Parts, pieces, triangles and cells of an assembly, with timings.
     Info {
         #[command(flatten)]
@@ -264,6 +280,53 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 }
             }
             Ok(ExitCode::from(if failures.is_empty() { 0 } else { 2 }))
+        }
+        Command::Andor {
+            input,
+            allow_disconnected,
+            max_nodes,
+        } => {
+            let l = input.load()?;
+            let names = l.assembly.part_names();
+            let w = weights(&l.assembly);
+            let ctx = Context {
+                ndbg: &l.ndbg,
+                names: &names,
+                weights: &w,
+            };
+            let g = ndbg::andor::and_or_graph(&ctx, allow_disconnected, max_nodes)?;
+            if input.json {
+                print_json(&g);
+            } else {
+                println!(
+                    "AND/OR graph: {} nodes, {} hyperarcs; {} assembly trees, {} sequences; state graph {} nodes, {} edges",
+                    g.nodes.len(),
+                    g.hyperarcs.len(),
+                    g.trees,
+                    g.sequences,
+                    g.states,
+                    g.state_edges
+                );
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Connections { input } => {
+            let l = input.load()?;
+            let names = l.assembly.part_names();
+            let pairs: Vec<[&String; 2]> = l
+                .ndbg
+                .contacts
+                .iter()
+                .map(|&(a, b)| [&names[a as usize], &names[b as usize]])
+                .collect();
+            if input.json {
+                print_json(&serde_json::json!({"parts": names, "connections": pairs}));
+            } else {
+                for [a, b] in pairs {
+                    println!("{a} -- {b}");
+                }
+            }
+            Ok(ExitCode::SUCCESS)
         }
         Command::Info { input } => {
             let l = input.load()?;

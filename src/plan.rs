@@ -91,7 +91,7 @@ impl Context<'_> {
     }
 
     /// The side of a split that moves: the one without the heaviest part.
-    fn mover(&self, set: &[u32], side: &[u32]) -> Vec<u32> {
+    pub fn mover(&self, set: &[u32], side: &[u32]) -> Vec<u32> {
         // Weights equal within 1e-9 (relative) tie, and the lowest index wins, so that
         // rounding (e.g. of a rotation) cannot flip the choice.
         let top = set
@@ -110,7 +110,7 @@ impl Context<'_> {
     }
 
     /// The direction with the widest angular margin along which `moving` leaves `set`.
-    fn direction(&self, set: &[u32], moving: &[u32]) -> Option<(Vec3, CellKind)> {
+    pub fn free_direction(&self, set: &[u32], moving: &[u32]) -> Option<(Vec3, CellKind)> {
         let mov = self.mask(moving);
         let stay: Vec<bool> = self
             .mask(set)
@@ -221,7 +221,7 @@ pub fn partitions(ctx: &Context) -> Vec<Partition> {
     minimal
         .into_iter()
         .filter_map(|moving| {
-            let (d, cell) = ctx.direction(&all, &moving)?;
+            let (d, cell) = ctx.free_direction(&all, &moving)?;
             Some(Partition {
                 moving: ctx.names_of(&moving),
                 direction: d.to_array(),
@@ -252,7 +252,7 @@ pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
                 Strategy::Single | Strategy::MinMoving => m.len().min(set.len() - m.len()),
                 Strategy::Balanced => set.len() - m.len().min(set.len() - m.len()),
             })
-            .and_then(|m| Some((ctx.direction(&set, &m)?, m)));
+            .and_then(|m| Some((ctx.free_direction(&set, &m)?, m)));
         match choice {
             Some(((d, cell), moving)) => {
                 let rest: Vec<u32> = set

@@ -1,0 +1,255 @@
+//! All assembly sequences (Sanderson, Zhang & Homem de Mello): the AND/OR graph of
+//! feasible decompositions, its assembly trees and linear sequences, and the directed
+//! graph of assembly states, all from the NDBG.
+//!
+//! A subassembly `S` decomposes into `S1 | S − S1` when some cell's DBG restricted to
+//! `S` lets `S1` leave: `S1` is closed under "blocked by" (an ideal of the DBG's
+//! condensation). Both halves must be connected in the graph of connections (parts in
+//! contact), as in the paper, unless disconnected halves are allowed.
+
+use crate::error::{Error, Result};
+use crate::plan::Context;
+use petgraph::algo::condensation;
+use petgraph::graph::DiGraph;
+use serde::Serialize;
+use std::collections::{BTreeSet, HashMap, HashSet};
+
+/// A decomposition of node `node` into nodes `parts`, with a direction for the first.
+#[derive(Clone, Debug, Serialize)]
+pub struct Hyperarc {
+    pub node: usize,
+    pub parts: [usize; 2],
+    pub direction: [f64; 3],
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct AndOrGraph {
+    /// Subassemblies (sorted part names); node 0 is the whole assembly.
+    pub nodes: Vec<Vec<String>>,
+    pub hyperarcs: Vec<Hyperarc>,
+    /// Assembly trees: ways to decompose the whole into single parts.
+    pub trees: u128,
+    /// Linear sequences: orderings of the N − 1 tasks of every tree.
+    pub sequences: u128,
+    /// Nodes and edges of the directed graph of assembly states.
+    pub states: usize,
+    pub state_edges: usize,
+}
+
+/// Builds the AND/OR graph; fails when it would exceed `max_nodes` nodes.
+pub fn and_or_graph(
+    ctx: &Context,
+    allow_disconnected: bool,
+    max_nodes: usize,
+) -> Result<AndOrGraph> {
+    let n = ctx.ndbg.part_count;
+    let mut adjacent = vec![vec![false; n]; n];
+    for &(a, b) in &ctx.ndbg.contacts {
+        adjacent[a as usize][b as usize] = true;
+        adjacent[b as usize][a as usize] = true;
+    }
+    let connected = |set: &[u32]| {
+        let mut seen = vec![set[0]];
+        let mut k = 0;
+        while k < seen.len() {
+            let x = seen[k] as usize;
+            k += 1;
+            for &y in set {
+                if adjacent[x][y as usize] && !seen.contains(&y) {
+                    seen.push(y);
+                }
+            }
+        }
+        seen.len() == set.len()
+    };
+    let all: Vec<u32> = (0..n as u32).collect();
+    let mut index: HashMap<Vec<u32>, usize> = HashMap::from([(all.clone(), 0)]);
+    let mut nodes = vec![all];
+    let mut arcs: Vec<(usize, [usize; 2], [f64; 3])> = Vec::new();
+    let mut k = 0;
+    while k < nodes.len() {
+        let set = nodes[k].clone();
+        k += 1;
+        if set.len() < 2 {
+            continue;
+        }
+        for (s1, d) in decompositions(ctx, &set) {
+            let s2: Vec<u32> = set.iter().copied().filter(|p| !s1.contains(p)).collect();
+            if !allow_disconnected && !(connected(&s1) && connected(&s2)) {
+                continue;
+            }
+            let mut ids = [0; 2];
+            for (slot, part) in [s1, s2].into_iter().enumerate() {
+                let next = nodes.len();
+                ids[slot] = *index.entry(part.clone()).or_insert_with(|| {
+                    nodes.push(part);
+                    next
+                });
+            }
+            if nodes.len() > max_nodes {
+                return Err(Error::Usage(format!(
+                    "the AND/OR graph has more than {max_nodes} nodes; raise --max-nodes"
+                )));
+            }
+            arcs.push((k - 1, ids, d));
+        }
+    }
+    // Trees and sequences bottom-up (children are smaller than parents).
+    let mut order: Vec<usize> = (0..nodes.len()).collect();
+    order.sort_by_key(|&i| nodes[i].len());
+    let mut trees = vec![0u128; nodes.len()];
+    let mut sequences = vec![0u128; nodes.len()];
+    for &i in &order {
+        if nodes[i].len() == 1 {
+            trees[i] = 1;
+            sequences[i] = 1;
+            continue;
+        }
+        for (_, [a, b], _) in arcs.iter().filter(|x| x.0 == i) {
+            let (ta, tb) = (nodes[*a].len() as u128 - 1, nodes[*b].len() as u128 - 1);
+            trees[i] += trees[*a] * trees[*b];
+            sequences[i] += sequences[*a] * sequences[*b] * binomial(ta + tb, ta);
+        }
+    }
+    let (states, state_edges) = state_graph(&nodes, &arcs);
+    Ok(AndOrGraph {
+        nodes: nodes
+            .iter()
+            .map(|s| s.iter().map(|&p| ctx.names[p as usize].clone()).collect())
+            .collect(),
+        hyperarcs: arcs
+            .into_iter()
+            .map(|(node, parts, direction)| Hyperarc {
+                node,
+                parts,
+                direction,
+            })
+            .collect(),
+        trees: trees[0],
+        sequences: sequences[0],
+        states,
+        state_edges,
+    })
+}
+
+/// Every unordered split of `set` some cell allows, as (side holding `set[0]`, a
+/// direction along which that side leaves).
+fn decompositions(ctx: &Context, set: &[u32]) -> Vec<(Vec<u32>, [f64; 3])> {
+    let mut members = vec![false; ctx.ndbg.part_count];
+    for &p in set {
+        members[p as usize] = true;
+    }
+    let mut splits: BTreeSet<Vec<u32>> = BTreeSet::new();
+    for dbg in &ctx.ndbg.dbgs {
+        let mut g: DiGraph<u32, ()> = DiGraph::new();
+        let node: HashMap<u32, _> = set.iter().map(|&p| (p, g.add_node(p))).collect();
+        for &(a, b) in &dbg.arcs {
+            if members[a as usize] && members[b as usize] {
+                g.add_edge(node[&a], node[&b], ());
+            }
+        }
+        let dag = condensation(g, true);
+        for ideal in ideals(&dag) {
+            let mut side: Vec<u32> = ideal.iter().flat_map(|&c| dag[c].iter().copied()).collect();
+            side.sort_unstable();
+            if side.len() < set.len() {
+                if !side.contains(&set[0]) {
+                    side = set.iter().copied().filter(|p| !side.contains(p)).collect();
+                }
+                splits.insert(side);
+            }
+        }
+    }
+    splits
+        .into_iter()
+        .filter_map(|s| {
+            let moving = ctx.mover(set, &s);
+            let (d, _) = ctx.free_direction(set, &moving)?;
+            // The direction is the moving side's; the split is stored side-first.
+            let d = if moving == s { d } else { -d };
+            Some((s, d.to_array()))
+        })
+        .collect()
+}
+
+/// The non-empty successor-closed sets of SCCs of a condensation DAG: unions of the
+/// SCCs' closures, grown one closure at a time.
+fn ideals(dag: &DiGraph<Vec<u32>, ()>) -> Vec<Vec<petgraph::graph::NodeIndex>> {
+    let n = dag.node_count();
+    // Successor closure of each SCC.
+    let mut reach: Vec<HashSet<usize>> = (0..n).map(|i| HashSet::from([i])).collect();
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for e in dag.edge_indices() {
+            let (a, b) = dag.edge_endpoints(e).unwrap();
+            let add: Vec<usize> = reach[b.index()].iter().copied().collect();
+            for x in add {
+                changed |= reach[a.index()].insert(x);
+            }
+        }
+    }
+    let mut out: BTreeSet<Vec<usize>> = BTreeSet::new();
+    let mut frontier: Vec<BTreeSet<usize>> = vec![BTreeSet::new()];
+    for _ in 0..n {
+        let mut next = Vec::new();
+        for base in &frontier {
+            for i in 0..n {
+                if base.contains(&i) {
+                    continue;
+                }
+                let mut s = base.clone();
+                s.extend(reach[i].iter().copied());
+                let v: Vec<usize> = s.iter().copied().collect();
+                if out.insert(v) {
+                    next.push(s);
+                }
+            }
+        }
+        if next.is_empty() {
+            break;
+        }
+        frontier = next;
+    }
+    out.into_iter()
+        .map(|v| v.into_iter().map(petgraph::graph::NodeIndex::new).collect())
+        .collect()
+}
+
+fn binomial(n: u128, k: u128) -> u128 {
+    (0..k).fold(1, |acc, i| acc * (n - i) / (i + 1))
+}
+
+/// The directed graph of assembly states: partitions of the parts into AND/OR nodes,
+/// from the whole assembly down to single parts; an edge applies one decomposition.
+fn state_graph(nodes: &[Vec<u32>], arcs: &[(usize, [usize; 2], [f64; 3])]) -> (usize, usize) {
+    let mut by_node: HashMap<usize, Vec<[usize; 2]>> = HashMap::new();
+    for (node, parts, _) in arcs {
+        by_node.entry(*node).or_default().push(*parts);
+    }
+    let mut seen: HashSet<Vec<usize>> = HashSet::from([vec![0]]);
+    let mut todo = vec![vec![0usize]];
+    let mut edges = 0;
+    while let Some(state) = todo.pop() {
+        for (k, &block) in state.iter().enumerate() {
+            if nodes[block].len() < 2 {
+                continue;
+            }
+            for parts in by_node.get(&block).into_iter().flatten() {
+                let mut next: Vec<usize> = state
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != k)
+                    .map(|(_, &b)| b)
+                    .collect();
+                next.extend(parts);
+                next.sort_unstable();
+                edges += 1;
+                if seen.insert(next.clone()) {
+                    todo.push(next);
+                }
+            }
+        }
+    }
+    (seen.len(), edges)
+}

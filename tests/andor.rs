@@ -1,0 +1,68 @@
+//! AND/OR graphs of all sequences, from the bundled meshes and generated stacks.
+
+mod common;
+
+use common::*;
+use ndbg::andor::and_or_graph;
+use ndbg::geom::Assembly;
+use ndbg::ndbg::Ndbg;
+use ndbg::plan::Context;
+
+fn graph(a: &Assembly) -> ndbg::andor::AndOrGraph {
+    let n = Ndbg::build(a, a.tolerance(1e-6)).unwrap();
+    let names = a.part_names();
+    let w: Vec<f64> = a
+        .parts
+        .iter()
+        .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
+        .collect();
+    and_or_graph(
+        &Context {
+            ndbg: &n,
+            names: &names,
+            weights: &w,
+        },
+        false,
+        100_000,
+    )
+    .unwrap()
+}
+
+#[test]
+fn flashlight_has_the_papers_ten_sequences() {
+    let a = load_path(&repo("urdf/flashlight.urdf"));
+    let g = graph(&a);
+    assert_eq!(g.sequences, 10);
+    for seed in 0..3 {
+        assert_eq!(graph(&rotated(&a, rotation(seed + 40))).sequences, 10);
+    }
+}
+
+/// A linear stack of `n` boxes: only contiguous splits keep both halves connected, so
+/// the nodes are the n(n+1)/2 intervals, the trees Catalan(n − 1), and every order of
+/// making the n − 1 joints is a sequence: (n − 1)!.
+#[test]
+fn linear_stacks_match_the_closed_forms() {
+    use ndbg::io::{build_assembly, primitives::cuboid, LoadOptions, RawPart};
+    for n in [2usize, 3, 5, 8, 12] {
+        let raw = (0..n)
+            .map(|k| {
+                let mut m = cuboid([2.0, 2.0, 1.0]);
+                m.map_vertices(|v| v + ndbg::geom::Vec3::new(0.0, 0.0, k as f64 + 0.5));
+                RawPart {
+                    name: format!("b{k:02}"),
+                    source: "test".into(),
+                    mesh: m,
+                    pieces: Vec::new(),
+                }
+            })
+            .collect();
+        let a = build_assembly("stack".into(), raw, Vec::new(), &LoadOptions::default()).unwrap();
+        let g = graph(&rotated(&a, rotation(n as u64)));
+        let catalan = (0..n as u128 - 1).fold(1u128, |c, k| c * 2 * (2 * k + 1) / (k + 2));
+        let factorial: u128 = (1..n as u128).product();
+        assert_eq!(g.nodes.len(), n * (n + 1) / 2, "n = {n}");
+        assert_eq!(g.trees, catalan, "n = {n}");
+        assert_eq!(g.sequences, factorial, "n = {n}");
+    }
+}
