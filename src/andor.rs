@@ -75,7 +75,8 @@ pub fn and_or_graph(
         }
         for (s1, d) in decompositions(ctx, &set) {
             let s2: Vec<u32> = set.iter().copied().filter(|p| !s1.contains(p)).collect();
-            if !allow_disconnected && !(connected(&s1) && connected(&s2)) {
+            let halves_connected = connected(&s1) && connected(&s2);
+            if !(allow_disconnected || halves_connected) {
                 continue;
             }
             let mut ids = [0; 2];
@@ -194,12 +195,12 @@ fn ideals(dag: &DiGraph<Vec<u32>, ()>) -> Vec<Vec<petgraph::graph::NodeIndex>> {
     for _ in 0..n {
         let mut next = Vec::new();
         for base in &frontier {
-            for i in 0..n {
+            for (i, closure) in reach.iter().enumerate() {
                 if base.contains(&i) {
                     continue;
                 }
                 let mut s = base.clone();
-                s.extend(reach[i].iter().copied());
+                s.extend(closure.iter().copied());
                 let v: Vec<usize> = s.iter().copied().collect();
                 if out.insert(v) {
                     next.push(s);
