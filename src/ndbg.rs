@@ -91,7 +91,7 @@ impl Ndbg {
         let n = assembly.parts.len() as u32;
         let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
         let index = ConeIndex::build(&cones, tolerance.angle);
-        let arrangement = Arrangement::build(&cones, &unions, &index, tolerance.angle);
+        let arrangement = Arrangement::build(&cones, &unions, tolerance.angle);
         let mut cells: Vec<(CellKind, Vec3, Vec3, f64)> = Vec::new();
         for v in &arrangement.vertices {
             cells.push((CellKind::Vertex, v.direction, Vec3::ZERO, 0.0));
@@ -250,7 +250,17 @@ fn blocking_regions(
                     }
                 }
             }
-            Ok((out, touching))
+            // Equal cones of one part pair (gridded pieces) block the same directions.
+            let mut distinct: Vec<Region> = Vec::with_capacity(out.len());
+            for r in out {
+                if !distinct
+                    .iter()
+                    .any(|d| d.blocked == r.blocked && d.cone.same_as(&r.cone))
+                {
+                    distinct.push(r);
+                }
+            }
+            Ok((distinct, touching))
         })
         .collect();
     let mut regions = Vec::new();

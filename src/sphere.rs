@@ -12,6 +12,7 @@
 use crate::geom::{Cone, Vec3};
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::f64::consts::PI;
 
 /// A point where arcs of at least two circles meet.
 #[derive(Clone, Debug)]
@@ -54,35 +55,71 @@ impl Arrangement {
     /// Builds the arrangement of the boundaries of unions of cones: `union[k]` names the
     /// union cone `k` belongs to, and only the boundary of each union counts (an arc of
     /// one cone inside another of its union separates nothing).
-    pub fn build(cones: &[&Cone], union: &[u32], index: &ConeIndex, angle_tol: f64) -> Arrangement {
-        let (circles, members) = distinct_circles(cones, angle_tol);
-        let on_boundary = |k: u32, p: Vec3| {
-            cones[k as usize].touches(p, angle_tol)
-                && !index.near(p).iter().any(|&o| {
-                    o != k
-                        && union[o as usize] == union[k as usize]
-                        && cones[o as usize].contains(p, angle_tol)
-                })
-        };
-        let on_arc = |c: usize, p: Vec3| members[c].iter().any(|&k| on_boundary(k, p));
-
-        let raw: Vec<(Vec3, u32, u32)> = (0..circles.len())
+    pub fn build(cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement {
+        let (circles, members, bounds) = distinct_circles(cones, angle_tol);
+        let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
+        let mut by_union: HashMap<u32, Vec<u32>> = HashMap::new();
+        for (k, &g) in union.iter().enumerate() {
+            by_union.entry(g).or_default().push(k as u32);
+        }
+        let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
+        let arcs: Vec<Arcs> = (0..circles.len())
             .into_par_iter()
-            .flat_map_iter(|a| {
-                let (on_arc, circles) = (&on_arc, &circles);
-                (a + 1..circles.len()).flat_map(move |b| {
-                    let x = circles[a].cross(circles[b]);
-                    let len = x.length();
-                    let points = if len > angle_tol {
-                        vec![x / len, -x / len]
-                    } else {
-                        Vec::new()
-                    };
-                    points
-                        .into_iter()
-                        .filter(move |&p| on_arc(a, p) && on_arc(b, p))
-                        .map(move |p| (p, a as u32, b as u32))
-                })
+            .map(|c| {
+                union_boundary(
+                    cones,
+                    union,
+                    &by_union,
+                    &regions,
+                    &members[c],
+                    frames[c],
+                    angle_tol,
+                )
+            })
+            .collect();
+        let angle_on = |c: usize, p: Vec3| {
+            let (u, w) = frames[c];
+            p.dot(w).atan2(p.dot(u))
+        };
+        let on_arc = |c: usize, p: Vec3| arcs[c].contains(angle_on(c, p));
+        // Arcs meet only where their boxes overlap: pair circles by sweep and prune.
+        let margin = Vec3::splat(2.0 * angle_tol);
+        let boxes: Vec<[Vec3; 2]> = bounds
+            .iter()
+            .map(|[lo, hi]| [*lo - margin, *hi + margin])
+            .collect();
+        let mut by_x: Vec<usize> = (0..circles.len()).collect();
+        by_x.sort_by(|&a, &b| boxes[a][0].x.total_cmp(&boxes[b][0].x));
+        let raw: Vec<(Vec3, u32, u32)> = (0..by_x.len())
+            .into_par_iter()
+            .flat_map_iter(|i| {
+                let (on_arc, circles, boxes, by_x) = (&on_arc, &circles, &boxes, &by_x);
+                let a = by_x[i];
+                by_x[i + 1..]
+                    .iter()
+                    .take_while(move |&&b| boxes[b][0].x <= boxes[a][1].x)
+                    .filter(move |&&b| {
+                        let ([la, ha], [lb, hb]) = (boxes[a], boxes[b]);
+                        la.y <= hb.y && lb.y <= ha.y && la.z <= hb.z && lb.z <= ha.z
+                    })
+                    .flat_map(move |&b| {
+                        let x = circles[a].cross(circles[b]);
+                        let len = x.length();
+                        let points = if len > angle_tol {
+                            vec![x / len, -x / len]
+                        } else {
+                            Vec::new()
+                        };
+                        let inside = move |p: &Vec3| {
+                            [a, b]
+                                .iter()
+                                .all(|&c| p.cmpge(boxes[c][0]).all() && p.cmple(boxes[c][1]).all())
+                        };
+                        points
+                            .into_iter()
+                            .filter(move |p| inside(p) && on_arc(a, *p) && on_arc(b, *p))
+                            .map(move |p| (p, a.min(b) as u32, a.max(b) as u32))
+                    })
             })
             .collect();
         let mut vertices = merge_vertices(&raw, angle_tol);
@@ -94,8 +131,8 @@ impl Arrangement {
             }
         }
         let mut edges = Vec::new();
-        for (c, normal) in circles.iter().enumerate() {
-            let (u, w) = basis(*normal);
+        for c in 0..circles.len() {
+            let (u, w) = frames[c];
             let at = |a: f64| u * a.cos() + w * a.sin();
             let mut around: Vec<(f64, u32)> = on_circle[c]
                 .iter()
@@ -106,7 +143,9 @@ impl Arrangement {
                 .collect();
             if around.is_empty() {
                 // A whole circle with no vertex (a half-space's boundary): give it one.
-                if on_arc(c, u) {
+                // (Slivers a few tolerances wide, where a cone's closure meets the
+                // interior of another of its union, are no arcs.)
+                if arcs[c].0.iter().any(|(lo, hi)| hi - lo > 8.0 * angle_tol) && on_arc(c, u) {
                     vertices.push(Vertex {
                         direction: u,
                         circles: vec![c as u32],
@@ -144,15 +183,19 @@ impl Arrangement {
     }
 }
 
-/// Groups cone facets into distinct great circles; returns the circles' unit normals
-/// and, per circle, the cones with a facet on it.
-fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> (Vec<Vec3>, Vec<Vec<u32>>) {
+/// Distinct great circles of the cones' facets: their unit normals, the cones with a
+/// facet on each, and a box holding those facets' arcs.
+type Circles = (Vec<Vec3>, Vec<Vec<u32>>, Vec<[Vec3; 2]>);
+
+/// Groups cone facets into distinct great circles (within `angle_tol`).
+fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
     let cell = angle_tol.max(1e-12) * 4.0;
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut circles: Vec<Vec3> = Vec::new();
     let mut members: Vec<Vec<u32>> = Vec::new();
+    let mut bounds: Vec<[Vec3; 2]> = Vec::new();
     for (k, cone) in cones.iter().enumerate() {
-        for &m in &cone.normals {
+        for (&m, arc) in cone.normals.iter().zip(&cone.arc_bounds) {
             let n = canonical_sign(m);
             let key = (n / cell).floor().as_i64vec3().to_array();
             // Near a tie of components the canonical sign may flip: look on both sides.
@@ -168,17 +211,20 @@ fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> (Vec<Vec3>, Vec<Vec<u32>
             let c = found.unwrap_or_else(|| {
                 circles.push(n);
                 members.push(Vec::new());
+                bounds.push([Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)]);
                 let c = circles.len() as u32 - 1;
                 grid.entry(key).or_default().push(c);
                 c
             });
+            let b = &mut bounds[c as usize];
+            *b = [b[0].min(arc[0]), b[1].max(arc[1])];
             let list = &mut members[c as usize];
             if list.last() != Some(&(k as u32)) {
                 list.push(k as u32);
             }
         }
     }
-    (circles, members)
+    (circles, members, bounds)
 }
 
 /// Merges intersection points closer than `angle_tol` into vertices.
@@ -347,4 +393,137 @@ impl ConeIndex {
         let cell = |t: f64| (((t + 1.0) / 2.0 * g as f64) as usize).min(g - 1);
         face * g * g + cell(u) * g + cell(v)
     }
+}
+
+/// A closed subset of a circle, as sorted disjoint angle intervals within [−π, π].
+#[derive(Clone, Debug, Default)]
+struct Arcs(Vec<(f64, f64)>);
+
+impl Arcs {
+    fn full() -> Arcs {
+        Arcs(vec![(-PI, PI)])
+    }
+
+    /// The closure of the angles θ with `a cos θ + b sin θ > level`, where |level| is
+    /// small: one interval around the direction (a, b), or everything or nothing.
+    fn where_above(a: f64, b: f64, level: f64) -> Arcs {
+        let r = a.hypot(b);
+        if r <= level.abs() {
+            return if level < 0.0 {
+                Arcs::full()
+            } else {
+                Arcs::default()
+            };
+        }
+        let (phi, alpha) = (b.atan2(a), (level / r).clamp(-1.0, 1.0).acos());
+        Arcs::wrapped(phi - alpha, phi + alpha)
+    }
+
+    /// The interval [lo, hi] (length at most 2π) folded into [−π, π].
+    fn wrapped(lo: f64, hi: f64) -> Arcs {
+        if hi - lo >= 2.0 * PI {
+            return Arcs::full();
+        }
+        let shift = (lo + PI).div_euclid(2.0 * PI) * 2.0 * PI;
+        let (lo, hi) = (lo - shift, hi - shift);
+        if hi <= PI {
+            Arcs(vec![(lo, hi)])
+        } else {
+            Arcs(vec![(-PI, hi - 2.0 * PI), (lo, PI)])
+        }
+    }
+
+    fn intersect(&self, other: &Arcs) -> Arcs {
+        let mut out = Vec::new();
+        for &(a0, a1) in &self.0 {
+            for &(b0, b1) in &other.0 {
+                let (lo, hi) = (a0.max(b0), a1.min(b1));
+                if lo <= hi {
+                    out.push((lo, hi));
+                }
+            }
+        }
+        out.sort_by(|x, y| x.0.total_cmp(&y.0));
+        Arcs(out)
+    }
+
+    /// Removes the open set `other` (given by its closure's intervals, ends excluded).
+    fn remove_open(&self, other: &Arcs) -> Arcs {
+        let mut pieces = self.0.clone();
+        for &(o0, o1) in &other.0 {
+            // ±π are one point: an end there is where the interval wraps, not an end.
+            let o0 = if o0 <= -PI { f64::NEG_INFINITY } else { o0 };
+            let o1 = if o1 >= PI { f64::INFINITY } else { o1 };
+            pieces = pieces
+                .into_iter()
+                .flat_map(|(a0, a1)| {
+                    if o1 <= a0 || o0 >= a1 {
+                        return vec![(a0, a1)];
+                    }
+                    // The ends o0, o1 are not in the open set: they stay.
+                    [(a0, o0), (o1, a1)]
+                        .into_iter()
+                        .filter(|(lo, hi)| lo <= hi)
+                        .collect()
+                })
+                .collect();
+        }
+        Arcs(pieces)
+    }
+
+    fn union(mut self, other: Arcs) -> Arcs {
+        self.0.extend(other.0);
+        self.0.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for (lo, hi) in self.0 {
+            match out.last_mut() {
+                Some(last) if lo <= last.1 => last.1 = last.1.max(hi),
+                _ => out.push((lo, hi)),
+            }
+        }
+        Arcs(out)
+    }
+
+    fn contains(&self, theta: f64) -> bool {
+        let k = self.0.partition_point(|x| x.0 <= theta);
+        (k > 0 && theta <= self.0[k - 1].1)
+            || (theta >= PI && self.0.first().is_some_and(|x| x.0 <= -PI))
+    }
+}
+
+/// The part of the circle with frame (`u`, `w`) on the boundary of the union of some cone
+/// with a facet on it: in that cone's closure, and in no other cone of its union.
+fn union_boundary(
+    cones: &[&Cone],
+    union: &[u32],
+    by_union: &HashMap<u32, Vec<u32>>,
+    regions: &[[Vec3; 2]],
+    members: &[u32],
+    (u, w): (Vec3, Vec3),
+    angle_tol: f64,
+) -> Arcs {
+    let on_circle = |cone: &Cone, level: f64| {
+        cone.normals.iter().fold(Arcs::full(), |acc, m| {
+            acc.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level))
+        })
+    };
+    let mut total = Arcs::default();
+    for &k in members {
+        let mut arc = on_circle(cones[k as usize], -angle_tol);
+        if arc.0.is_empty() {
+            continue;
+        }
+        let [lo, hi] = regions[k as usize];
+        let margin = Vec3::splat(2.0 * angle_tol);
+        let mates = by_union[&union[k as usize]].iter().filter(|&&o| {
+            let [a, b] = regions[o as usize];
+            o != k && (a - margin).cmple(hi).all() && lo.cmple(b + margin).all()
+        });
+        for &o in mates {
+            let inside = on_circle(cones[o as usize], angle_tol);
+            arc = arc.remove_open(&inside);
+        }
+        total = total.union(arc);
+    }
+    total
 }

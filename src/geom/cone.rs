@@ -18,6 +18,9 @@ use super::{ConvexPiece, Vec3};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cone {
     pub normals: Vec<Vec3>,
+    /// Per facet, a box (min, max corners) holding the facet's arc on the unit sphere:
+    /// the arc between two extreme rays for a pointed cone, the whole circle otherwise.
+    pub arc_bounds: Vec<[Vec3; 2]>,
 }
 
 /// What a pair of pieces is to each other.
@@ -58,10 +61,59 @@ impl Cone {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// Whether two cones have the same facets (to 1e-12), in any order.
+    pub fn same_as(&self, other: &Cone) -> bool {
+        let covers = |a: &Cone, b: &Cone| {
+            a.normals
+                .iter()
+                .all(|m| b.normals.iter().any(|n| (*m - *n).length() < 1e-12))
+        };
+        covers(self, other) && covers(other, self)
+    }
+
+    /// A box holding the cone's directions on the unit sphere: its facets' arcs, and
+    /// the axis directions it contains (where a region's extent is not on its boundary).
+    pub fn region_bounds(&self, angle_tol: f64) -> [Vec3; 2] {
+        let mut lo = Vec3::splat(f64::INFINITY);
+        let mut hi = Vec3::splat(f64::NEG_INFINITY);
+        for [a, b] in &self.arc_bounds {
+            lo = lo.min(*a);
+            hi = hi.max(*b);
+        }
+        for axis in [
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            Vec3::NEG_X,
+            Vec3::NEG_Y,
+            Vec3::NEG_Z,
+        ] {
+            if self.touches(axis, angle_tol) {
+                lo = lo.min(axis);
+                hi = hi.max(axis);
+            }
+        }
+        [lo, hi]
+    }
+
     /// The cone of the reversed pair (`b` moving, `a` staying): `-C`.
     pub fn reversed(&self) -> Cone {
         Cone {
             normals: self.normals.iter().map(|m| -*m).collect(),
+            arc_bounds: self
+                .arc_bounds
+                .iter()
+                .map(|[lo, hi]| [-*hi, -*lo])
+                .collect(),
+        }
+    }
+
+    /// A cone whose facets' arcs are not known: each may span its whole circle.
+    fn from_normals(normals: Vec<Vec3>) -> Cone {
+        let arc_bounds = normals.iter().map(|m| circle_bounds(*m)).collect();
+        Cone {
+            normals,
+            arc_bounds,
         }
     }
 }
@@ -108,7 +160,7 @@ pub fn blocking_cone(
             return Some(PairRelation::Overlap { depth: outside });
         }
         let normals = dedup(facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0));
-        return Some(PairRelation::Blocks(Cone { normals }));
+        return Some(PairRelation::Blocks(Cone::from_normals(normals)));
     }
     // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
     let differences: Vec<Vec3> = staying
@@ -116,15 +168,13 @@ pub fn blocking_cone(
         .iter()
         .flat_map(|b| moving.vertices.iter().map(move |a| *b - *a))
         .collect();
-    Some(PairRelation::Blocks(Cone {
-        normals: pointed_cone(&differences, -nearest),
-    }))
+    Some(PairRelation::Blocks(pointed_cone(&differences, -nearest)))
 }
 
 /// The facets of the cone over `points`, all strictly on the positive side of `s`:
 /// project them onto the plane s·x = 1 and take their 2D hull (exact orientation
 /// predicates); each hull edge spans one facet with the origin.
-fn pointed_cone(points: &[Vec3], s: Vec3) -> Vec<Vec3> {
+fn pointed_cone(points: &[Vec3], s: Vec3) -> Cone {
     let (u, w) = crate::sphere::basis(s);
     let mut projected: Vec<(robust::Coord<f64>, Vec3)> = points
         .iter()
@@ -161,19 +211,36 @@ fn pointed_cone(points: &[Vec3], s: Vec3) -> Vec<Vec3> {
         hull.pop();
     }
     let centre = hull.iter().map(|h| h.1.normalize()).sum::<Vec3>();
-    dedup((0..hull.len()).filter_map(|k| {
+    let mut normals = Vec::new();
+    let mut arc_bounds = Vec::new();
+    for k in 0..hull.len() {
         let (a, b) = (hull[k].1, hull[(k + 1) % hull.len()].1);
         let m = a.cross(b);
         let len = m.length();
-        (len > 1e-12 * a.length() * b.length()).then(|| {
-            let m = m / len;
-            if m.dot(centre) < 0.0 {
-                -m
-            } else {
-                m
-            }
-        })
-    }))
+        if len <= 1e-12 * a.length() * b.length() {
+            continue;
+        }
+        let m = if m.dot(centre) < 0.0 {
+            -m / len
+        } else {
+            m / len
+        };
+        let (p, q) = (a.normalize(), b.normalize());
+        // The arc bulges from its chord by at most the sagitta, below |p − q|²/2.
+        let bulge = Vec3::splat((p - q).length_squared() / 2.0 + 1e-9);
+        normals.push(m);
+        arc_bounds.push([p.min(q) - bulge, p.max(q) + bulge]);
+    }
+    Cone {
+        normals,
+        arc_bounds,
+    }
+}
+
+/// The box holding the great circle with unit normal `n`.
+fn circle_bounds(n: Vec3) -> [Vec3; 2] {
+    let e = (Vec3::ONE - n * n).max(Vec3::ZERO).powf(0.5) + Vec3::splat(1e-9);
+    [-e, e]
 }
 
 fn dedup(normals: impl Iterator<Item = Vec3>) -> Vec<Vec3> {
