@@ -6,6 +6,7 @@ use ndbg::geom::{Assembly, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::io::{load, LoadOptions};
 use ndbg::ndbg::Ndbg;
 use ndbg::plan::{self, Context, Plan, Strategy};
+use parry3d_f64::glamx::{DQuat, EulerRot};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -60,6 +61,20 @@ enum Command {
         #[command(flatten)]
         input: Input,
     },
+    /// The convex pieces of every part (JSON), with the tolerance: what external
+    /// checkers (tools/coal_check.py) replay plans against.
+    Pieces {
+        #[command(flatten)]
+        input: Input,
+    },
+    /// The DBG at each direction of a JSON list [[x,y,z], ...], with the angular
+    /// distance of each direction to the nearest cone boundary.
+    Blocking {
+        #[command(flatten)]
+        input: Input,
+        /// A JSON file holding a list of directions.
+        directions: PathBuf,
+    },
     /// Parts, pieces, triangles and cells of an assembly, with timings.
     Info {
         #[command(flatten)]
@@ -89,6 +104,15 @@ struct Input {
     /// Resolve package://NAME/ to DIR (repeatable).
     #[arg(long = "package", value_name = "NAME=DIR")]
     packages: Vec<String>,
+    /// Rotate the whole assembly by Euler angles in degrees (x, then y, then z) after
+    /// loading, e.g. to check that answers do not depend on orientation.
+    #[arg(
+        long,
+        value_name = "RX,RY,RZ",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
+    rotate: Option<Vec<f64>>,
 }
 
 /// Exit codes: 0 success/feasible, 1 error, 2 infeasible (or validation failed).
@@ -140,6 +164,26 @@ impl Input {
         })
     }
 
+    /// The assembly as loaded, rotated if asked.
+    fn assembly(&self) -> ndbg::Result<Assembly> {
+        let mut a = load(&self.input, &self.options()?)?;
+        if let Some(r) = &self.rotate {
+            if r.len() != 3 || r.iter().any(|x| !x.is_finite()) {
+                return Err(ndbg::Error::Usage(
+                    "--rotate expects three angles RX,RY,RZ in degrees".into(),
+                ));
+            }
+            let q = DQuat::from_euler(
+                EulerRot::XYZ,
+                r[0].to_radians(),
+                r[1].to_radians(),
+                r[2].to_radians(),
+            );
+            a.map_vertices(|v| q * v);
+        }
+        Ok(a)
+    }
+
     fn progress(&self) -> ProgressBar {
         if self.quiet || !std::io::stderr().is_terminal() {
             return ProgressBar::hidden();
@@ -156,7 +200,7 @@ impl Input {
         let bar = self.progress();
         bar.set_message(format!("loading {}", self.input.display()));
         let t = Instant::now();
-        let assembly = load(&self.input, &self.options()?)?;
+        let assembly = self.assembly()?;
         let load_s = t.elapsed().as_secs_f64();
         bar.set_message(format!(
             "blocking cones and arrangement: {} parts, {} pieces",
@@ -257,7 +301,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Validate { input, plan } => {
-            let assembly = load(&input.input, &input.options()?)?;
+            let assembly = input.assembly()?;
             let text = std::fs::read_to_string(&plan)
                 .map_err(|e| ndbg::Error::input(&plan, e.to_string()))?;
             let parsed: Plan = serde_json::from_str(&text)
@@ -326,6 +370,57 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     println!("{a} -- {b}");
                 }
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Pieces { input } => {
+            let a = input.assembly()?;
+            let t = a.tolerance(input.tolerance);
+            let parts: Vec<_> = a
+                .parts
+                .iter()
+                .map(|p| {
+                    let pieces: Vec<Vec<[f64; 3]>> = p
+                        .pieces
+                        .iter()
+                        .map(|q| q.vertices.iter().map(|v| v.to_array()).collect())
+                        .collect();
+                    serde_json::json!({"name": p.name, "pieces": pieces})
+                })
+                .collect();
+            print_json(&serde_json::json!({
+                "parts": parts,
+                "diagonal": a.diagonal(),
+                "tolerance": {"length": t.length, "angle": t.angle},
+            }));
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Blocking { input, directions } => {
+            let l = input.load()?;
+            let text = std::fs::read_to_string(&directions)
+                .map_err(|e| ndbg::Error::input(&directions, e.to_string()))?;
+            let dirs: Vec<[f64; 3]> = serde_json::from_str(&text).map_err(|e| {
+                ndbg::Error::input(&directions, format!("expected [[x,y,z], ...]: {e}"))
+            })?;
+            let out: Vec<_> = dirs
+                .iter()
+                .map(|d| {
+                    let d = ndbg::geom::Vec3::from(*d).normalize();
+                    let names = l.assembly.part_names();
+                    let arcs: Vec<[&String; 2]> = l
+                        .ndbg
+                        .dbg_at(d)
+                        .arcs
+                        .iter()
+                        .map(|&(a, b)| [&names[a as usize], &names[b as usize]])
+                        .collect();
+                    serde_json::json!({
+                        "direction": d.to_array(),
+                        "blocked_by": arcs,
+                        "boundary_distance": l.ndbg.boundary_distance(d),
+                    })
+                })
+                .collect();
+            print_json(&out);
             Ok(ExitCode::SUCCESS)
         }
         Command::Info { input } => {

@@ -185,6 +185,22 @@ impl Ndbg {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// How far `d` is from the nearest cone boundary (an upper bound on the angle to
+    /// it): below the tolerance, `d` is on a boundary and blocking is decided by it.
+    pub fn boundary_distance(&self, d: Vec3) -> f64 {
+        self.regions
+            .iter()
+            .map(|r| {
+                r.cone
+                    .normals
+                    .iter()
+                    .map(|m| m.dot(d))
+                    .fold(f64::INFINITY, f64::min)
+                    .abs()
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
     pub fn counts(&self) -> CellCounts {
         CellCounts {
             vertices: self.arrangement.vertices.len(),

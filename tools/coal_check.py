@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""Cross-check ndbg with coal, an independent collision library.
+
+For every INPUT (any form ndbg loads) and each orientation (as given, then rotated):
+  * replay: every step of `ndbg plan` is replayed; each moving convex piece is swept
+    (the hull of the piece and its translate by 3x the bounding-box diagonal along the
+    step's direction) against every staying piece with coal's signed distance;
+    penetration deeper than the tolerance fails, naming the step, parts and depth;
+  * agreement: at sampled directions (a Fibonacci sphere, the axes) at least 1e-3 rad
+    from every cone boundary, ndbg's blocking relation must equal coal's sweep test
+    for every ordered pair of parts.
+coal's signed distance can return garbage for sliding contacts (depths beyond the
+model size); such answers are re-decided by an exact separating-axis test.
+
+Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K]
+Prints one line per model and orientation, then 'N passed, M failed'.
+"""
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import coal
+import numpy as np
+import trimesh
+
+
+def ndbg(binary, args):
+    out = subprocess.run([binary, *args, "--quiet"], capture_output=True, text=True)
+    if out.returncode not in (0, 2):
+        raise RuntimeError(f"ndbg {' '.join(args)}: {out.stderr.strip()}")
+    return json.loads(out.stdout)
+
+
+def coal_hull(points):
+    v = coal.StdVec_Vec3s()
+    for p in points:
+        v.append(np.asarray(p, dtype=float))
+    return coal.Convex.convexHull(v, False, "")
+
+
+def sat_depth(a, b):
+    """Exact-enough penetration depth of two convex point sets by separating axes."""
+    axes = []
+    for pts in (a, b):
+        hull = trimesh.convex.convex_hull(pts)
+        axes.extend(hull.face_normals)
+    edges = []
+    for pts in (a, b):
+        hull = trimesh.convex.convex_hull(pts)
+        e = hull.vertices[hull.edges_unique[:, 1]] - hull.vertices[hull.edges_unique[:, 0]]
+        edges.append(e / np.linalg.norm(e, axis=1)[:, None])
+    cross = np.cross(edges[0][:, None, :], edges[1][None, :, :]).reshape(-1, 3)
+    norms = np.linalg.norm(cross, axis=1)
+    axes = np.vstack([np.asarray(axes), cross[norms > 1e-9] / norms[norms > 1e-9, None]])
+    pa, pb = a @ axes.T, b @ axes.T
+    overlap = np.minimum(pa.max(0) - pb.min(0), pb.max(0) - pa.min(0))
+    return max(0.0, float(overlap.min()))
+
+
+class Model:
+    def __init__(self, data):
+        self.names = [p["name"] for p in data["parts"]]
+        self.pieces = [[np.asarray(q, dtype=float) for q in p["pieces"]] for p in data["parts"]]
+        self.diagonal = data["diagonal"]
+        self.tol = data["tolerance"]["length"]
+        self.hulls = [[coal_hull(q) for q in part] for part in self.pieces]
+        self.request = coal.DistanceRequest()
+        self.request.enable_signed_distance = True
+        self.identity = coal.Transform3s()
+
+    def depth(self, moving, d, staying):
+        """Deepest penetration of part `moving` swept by vector d into part `staying`."""
+        worst = 0.0
+        for a in self.pieces[moving]:
+            swept = np.vstack([a, a + d])
+            lo, hi = swept.min(0), swept.max(0)
+            sweep_hull = None
+            for b, hb in zip(self.pieces[staying], self.hulls[staying]):
+                if np.any(b.min(0) > hi) or np.any(b.max(0) < lo):
+                    continue
+                if sweep_hull is None:
+                    sweep_hull = coal_hull(swept)
+                res = coal.DistanceResult()
+                dist = coal.distance(sweep_hull, self.identity, hb, self.identity, self.request, res)
+                depth = -dist
+                if depth > self.diagonal or not math.isfinite(depth):
+                    depth = sat_depth(swept, b)  # a solver failure: decide exactly
+                worst = max(worst, depth)
+        return worst
+
+
+def fibonacci(k):
+    i = np.arange(k) + 0.5
+    phi = np.arccos(1 - 2 * i / k)
+    theta = math.pi * (1 + 5**0.5) * i
+    dirs = np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], axis=1)
+    axes = np.vstack([np.eye(3), -np.eye(3)])
+    return np.vstack([dirs, axes])
+
+
+def check(binary, path, rotate, k):
+    extra = ["--rotate", ",".join(map(str, rotate))] if rotate else []
+    model = Model(ndbg(binary, ["pieces", path, *extra]))
+    plan = ndbg(binary, ["plan", path, "--json", *extra])
+    index = {n: i for i, n in enumerate(model.names)}
+    reach = 3.0 * model.diagonal
+    failures = []
+    for s, step in enumerate(plan["steps"]):
+        d = np.asarray(step["direction"], dtype=float)
+        d = d / np.linalg.norm(d) * reach
+        moving = [index[n] for n in step["moving"]]
+        staying = [index[n] for n in step["from"] if n not in step["moving"]]
+        for m in moving:
+            for st in staying:
+                depth = model.depth(m, d, st)
+                if depth > model.tol:
+                    failures.append(f"step {s}: {model.names[m]} penetrates {model.names[st]} by {depth:.3e}")
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(fibonacci(k).tolist(), f)
+    try:
+        blocking = ndbg(binary, ["blocking", path, f.name, *extra])
+    finally:
+        os.unlink(f.name)
+    compared = agreed = 0
+    n = len(model.names)
+    for entry in blocking:
+        if entry["boundary_distance"] < 1e-3:
+            continue
+        arcs = {(index[a], index[b]) for a, b in entry["blocked_by"]}
+        d = np.asarray(entry["direction"]) * reach
+        for i in range(n):
+            for j in range(n):
+                if i == j:
+                    continue
+                coal_blocked = model.depth(i, d, j) > 2 * model.tol
+                compared += 1
+                if coal_blocked == ((i, j) in arcs):
+                    agreed += 1
+                elif len(failures) < 20:
+                    failures.append(f"direction {entry['direction']}: {model.names[i]} by {model.names[j]}: "
+                                    f"ndbg {'blocked' if (i, j) in arcs else 'free'}, coal {'blocked' if coal_blocked else 'free'}")
+    return plan, compared, agreed, failures
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("binary")
+    ap.add_argument("inputs", nargs="+")
+    ap.add_argument("--rotations", type=int, default=2, help="random rotations per input besides the original")
+    ap.add_argument("--directions", type=int, default=48)
+    args = ap.parse_args()
+    rng = np.random.default_rng(7)
+    passed = failed = 0
+    for path in args.inputs:
+        orientations = [None] + [tuple(np.round(rng.uniform(-180, 180, 3), 3)) for _ in range(args.rotations)]
+        for rot in orientations:
+            label = f"{path}" + (f" rotated {rot}" if rot else "")
+            try:
+                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions)
+            except Exception as e:  # a crash of ndbg or coal is a failure of this model
+                plan, compared, agreed, failures = None, 0, 0, [f"error: {e}"]
+            if failures:
+                failed += 1
+                print(f"FAIL {label}")
+                for f in failures:
+                    print(f"     {f}")
+            else:
+                passed += 1
+                steps = len(plan["steps"])
+                print(f"ok   {label}: {steps} steps replay clean, {'feasible' if plan['feasible'] else 'stuck ' + str(plan['stuck'])}; "
+                      f"blocking agrees on {agreed}/{compared} pairs")
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
