@@ -75,10 +75,17 @@ enum Command {
         /// A JSON file holding a list of directions.
         directions: PathBuf,
     },
-    /// Parts, pieces, triangles and cells of an assembly, with timings.
+    /// Parts, pieces, triangles and cells of an assembly, with timings per phase and
+    /// peak memory.
     Info {
         #[command(flatten)]
         input: Input,
+    },
+    /// One table over several inputs: `ndbg info` for each, in its own process (so
+    /// that peak memory is per model).
+    Bench {
+        /// Inputs (any form `ndbg plan` takes).
+        inputs: Vec<PathBuf>,
     },
 }
 
@@ -425,6 +432,16 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
         }
         Command::Info { input } => {
             let l = input.load()?;
+            let names = l.assembly.part_names();
+            let w = weights(&l.assembly);
+            let ctx = Context {
+                ndbg: &l.ndbg,
+                names: &names,
+                weights: &w,
+            };
+            let t = Instant::now();
+            let plan = plan::plan(&ctx, Strategy::Single);
+            let plan_s = t.elapsed().as_secs_f64();
             let c = l.ndbg.counts();
             let info = serde_json::json!({
                 "name": l.assembly.name,
@@ -435,13 +452,15 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 "cells": c,
                 "distinct_dbgs": l.ndbg.dbgs.len(),
                 "contacts": l.ndbg.contacts.len(),
-                "seconds": {"load": l.load_s, "ndbg": l.ndbg_s},
+                "feasible": plan.feasible,
+                "seconds": {"load": l.load_s, "ndbg": l.ndbg_s, "plan": plan_s},
+                "peak_rss_mib": peak_rss_mib(),
             });
             if input.json {
                 print_json(&info);
             } else {
                 println!(
-                    "{}: {} parts, {} pieces, {} triangles, {} contacts; cells V={} E={} F={} ({} distinct DBGs); load {:.3} s, NDBG {:.3} s",
+                    "{}: {} parts, {} pieces, {} triangles, {} contacts; cells V={} E={} F={} ({} distinct DBGs); {}; load {:.3} s, NDBG {:.3} s, plan {:.3} s; peak {:.0} MiB",
                     l.assembly.name,
                     l.assembly.parts.len(),
                     l.assembly.piece_count(),
@@ -451,13 +470,78 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     c.edges,
                     c.faces,
                     l.ndbg.dbgs.len(),
+                    if plan.feasible { "feasible" } else { "not fully separable" },
                     l.load_s,
-                    l.ndbg_s
+                    l.ndbg_s,
+                    plan_s,
+                    peak_rss_mib()
+                );
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Bench { inputs } => {
+            let exe = std::env::current_exe().map_err(|e| ndbg::Error::Usage(e.to_string()))?;
+            println!(
+                "{:<36} {:>6} {:>6} {:>8} {:>8} {:>9} {:>9} {:>9} {:>8}",
+                "model",
+                "parts",
+                "pieces",
+                "tris",
+                "cells",
+                "load s",
+                "ndbg s",
+                "plan s",
+                "peak MiB"
+            );
+            for input in inputs {
+                let out = std::process::Command::new(&exe)
+                    .args(["info", "--json", "--quiet"])
+                    .arg(&input)
+                    .output()
+                    .map_err(|e| ndbg::Error::Usage(e.to_string()))?;
+                let Ok(v) = serde_json::from_slice::<serde_json::Value>(&out.stdout) else {
+                    println!(
+                        "{:<36} error: {}",
+                        input.display(),
+                        String::from_utf8_lossy(&out.stderr).trim()
+                    );
+                    continue;
+                };
+                let label = v["name"].as_str().unwrap_or_default();
+                let count = |k: &str| v[k].as_u64().unwrap_or(0);
+                let c = &v["cells"];
+                let cells = c["vertices"].as_u64().unwrap_or(0)
+                    + c["edges"].as_u64().unwrap_or(0)
+                    + c["faces"].as_u64().unwrap_or(0);
+                let t = &v["seconds"];
+                println!(
+                    "{:<36} {:>6} {:>6} {:>8} {:>8} {:>9.4} {:>9.4} {:>9.4} {:>8.0}",
+                    label,
+                    count("parts"),
+                    count("pieces"),
+                    count("triangles"),
+                    cells,
+                    t["load"].as_f64().unwrap_or(f64::NAN),
+                    t["ndbg"].as_f64().unwrap_or(f64::NAN),
+                    t["plan"].as_f64().unwrap_or(f64::NAN),
+                    v["peak_rss_mib"].as_f64().unwrap_or(f64::NAN)
                 );
             }
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// The process's peak resident memory (Linux; NaN elsewhere).
+fn peak_rss_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
 }
 
 fn print_plan(plan: &Plan) {

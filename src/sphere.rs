@@ -507,6 +507,8 @@ fn union_boundary(
             acc.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level))
         })
     };
+    // Interiors on this circle, shared by the members of one union.
+    let mut interiors: HashMap<u32, Arcs> = HashMap::new();
     let mut total = Arcs::default();
     for &k in members {
         let mut arc = on_circle(cones[k as usize], -angle_tol);
@@ -520,8 +522,10 @@ fn union_boundary(
             o != k && (a - margin).cmple(hi).all() && lo.cmple(b + margin).all()
         });
         for &o in mates {
-            let inside = on_circle(cones[o as usize], angle_tol);
-            arc = arc.remove_open(&inside);
+            let inside = interiors
+                .entry(o)
+                .or_insert_with(|| on_circle(cones[o as usize], angle_tol));
+            arc = arc.remove_open(inside);
         }
         total = total.union(arc);
     }
