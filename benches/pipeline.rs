@@ -27,9 +27,64 @@ fn inputs() -> Vec<(String, PathBuf)> {
     v
 }
 
+/// A folder of 64 binary STL parts, each a convex UV sphere of 16,256 triangles
+/// (1,040,384 in all), apart from each other.
+fn million_triangle_folder() -> PathBuf {
+    let dir = std::env::temp_dir().join("ndbg-bench-1m");
+    if dir.join("done").exists() {
+        return dir;
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    let (rings, segments) = (64usize, 128usize);
+    for part in 0..64 {
+        let centre = [
+            (part % 4) as f32 * 3.0,
+            ((part / 4) % 4) as f32 * 3.0,
+            (part / 16) as f32 * 3.0,
+        ];
+        // Poles and the seam exactly shared, so that the mesh welds closed.
+        let at = |r: usize, k: usize| {
+            if r == 0 || r == rings {
+                let z = if r == 0 { 1.0 } else { -1.0 };
+                return stl_io::Vector::new([centre[0], centre[1], centre[2] + z]);
+            }
+            let (sp, cp) = (std::f32::consts::PI * r as f32 / rings as f32).sin_cos();
+            let (s, c) =
+                (std::f32::consts::TAU * (k % segments) as f32 / segments as f32).sin_cos();
+            stl_io::Vector::new([centre[0] + sp * c, centre[1] + sp * s, centre[2] + cp])
+        };
+        let mut tris = Vec::new();
+        for r in 0..rings {
+            for k in 0..segments {
+                let (a, b, c, d) = (at(r, k), at(r, k + 1), at(r + 1, k), at(r + 1, k + 1));
+                if r > 0 {
+                    tris.push(stl_io::Triangle {
+                        normal: stl_io::Vector::new([0.0; 3]),
+                        vertices: [a, c, b],
+                    });
+                }
+                if r + 1 < rings {
+                    tris.push(stl_io::Triangle {
+                        normal: stl_io::Vector::new([0.0; 3]),
+                        vertices: [b, c, d],
+                    });
+                }
+            }
+        }
+        let mut f = std::fs::File::create(dir.join(format!("part{part:02}.stl"))).unwrap();
+        stl_io::write_stl(&mut f, tris.iter()).unwrap();
+    }
+    std::fs::write(dir.join("done"), "").unwrap();
+    dir
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("pipeline");
     g.sample_size(10);
+    let big = million_triangle_folder();
+    g.bench_function("load/1M-triangles-64-parts", |b| {
+        b.iter(|| load(&big, &LoadOptions::default()).unwrap())
+    });
     for (name, path) in inputs() {
         let opts = LoadOptions::default();
         g.bench_function(format!("load/{name}"), |b| {

@@ -295,11 +295,17 @@ fn write_stack(root: &Path) {
     write(&root.join("urdf").join("stack.urdf"), &urdf);
 }
 
-fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+/// Writes every bundled model under `root` (its `meshes/` and `urdf/`).
+pub fn write_all(root: &Path) {
     for m in [flashlight(), peg_in_hole(), t_peg(), rings()] {
         write_model(root, &m);
     }
     write_stack(root);
+}
+
+#[allow(dead_code)] // a test includes this file for `write_all`
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    write_all(root);
     println!("wrote meshes/ and urdf/ under {}", root.display());
 }

@@ -1,11 +1,11 @@
 //! Replaying a plan: every moving piece is swept along its step's direction (the hull of
-//! the piece and its far translate, by parry's quickhull) and its exact penetration depth
+//! the piece and its far translate) and its exact penetration depth
 //! into every staying piece of the same subassembly is found by the separating-axis
 //! theorem. Independent of the cones the plan was made from. (parry's EPA depth was
 //! tried first and reports 0 for long sweeps that do intersect.)
 
 use crate::error::{Error, Result};
-use crate::geom::{convex::convex_hull, Assembly, ConvexPiece, Tolerance, Vec3};
+use crate::geom::{Assembly, ConvexPiece, Tolerance, Vec3};
 use crate::plan::Step;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -97,57 +97,17 @@ fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
     if (bl - sh).max(sl - bh).max_element() > 0.0 {
         return 0.0;
     }
-    match (Axes::of(&swept), Axes::of(&b.vertices)) {
-        (Some(sa), Some(sb)) => penetration_depth(&sa, &sb),
+    match ConvexPiece::hull(&swept) {
+        Some(sa) => penetration_depth(&sa, b),
         // Solid pieces always have hulls; fail loudly rather than pass silently.
-        _ => f64::INFINITY,
-    }
-}
-
-/// A convex hull's vertices, facet normals and edge directions: the separating-axis
-/// candidates of a polytope.
-struct Axes {
-    vertices: Vec<Vec3>,
-    normals: Vec<Vec3>,
-    edges: Vec<Vec3>,
-}
-
-impl Axes {
-    fn of(points: &[Vec3]) -> Option<Axes> {
-        let (vertices, triangles) = convex_hull(points)?;
-        let mut normals = Vec::new();
-        let mut edges = Vec::new();
-        for t in &triangles {
-            let [p, q, r] = t.map(|i| vertices[i as usize]);
-            push_direction(&mut normals, (q - p).cross(r - p));
-            for (u, v) in [(p, q), (q, r), (r, p)] {
-                push_direction(&mut edges, v - u);
-            }
-        }
-        Some(Axes {
-            vertices,
-            normals,
-            edges,
-        })
-    }
-}
-
-/// Adds the unit direction of `v` unless it (or its opposite) is there already.
-fn push_direction(list: &mut Vec<Vec3>, v: Vec3) {
-    let len = v.length();
-    if len < 1e-300 {
-        return;
-    }
-    let u = v / len;
-    if !list.iter().any(|w| w.dot(u).abs() > 1.0 - 1e-12) {
-        list.push(u);
+        None => f64::INFINITY,
     }
 }
 
 /// The exact penetration depth of two convex polytopes by the separating-axis theorem:
 /// the smallest overlap of their projections over facet normals and edge-edge cross
 /// products (0 when some axis separates them).
-fn penetration_depth(a: &Axes, b: &Axes) -> f64 {
+fn penetration_depth(a: &ConvexPiece, b: &ConvexPiece) -> f64 {
     let span = |pts: &[Vec3], n: Vec3| {
         pts.iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {

@@ -17,22 +17,20 @@ impl ConvexPiece {
     /// The convex hull of `points`, or `None` when they span no volume.
     pub fn hull(points: &[Vec3]) -> Option<ConvexPiece> {
         let (vertices, triangles) = convex_hull(points)?;
-        let mut normals = Vec::new();
-        let mut edges = Vec::new();
+        let mut normals = DirectionSet::new(false);
+        let mut edges = DirectionSet::new(true);
         let mut facet_of_edge = std::collections::HashMap::new();
         for t in &triangles {
             let [p, q, r] = t.map(|i| vertices[i as usize]);
             let n = (q - p).cross(r - p).normalize_or_zero();
-            push_direction(&mut normals, n, false);
+            normals.insert(n);
             for k in 0..3 {
                 let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
                 if let Some(m) = facet_of_edge.insert((a, b), n) {
                     // A real edge between two facets, not a diagonal of a flat face.
                     if m.dot(n) < 1.0 - 1e-9 {
-                        push_direction(
-                            &mut edges,
+                        edges.insert(
                             (vertices[b as usize] - vertices[a as usize]).normalize_or_zero(),
-                            true,
                         );
                     }
                 }
@@ -41,8 +39,8 @@ impl ConvexPiece {
         let piece = ConvexPiece {
             vertices,
             triangles,
-            normals,
-            edges,
+            normals: normals.items,
+            edges: edges.items,
         };
         (piece.volume() > 0.0).then_some(piece)
     }
@@ -96,16 +94,70 @@ pub fn convexity_defect(mesh: &TriMesh, hull: &ConvexPiece) -> f64 {
     (hull.volume() - mesh.volume()).abs() / area.max(f64::MIN_POSITIVE)
 }
 
-/// Adds unit vector `u` unless it is there already (or its opposite, if `up_to_sign`).
-pub fn push_direction(list: &mut Vec<Vec3>, u: Vec3, up_to_sign: bool) {
-    if u == Vec3::ZERO {
-        return;
+/// A set of unit vectors, equal within 1e-12 (and, if `up_to_sign`, up to sign),
+/// hashed on a grid so that large hulls dedupe in linear time.
+pub struct DirectionSet {
+    up_to_sign: bool,
+    grid: std::collections::HashMap<[i64; 3], Vec<u32>>,
+    pub items: Vec<Vec3>,
+}
+
+impl DirectionSet {
+    pub fn new(up_to_sign: bool) -> DirectionSet {
+        DirectionSet {
+            up_to_sign,
+            grid: Default::default(),
+            items: Vec::new(),
+        }
     }
-    let same = |w: &Vec3| {
-        let c = w.dot(u);
-        c > 1.0 - 1e-12 || (up_to_sign && c < -1.0 + 1e-12)
-    };
-    if !list.iter().any(same) {
-        list.push(u);
+
+    /// Adds `u` unless an equal direction is there; zero vectors are ignored.
+    pub fn insert(&mut self, u: Vec3) {
+        if u == Vec3::ZERO {
+            return;
+        }
+        let signs: &[f64] = if self.up_to_sign {
+            &[1.0, -1.0]
+        } else {
+            &[1.0]
+        };
+        for &sign in signs {
+            let v = u * sign;
+            if self.cells_near(v).any(|g| {
+                self.grid.get(&g).is_some_and(|list| {
+                    list.iter()
+                        .any(|&j| (self.items[j as usize] - v).length() < Self::SAME)
+                })
+            }) {
+                return;
+            }
+        }
+        let k = (u / Self::CELL).floor().as_i64vec3().to_array();
+        self.grid
+            .entry(k)
+            .or_default()
+            .push(self.items.len() as u32);
+        self.items.push(u);
+    }
+
+    const CELL: f64 = 1e-9;
+    const SAME: f64 = 1e-12;
+
+    /// The grid cells within `SAME` of `v`: its own, and a neighbour along each axis
+    /// where `v` is that close to the cell's side.
+    fn cells_near(&self, v: Vec3) -> impl Iterator<Item = [i64; 3]> {
+        let near = Self::SAME / Self::CELL;
+        // Per axis: the cell, and the neighbour on the close side if there is one.
+        let axis = |x: f64| {
+            let (base, frac) = (x.floor() as i64, x - x.floor());
+            match (frac < near, frac > 1.0 - near) {
+                (true, _) => ([base, base - 1], 2),
+                (_, true) => ([base, base + 1], 2),
+                _ => ([base, base], 1),
+            }
+        };
+        let [(x, nx), (y, ny), (z, nz)] = (v / Self::CELL).to_array().map(axis);
+        (0..nx)
+            .flat_map(move |i| (0..ny).flat_map(move |j| (0..nz).map(move |k| [x[i], y[j], z[k]])))
     }
 }

@@ -16,6 +16,7 @@ use crate::geom::decompose::exact_convex_decomposition;
 use crate::geom::{
     convex::convexity_defect, Assembly, ConvexPiece, Part, TriMesh, DEFAULT_RELATIVE_TOLERANCE,
 };
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Choices a user makes about how input is read.
@@ -172,7 +173,7 @@ pub fn build_assembly(
     );
     let length_tol = options.relative_tolerance * (hi - lo).length();
     let parts = raw
-        .into_iter()
+        .into_par_iter()
         .map(|p| build_part(p, length_tol))
         .collect::<Result<Vec<_>>>()?;
     Ok(Assembly { name, parts, notes })
