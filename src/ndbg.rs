@@ -72,6 +72,15 @@ pub struct Dbg {
     pub arcs: Vec<(u32, u32)>,
 }
 
+impl Dbg {
+    /// The arcs out of part `p` (the parts blocking it), a contiguous run.
+    pub fn blockers_of(&self, p: u32) -> &[(u32, u32)] {
+        let lo = self.arcs.partition_point(|a| a.0 < p);
+        let hi = self.arcs.partition_point(|a| a.0 <= p);
+        &self.arcs[lo..hi]
+    }
+}
+
 pub struct Ndbg {
     pub part_count: usize,
     pub tolerance: Tolerance,

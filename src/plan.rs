@@ -90,6 +90,20 @@ impl Context<'_> {
         out
     }
 
+    /// The parts of `set` that can leave it alone along some cell's direction.
+    fn free_parts(&self, set: &[u32]) -> BTreeSet<u32> {
+        let members = self.mask(set);
+        set.iter()
+            .copied()
+            .filter(|&p| {
+                self.ndbg
+                    .dbgs
+                    .iter()
+                    .any(|g| !g.blockers_of(p).iter().any(|&(_, b)| members[b as usize]))
+            })
+            .collect()
+    }
+
     /// The side of a split that moves: the one without the heaviest part.
     pub fn mover(&self, set: &[u32], side: &[u32]) -> Vec<u32> {
         // Weights equal within 1e-9 (relative) tie, and the lowest index wins, so that
@@ -242,8 +256,17 @@ pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
         if set.len() < 2 {
             continue;
         }
-        let choice = ctx
-            .splits(&set)
+        // One part at a time needs only the parts free alone, not every closure.
+        let singles = match strategy {
+            Strategy::Single => ctx.free_parts(&set),
+            _ => BTreeSet::new(),
+        };
+        let sides = if singles.is_empty() {
+            ctx.splits(&set)
+        } else {
+            singles.into_iter().map(|p| vec![p]).collect()
+        };
+        let choice = sides
             .into_iter()
             .map(|c| ctx.mover(&set, &c))
             .collect::<BTreeSet<_>>()
