@@ -34,6 +34,24 @@ pub struct AndOrGraph {
     /// Nodes and edges of the directed graph of assembly states.
     pub states: usize,
     pub state_edges: usize,
+    pub measures: Measures,
+}
+
+/// Wilson & Latombe's complexity measures and best trees, by exact dynamic programming
+/// over the AND/OR graph (every task is two-handed: one subassembly moves, one stays).
+#[derive(Clone, Debug, Serialize)]
+pub struct Measures {
+    /// Some two-handed monotone plan exists (the graph has an assembly tree).
+    pub feasible: bool,
+    /// Some sequence adds one part at a time.
+    pub linearizable: bool,
+    /// The least depth of an assembly tree (steps that cannot run in parallel).
+    pub min_depth: Option<u32>,
+    /// The least total of moving-side sizes over a tree's tasks (the smaller side of
+    /// each split moves).
+    pub min_moving_parts: Option<u32>,
+    /// A tree of least depth, as hyperarc indices from the root down.
+    pub shallowest_tree: Vec<usize>,
 }
 
 /// Builds the AND/OR graph; fails when it would exceed `max_nodes` nodes.
@@ -113,6 +131,7 @@ pub fn and_or_graph(
         }
     }
     let (states, state_edges) = state_graph(&nodes, &arcs);
+    let measures = measures(&nodes, &arcs, &order);
     Ok(AndOrGraph {
         nodes: nodes
             .iter()
@@ -130,7 +149,57 @@ pub fn and_or_graph(
         sequences: sequences[0],
         states,
         state_edges,
+        measures,
     })
+}
+
+/// Best trees bottom-up: `order` lists nodes by size, so children come first.
+fn measures(
+    nodes: &[Vec<u32>],
+    arcs: &[(usize, [usize; 2], [f64; 3])],
+    order: &[usize],
+) -> Measures {
+    let n = nodes.len();
+    let mut depth: Vec<Option<(u32, usize)>> = vec![None; n];
+    let mut moving: Vec<Option<u32>> = vec![None; n];
+    let mut linear = vec![false; n];
+    for &i in order {
+        if nodes[i].len() == 1 {
+            depth[i] = Some((0, usize::MAX));
+            moving[i] = Some(0);
+            linear[i] = true;
+            continue;
+        }
+        for (k, (_, [a, b], _)) in arcs.iter().enumerate().filter(|x| x.1 .0 == i) {
+            if let (Some((da, _)), Some((db, _))) = (depth[*a], depth[*b]) {
+                let d = 1 + da.max(db);
+                if depth[i].is_none_or(|(best, _)| d < best) {
+                    depth[i] = Some((d, k));
+                }
+            }
+            if let (Some(ma), Some(mb)) = (moving[*a], moving[*b]) {
+                let m = ma + mb + nodes[*a].len().min(nodes[*b].len()) as u32;
+                moving[i] = Some(moving[i].map_or(m, |x| x.min(m)));
+            }
+            let single = nodes[*a].len() == 1 || nodes[*b].len() == 1;
+            linear[i] |= single && linear[*a] && linear[*b];
+        }
+    }
+    let mut shallowest_tree = Vec::new();
+    let mut todo = vec![0usize];
+    while let Some(i) = todo.pop() {
+        if let Some((_, k)) = depth[i].filter(|&(_, k)| k != usize::MAX) {
+            shallowest_tree.push(k);
+            todo.extend(arcs[k].1);
+        }
+    }
+    Measures {
+        feasible: depth[0].is_some(),
+        linearizable: linear[0],
+        min_depth: depth[0].map(|d| d.0),
+        min_moving_parts: moving[0],
+        shallowest_tree,
+    }
 }
 
 /// Every unordered split of `set` some cell allows, as (side holding `set[0]`, a

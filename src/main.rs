@@ -358,6 +358,15 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     g.states,
                     g.state_edges
                 );
+                let m = &g.measures;
+                let show = |x: Option<u32>| x.map_or("-".to_string(), |v| v.to_string());
+                println!(
+                    "measures: feasible {}, linearizable {}, minimum depth {}, minimum moving parts {}",
+                    m.feasible,
+                    m.linearizable,
+                    show(m.min_depth),
+                    show(m.min_moving_parts)
+                );
             }
             Ok(ExitCode::SUCCESS)
         }

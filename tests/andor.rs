@@ -33,6 +33,12 @@ fn flashlight_has_the_papers_ten_sequences() {
     let a = load_path(&repo("urdf/flashlight.urdf"));
     let g = graph(&a);
     assert_eq!(g.sequences, 10);
+    // Linear (cap, stick, handle one by one), and two levels deep at best
+    // ({cap, stick} | {receptacle, handle}, then each pair).
+    assert!(g.measures.feasible && g.measures.linearizable);
+    assert_eq!(g.measures.min_depth, Some(2));
+    assert_eq!(g.measures.min_moving_parts, Some(3));
+    assert_eq!(g.measures.shallowest_tree.len(), 3);
     for seed in 0..3 {
         assert_eq!(graph(&rotated(&a, rotation(seed + 40))).sequences, 10);
     }
@@ -64,5 +70,19 @@ fn linear_stacks_match_the_closed_forms() {
         assert_eq!(g.nodes.len(), n * (n + 1) / 2, "n = {n}");
         assert_eq!(g.trees, catalan, "n = {n}");
         assert_eq!(g.sequences, factorial, "n = {n}");
+        assert!(g.measures.linearizable);
+        assert_eq!(
+            g.measures.min_depth,
+            Some((n as f64).log2().ceil() as u32),
+            "n = {n}"
+        );
     }
+}
+
+#[test]
+fn interlocked_rings_have_no_tree() {
+    let g = graph(&load_path(&repo("urdf/rings.urdf")));
+    assert_eq!((g.trees, g.sequences), (0, 0));
+    assert!(!g.measures.feasible && !g.measures.linearizable);
+    assert_eq!(g.measures.min_depth, None);
 }
