@@ -8,6 +8,7 @@
 //! contact), as in the paper, unless disconnected halves are allowed.
 
 use crate::error::{Error, Result};
+use crate::geom::Vec3;
 use crate::plan::Context;
 use petgraph::algo::condensation;
 use petgraph::graph::DiGraph;
@@ -203,43 +204,48 @@ fn measures(
 }
 
 /// Every unordered split of `set` some cell allows, as (side holding `set[0]`, a
-/// direction along which that side leaves).
+/// direction, on a cell, along which that side leaves).
 fn decompositions(ctx: &Context, set: &[u32]) -> Vec<(Vec<u32>, [f64; 3])> {
     let mut members = vec![false; ctx.ndbg.part_count];
     for &p in set {
         members[p as usize] = true;
     }
-    let mut splits: BTreeSet<Vec<u32>> = BTreeSet::new();
-    for dbg in &ctx.ndbg.dbgs {
-        let mut g: DiGraph<u32, ()> = DiGraph::new();
-        let node: HashMap<u32, _> = set.iter().map(|&p| (p, g.add_node(p))).collect();
+    // A point of some cell of each DBG: a witness for whatever leaves in that DBG
+    // (free sets are closed, so an edge point of a face serves the face).
+    let mut witness: Vec<Option<Vec3>> = vec![None; ctx.ndbg.dbgs.len()];
+    for c in &ctx.ndbg.cells {
+        witness[c.dbg as usize].get_or_insert(c.point);
+    }
+    let mut splits: std::collections::BTreeMap<Vec<u32>, [f64; 3]> = Default::default();
+    for (g, dbg) in ctx.ndbg.dbgs.iter().enumerate() {
+        let Some(d) = witness[g] else { continue };
+        let mut graph: DiGraph<u32, ()> = DiGraph::new();
+        let node: HashMap<u32, _> = set.iter().map(|&p| (p, graph.add_node(p))).collect();
         for &(a, b) in &dbg.arcs {
             if members[a as usize] && members[b as usize] {
-                g.add_edge(node[&a], node[&b], ());
+                graph.add_edge(node[&a], node[&b], ());
             }
         }
-        let dag = condensation(g, true);
+        let dag = condensation(graph, true);
         for ideal in ideals(&dag) {
             let mut side: Vec<u32> = ideal.iter().flat_map(|&c| dag[c].iter().copied()).collect();
             side.sort_unstable();
-            if side.len() < set.len() {
-                if !side.contains(&set[0]) {
-                    side = set.iter().copied().filter(|p| !side.contains(p)).collect();
-                }
-                splits.insert(side);
+            if side.len() == set.len() {
+                continue;
             }
+            // Store each split by its side holding set[0], with that side's direction.
+            let (side, dir) = if side.contains(&set[0]) {
+                (side, d)
+            } else {
+                (
+                    set.iter().copied().filter(|p| !side.contains(p)).collect(),
+                    -d,
+                )
+            };
+            splits.entry(side).or_insert(dir.to_array());
         }
     }
-    splits
-        .into_iter()
-        .filter_map(|s| {
-            let moving = ctx.mover(set, &s);
-            let (d, _) = ctx.free_direction(set, &moving)?;
-            // The direction is the moving side's; the split is stored side-first.
-            let d = if moving == s { d } else { -d };
-            Some((s, d.to_array()))
-        })
-        .collect()
+    splits.into_iter().collect()
 }
 
 /// The non-empty successor-closed sets of SCCs of a condensation DAG: unions of the

@@ -86,3 +86,45 @@ fn interlocked_rings_have_no_tree() {
     assert!(!g.measures.feasible && !g.measures.linearizable);
     assert_eq!(g.measures.min_depth, None);
 }
+
+#[test]
+fn every_hyperarc_direction_lets_its_side_leave() {
+    for model in ["flashlight", "stack"] {
+        let a = rotated(
+            &load_path(&repo(&format!("urdf/{model}.urdf"))),
+            rotation(9),
+        );
+        let n = Ndbg::build(&a, a.tolerance(1e-6)).unwrap();
+        let names = a.part_names();
+        let w: Vec<f64> = a
+            .parts
+            .iter()
+            .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
+            .collect();
+        let g = and_or_graph(
+            &Context {
+                ndbg: &n,
+                names: &names,
+                weights: &w,
+            },
+            false,
+            100_000,
+        )
+        .unwrap();
+        let index = |s: &String| names.iter().position(|x| x == s).unwrap() as u32;
+        for h in &g.hyperarcs {
+            let side: Vec<u32> = g.nodes[h.parts[0]].iter().map(index).collect();
+            let rest: Vec<u32> = g.nodes[h.parts[1]].iter().map(index).collect();
+            let dbg = n.dbg_at(ndbg::geom::Vec3::from(h.direction));
+            assert!(
+                !dbg.arcs
+                    .iter()
+                    .any(|(x, y)| side.contains(x) && rest.contains(y)),
+                "{model}: {:?} cannot leave {:?} along {:?}",
+                g.nodes[h.parts[0]],
+                g.nodes[h.parts[1]],
+                h.direction
+            );
+        }
+    }
+}
