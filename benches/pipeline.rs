@@ -97,11 +97,7 @@ fn bench(c: &mut Criterion) {
         });
         let n = Ndbg::build(&a, tol).unwrap();
         let names = a.part_names();
-        let w: Vec<f64> = a
-            .parts
-            .iter()
-            .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
-            .collect();
+        let w = a.part_volumes();
         let ctx = Context {
             ndbg: &n,
             names: &names,

@@ -137,8 +137,20 @@ fn main() -> ExitCode {
 struct Loaded {
     assembly: Assembly,
     ndbg: Ndbg,
+    names: Vec<String>,
+    weights: Vec<f64>,
     load_s: f64,
     ndbg_s: f64,
+}
+
+impl Loaded {
+    fn context(&self) -> Context<'_> {
+        Context {
+            ndbg: &self.ndbg,
+            names: &self.names,
+            weights: &self.weights,
+        }
+    }
 }
 
 impl Input {
@@ -224,19 +236,14 @@ impl Input {
             }
         }
         Ok(Loaded {
+            names: assembly.part_names(),
+            weights: assembly.part_volumes(),
             assembly,
             ndbg,
             load_s,
             ndbg_s,
         })
     }
-}
-
-fn weights(a: &Assembly) -> Vec<f64> {
-    a.parts
-        .iter()
-        .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
-        .collect()
 }
 
 fn print_json(value: &impl serde::Serialize) {
@@ -254,13 +261,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
     match cli.command {
         Command::Plan { input, strategy } => {
             let l = input.load()?;
-            let names = l.assembly.part_names();
-            let w = weights(&l.assembly);
-            let ctx = Context {
-                ndbg: &l.ndbg,
-                names: &names,
-                weights: &w,
-            };
+            let ctx = l.context();
             let plan = plan::plan(&ctx, strategy);
             if input.json {
                 print_json(&plan);
@@ -271,17 +272,11 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
         }
         Command::Partitions { input } => {
             let l = input.load()?;
-            let names = l.assembly.part_names();
-            let w = weights(&l.assembly);
-            let ctx = Context {
-                ndbg: &l.ndbg,
-                names: &names,
-                weights: &w,
-            };
+            let ctx = l.context();
             let partitions = plan::partitions(&ctx);
             if input.json {
                 print_json(&serde_json::json!({
-                    "parts": names,
+                    "parts": l.names,
                     "partitions": partitions,
                     "cells": l.ndbg.counts(),
                 }));
@@ -289,7 +284,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 let c = l.ndbg.counts();
                 println!(
                     "{} parts; {} cells ({} vertices, {} edges, {} faces); {} partitions",
-                    names.len(),
+                    l.names.len(),
                     c.vertices + c.edges + c.faces,
                     c.vertices,
                     c.edges,
@@ -338,13 +333,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             max_nodes,
         } => {
             let l = input.load()?;
-            let names = l.assembly.part_names();
-            let w = weights(&l.assembly);
-            let ctx = Context {
-                ndbg: &l.ndbg,
-                names: &names,
-                weights: &w,
-            };
+            let ctx = l.context();
             let g = ndbg::andor::and_or_graph(&ctx, allow_disconnected, max_nodes)?;
             if input.json {
                 print_json(&g);
@@ -441,13 +430,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
         }
         Command::Info { input } => {
             let l = input.load()?;
-            let names = l.assembly.part_names();
-            let w = weights(&l.assembly);
-            let ctx = Context {
-                ndbg: &l.ndbg,
-                names: &names,
-                weights: &w,
-            };
+            let ctx = l.context();
             let t = Instant::now();
             let plan = plan::plan(&ctx, Strategy::Single);
             let plan_s = t.elapsed().as_secs_f64();

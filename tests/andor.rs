@@ -8,24 +8,21 @@ use ndbg::geom::Assembly;
 use ndbg::ndbg::Ndbg;
 use ndbg::plan::Context;
 
-fn graph(a: &Assembly) -> ndbg::andor::AndOrGraph {
+/// The AND/OR graph of `a`, with the NDBG it came from.
+fn graph_and_ndbg(a: &Assembly) -> (ndbg::andor::AndOrGraph, Ndbg) {
     let n = Ndbg::build(a, a.tolerance(1e-6)).unwrap();
-    let names = a.part_names();
-    let w: Vec<f64> = a
-        .parts
-        .iter()
-        .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
-        .collect();
-    and_or_graph(
-        &Context {
-            ndbg: &n,
-            names: &names,
-            weights: &w,
-        },
-        false,
-        100_000,
-    )
-    .unwrap()
+    let (names, weights) = (a.part_names(), a.part_volumes());
+    let ctx = Context {
+        ndbg: &n,
+        names: &names,
+        weights: &weights,
+    };
+    let g = and_or_graph(&ctx, false, 100_000).unwrap();
+    (g, n)
+}
+
+fn graph(a: &Assembly) -> ndbg::andor::AndOrGraph {
+    graph_and_ndbg(a).0
 }
 
 #[test]
@@ -94,23 +91,8 @@ fn every_hyperarc_direction_lets_its_side_leave() {
             &load_path(&repo(&format!("urdf/{model}.urdf"))),
             rotation(9),
         );
-        let n = Ndbg::build(&a, a.tolerance(1e-6)).unwrap();
+        let (g, n) = graph_and_ndbg(&a);
         let names = a.part_names();
-        let w: Vec<f64> = a
-            .parts
-            .iter()
-            .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
-            .collect();
-        let g = and_or_graph(
-            &Context {
-                ndbg: &n,
-                names: &names,
-                weights: &w,
-            },
-            false,
-            100_000,
-        )
-        .unwrap();
         let index = |s: &String| names.iter().position(|x| x == s).unwrap() as u32;
         for h in &g.hyperarcs {
             let side: Vec<u32> = g.nodes[h.parts[0]].iter().map(index).collect();

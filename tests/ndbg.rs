@@ -14,11 +14,7 @@ fn build(a: &Assembly) -> Ndbg {
 
 fn parts_of(a: &Assembly, n: &Ndbg) -> Vec<Partition> {
     let names = a.part_names();
-    let weights: Vec<f64> = a
-        .parts
-        .iter()
-        .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
-        .collect();
+    let weights = a.part_volumes();
     partitions(&Context {
         ndbg: n,
         names: &names,

@@ -87,6 +87,15 @@ impl Assembly {
         self.parts.iter().map(|p| p.mesh.triangles.len()).sum()
     }
 
+    /// Each part's volume, the sum of its pieces' (the planner's weights: the heaviest
+    /// part stays put).
+    pub fn part_volumes(&self) -> Vec<f64> {
+        self.parts
+            .iter()
+            .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
+            .collect()
+    }
+
     pub fn part_names(&self) -> Vec<String> {
         self.parts.iter().map(|p| p.name.clone()).collect()
     }
