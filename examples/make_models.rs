@@ -295,12 +295,74 @@ fn write_stack(root: &Path) {
     write(&root.join("urdf").join("stack.urdf"), &urdf);
 }
 
+/// A 2D assembly file: parts as lists of convex polygons (rectangles here).
+fn write_planar(root: &Path, name: &str, about: &str, parts: &[(&str, Vec<[f64; 4]>)]) {
+    let mut s = format!("{{\n  \"dimension\": 2,\n  \"name\": \"{name}\",\n  \"about\": \"{about}\",\n  \"parts\": [\n");
+    for (k, (part, rects)) in parts.iter().enumerate() {
+        let polys: Vec<String> = rects
+            .iter()
+            .map(|r| {
+                format!(
+                    "[[{:?}, {:?}], [{:?}, {:?}], [{:?}, {:?}], [{:?}, {:?}]]",
+                    r[0], r[1], r[2], r[1], r[2], r[3], r[0], r[3]
+                )
+            })
+            .collect();
+        let comma = if k + 1 < parts.len() { "," } else { "" };
+        writeln!(
+            s,
+            "    {{\"name\": \"{part}\", \"polygons\": [{}]}}{comma}",
+            polys.join(", ")
+        )
+        .unwrap();
+    }
+    s.push_str("  ]\n}\n");
+    write(&root.join("meshes").join(format!("{name}.json")), &s);
+}
+
 /// Writes every bundled model under `root` (its `meshes/` and `urdf/`).
 pub fn write_all(root: &Path) {
     for m in [flashlight(), peg_in_hole(), t_peg(), rings()] {
         write_model(root, &m);
     }
     write_stack(root);
+    // A U-shaped frame, a peg in its slot (an exact fit: out along +y only), and a cap
+    // lying across the frame's arms (it slides off along a half-circle of directions).
+    write_planar(
+        root,
+        "puzzle2d",
+        "2D: frame, peg in an exact-fit slot, cap across the arms",
+        &[
+            (
+                "frame",
+                vec![
+                    [0.0, 0.0, 6.0, 1.0],
+                    [0.0, 1.0, 2.0, 4.0],
+                    [4.0, 1.0, 6.0, 4.0],
+                ],
+            ),
+            ("peg", vec![[2.0, 1.0, 4.0, 4.0]]),
+            ("cap", vec![[0.0, 4.0, 6.0, 5.0]]),
+        ],
+    );
+    // A block shut in a closed frame: no translation frees either.
+    write_planar(
+        root,
+        "enclosed2d",
+        "2D: a block inside a closed frame, no plan exists",
+        &[
+            (
+                "frame",
+                vec![
+                    [0.0, 0.0, 5.0, 1.0],
+                    [0.0, 4.0, 5.0, 5.0],
+                    [0.0, 1.0, 1.0, 4.0],
+                    [4.0, 1.0, 5.0, 4.0],
+                ],
+            ),
+            ("block", vec![[2.0, 2.0, 3.0, 3.0]]),
+        ],
+    );
 }
 
 #[allow(dead_code)] // a test includes this file for `write_all`

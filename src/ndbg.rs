@@ -100,7 +100,11 @@ impl Ndbg {
         let n = assembly.parts.len() as u32;
         let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
         let index = ConeIndex::build(&cones, tolerance.angle);
-        let arrangement = Arrangement::build(&cones, &unions, tolerance.angle);
+        let arrangement = if assembly.planar {
+            Arrangement::on_circle(&cones, &unions, tolerance.angle, Vec3::Z)
+        } else {
+            Arrangement::build(&cones, &unions, tolerance.angle)
+        };
         let mut cells: Vec<(CellKind, Vec3, Vec3, f64)> = Vec::new();
         for v in &arrangement.vertices {
             cells.push((CellKind::Vertex, v.direction, Vec3::ZERO, 0.0));
@@ -108,14 +112,17 @@ impl Ndbg {
         for e in &arrangement.edges {
             cells.push((CellKind::Edge, e.midpoint, Vec3::ZERO, e.length));
         }
-        for e in &arrangement.edges {
-            let n = arrangement.circles[e.circle as usize];
-            for side in [n, -n] {
-                cells.push((CellKind::Face, e.midpoint, side, e.length));
+        // Directions in the plane only: vertices and arcs are all the cells.
+        if !arrangement.one_dimensional {
+            for e in &arrangement.edges {
+                let n = arrangement.circles[e.circle as usize];
+                for side in [n, -n] {
+                    cells.push((CellKind::Face, e.midpoint, side, e.length));
+                }
             }
-        }
-        if arrangement.edges.is_empty() {
-            cells.push((CellKind::Face, Vec3::Z, Vec3::ZERO, 0.0));
+            if arrangement.edges.is_empty() {
+                cells.push((CellKind::Face, Vec3::Z, Vec3::ZERO, 0.0));
+            }
         }
         let angle = tolerance.angle;
         let graphs: Vec<Dbg> = cells

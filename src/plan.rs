@@ -169,11 +169,14 @@ impl Context<'_> {
             .map(|(d, c)| (self.ndbg.clearance(d, &mov, &stay), d, c))
             .filter(|(m, _, _)| *m >= -tol)
             .collect();
-        let best = scored.iter().map(|s| s.0).fold(f64::NEG_INFINITY, f64::max);
-        // Margins equal within the tolerance are ties, decided by the order above.
+        // The widest margin within the first kind (faces, then edges, then vertices)
+        // where the set is free at all: a face, however thin, is a region of freedom,
+        // a vertex only an exact fit.
+        let kind = scored.iter().map(|s| rank(s.2.kind)).min()?;
         scored
             .into_iter()
-            .find(|s| s.0 >= best - tol)
+            .filter(|s| rank(s.2.kind) == kind)
+            .max_by(|a, b| a.0.total_cmp(&b.0))
             .map(|(_, d, c)| (d, c.kind))
     }
 }
@@ -272,7 +275,7 @@ pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
             .collect::<BTreeSet<_>>()
             .into_iter()
             .min_by_key(|m| match strategy {
-                Strategy::Single | Strategy::MinMoving => m.len().min(set.len() - m.len()),
+                Strategy::Single | Strategy::MinMoving => m.len(),
                 Strategy::Balanced => set.len() - m.len().min(set.len() - m.len()),
             })
             .and_then(|m| Some((ctx.free_direction(&set, &m)?, m)));

@@ -40,12 +40,16 @@ pub struct Arrangement {
     pub edges: Vec<Edge>,
     /// Connected components of the graph of vertices and edges.
     pub components: usize,
+    /// Restricted to one great circle (S¹): cells are vertices and arcs only.
+    pub one_dimensional: bool,
 }
 
 impl Arrangement {
     /// Faces, from Euler's formula on the sphere.
     pub fn face_count(&self) -> usize {
-        if self.vertices.is_empty() {
+        if self.one_dimensional {
+            0
+        } else if self.vertices.is_empty() {
             1
         } else {
             1 + self.components + self.edges.len() - self.vertices.len()
@@ -56,27 +60,12 @@ impl Arrangement {
     /// union cone `k` belongs to, and only the boundary of each union counts (an arc of
     /// one cone inside another of its union separates nothing).
     pub fn build(cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement {
-        let (circles, members, bounds) = distinct_circles(cones, angle_tol);
-        let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
-        let mut by_union: HashMap<u32, Vec<u32>> = HashMap::new();
-        for (k, &g) in union.iter().enumerate() {
-            by_union.entry(g).or_default().push(k as u32);
-        }
-        let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
-        let arcs: Vec<Arcs> = (0..circles.len())
-            .into_par_iter()
-            .map(|c| {
-                union_boundary(
-                    cones,
-                    union,
-                    &by_union,
-                    &regions,
-                    &members[c],
-                    frames[c],
-                    angle_tol,
-                )
-            })
-            .collect();
+        let Boundaries {
+            circles,
+            bounds,
+            frames,
+            arcs,
+        } = Boundaries::of(cones, union, angle_tol);
         let angle_on = |c: usize, p: Vec3| {
             let (u, w) = frames[c];
             p.dot(w).atan2(p.dot(u))
@@ -179,6 +168,120 @@ impl Arrangement {
             vertices,
             edges,
             components,
+            one_dimensional: false,
+        }
+    }
+}
+
+/// The union boundaries on each distinct circle of the cones' facets.
+struct Boundaries {
+    circles: Vec<Vec3>,
+    /// Per circle, a box holding its facets' arcs.
+    bounds: Vec<[Vec3; 2]>,
+    /// Per circle, the frame its angles are measured in.
+    frames: Vec<(Vec3, Vec3)>,
+    /// Per circle, where it bounds the union of some cone with a facet on it.
+    arcs: Vec<Arcs>,
+}
+
+impl Boundaries {
+    fn of(cones: &[&Cone], union: &[u32], angle_tol: f64) -> Boundaries {
+        let (circles, members, bounds) = distinct_circles(cones, angle_tol);
+        let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
+        let mut by_union: HashMap<u32, Vec<u32>> = HashMap::new();
+        for (k, &g) in union.iter().enumerate() {
+            by_union.entry(g).or_default().push(k as u32);
+        }
+        let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
+        let arcs: Vec<Arcs> = (0..circles.len())
+            .into_par_iter()
+            .map(|c| {
+                union_boundary(
+                    cones,
+                    union,
+                    &by_union,
+                    &regions,
+                    &members[c],
+                    frames[c],
+                    angle_tol,
+                )
+            })
+            .collect();
+        Boundaries {
+            circles,
+            bounds,
+            frames,
+            arcs,
+        }
+    }
+
+    fn on_arc(&self, c: usize, p: Vec3) -> bool {
+        let (u, w) = self.frames[c];
+        self.arcs[c].contains(p.dot(w).atan2(p.dot(u)))
+    }
+}
+
+impl Arrangement {
+    /// The arrangement restricted to the great circle with unit normal `normal` (the
+    /// direction circle S¹ of a planar assembly): vertices where a union boundary
+    /// crosses it, edges the arcs between consecutive vertices (every arc is a cell in
+    /// one dimension; a circle no boundary crosses is one loop edge).
+    pub fn on_circle(cones: &[&Cone], union: &[u32], angle_tol: f64, normal: Vec3) -> Arrangement {
+        let b = Boundaries::of(cones, union, angle_tol);
+        let raw: Vec<(Vec3, u32, u32)> = (0..b.circles.len())
+            .flat_map(|c| {
+                let x = b.circles[c].cross(normal);
+                let len = x.length();
+                let points = if len > angle_tol {
+                    vec![x / len, -x / len]
+                } else {
+                    Vec::new()
+                };
+                let b = &b;
+                points
+                    .into_iter()
+                    .filter(move |p| b.on_arc(c, *p))
+                    .map(move |p| (p, c as u32, c as u32))
+            })
+            .collect();
+        let mut vertices = merge_vertices(&raw, angle_tol);
+        let (u, w) = basis(normal);
+        if vertices.is_empty() {
+            // Nothing crosses the circle: it is one loop cell (with a vertex, as on S²).
+            vertices.push(Vertex {
+                direction: u,
+                circles: Vec::new(),
+            });
+        }
+        let at = |a: f64| u * a.cos() + w * a.sin();
+        let mut around: Vec<(f64, u32)> = vertices
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.direction.dot(w).atan2(v.direction.dot(u)), i as u32))
+            .collect();
+        around.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let edges = (0..around.len())
+            .map(|k| {
+                let (a0, v0) = around[k];
+                let (mut a1, v1) = around[(k + 1) % around.len()];
+                if k + 1 == around.len() {
+                    a1 += std::f64::consts::TAU;
+                }
+                Edge {
+                    circle: u32::MAX,
+                    ends: [v0, v1],
+                    midpoint: at((a0 + a1) / 2.0),
+                    length: a1 - a0,
+                }
+            })
+            .collect::<Vec<_>>();
+        let components = 1;
+        Arrangement {
+            circles: vec![normal],
+            vertices,
+            edges,
+            components,
+            one_dimensional: true,
         }
     }
 }

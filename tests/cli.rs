@@ -56,6 +56,10 @@ fn bundled_plans_replay_clean_in_every_form_and_strategy() {
         }
     }
     plan_and_validate(&repo("urdf/stack.urdf"), "single");
+    for (m, feasible) in [("puzzle2d", true), ("enclosed2d", false)] {
+        let plan = plan_and_validate(&repo(&format!("meshes/{m}.json")), "single");
+        assert_eq!(plan["feasible"].as_bool().unwrap(), feasible, "{m}");
+    }
 }
 
 #[test]

@@ -55,6 +55,9 @@ pub struct Assembly {
     pub parts: Vec<Part>,
     /// Things the loader chose on the user's behalf (e.g. joints taken at zero).
     pub notes: Vec<String>,
+    /// A 2D assembly (polygons as prisms): motions stay in the xy-plane, directions
+    /// on the circle S¹.
+    pub planar: bool,
 }
 
 impl Assembly {

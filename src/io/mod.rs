@@ -6,6 +6,7 @@
 
 mod manifest;
 mod mesh_file;
+mod planar;
 pub mod primitives;
 mod urdf;
 
@@ -83,7 +84,16 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
     } else {
         match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
             Some("urdf") => urdf::read_urdf(path, options)?,
-            Some("json") => manifest::read_manifest(path)?,
+            Some("json") => {
+                let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
+                if planar::is_planar(&text) {
+                    let (name, parts) = planar::read_planar(path, &text)?;
+                    let mut a = build_assembly(name, parts, Vec::new(), options)?;
+                    a.planar = true;
+                    return Ok(a);
+                }
+                manifest::read_manifest(path)?
+            }
             _ => {
                 return Err(Error::input(
                     path,
@@ -176,7 +186,12 @@ pub fn build_assembly(
         .into_par_iter()
         .map(|p| build_part(p, length_tol))
         .collect::<Result<Vec<_>>>()?;
-    Ok(Assembly { name, parts, notes })
+    Ok(Assembly {
+        name,
+        parts,
+        notes,
+        planar: false,
+    })
 }
 
 fn build_part(raw: RawPart, length_tol: f64) -> Result<Part> {
