@@ -1,10 +1,13 @@
-//! Phase benches: load, blocking cones + arrangement + DBGs, and planning, on the
-//! bundled models and (when present) the SGAL puzzles.
+//! Phase benches on the bundled models and (when present) SGAL puzzles: load, every
+//! piece pair's blocking cone, the arrangement, the whole NDBG (cones, arrangement,
+//! DBGs), and planning; plus loading a generated 1M-triangle STL assembly.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use ndbg::geom::blocking_cone;
 use ndbg::io::{load, LoadOptions};
 use ndbg::ndbg::Ndbg;
 use ndbg::plan::{plan, Context, Strategy};
+use ndbg::sphere::Arrangement;
 use std::path::{Path, PathBuf};
 
 fn inputs() -> Vec<(String, PathBuf)> {
@@ -96,6 +99,31 @@ fn bench(c: &mut Criterion) {
             b.iter(|| Ndbg::build(&a, tol).unwrap())
         });
         let n = Ndbg::build(&a, tol).unwrap();
+        // The phases separately: every piece pair's cone, then the arrangement.
+        g.bench_function(format!("cones/{name}"), |b| {
+            b.iter(|| {
+                let mut k = 0;
+                for (i, p) in a.parts.iter().enumerate() {
+                    for q in &a.parts[i + 1..] {
+                        for x in &p.pieces {
+                            for y in &q.pieces {
+                                k += usize::from(blocking_cone(x, y, tol.length).is_some());
+                            }
+                        }
+                    }
+                }
+                k
+            })
+        });
+        let cones: Vec<&ndbg::geom::Cone> = n.regions.iter().map(|r| &r.cone).collect();
+        let unions: Vec<u32> = n
+            .regions
+            .iter()
+            .map(|r| r.blocked * n.part_count as u32 + r.blocker)
+            .collect();
+        g.bench_function(format!("arrangement/{name}"), |b| {
+            b.iter(|| Arrangement::build(&cones, &unions, tol.angle))
+        });
         let names = a.part_names();
         let w = a.part_volumes();
         let ctx = Context {
