@@ -6,19 +6,12 @@ use common::*;
 use ndbg::andor::and_or_graph;
 use ndbg::geom::Assembly;
 use ndbg::ndbg::Ndbg;
-use ndbg::plan::Context;
 
 /// The AND/OR graph of `a`, with the NDBG it came from.
 fn graph_and_ndbg(a: &Assembly) -> (ndbg::andor::AndOrGraph, Ndbg) {
-    let n = Ndbg::build(a, a.tolerance(1e-6)).unwrap();
-    let (names, weights) = (a.part_names(), a.part_volumes());
-    let ctx = Context {
-        ndbg: &n,
-        names: &names,
-        weights: &weights,
-    };
-    let g = and_or_graph(&ctx, false, 100_000).unwrap();
-    (g, n)
+    let s = Solved::of(a);
+    let g = and_or_graph(&s.ctx(), false, 100_000).unwrap();
+    (g, s.ndbg)
 }
 
 fn graph(a: &Assembly) -> ndbg::andor::AndOrGraph {

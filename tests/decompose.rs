@@ -8,19 +8,7 @@ use ndbg::geom::Vec3;
 
 fn shapes() -> [(&'static str, Vec<[i32; 3]>); 4] {
     [
-        (
-            "ring",
-            vec![
-                [0, 0, 0],
-                [1, 0, 0],
-                [2, 0, 0],
-                [0, 1, 0],
-                [2, 1, 0],
-                [0, 2, 0],
-                [1, 2, 0],
-                [2, 2, 0],
-            ],
-        ),
+        ("ring", RING.to_vec()),
         (
             "U",
             vec![[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0], [2, 1, 0]],
@@ -95,16 +83,7 @@ fn a_ring_without_pieces_loads_as_exact_convex_pieces() {
     let dir = std::env::temp_dir().join(format!("ndbg-decompose-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let ring = voxel_mesh(&[
-        [0, 0, 0],
-        [1, 0, 0],
-        [2, 0, 0],
-        [0, 1, 0],
-        [2, 1, 0],
-        [0, 2, 0],
-        [1, 2, 0],
-        [2, 2, 0],
-    ]);
+    let ring = voxel_mesh(&RING);
     let mut obj = String::new();
     for v in &ring.vertices {
         obj += &format!("v {} {} {}\n", v.x, v.y, v.z);

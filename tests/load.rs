@@ -30,21 +30,29 @@ fn cube_obj(offset: f64) -> String {
         .collect()
 }
 
-fn ascii_stl(offset: f64) -> String {
+/// The unit cube at `offset` as a triangle soup (corner coordinates).
+fn cube_triangles(offset: f64) -> Vec<[[f64; 3]; 3]> {
     let obj = cube_obj(offset);
-    let v: Vec<[f64; 3]> = obj
+    let parse = |l: &str| -> Vec<f64> { l.split(' ').map(|x| x.parse().unwrap()).collect() };
+    let v: Vec<Vec<f64>> = obj
         .lines()
         .filter_map(|l| l.strip_prefix("v "))
-        .map(|l| {
-            let c: Vec<f64> = l.split(' ').map(|x| x.parse().unwrap()).collect();
-            [c[0], c[1], c[2]]
-        })
+        .map(parse)
         .collect();
+    obj.lines()
+        .filter_map(|l| l.strip_prefix("f "))
+        .map(|f| {
+            let i: Vec<usize> = parse(f).iter().map(|&k| k as usize - 1).collect();
+            [0, 1, 2].map(|k| [v[i[k]][0], v[i[k]][1], v[i[k]][2]])
+        })
+        .collect()
+}
+
+fn ascii_stl(offset: f64) -> String {
     let mut s = String::from("solid cube\n");
-    for f in obj.lines().filter_map(|l| l.strip_prefix("f ")) {
+    for t in cube_triangles(offset) {
         s.push_str(" facet normal 0 0 0\n  outer loop\n");
-        for i in f.split(' ') {
-            let p = v[i.parse::<usize>().unwrap() - 1];
+        for p in t {
             s.push_str(&format!("   vertex {} {} {}\n", p[0], p[1], p[2]));
         }
         s.push_str("  endloop\n endfacet\n");
@@ -101,26 +109,11 @@ fn stl_ascii_and_binary_and_obj_folders_load() {
 }
 
 fn stl_io_cube(offset: f64) -> Vec<stl_io::Triangle> {
-    let obj = cube_obj(offset);
-    let v: Vec<[f32; 3]> = obj
-        .lines()
-        .filter_map(|l| l.strip_prefix("v "))
-        .map(|l| {
-            let c: Vec<f32> = l.split(' ').map(|x| x.parse().unwrap()).collect();
-            [c[0], c[1], c[2]]
-        })
-        .collect();
-    obj.lines()
-        .filter_map(|l| l.strip_prefix("f "))
-        .map(|f| {
-            let i: Vec<usize> = f
-                .split(' ')
-                .map(|x| x.parse::<usize>().unwrap() - 1)
-                .collect();
-            stl_io::Triangle {
-                normal: stl_io::Vector::new([0.0, 0.0, 0.0]),
-                vertices: [0, 1, 2].map(|k| stl_io::Vector::new(v[i[k]])),
-            }
+    cube_triangles(offset)
+        .into_iter()
+        .map(|t| stl_io::Triangle {
+            normal: stl_io::Vector::new([0.0, 0.0, 0.0]),
+            vertices: t.map(|p| stl_io::Vector::new(p.map(|x| x as f32))),
         })
         .collect()
 }

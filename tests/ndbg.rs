@@ -13,8 +13,7 @@ fn build(a: &Assembly) -> Ndbg {
 }
 
 fn parts_of(a: &Assembly, n: &Ndbg) -> Vec<Partition> {
-    let names = a.part_names();
-    let weights = a.part_volumes();
+    let (names, weights) = (a.part_names(), a.part_volumes());
     partitions(&Context {
         ndbg: n,
         names: &names,
@@ -64,15 +63,7 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
         for seed in 0..40 {
             let d = direction(seed + 1000);
             // Only directions clearly inside or outside every cone.
-            if n.regions.iter().any(|r| {
-                r.cone
-                    .normals
-                    .iter()
-                    .map(|m| m.dot(d))
-                    .fold(f64::INFINITY, f64::min)
-                    .abs()
-                    < 1e-3
-            }) {
+            if n.boundary_distance(d) < 1e-3 {
                 continue;
             }
             let dbg = n.dbg_at(d);

@@ -4,20 +4,15 @@ mod common;
 
 use common::*;
 use ndbg::geom::Vec3;
-use ndbg::ndbg::{CellKind, Ndbg};
-use ndbg::plan::{partitions, plan, Context, Strategy};
+use ndbg::ndbg::CellKind;
+use ndbg::plan::{partitions, plan, Strategy};
 use parry3d_f64::glamx::DQuat;
 
 fn solve(a: &ndbg::geom::Assembly) -> (Vec<ndbg::plan::Partition>, ndbg::plan::Plan) {
-    let n = Ndbg::build(a, a.tolerance(1e-6)).unwrap();
-    let (names, weights) = (a.part_names(), a.part_volumes());
-    let ctx = Context {
-        ndbg: &n,
-        names: &names,
-        weights: &weights,
-    };
+    let s = Solved::of(a);
+    let ctx = s.ctx();
     assert_eq!(
-        n.counts().faces,
+        s.ndbg.counts().faces,
         0,
         "a 2D arrangement has vertices and arcs only"
     );

@@ -123,3 +123,41 @@ pub fn voxel_mesh(cells: &[[i32; 3]]) -> ndbg::geom::TriMesh {
     }
     m.welded()
 }
+
+/// An assembly's NDBG with the part names and weights the planner reads, so that a
+/// test can make a `Context` in one line.
+pub struct Solved {
+    pub ndbg: ndbg::ndbg::Ndbg,
+    pub names: Vec<String>,
+    pub weights: Vec<f64>,
+}
+
+impl Solved {
+    pub fn of(a: &Assembly) -> Solved {
+        Solved {
+            ndbg: ndbg::ndbg::Ndbg::build(a, a.tolerance(1e-6)).unwrap(),
+            names: a.part_names(),
+            weights: a.part_volumes(),
+        }
+    }
+
+    pub fn ctx(&self) -> ndbg::plan::Context<'_> {
+        ndbg::plan::Context {
+            ndbg: &self.ndbg,
+            names: &self.names,
+            weights: &self.weights,
+        }
+    }
+}
+
+/// A 3×3 square ring of unit voxels around a hole.
+pub const RING: [[i32; 3]; 8] = [
+    [0, 0, 0],
+    [1, 0, 0],
+    [2, 0, 0],
+    [0, 1, 0],
+    [2, 1, 0],
+    [0, 2, 0],
+    [1, 2, 0],
+    [2, 2, 0],
+];
