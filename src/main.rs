@@ -4,7 +4,7 @@ use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use ndbg::geom::{Assembly, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::io::{load, LoadOptions};
-use ndbg::ndbg::Ndbg;
+use ndbg::ndbg::{Ndbg, Pairs};
 use ndbg::plan::{self, Context, Plan, Strategy};
 use parry3d_f64::glamx::{DQuat, EulerRot};
 use std::io::IsTerminal;
@@ -120,6 +120,10 @@ struct Input {
         allow_hyphen_values = true
     )]
     rotate: Option<Vec<f64>>,
+    /// Build the arrangement from every piece pair instead of contacts first with
+    /// distant pairs added where they matter (same answers, slower; for checking).
+    #[arg(long)]
+    all_pairs: bool,
 }
 
 /// Exit codes: 0 success/feasible, 1 error, 2 infeasible (or validation failed).
@@ -227,7 +231,12 @@ impl Input {
             assembly.piece_count()
         ));
         let t = Instant::now();
-        let ndbg = Ndbg::build(&assembly, assembly.tolerance(self.tolerance))?;
+        let pairs = if self.all_pairs {
+            Pairs::All
+        } else {
+            Pairs::Lazy
+        };
+        let ndbg = Ndbg::build_with(&assembly, assembly.tolerance(self.tolerance), pairs)?;
         let ndbg_s = t.elapsed().as_secs_f64();
         bar.finish_and_clear();
         if !self.quiet {
@@ -441,6 +450,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 "pieces": l.assembly.piece_count(),
                 "triangles": l.assembly.triangle_count(),
                 "regions": l.ndbg.regions.len(),
+                "rounds": l.ndbg.rounds,
                 "cells": c,
                 "distinct_dbgs": l.ndbg.dbgs.len(),
                 "contacts": l.ndbg.contacts.len(),

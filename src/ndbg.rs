@@ -11,7 +11,8 @@ use crate::error::{Error, Result};
 use crate::geom::{blocking_cone, Assembly, Cone, PairRelation, Tolerance, Vec3};
 use crate::sphere::{Arrangement, ConeIndex};
 use rayon::prelude::*;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
+use std::sync::RwLock;
 
 /// Two part indices.
 type PartPair = (u32, u32);
@@ -73,6 +74,11 @@ pub struct Dbg {
 }
 
 impl Dbg {
+    /// Whether part `a` is blocked by part `b`.
+    pub fn has(&self, a: u32, b: u32) -> bool {
+        self.arcs.binary_search(&(a, b)).is_ok()
+    }
+
     /// The arcs out of part `p` (the parts blocking it), a contiguous run.
     pub fn blockers_of(&self, p: u32) -> &[(u32, u32)] {
         let lo = self.arcs.partition_point(|a| a.0 < p);
@@ -81,9 +87,20 @@ impl Dbg {
     }
 }
 
+/// Which piece pairs the arrangement is built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pairs {
+    /// Every pair of pieces of different parts: the full arrangement.
+    All,
+    /// Pairs in contact (or interfering) first; a distant pair joins only when it
+    /// blocks a cell's direction in a way the included arcs do not already imply.
+    Lazy,
+}
+
 pub struct Ndbg {
     pub part_count: usize,
     pub tolerance: Tolerance,
+    /// The regions the arrangement is built from (all of them for [`Pairs::All`]).
     pub regions: Vec<Region>,
     pub arrangement: Arrangement,
     pub index: ConeIndex,
@@ -91,92 +108,119 @@ pub struct Ndbg {
     pub dbgs: Vec<Dbg>,
     /// Unordered part pairs in contact (some pair of pieces within the tolerance).
     pub contacts: Vec<(u32, u32)>,
+    /// Arrangements built until no distant pair changed a cell (1 for all pairs).
+    pub rounds: usize,
+    distant: Distant,
 }
 
 impl Ndbg {
+    /// The NDBG with lazily added distant pairs ([`Pairs::Lazy`]).
     pub fn build(assembly: &Assembly, tolerance: Tolerance) -> Result<Ndbg> {
-        let (regions, contacts) = blocking_regions(assembly, tolerance)?;
-        let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
-        let n = assembly.parts.len() as u32;
-        let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
-        let index = ConeIndex::build(&cones, tolerance.angle);
-        let arrangement = if assembly.planar {
-            Arrangement::on_circle(&cones, &unions, tolerance.angle, Vec3::Z)
-        } else {
-            Arrangement::build(&cones, &unions, tolerance.angle)
-        };
-        let mut cells: Vec<(CellKind, Vec3, Vec3, f64)> = Vec::new();
-        for v in &arrangement.vertices {
-            cells.push((CellKind::Vertex, v.direction, Vec3::ZERO, 0.0));
-        }
-        for e in &arrangement.edges {
-            cells.push((CellKind::Edge, e.midpoint, Vec3::ZERO, e.length));
-        }
-        // Directions in the plane only: vertices and arcs are all the cells.
-        if !arrangement.one_dimensional {
-            for e in &arrangement.edges {
-                let n = arrangement.circles[e.circle as usize];
-                for side in [n, -n] {
-                    cells.push((CellKind::Face, e.midpoint, side, e.length));
-                }
-            }
-            if arrangement.edges.is_empty() {
-                cells.push((CellKind::Face, Vec3::Z, Vec3::ZERO, 0.0));
-            }
-        }
-        let angle = tolerance.angle;
-        let graphs: Vec<Dbg> = cells
-            .par_iter()
-            .map(|&(kind, p, side, _)| {
-                let mut arcs: Vec<(u32, u32)> = index
-                    .near(p)
-                    .iter()
-                    .map(|&k| &regions[k as usize])
-                    .filter(|r| match kind {
-                        CellKind::Face if side != Vec3::ZERO => {
-                            r.cone.contains_beside(p, side, angle)
-                        }
-                        _ => r.cone.contains(p, angle),
-                    })
-                    .map(|r| (r.blocked, r.blocker))
-                    .collect();
-                arcs.sort_unstable();
-                arcs.dedup();
-                Dbg { arcs }
-            })
-            .collect();
-        let mut distinct: HashMap<Dbg, u32> = HashMap::new();
-        let mut dbgs = Vec::new();
-        let cells = cells
-            .into_iter()
-            .zip(graphs)
-            .map(|((kind, point, side, reach), g)| {
-                let dbg = *distinct.entry(g.clone()).or_insert_with(|| {
-                    dbgs.push(g);
-                    dbgs.len() as u32 - 1
-                });
-                Cell {
-                    kind,
-                    point,
-                    side,
-                    reach,
-                    dbg,
-                }
-            })
-            .collect();
-        Ok(Ndbg {
-            part_count: assembly.parts.len(),
-            tolerance,
-            regions,
-            arrangement,
-            index,
-            cells,
-            dbgs,
-            contacts,
-        })
+        Ndbg::build_with(assembly, tolerance, Pairs::Lazy)
     }
 
-    /// The DBG at an arbitrary direction, from the cones themselves.
+    /// The NDBG over the arrangement of `pairs`. Both give every cell's exact DBG at
+    /// its point, and so the same free sets: a direction anywhere in a lazy cell is
+    /// no freer than the cell's point, whose DBG implies the same reachability as the
+    /// included regions there (see the README's "Scale").
+    pub fn build_with(assembly: &Assembly, tolerance: Tolerance, pairs: Pairs) -> Result<Ndbg> {
+        let mut distant = Distant::new(assembly, tolerance);
+        let (near, contacts_only) = match pairs {
+            Pairs::All => (distant.all_pairs(), false),
+            Pairs::Lazy => (distant.near_pairs(), true),
+        };
+        let (mut regions, contacts) = distant.include(assembly, &near, contacts_only)?;
+        let n = assembly.parts.len() as u32;
+        let mut rounds = 0;
+        loop {
+            rounds += 1;
+            let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
+            let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
+            let index = ConeIndex::build(&cones, tolerance.angle);
+            let arrangement = if assembly.planar {
+                Arrangement::on_circle(&cones, &unions, tolerance.angle, Vec3::Z)
+            } else {
+                Arrangement::build(&cones, &unions, tolerance.angle)
+            };
+            let points = cell_points(&arrangement);
+            let angle = tolerance.angle;
+            let evaluated: Vec<(Dbg, Vec<(u32, u32)>)> = points
+                .par_iter()
+                .map(|&(kind, p, side, _)| {
+                    let side = if kind == CellKind::Face {
+                        side
+                    } else {
+                        Vec3::ZERO
+                    };
+                    let mut arcs: Vec<(u32, u32)> = index
+                        .near(p)
+                        .iter()
+                        .map(|&k| &regions[k as usize])
+                        .filter(|r| r.cone.contains_beside(p, side, angle))
+                        .map(|r| (r.blocked, r.blocker))
+                        .collect();
+                    arcs.sort_unstable();
+                    arcs.dedup();
+                    let included = Dbg { arcs };
+                    let far = distant.blocking(p, side, |i, j| included.has(i, j));
+                    // Distant arcs the included ones already imply change no free set.
+                    let reach = Reach::of(&included, n as usize);
+                    let needed = far
+                        .iter()
+                        .filter(|f| !reach.reaches(f.0 .0, f.0 .1))
+                        .map(|f| f.1)
+                        .collect();
+                    let mut arcs = included.arcs;
+                    arcs.extend(far.iter().map(|f| f.0));
+                    arcs.sort_unstable();
+                    arcs.dedup();
+                    (Dbg { arcs }, needed)
+                })
+                .collect();
+            let mut needed: Vec<(u32, u32)> =
+                evaluated.iter().flat_map(|e| e.1.iter().copied()).collect();
+            needed.sort_unstable();
+            needed.dedup();
+            if !needed.is_empty() {
+                regions.extend(distant.include(assembly, &needed, false)?.0);
+                continue;
+            }
+            let mut distinct: HashMap<Dbg, u32> = HashMap::new();
+            let mut dbgs = Vec::new();
+            let cells = points
+                .into_iter()
+                .zip(evaluated)
+                .map(|((kind, point, side, reach), (g, _))| {
+                    let dbg = *distinct.entry(g.clone()).or_insert_with(|| {
+                        dbgs.push(g);
+                        dbgs.len() as u32 - 1
+                    });
+                    Cell {
+                        kind,
+                        point,
+                        side,
+                        reach,
+                        dbg,
+                    }
+                })
+                .collect();
+            return Ok(Ndbg {
+                part_count: assembly.parts.len(),
+                tolerance,
+                regions,
+                arrangement,
+                index,
+                cells,
+                dbgs,
+                contacts,
+                rounds,
+                distant,
+            });
+        }
+    }
+
+    /// The exact DBG at an arbitrary direction: the included regions, then the
+    /// distant pairs whose swept bounds meet.
     pub fn dbg_at(&self, d: Vec3) -> Dbg {
         let mut arcs: Vec<(u32, u32)> = self
             .index
@@ -188,7 +232,24 @@ impl Ndbg {
             .collect();
         arcs.sort_unstable();
         arcs.dedup();
+        let included = Dbg { arcs };
+        let far = self
+            .distant
+            .blocking(d, Vec3::ZERO, |i, j| included.has(i, j));
+        let mut arcs = included.arcs;
+        arcs.extend(far.into_iter().map(|f| f.0));
+        arcs.sort_unstable();
+        arcs.dedup();
         Dbg { arcs }
+    }
+
+    /// Whether some part of `moving` is blocked by some part of `staying` along `d`,
+    /// exactly (every piece pair, included or distant).
+    pub fn blocks(&self, d: Vec3, moving: &[bool], staying: &[bool]) -> bool {
+        self.dbg_at(d)
+            .arcs
+            .iter()
+            .any(|&(a, b)| moving[a as usize] && staying[b as usize])
     }
 
     /// How far `d` is from blocking `moving` against `staying` (positive: free with
@@ -233,78 +294,287 @@ pub struct CellCounts {
     pub faces: usize,
 }
 
-/// The blocking cones of every pair of pieces of different parts, both ways, and the
-/// part pairs in contact. Interpenetration deeper than the tolerance is an error.
-fn blocking_regions(
-    assembly: &Assembly,
+/// The points of every cell of an arrangement: (kind, point, side, reach).
+fn cell_points(arrangement: &Arrangement) -> Vec<(CellKind, Vec3, Vec3, f64)> {
+    let mut cells = Vec::new();
+    for v in &arrangement.vertices {
+        cells.push((CellKind::Vertex, v.direction, Vec3::ZERO, 0.0));
+    }
+    for e in &arrangement.edges {
+        cells.push((CellKind::Edge, e.midpoint, Vec3::ZERO, e.length));
+    }
+    // Directions in the plane only: vertices and arcs are all the cells.
+    if !arrangement.one_dimensional {
+        for e in &arrangement.edges {
+            let n = arrangement.circles[e.circle as usize];
+            for side in [n, -n] {
+                cells.push((CellKind::Face, e.midpoint, side, e.length));
+            }
+        }
+        if arrangement.edges.is_empty() {
+            cells.push((CellKind::Face, Vec3::Z, Vec3::ZERO, 0.0));
+        }
+    }
+    cells
+}
+
+/// Reachability in a DBG, by search from each asked part.
+struct Reach {
+    out: Vec<Vec<u32>>,
+}
+
+impl Reach {
+    fn of(dbg: &Dbg, n: usize) -> Reach {
+        let mut out = vec![Vec::new(); n];
+        for &(a, b) in &dbg.arcs {
+            out[a as usize].push(b);
+        }
+        Reach { out }
+    }
+
+    fn reaches(&self, from: u32, to: u32) -> bool {
+        let mut seen = vec![false; self.out.len()];
+        let mut stack = vec![from];
+        while let Some(x) = stack.pop() {
+            for &y in &self.out[x as usize] {
+                if y == to {
+                    return true;
+                }
+                if !std::mem::replace(&mut seen[y as usize], true) {
+                    stack.push(y);
+                }
+            }
+        }
+        false
+    }
+}
+
+/// A piece, for pairs: its part and bounding sphere.
+struct PieceRef {
+    part: u32,
+    piece: crate::geom::ConvexPiece,
+    centre: Vec3,
+    radius: f64,
+}
+
+/// The pieces of an assembly and which of their pairs have regions in the
+/// arrangement; for the others, the blocking tests along a direction, culled by
+/// bounding spheres, with each pair's cone computed once when first met.
+struct Distant {
+    pieces: Vec<PieceRef>,
+    included: HashSet<(u32, u32)>,
+    cones: RwLock<HashMap<(u32, u32), Option<Cone>>>,
     tolerance: Tolerance,
-) -> Result<(Vec<Region>, Vec<PartPair>)> {
-    let n = assembly.parts.len();
-    let pairs: Vec<(usize, usize)> = (0..n)
-        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
-        .collect();
-    let results: Vec<Result<(Vec<Region>, bool)>> = pairs
-        .par_iter()
-        .map(|&(i, j)| {
-            let (a, b) = (&assembly.parts[i], &assembly.parts[j]);
-            let mut out = Vec::new();
-            let mut touching = false;
-            for pa in &a.pieces {
-                for pb in &b.pieces {
-                    match blocking_cone(pa, pb, tolerance.length) {
-                        Some(PairRelation::Blocks(cone)) => {
-                            touching |= is_contact(pa, pb, tolerance.length);
-                            out.push(Region {
-                                blocked: j as u32,
-                                blocker: i as u32,
-                                cone: cone.reversed(),
-                            });
-                            out.push(Region {
-                                blocked: i as u32,
-                                blocker: j as u32,
-                                cone,
-                            });
-                        }
-                        Some(PairRelation::Overlap { depth }) => {
-                            return Err(Error::Overlap {
-                                a: a.name.clone(),
-                                b: b.name.clone(),
-                                depth,
-                                tolerance: tolerance.length,
-                            })
-                        }
-                        None => {
-                            return Err(Error::part(
-                                &a.name,
-                                format!("degenerate piece pair with part '{}'", b.name),
-                            ))
-                        }
+}
+
+impl Distant {
+    fn new(assembly: &Assembly, tolerance: Tolerance) -> Distant {
+        let pieces = assembly
+            .parts
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| p.pieces.iter().map(move |c| (i as u32, c)))
+            .map(|(part, piece)| {
+                let (lo, hi) = piece.bounds();
+                PieceRef {
+                    part,
+                    piece: piece.clone(),
+                    centre: (lo + hi) / 2.0,
+                    radius: (hi - lo).length() / 2.0,
+                }
+            })
+            .collect();
+        Distant {
+            pieces,
+            included: HashSet::new(),
+            cones: Default::default(),
+            tolerance,
+        }
+    }
+
+    /// Every pair of pieces of different parts.
+    fn all_pairs(&self) -> Vec<(u32, u32)> {
+        let n = self.pieces.len() as u32;
+        (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+            .filter(|&(a, b)| self.pieces[a as usize].part != self.pieces[b as usize].part)
+            .collect()
+    }
+
+    /// The pairs of pieces of different parts whose bounding boxes come within the
+    /// tolerance: all that can touch or interfere (sweep and prune along x).
+    fn near_pairs(&self) -> Vec<(u32, u32)> {
+        let tol = self.tolerance.length;
+        let boxes: Vec<(Vec3, Vec3)> = self.pieces.iter().map(|p| p.piece.bounds()).collect();
+        let mut order: Vec<u32> = (0..self.pieces.len() as u32).collect();
+        order.sort_by(|&a, &b| boxes[a as usize].0.x.total_cmp(&boxes[b as usize].0.x));
+        let mut pairs = Vec::new();
+        for (k, &a) in order.iter().enumerate() {
+            let (la, ha) = boxes[a as usize];
+            for &b in &order[k + 1..] {
+                let (lb, hb) = boxes[b as usize];
+                if lb.x > ha.x + tol {
+                    break;
+                }
+                let apart = (lb - ha).max(la - hb);
+                if apart.y <= tol
+                    && apart.z <= tol
+                    && self.pieces[a as usize].part != self.pieces[b as usize].part
+                {
+                    pairs.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs
+    }
+
+    /// The regions of `pairs` (both ways, equal cones of a part pair once; only the
+    /// touching ones if `contacts_only`, which keeps the set independent of how
+    /// the boxes lie), marking them included, and the part pairs in contact.
+    /// Interpenetration deeper than the tolerance is an error.
+    fn include(
+        &mut self,
+        assembly: &Assembly,
+        pairs: &[(u32, u32)],
+        contacts_only: bool,
+    ) -> Result<(Vec<Region>, Vec<PartPair>)> {
+        let tol = self.tolerance.length;
+        let found: Vec<Result<(PartPair, Cone, bool)>> = pairs
+            .par_iter()
+            .map(|&(a, b)| {
+                let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
+                let name = |p: &PieceRef| &assembly.parts[p.part as usize].name;
+                match blocking_cone(&pa.piece, &pb.piece, tol) {
+                    Some(PairRelation::Blocks(cone)) => Ok((
+                        (pa.part, pb.part),
+                        cone,
+                        is_contact(&pa.piece, &pb.piece, tol),
+                    )),
+                    Some(PairRelation::Overlap { depth }) => Err(Error::Overlap {
+                        a: name(pa).clone(),
+                        b: name(pb).clone(),
+                        depth,
+                        tolerance: tol,
+                    }),
+                    None => Err(Error::part(
+                        name(pa),
+                        format!("degenerate piece pair with part '{}'", name(pb)),
+                    )),
+                }
+            })
+            .collect();
+        let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
+        let mut contacts = HashSet::new();
+        for (&pair, f) in pairs.iter().zip(found) {
+            let ((i, j), cone, touching) = f?;
+            if touching {
+                contacts.insert((i.min(j), i.max(j)));
+            } else if contacts_only {
+                continue;
+            }
+            self.included.insert(pair);
+            // Equal cones of one part pair (gridded pieces) block the same directions.
+            let cones = by_parts.entry((i, j)).or_default();
+            if !cones.iter().any(|c| c.same_as(&cone)) {
+                cones.push(cone);
+            }
+        }
+        let mut keys: Vec<PartPair> = by_parts.keys().copied().collect();
+        keys.sort_unstable();
+        let mut regions = Vec::new();
+        for (i, j) in keys {
+            for cone in by_parts.remove(&(i, j)).into_iter().flatten() {
+                regions.push(Region {
+                    blocked: j,
+                    blocker: i,
+                    cone: cone.reversed(),
+                });
+                regions.push(Region {
+                    blocked: i,
+                    blocker: j,
+                    cone,
+                });
+            }
+        }
+        let mut contacts: Vec<PartPair> = contacts.into_iter().collect();
+        contacts.sort_unstable();
+        Ok((regions, contacts))
+    }
+
+    /// The arcs `(moving part, staying part)` that pairs outside the arrangement give
+    /// at `d` (beside it towards `side`, for a face), each with its piece pair, except
+    /// for part pairs `skip` says are known; one piece pair per arc.
+    fn blocking(
+        &self,
+        d: Vec3,
+        side: Vec3,
+        skip: impl Fn(u32, u32) -> bool,
+    ) -> Vec<(PartPair, (u32, u32))> {
+        let (tol, angle) = (self.tolerance.length, self.tolerance.angle);
+        let (u, w) = crate::sphere::basis(d);
+        // Bounding circles in the plane across `d`, swept along `d`.
+        let mut order: Vec<(f64, f64, f64, u32)> = self
+            .pieces
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.centre.dot(u), p.centre.dot(w), p.centre.dot(d), k as u32))
+            .collect();
+        let radius = |k: u32| self.pieces[k as usize].radius + tol;
+        order.sort_by(|x, y| (x.0 - radius(x.3)).total_cmp(&(y.0 - radius(y.3))));
+        let mut found: Vec<(PartPair, (u32, u32))> = Vec::new();
+        for (k, &(ua, wa, ta, a)) in order.iter().enumerate() {
+            let ra = radius(a);
+            for &(ub, wb, tb, b) in &order[k + 1..] {
+                let rb = radius(b);
+                if ub - rb > ua + ra {
+                    break;
+                }
+                let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
+                let key = (a.min(b), a.max(b));
+                if pa.part == pb.part
+                    || (ua - ub).hypot(wa - wb) > ra + rb
+                    || self.included.contains(&key)
+                {
+                    continue;
+                }
+                // Moving m meets staying s only if s reaches ahead of m's back.
+                for (m, s, ahead) in [(a, b, tb + rb > ta - ra), (b, a, ta + ra > tb - rb)] {
+                    let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
+                    if !ahead || skip(parts.0, parts.1) || found.iter().any(|f| f.0 == parts) {
+                        continue;
+                    }
+                    if self
+                        .cone(m, s)
+                        .is_some_and(|c| c.contains_beside(d, side, angle))
+                    {
+                        found.push((parts, key));
                     }
                 }
             }
-            // Equal cones of one part pair (gridded pieces) block the same directions.
-            let mut distinct: Vec<Region> = Vec::with_capacity(out.len());
-            for r in out {
-                if !distinct
-                    .iter()
-                    .any(|d| d.blocked == r.blocked && d.cone.same_as(&r.cone))
-                {
-                    distinct.push(r);
-                }
-            }
-            Ok((distinct, touching))
-        })
-        .collect();
-    let mut regions = Vec::new();
-    let mut contacts = Vec::new();
-    for (&(i, j), r) in pairs.iter().zip(results) {
-        let (rs, touching) = r?;
-        regions.extend(rs);
-        if touching {
-            contacts.push((i as u32, j as u32));
         }
+        found
     }
-    Ok((regions, contacts))
+
+    /// The cone of piece `m` moving against piece `s`, computed once.
+    fn cone(&self, m: u32, s: u32) -> Option<Cone> {
+        if let Some(c) = self.cones.read().expect("cone cache").get(&(m, s)) {
+            return c.clone();
+        }
+        let cone = match blocking_cone(
+            &self.pieces[m as usize].piece,
+            &self.pieces[s as usize].piece,
+            self.tolerance.length,
+        ) {
+            Some(PairRelation::Blocks(c)) => Some(c),
+            _ => None,
+        };
+        self.cones
+            .write()
+            .expect("cone cache")
+            .insert((m, s), cone.clone());
+        cone
+    }
 }
 
 /// Whether two pieces are within the tolerance of each other: their bounding boxes,

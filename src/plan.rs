@@ -171,12 +171,17 @@ impl Context<'_> {
             .collect();
         // The widest margin within the first kind (faces, then edges, then vertices)
         // where the set is free at all: a face, however thin, is a region of freedom,
-        // a vertex only an exact fit.
-        let kind = scored.iter().map(|s| rank(s.2.kind)).min()?;
+        // a vertex only an exact fit. Margins count the arrangement's regions only, so
+        // the chosen direction is confirmed against every piece pair.
+        let mut scored = scored;
+        scored.sort_by(|a, b| {
+            rank(a.2.kind)
+                .cmp(&rank(b.2.kind))
+                .then(b.0.total_cmp(&a.0))
+        });
         scored
             .into_iter()
-            .filter(|s| rank(s.2.kind) == kind)
-            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .find(|(_, d, _)| !self.ndbg.blocks(*d, &mov, &stay))
             .map(|(_, d, c)| (d, c.kind))
     }
 }

@@ -73,7 +73,6 @@ fn axis_aligned_non_convex_parts_decompose_exactly() {
 }
 
 #[test]
-#[ignore = "open: on some rotated inputs a piece with no detected reflex edge is still non-convex (the decomposition refuses with that error)"]
 fn non_convex_parts_decompose_exactly_under_rotations() {
     check_exact(1..21);
 }

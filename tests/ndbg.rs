@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use ndbg::geom::{Assembly, Vec3};
-use ndbg::ndbg::{CellKind, Ndbg};
+use ndbg::ndbg::{CellKind, Ndbg, Pairs};
 use ndbg::plan::{partitions, Context, Partition};
 use std::collections::BTreeSet;
 
@@ -271,4 +271,39 @@ fn split_star_partitions_do_not_depend_on_the_decomposition() {
     .collect();
     assert!(!sets[0].0.is_empty());
     assert!(sets.windows(2).all(|w| w[0] == w[1]), "{sets:?}");
+}
+
+/// The lazy arrangement (contacts first, distant pairs where they change a cell)
+/// finds exactly the partitions of the full one, and every cell DBG it reports is the
+/// exact DBG at the cell's point, on every bundled and SGAL model.
+#[test]
+fn lazy_arrangement_gives_the_full_answers() {
+    let mut models = bundled();
+    if let Some(data) = shared_data() {
+        for (dir, _) in sgal_puzzles(&data) {
+            models.push((
+                dir.clone(),
+                load_path(&data.join(format!("sgal/{dir}/assembly.json"))),
+            ));
+        }
+    }
+    for (name, a) in models {
+        let tol = a.tolerance(1e-6);
+        let lazy = Ndbg::build_with(&a, tol, Pairs::Lazy).unwrap();
+        let full = Ndbg::build_with(&a, tol, Pairs::All).unwrap();
+        assert_eq!(
+            moving_sets(&parts_of(&a, &lazy)),
+            moving_sets(&parts_of(&a, &full)),
+            "{name}: partitions differ"
+        );
+        assert!(lazy.regions.len() <= full.regions.len(), "{name}");
+        for c in lazy.cells.iter().filter(|c| c.kind != CellKind::Face) {
+            assert_eq!(
+                lazy.dbgs[c.dbg as usize],
+                full.dbg_at(c.point),
+                "{name}: the DBG at a {:?} point",
+                c.kind
+            );
+        }
+    }
 }

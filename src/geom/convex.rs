@@ -20,10 +20,17 @@ impl ConvexPiece {
         let mut normals = DirectionSet::new(false);
         let mut edges = DirectionSet::new(true);
         let mut facet_of_edge = std::collections::HashMap::new();
+        let centre = vertices.iter().copied().sum::<Vec3>() / vertices.len().max(1) as f64;
         for t in &triangles {
             let [p, q, r] = t.map(|i| vertices[i as usize]);
-            let n = (q - p).cross(r - p).normalize_or_zero();
-            normals.insert(n);
+            let cross = (q - p).cross(r - p);
+            // Quickhull keeps collinear points: their needle triangles have no normal
+            // of their own (rounding points it anywhere, even inward).
+            let needle = cross.length() <= 1e-9 * (q - p).length() * (r - p).length();
+            let n = cross.normalize_or_zero();
+            if !needle && n.dot(centre - p) < 0.0 {
+                normals.insert(n);
+            }
             for k in 0..3 {
                 let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
                 if let Some(m) = facet_of_edge.insert((a, b), n) {
@@ -45,8 +52,48 @@ impl ConvexPiece {
         (piece.volume() > 0.0).then_some(piece)
     }
 
+    /// The polytope bounded by convex faces, each an outward unit normal and its
+    /// polygon: the hull of their points, whose facet normals also include exactly the
+    /// faces' planes (those spanning more than `eps`), which a hull of a thin polytope
+    /// would only approximate.
+    pub fn from_faces<'a>(
+        faces: impl Iterator<Item = (Vec3, &'a [Vec3])> + Clone,
+        eps: f64,
+    ) -> Option<ConvexPiece> {
+        let points: Vec<Vec3> = faces.clone().flat_map(|(_, p)| p.iter().copied()).collect();
+        let mut piece = ConvexPiece::hull(&points)?;
+        let (mut normals, mut edges) = (DirectionSet::new(false), DirectionSet::new(true));
+        for &n in &piece.normals {
+            normals.insert(n);
+        }
+        for &e in &piece.edges {
+            edges.insert(e);
+        }
+        for (n, polygon) in faces {
+            let mut spans = false;
+            for (k, &a) in polygon.iter().enumerate() {
+                let b = polygon[(k + 1) % polygon.len()];
+                if (b - a).length() > eps {
+                    edges.insert((b - a).normalize());
+                    spans |= (a - polygon[0]).cross(b - polygon[0]).length() > eps * eps;
+                }
+            }
+            if spans {
+                normals.insert(n);
+            }
+        }
+        piece.normals = normals.items;
+        piece.edges = edges.items;
+        Some(piece)
+    }
+
     pub fn volume(&self) -> f64 {
         self.as_mesh().volume()
+    }
+
+    /// The mean of the hull vertices: an interior point.
+    pub fn centroid(&self) -> Vec3 {
+        self.vertices.iter().copied().sum::<Vec3>() / self.vertices.len() as f64
     }
 
     pub fn as_mesh(&self) -> TriMesh {
@@ -64,7 +111,17 @@ impl ConvexPiece {
 
 /// Quickhull, with degenerate input reported as `None` rather than a panic.
 pub fn convex_hull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
-    std::panic::catch_unwind(|| try_convex_hull(points).ok())
+    // Quickhull goes wrong on points a rounding error apart (the same corner computed
+    // from two faces): keep one of each cluster, on a grid relative to the extent.
+    let (lo, hi) = bounds(points);
+    let cell = (hi - lo).max_element() * 1e-10;
+    let mut seen = std::collections::HashSet::new();
+    let distinct: Vec<Vec3> = points
+        .iter()
+        .copied()
+        .filter(|p| cell > 0.0 && seen.insert(((*p - lo) / cell).round().as_i64vec3().to_array()))
+        .collect();
+    std::panic::catch_unwind(|| try_convex_hull(&distinct).ok())
         .ok()
         .flatten()
         .filter(|(_, t)| !t.is_empty())
@@ -82,15 +139,7 @@ pub fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
 /// surface area, i.e. the mean thickness of the missing material. A convex mesh gives
 /// ~0; compare with the length tolerance.
 pub fn convexity_defect(mesh: &TriMesh, hull: &ConvexPiece) -> f64 {
-    let hull_mesh = hull.as_mesh();
-    let area: f64 = hull_mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|i| hull_mesh.vertices[i as usize]);
-            (b - a).cross(c - a).length() / 2.0
-        })
-        .sum();
+    let area = hull.as_mesh().area();
     (hull.volume() - mesh.volume()).abs() / area.max(f64::MIN_POSITIVE)
 }
 

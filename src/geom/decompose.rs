@@ -1,332 +1,419 @@
-//! Exact convex decomposition of a closed polyhedral mesh: cut along the plane of a
-//! face beside a reflex edge until every piece is convex. The pieces' union is the part
-//! and their interiors are disjoint: each cut is one plane, and each side is capped by a
-//! constrained Delaunay triangulation (spade) of its open boundary in that plane. A cut
-//! never creates a reflex edge, so each cut removes one. The pieces' volumes must add
-//! up to the part's (relative 1e-9), or the decomposition is refused.
+//! Exact convex decomposition of a closed polyhedral mesh by a binary space partition
+//! on the planes of its own faces (an autopartition). Every cell of the partition is a
+//! convex polytope, clipped from the part's bounding box, so the pieces are convex by
+//! construction: there is never a non-convex outline to cap, which is what makes cuts
+//! through finely tessellated CAD features fail. A cell holding no more faces is wholly
+//! inside (behind the last cut face) or wholly outside; a cell whose faces are all
+//! supporting planes of their own vertices is the convex piece bounded by them. Sibling
+//! pieces whose union is convex are merged back. The pieces' volumes must add up to
+//! the part's within a shell of the tolerance over its surface, or the decomposition
+//! is refused.
 
-use super::{convex::convexity_defect, ConvexPiece, TriMesh, Vec3};
-use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
-use std::collections::HashMap;
+use super::{ConvexPiece, TriMesh, Vec3};
 
-/// Pieces beyond this mean the mesh is too finely curved for exact decomposition.
-pub const MAX_PIECES: usize = 4096;
+/// Cells beyond this mean the mesh is too finely curved for exact decomposition.
+pub const MAX_PIECES: usize = 20_000;
+
+/// Splitting planes tried per cell, spread over the faces that are not yet convex.
+const CANDIDATES: usize = 16;
+
+/// An oriented plane `n·x = d`, `n` the outward unit normal of the face on it.
+#[derive(Clone, Copy)]
+struct Plane {
+    n: Vec3,
+    d: f64,
+}
+
+impl Plane {
+    fn height(&self, p: Vec3) -> f64 {
+        self.n.dot(p) - self.d
+    }
+}
+
+/// A convex polygon of the mesh surface, counter-clockwise about its plane's normal.
+#[derive(Clone)]
+struct Face {
+    plane: Plane,
+    points: Vec<Vec3>,
+}
+
+/// A convex cell as its boundary polygons, each on a plane with outward normal.
+#[derive(Clone)]
+struct Cell {
+    faces: Vec<Face>,
+}
+
+enum Node {
+    Leaf(Option<ConvexPiece>),
+    Split(usize, usize),
+}
 
 /// Decomposes `mesh` (closed, outward triangles) into convex pieces; `length_tol` is
-/// the contact tolerance. Fails with a reason when the cuts do not close up exactly.
+/// the contact tolerance. Fails with a reason when the pieces do not add up.
 pub fn exact_convex_decomposition(
     mesh: &TriMesh,
     length_tol: f64,
 ) -> Result<Vec<ConvexPiece>, String> {
-    let mut todo = components(&mesh.welded());
-    let mut pieces = Vec::new();
-    while let Some(m) = todo.pop() {
-        if pieces.len() + todo.len() > MAX_PIECES {
-            return Err(format!("more than {MAX_PIECES} convex pieces needed"));
+    // Rounding of clipped points stays far below the contact tolerance.
+    let eps = length_tol * 1e-3;
+    let faces: Vec<Face> = mesh
+        .triangles
+        .iter()
+        .filter_map(|t| {
+            let points = t.map(|i| mesh.vertices[i as usize]).to_vec();
+            let n = (points[1] - points[0])
+                .cross(points[2] - points[0])
+                .try_normalize()?;
+            Some(Face {
+                plane: Plane {
+                    n,
+                    d: n.dot(points[0]),
+                },
+                points,
+            })
+        })
+        .collect();
+    let (lo, hi) = super::convex::bounds(&mesh.vertices);
+    let margin = Vec3::splat((hi - lo).length() * 0.01 + length_tol);
+    let mut nodes: Vec<Node> = Vec::new();
+    // (node index, cell, faces inside it)
+    let mut todo = vec![(0usize, cell_box(lo - margin, hi + margin), faces)];
+    nodes.push(Node::Leaf(None));
+    while let Some((at, cell, faces)) = todo.pop() {
+        if nodes.len() > 2 * MAX_PIECES {
+            return Err(format!("more than {MAX_PIECES} convex cells needed"));
         }
-        let hull = ConvexPiece::hull(&m.vertices).ok_or("a cut left a flat sliver")?;
-        let cuts = reflex_cuts(&m, length_tol);
-        if cuts.is_empty() {
-            if convexity_defect(&m, &hull) <= length_tol {
-                pieces.push(hull);
-                continue;
-            }
-            return Err(format!(
-                "a piece with no reflex edge is not convex (defect {:.3e}; {}): open or self-intersecting mesh?",
-                convexity_defect(&m, &hull),
-                m.check_closed_manifold().err().unwrap_or_else(|| "closed".into())
-            ));
+        if faces.is_empty() {
+            // No surface crosses the cell: it is all inside or all outside.
+            let piece = leaf_piece(&cell, eps, length_tol);
+            let inside = |p: &ConvexPiece| mesh.winding_number(p.centroid()) > 0.5;
+            nodes[at] = Node::Leaf(piece.filter(inside));
+            continue;
         }
-        // Near-tangent planes can make a degenerate cap: try the next reflex edge.
-        let mut last = String::new();
-        let sides = cuts.iter().take(16).find_map(|&(n, b)| {
-            split_by_plane(&m, n, b, length_tol)
-                .map_err(|e| last = e)
-                .ok()
-        });
-        let Some(sides) = sides else { return Err(last) };
-        todo.extend(sides);
+        let concave = not_supporting(&faces, length_tol);
+        if concave.is_empty() {
+            // Every face supports the rest: the inside of the cell is convex.
+            let piece = faces
+                .iter()
+                .try_fold(cell, |c, f| clip(&c, f.plane, eps, false))
+                .and_then(|c| leaf_piece(&c, eps, length_tol));
+            nodes[at] = Node::Leaf(piece);
+            continue;
+        }
+        let plane = best_splitter(&faces, &concave, eps);
+        let (mut behind, mut before) = (Vec::new(), Vec::new());
+        for f in faces {
+            let (b, a) = split_face(&f, plane, eps);
+            behind.extend(b);
+            before.extend(a);
+        }
+        let (back, front) = (nodes.len(), nodes.len() + 1);
+        nodes.push(Node::Leaf(None));
+        nodes.push(Node::Leaf(None));
+        nodes[at] = Node::Split(back, front);
+        if let Some(c) = clip(&cell, plane, eps, false) {
+            todo.push((back, c, behind));
+        }
+        if let Some(c) = clip(&cell, plane, eps, true) {
+            todo.push((front, c, before));
+        }
     }
+    let pieces = merged(nodes, eps);
     let total: f64 = pieces.iter().map(|p| p.volume()).sum();
     let volume = mesh.volume();
-    if ((total - volume) / volume).abs() > 1e-9 {
+    // Exact within the tolerance: no more volume than a shell of that thickness.
+    let shell = length_tol * mesh.area();
+    if (total - volume).abs() > shell {
         return Err(format!(
-            "pieces hold volume {total} but the mesh {volume}: the cuts are not exact"
+            "pieces hold volume {total} but the mesh {volume} (shell of the tolerance: {shell:.3e}): the mesh is not a consistent solid"
         ));
     }
     Ok(pieces)
 }
 
-/// Cutting planes through reflex edges, most reflex first, as (unit normal, offset):
-/// the plane through the edge that bisects its two faces, so that it contains neither
-/// face (a plane through a face would leave coplanar triangles on the cut).
-fn reflex_cuts(m: &TriMesh, length_tol: f64) -> Vec<(Vec3, f64)> {
-    let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
-    for (k, t) in m.triangles.iter().enumerate() {
-        for i in 0..3 {
-            by_edge.insert((t[i], t[(i + 1) % 3]), k);
-        }
-    }
-    let normal = |t: &[u32; 3]| {
-        let [a, b, c] = t.map(|i| m.vertices[i as usize]);
-        (b - a).cross(c - a).normalize_or_zero()
-    };
-    let mut cuts: Vec<(f64, Vec3, f64)> = Vec::new();
-    for t in &m.triangles {
-        for i in 0..3 {
-            let (a, b) = (t[i], t[(i + 1) % 3]);
-            // Each edge once, from the triangle that has it as a < b.
-            let Some(&other) = by_edge.get(&(b, a)).filter(|_| a < b) else {
-                continue;
-            };
-            let u = &m.triangles[other];
-            let Some(&far) = u.iter().find(|v| !t.contains(v)) else {
-                continue;
-            };
-            let (n1, n2) = (normal(t), normal(u));
-            let p = m.vertices[a as usize];
-            // The neighbour rises above this face's plane: the edge is reflex.
-            let rise = n1.dot(m.vertices[far as usize] - p);
-            let n = (m.vertices[b as usize] - p)
-                .normalize_or_zero()
-                .cross(n1 + n2)
-                .normalize_or_zero();
-            if rise > length_tol && n != Vec3::ZERO {
-                cuts.push((rise, n, n.dot(p)));
-            }
-        }
-    }
-    cuts.sort_by(|x, y| y.0.total_cmp(&x.0));
-    cuts.into_iter().map(|(_, n, b)| (n, b)).collect()
-}
-
-/// Splits a welded mesh into components joined across manifold edges (one use each
-/// way): solids that touch along an edge or at a vertex come apart.
-fn components(m: &TriMesh) -> Vec<TriMesh> {
-    let mut uses: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
-    for (k, t) in m.triangles.iter().enumerate() {
-        for i in 0..3 {
-            uses.entry((t[i], t[(i + 1) % 3])).or_default().push(k);
-        }
-    }
-    let mut parent: Vec<usize> = (0..m.triangles.len()).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
-    for (&(a, b), here) in &uses {
-        if let (Some(there), 1) = (uses.get(&(b, a)), here.len()) {
-            if there.len() == 1 {
-                let (x, y) = (find(&mut parent, here[0]), find(&mut parent, there[0]));
-                parent[x] = y;
-            }
-        }
-    }
-    let mut groups: HashMap<usize, (TriMesh, HashMap<u32, u32>)> = HashMap::new();
-    let mut order = Vec::new();
-    for (k, t) in m.triangles.iter().enumerate() {
-        let root = find(&mut parent, k);
-        let (g, remap) = groups.entry(root).or_insert_with(|| {
-            order.push(root);
-            (TriMesh::default(), HashMap::new())
-        });
-        let tri = t.map(|v| {
-            *remap.entry(v).or_insert_with(|| {
-                g.vertices.push(m.vertices[v as usize]);
-                g.vertices.len() as u32 - 1
-            })
-        });
-        g.triangles.push(tri);
-    }
-    order
-        .into_iter()
-        .filter_map(|r| groups.remove(&r).map(|g| g.0))
+/// The faces whose plane has some vertex of the cell's faces in front of it by more
+/// than the tolerance: the ones that keep the cell's inside from being convex.
+fn not_supporting(faces: &[Face], length_tol: f64) -> Vec<usize> {
+    let points: Vec<Vec3> = faces
+        .iter()
+        .flat_map(|f| f.points.iter().copied())
+        .collect();
+    let hull = super::convex::convex_hull(&points).map(|(v, _)| v);
+    let support = hull.as_deref().unwrap_or(&points);
+    (0..faces.len())
+        .filter(|&k| {
+            let p = faces[k].plane;
+            support.iter().any(|&v| p.height(v) > length_tol)
+        })
         .collect()
 }
 
-/// Splits a closed mesh by the plane `n·x = bias` into its closed negative and positive
-/// parts. Vertices within `eps` of the plane are on it; a triangle lying in the plane
-/// goes to the side its normal faces away from.
-fn split_by_plane(m: &TriMesh, n: Vec3, bias: f64, eps: f64) -> Result<Vec<TriMesh>, String> {
-    let dist: Vec<f64> = m
-        .vertices
+/// Among a spread of the concave faces' planes, the one that cuts the fewest faces,
+/// then balances the two sides best.
+fn best_splitter(faces: &[Face], concave: &[usize], eps: f64) -> Plane {
+    let step = concave.len().div_ceil(CANDIDATES);
+    concave
         .iter()
-        .map(|v| {
-            let d = n.dot(*v) - bias;
-            if d.abs() <= eps {
-                0.0
-            } else {
-                d
-            }
-        })
-        .collect();
-    let mut vertices = m.vertices.clone();
-    let mut crossing: HashMap<(u32, u32), u32> = HashMap::new();
-    let mut cut = |a: u32, b: u32, vertices: &mut Vec<Vec3>| {
-        let key = (a.min(b), a.max(b));
-        *crossing.entry(key).or_insert_with(|| {
-            let (pa, pb) = (m.vertices[key.0 as usize], m.vertices[key.1 as usize]);
-            let (da, db) = (dist[key.0 as usize], dist[key.1 as usize]);
-            vertices.push(pa + (pb - pa) * (da / (da - db)));
-            vertices.len() as u32 - 1
-        })
-    };
-    let mut sides: [Vec<[u32; 3]>; 2] = [Vec::new(), Vec::new()];
-    for t in &m.triangles {
-        let d = t.map(|i| dist[i as usize]);
-        let side_of = |x: f64| usize::from(x > 0.0);
-        if d.iter().all(|&x| x == 0.0) {
-            let [a, b, c] = t.map(|i| m.vertices[i as usize]);
-            sides[usize::from((b - a).cross(c - a).dot(n) < 0.0)].push(*t);
-        } else if d.iter().all(|&x| x <= 0.0) || d.iter().all(|&x| x >= 0.0) {
-            let s = if d.iter().any(|&x| x > 0.0) { 1 } else { 0 };
-            sides[s].push(*t);
-        } else {
-            // Rotate so that t[0] is alone on its side (or on the plane).
-            let k = (0..3)
-                .find(|&k| {
-                    let (x, y, z) = (d[k], d[(k + 1) % 3], d[(k + 2) % 3]);
-                    x == 0.0 || (x * y < 0.0 && x * z < 0.0)
-                })
-                .expect("a crossing triangle has a lone vertex");
-            let [a, b, c] = [t[k], t[(k + 1) % 3], t[(k + 2) % 3]];
-            let (da, db, dc) = (d[k], d[(k + 1) % 3], d[(k + 2) % 3]);
-            if da == 0.0 {
-                // The plane runs through a and across bc.
-                let x = cut(b, c, &mut vertices);
-                sides[side_of(db)].push([a, b, x]);
-                sides[side_of(dc)].push([a, x, c]);
-            } else {
-                // a alone on one side, b and c strictly on the other.
-                let (ab, ac) = (cut(a, b, &mut vertices), cut(a, c, &mut vertices));
-                sides[side_of(da)].push([a, ab, ac]);
-                sides[side_of(db)].push([ab, b, c]);
-                sides[side_of(db)].push([ab, c, ac]);
-            }
-        }
-    }
-    let (u, w) = crate::sphere::basis(n);
-    let mut out = [TriMesh::default(), TriMesh::default()];
-    for (s, triangles) in sides.into_iter().enumerate() {
-        // The side's open edges lie in the plane and outline its cap.
-        let mut count: std::collections::BTreeMap<(u32, u32), i32> = Default::default();
-        for t in &triangles {
-            for i in 0..3 {
-                let (a, b) = (t[i], t[(i + 1) % 3]);
-                *count.entry((a.min(b), a.max(b))).or_insert(0) += if a < b { 1 } else { -1 };
-            }
-        }
-        let open: Vec<(u32, u32)> = count
-            .iter()
-            .filter(|(_, &c)| c != 0)
-            .map(|(&(a, b), &c)| if c > 0 { (a, b) } else { (b, a) })
-            .collect();
-        let mut tris = triangles;
-        if !open.is_empty() {
-            let flat = |i: u32| {
-                let p = vertices[i as usize];
-                (p.dot(u), p.dot(w))
-            };
-            let mut cdt: ConstrainedDelaunayTriangulation<Point2<f64>> =
-                ConstrainedDelaunayTriangulation::new();
-            let mut handle = HashMap::new();
-            let mut back = HashMap::new();
-            for &(a, b) in &open {
-                for i in [a, b] {
-                    if let std::collections::hash_map::Entry::Vacant(e) = handle.entry(i) {
-                        let (x, y) = flat(i);
-                        let h = cdt
-                            .insert(Point2::new(x, y))
-                            .map_err(|e| format!("cap: {e:?}"))?;
-                        e.insert(h);
-                        back.insert(h, i);
-                    }
-                }
-            }
-            for &(a, b) in &open {
-                if handle[&a] == handle[&b] || cdt.exists_constraint(handle[&a], handle[&b]) {
-                    continue;
-                }
-                if !cdt.can_add_constraint(handle[&a], handle[&b]) {
-                    return Err("a cap outline crosses itself".into());
-                }
-                cdt.add_constraint(handle[&a], handle[&b]);
-            }
-            for face in cdt.inner_faces() {
-                let hs = face.vertices().map(|v| v.fix());
-                let pts = face.vertices().map(|v| v.position());
-                // Collinear outline points (exact in 3D, rounded in the projection) give
-                // slivers just outside the outline: they are no part of the cap.
-                let (e1, e2) = (
-                    (pts[1].x - pts[0].x, pts[1].y - pts[0].y),
-                    (pts[2].x - pts[0].x, pts[2].y - pts[0].y),
-                );
-                let area2 = (e1.0 * e2.1 - e1.1 * e2.0).abs();
-                if area2 <= 1e-9 * (e1.0.hypot(e1.1) * e2.0.hypot(e2.1)) {
-                    continue;
-                }
-                let c = (
-                    (pts[0].x + pts[1].x + pts[2].x) / 3.0,
-                    (pts[0].y + pts[1].y + pts[2].y) / 3.0,
-                );
-                let winding: i32 = open
+        .step_by(step)
+        .map(|&k| {
+            let plane = faces[k].plane;
+            let (mut cut, mut back, mut front) = (0usize, 0i64, 0i64);
+            for f in faces {
+                let (lo, hi) = f
+                    .points
                     .iter()
-                    .map(|&(a, b)| crossing_sign(flat(a), flat(b), c))
-                    .sum();
-                if winding == 0 {
-                    continue;
+                    .map(|&p| plane.height(p))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                        (l.min(x), h.max(x))
+                    });
+                if lo < -eps && hi > eps {
+                    cut += 1;
+                } else if lo < -eps {
+                    back += 1;
+                } else if hi > eps {
+                    front += 1;
                 }
-                let Some(idx) = hs
-                    .iter()
-                    .map(|h| back.get(h).copied())
-                    .collect::<Option<Vec<u32>>>()
-                else {
-                    return Err("a cap vertex was merged by the triangulation".into());
-                };
-                let mut tri = [idx[0], idx[1], idx[2]];
-                let [a, b, c] = tri.map(|i| vertices[i as usize]);
-                // The negative side's cap faces +n, the positive side's -n.
-                let faces_plus = (b - a).cross(c - a).dot(n) > 0.0;
-                if faces_plus != (s == 0) {
-                    tri.swap(1, 2);
-                }
-                tris.push(tri);
             }
-        }
-        out[s] = TriMesh {
-            vertices: vertices.clone(),
-            triangles: tris,
-        };
-    }
-    if out.iter().any(|m| m.triangles.is_empty()) {
-        return Err("a reflex-edge plane did not cut the mesh".into());
-    }
-    let pieces: Vec<TriMesh> = out
-        .iter()
-        .flat_map(|side| components(&side.welded()))
-        .collect();
-    for p in &pieces {
-        p.check_closed_manifold()
-            .map_err(|e| format!("a cut left a piece {e}"))?;
-    }
-    Ok(pieces)
+            (cut * 8 + (back - front).unsigned_abs() as usize, plane)
+        })
+        .min_by_key(|&(score, _)| score)
+        .map(|(_, p)| p)
+        .expect("a cell with concave faces has a candidate")
 }
 
-/// The winding contribution of the directed edge `a → b` around point `q`.
-fn crossing_sign(a: (f64, f64), b: (f64, f64), q: (f64, f64)) -> i32 {
-    let side = robust::orient2d(
-        robust::Coord { x: a.0, y: a.1 },
-        robust::Coord { x: b.0, y: b.1 },
-        robust::Coord { x: q.0, y: q.1 },
-    );
-    if a.1 <= q.1 && b.1 > q.1 && side > 0.0 {
-        1
-    } else if a.1 > q.1 && b.1 <= q.1 && side < 0.0 {
-        -1
-    } else {
-        0
+/// The parts of a face behind and in front of `plane`; a face on the plane is used up.
+fn split_face(f: &Face, plane: Plane, eps: f64) -> (Option<Face>, Option<Face>) {
+    let part = |front: bool| {
+        clip_polygon(&f.points, plane, eps, front).map(|(points, _, _)| Face {
+            plane: f.plane,
+            points,
+        })
+    };
+    if f.points.iter().all(|&p| plane.height(p).abs() <= eps) {
+        return (None, None);
+    }
+    (part(false), part(true))
+}
+
+/// The part of a convex polygon behind `plane` (in front, if `front`), with points
+/// within `eps` of it kept on both sides; `None` when less than a triangle is left.
+/// Also whether some point is strictly on the kept side, and which points are on
+/// the plane.
+fn clip_polygon(
+    points: &[Vec3],
+    plane: Plane,
+    eps: f64,
+    front: bool,
+) -> Option<(Vec<Vec3>, bool, Vec<bool>)> {
+    let sign = if front { -1.0 } else { 1.0 };
+    let h: Vec<f64> = points.iter().map(|&p| sign * plane.height(p)).collect();
+    let (mut out, mut on) = (Vec::with_capacity(points.len() + 1), Vec::new());
+    for i in 0..points.len() {
+        let j = (i + 1) % points.len();
+        if h[i] <= eps {
+            out.push(points[i]);
+            on.push(h[i] >= -eps);
+        }
+        // A strict crossing between a point kept and one dropped.
+        if (h[i] < -eps && h[j] > eps) || (h[i] > eps && h[j] < -eps) {
+            let t = h[i] / (h[i] - h[j]);
+            out.push(points[i] + (points[j] - points[i]) * t);
+            on.push(true);
+        }
+    }
+    let strict = h.iter().any(|&x| x < -eps);
+    (out.len() >= 3).then_some((out, strict, on))
+}
+
+/// The part of a convex cell behind `plane` (in front, if `front`), closed by a cap
+/// on the plane; `None` when nothing of the cell is on that side by more than `eps`.
+/// The cap's outline is chained from the kept faces' edges on the plane, so that it
+/// closes the cell even where a kept face is within `eps` of the plane.
+fn clip(cell: &Cell, plane: Plane, eps: f64, front: bool) -> Option<Cell> {
+    let sign = if front { -1.0 } else { 1.0 };
+    let mut faces = Vec::with_capacity(cell.faces.len() + 1);
+    let mut outline: Vec<(Vec3, Vec3)> = Vec::new();
+    for f in &cell.faces {
+        let Some((points, strict, on)) = clip_polygon(&f.points, plane, eps, front) else {
+            continue;
+        };
+        // A face lying on the plane is replaced by the cap.
+        if !strict {
+            continue;
+        }
+        for i in 0..points.len() {
+            let j = (i + 1) % points.len();
+            if on[i] && on[j] && (points[i] - points[j]).length() > eps {
+                outline.push((points[j], points[i]));
+            }
+        }
+        faces.push(Face {
+            plane: f.plane,
+            points,
+        });
+    }
+    if faces.is_empty() {
+        return None;
+    }
+    if let Some(points) = chain(outline, eps) {
+        faces.push(Face {
+            plane: Plane {
+                n: plane.n * sign,
+                d: plane.d * sign,
+            },
+            points,
+        });
+    }
+    Some(Cell { faces })
+}
+
+/// The closed loop through directed segments that meet end to start (within `eps`),
+/// or `None` when they close no polygon.
+fn chain(segments: Vec<(Vec3, Vec3)>, eps: f64) -> Option<Vec<Vec3>> {
+    // A segment and its reverse (an edge of two kept faces that meet on the plane)
+    // are inside the cap, not on its outline.
+    let same = |p: Vec3, q: Vec3| (p - q).length() <= eps;
+    let mut segments: Vec<(Vec3, Vec3)> = segments
+        .iter()
+        .filter(|s| !segments.iter().any(|t| same(s.0, t.1) && same(s.1, t.0)))
+        .copied()
+        .collect();
+    let (start, mut at) = segments.pop()?;
+    let mut points = vec![start];
+    while (at - start).length() > eps {
+        let k = segments.iter().position(|s| (s.0 - at).length() <= eps)?;
+        points.push(at);
+        at = segments.swap_remove(k).1;
+    }
+    (points.len() >= 3).then_some(points)
+}
+
+fn cell_box(lo: Vec3, hi: Vec3) -> Cell {
+    let corner = |i: usize| {
+        Vec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        )
+    };
+    let quads = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    let faces = quads.iter().map(|q| {
+        let points = q.map(corner).to_vec();
+        let n = (points[1] - points[0])
+            .cross(points[2] - points[0])
+            .normalize();
+        Face {
+            plane: Plane {
+                n,
+                d: n.dot(points[0]),
+            },
+            points,
+        }
+    });
+    Cell {
+        faces: faces.collect(),
+    }
+}
+
+/// The convex piece a cell is, or `None` when it is a sliver thinner than the
+/// tolerance (mean thickness 2·volume/area): dropping it moves no surface further.
+fn leaf_piece(cell: &Cell, eps: f64, length_tol: f64) -> Option<ConvexPiece> {
+    let faces = cell.faces.iter().map(|f| (f.plane.n, f.points.as_slice()));
+    ConvexPiece::from_faces(faces, eps)
+        .filter(|p| 2.0 * p.volume() > length_tol * p.as_mesh().area())
+}
+
+/// The pieces of the partition, children before parents, with sibling pieces merged
+/// where their union is convex within the tolerance.
+fn merged(nodes: Vec<Node>, length_tol: f64) -> Vec<ConvexPiece> {
+    let mut pieces: Vec<Vec<ConvexPiece>> = Vec::with_capacity(nodes.len());
+    pieces.resize_with(nodes.len(), Vec::new);
+    for (at, node) in nodes.into_iter().enumerate().rev() {
+        pieces[at] = match node {
+            Node::Leaf(p) => p.into_iter().collect(),
+            Node::Split(back, front) => {
+                let (b, f) = (
+                    std::mem::take(&mut pieces[back]),
+                    std::mem::take(&mut pieces[front]),
+                );
+                match (b.len(), f.len()) {
+                    (1, 1) => match union_if_convex(&b[0], &f[0], length_tol) {
+                        Some(u) => vec![u],
+                        None => [b, f].concat(),
+                    },
+                    _ => [b, f].concat(),
+                }
+            }
+        };
+    }
+    std::mem::take(&mut pieces[0])
+}
+
+/// The hull of two pieces when it adds no more than a tolerance shell to them.
+fn union_if_convex(a: &ConvexPiece, b: &ConvexPiece, length_tol: f64) -> Option<ConvexPiece> {
+    let points = [a.vertices.as_slice(), b.vertices.as_slice()].concat();
+    let hull = ConvexPiece::hull(&points)?;
+    let gap = hull.volume() - a.volume() - b.volume();
+    (gap <= length_tol * hull.as_mesh().area()).then_some(hull)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The volume of a cell from its faces (fans), which is only right if it is closed.
+    fn volume(c: &Cell) -> f64 {
+        c.faces
+            .iter()
+            .flat_map(|f| (1..f.points.len() - 1).map(move |k| (f, k)))
+            .map(|(f, k)| f.points[0].dot(f.points[k].cross(f.points[k + 1])) / 6.0)
+            .sum()
+    }
+
+    #[test]
+    fn clipped_cells_stay_closed_convex_polytopes() {
+        let mut s: u64 = 99;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 1_000_000) as f64 / 1e6 - 0.5
+        };
+        for _ in 0..500 {
+            let mut c = cell_box(Vec3::splat(-1.0), Vec3::splat(1.0));
+            let mut plane = Plane { n: Vec3::X, d: 0.0 };
+            for step in 0..30 {
+                // Every third cut nearly repeats the last one, as coplanar faces do.
+                plane = if step % 3 == 2 {
+                    Plane {
+                        n: (plane.n + Vec3::new(rnd(), rnd(), rnd()) * 1e-9).normalize(),
+                        d: plane.d + rnd() * 1e-9,
+                    }
+                } else {
+                    Plane {
+                        n: Vec3::new(rnd(), rnd(), rnd()).normalize(),
+                        d: rnd(),
+                    }
+                };
+                let Some(out) = clip(&c, plane, 1e-8, rnd() > 0.0) else {
+                    break;
+                };
+                let points: Vec<Vec3> = out.faces.iter().flat_map(|f| f.points.clone()).collect();
+                let hull = ConvexPiece::hull(&points).map_or(0.0, |p| p.volume());
+                assert!(
+                    (volume(&out) - hull).abs() < 1e-7,
+                    "{} vs {hull}",
+                    volume(&out)
+                );
+                c = out;
+            }
+        }
     }
 }

@@ -22,6 +22,33 @@ impl TriMesh {
             .sum()
     }
 
+    /// Surface area.
+    pub fn area(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+                (b - a).cross(c - a).length() / 2.0
+            })
+            .sum()
+    }
+
+    /// The generalized winding number of the surface about `q`: 1 inside a closed
+    /// outward mesh, 0 outside (van Oosterom–Strackee solid angles).
+    pub fn winding_number(&self, q: Vec3) -> f64 {
+        let solid_angle: f64 = self
+            .triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.vertices[i as usize] - q);
+                let (la, lb, lc) = (a.length(), b.length(), c.length());
+                let den = la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+                2.0 * a.dot(b.cross(c)).atan2(den)
+            })
+            .sum();
+        solid_angle / (4.0 * std::f64::consts::PI)
+    }
+
     /// The first non-finite vertex, if any.
     pub fn non_finite_vertex(&self) -> Option<usize> {
         self.vertices.iter().position(|v| !v.is_finite())
