@@ -9,12 +9,17 @@ pub enum Error {
     Input { path: PathBuf, message: String },
     #[error("part '{part}': {message}")]
     Part { part: String, message: String },
-    #[error("parts '{a}' and '{b}' interpenetrate by {depth:.3e} (tolerance {tolerance:.3e})")]
+    #[error(
+        "parts '{a}' and '{b}' interpenetrate by {depth:.3e} (tolerance {tolerance:.3e}); if that is CAD interference, --tolerance {suggested:.0e} counts it as contact"
+    )]
     Overlap {
         a: String,
         b: String,
         depth: f64,
         tolerance: f64,
+        /// The relative tolerance (one significant digit, rounded up) that would
+        /// accept this depth.
+        suggested: f64,
     },
     #[error("{0}")]
     Usage(String),

@@ -8,7 +8,9 @@
 //! Cells with equal DBGs share one [`Dbg`].
 
 use crate::error::{Error, Result};
-use crate::geom::{blocking_cone, Assembly, Cone, PairRelation, Tolerance, Vec3};
+use crate::geom::{
+    blocking_cone_apart, separation, Assembly, Cone, PairRelation, Separation, Tolerance, Vec3,
+};
 use crate::sphere::{Arrangement, ConeIndex};
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
@@ -349,10 +351,11 @@ impl Reach {
     }
 }
 
-/// A piece, for pairs: its part and bounding sphere.
+/// A piece, for pairs: its part, bounding sphere and parry shape.
 struct PieceRef {
     part: u32,
     piece: crate::geom::ConvexPiece,
+    shape: Option<parry3d_f64::shape::ConvexPolyhedron>,
     centre: Vec3,
     radius: f64,
 }
@@ -374,10 +377,13 @@ impl Distant {
             .iter()
             .enumerate()
             .flat_map(|(i, p)| p.pieces.iter().map(move |c| (i as u32, c)))
+            .collect::<Vec<_>>()
+            .into_par_iter()
             .map(|(part, piece)| {
                 let (lo, hi) = piece.bounds();
                 PieceRef {
                     part,
+                    shape: piece.parry(),
                     piece: piece.clone(),
                     centre: (lo + hi) / 2.0,
                     radius: (hi - lo).length() / 2.0,
@@ -440,22 +446,26 @@ impl Distant {
         contacts_only: bool,
     ) -> Result<(Vec<Region>, Vec<PartPair>)> {
         let tol = self.tolerance.length;
-        let found: Vec<Result<(PartPair, Cone, bool)>> = pairs
+        let found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
             .par_iter()
             .map(|&(a, b)| {
                 let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
                 let name = |p: &PieceRef| &assembly.parts[p.part as usize].name;
-                match blocking_cone(&pa.piece, &pb.piece, tol) {
-                    Some(PairRelation::Blocks(cone)) => Ok((
-                        (pa.part, pb.part),
-                        cone,
-                        is_contact(&pa.piece, &pb.piece, tol),
-                    )),
+                let separation = self.separation(a, b);
+                let touching = matches!(separation, Separation::Near);
+                if contacts_only && !touching {
+                    return Ok(None);
+                }
+                match blocking_cone_apart(&pa.piece, &pb.piece, tol, separation) {
+                    Some(PairRelation::Blocks(cone)) => {
+                        Ok(Some(((pa.part, pb.part), cone, touching)))
+                    }
                     Some(PairRelation::Overlap { depth }) => Err(Error::Overlap {
                         a: name(pa).clone(),
                         b: name(pb).clone(),
                         depth,
                         tolerance: tol,
+                        suggested: round_up(depth / tol * self.tolerance.angle),
                     }),
                     None => Err(Error::part(
                         name(pa),
@@ -467,11 +477,11 @@ impl Distant {
         let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
         let mut contacts = HashSet::new();
         for (&pair, f) in pairs.iter().zip(found) {
-            let ((i, j), cone, touching) = f?;
+            let Some(((i, j), cone, touching)) = f? else {
+                continue;
+            };
             if touching {
                 contacts.insert((i.min(j), i.max(j)));
-            } else if contacts_only {
-                continue;
             }
             self.included.insert(pair);
             // Equal cones of one part pair (gridded pieces) block the same directions.
@@ -556,15 +566,26 @@ impl Distant {
         found
     }
 
+    /// How piece `a` (moving) and piece `b` lie, by parry's distance between them.
+    fn separation(&self, a: u32, b: u32) -> Separation {
+        let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
+        match (&pa.shape, &pb.shape) {
+            (Some(sa), Some(sb)) => separation(sa, sb, self.tolerance.length),
+            _ => Separation::Near,
+        }
+    }
+
     /// The cone of piece `m` moving against piece `s`, computed once.
     fn cone(&self, m: u32, s: u32) -> Option<Cone> {
         if let Some(c) = self.cones.read().expect("cone cache").get(&(m, s)) {
             return c.clone();
         }
-        let cone = match blocking_cone(
-            &self.pieces[m as usize].piece,
-            &self.pieces[s as usize].piece,
+        let (pm, ps) = (&self.pieces[m as usize], &self.pieces[s as usize]);
+        let cone = match blocking_cone_apart(
+            &pm.piece,
+            &ps.piece,
             self.tolerance.length,
+            self.separation(m, s),
         ) {
             Some(PairRelation::Blocks(c)) => Some(c),
             _ => None,
@@ -577,22 +598,8 @@ impl Distant {
     }
 }
 
-/// Whether two pieces are within the tolerance of each other: their bounding boxes,
-/// then parry's distance between the convex hulls.
-fn is_contact(a: &crate::geom::ConvexPiece, b: &crate::geom::ConvexPiece, tol: f64) -> bool {
-    let ((la, ha), (lb, hb)) = (a.bounds(), b.bounds());
-    let gap = (lb - ha).max(la - hb).max(Vec3::ZERO);
-    if gap.length() > tol {
-        return false;
-    }
-    use parry3d_f64::{math::Pose, query, shape::ConvexPolyhedron};
-    match (
-        ConvexPolyhedron::from_convex_hull(&a.vertices),
-        ConvexPolyhedron::from_convex_hull(&b.vertices),
-    ) {
-        (Some(ca), Some(cb)) => query::distance(&Pose::IDENTITY, &ca, &Pose::IDENTITY, &cb)
-            .map(|d| d.distance <= tol)
-            .unwrap_or(true),
-        _ => true,
-    }
+/// `x` rounded up to one significant digit.
+fn round_up(x: f64) -> f64 {
+    let unit = 10f64.powf(x.log10().floor());
+    (x / unit).ceil() * unit
 }

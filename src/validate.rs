@@ -89,19 +89,35 @@ pub fn part_sweep_depth(assembly: &Assembly, moving: usize, staying: usize, d: V
         .fold(0.0, f64::max)
 }
 
-/// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart).
+/// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart). The
+/// swept hull is never built (a hull of a long thin sweep is ill-conditioned): its
+/// facets are `a`'s and those spanned by an edge of `a` and `d`, its edges `a`'s
+/// and `d`, which is all the separating-axis test needs.
 fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
-    let swept: Vec<Vec3> = a.vertices.iter().flat_map(|v| [*v, *v + d]).collect();
-    let (sl, sh) = crate::geom::convex::bounds(&swept);
+    let vertices: Vec<Vec3> = a.vertices.iter().flat_map(|v| [*v, *v + d]).collect();
+    let (sl, sh) = crate::geom::convex::bounds(&vertices);
     let (bl, bh) = b.bounds();
     if (bl - sh).max(sl - bh).max_element() > 0.0 {
         return 0.0;
     }
-    match ConvexPiece::hull(&swept) {
-        Some(sa) => penetration_depth(&sa, b),
-        // Solid pieces always have hulls; fail loudly rather than pass silently.
-        None => f64::INFINITY,
-    }
+    let along = d.normalize();
+    let mut normals = a.normals.clone();
+    normals.extend(
+        a.edges
+            .iter()
+            .map(|e| e.cross(along))
+            .filter(|n| n.length() > 1e-9)
+            .map(|n| n.normalize()),
+    );
+    let mut edges = a.edges.clone();
+    edges.push(along);
+    let swept = ConvexPiece {
+        vertices,
+        triangles: Vec::new(),
+        normals,
+        edges,
+    };
+    penetration_depth(&swept, b)
 }
 
 /// The exact penetration depth of two convex polytopes by the separating-axis theorem:

@@ -12,7 +12,7 @@ For every INPUT (any form ndbg loads) and each orientation (as given, then rotat
 coal's signed distance can return garbage for sliding contacts (depths beyond the
 model size); such answers are re-decided by an exact separating-axis test.
 
-Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K]
+Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT]
 Prints one line per model and orientation, then 'N passed, M failed'.
 """
 
@@ -103,8 +103,8 @@ def fibonacci(k):
     return np.vstack([dirs, axes])
 
 
-def check(binary, path, rotate, k):
-    extra = ["--rotate", ",".join(map(str, rotate))] if rotate else []
+def check(binary, path, rotate, k, options):
+    extra = (["--rotate", ",".join(map(str, rotate))] if rotate else []) + options
     model = Model(ndbg(binary, ["pieces", path, *extra]))
     plan = ndbg(binary, ["plan", path, "--json", *extra])
     index = {n: i for i, n in enumerate(model.names)}
@@ -120,6 +120,8 @@ def check(binary, path, rotate, k):
                 depth = model.depth(m, d, st)
                 if depth > model.tol:
                     failures.append(f"step {s}: {model.names[m]} penetrates {model.names[st]} by {depth:.3e}")
+    if k == 0:
+        return plan, 0, 0, failures
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         json.dump(fibonacci(k).tolist(), f)
     try:
@@ -152,7 +154,8 @@ def main():
     ap.add_argument("binary")
     ap.add_argument("inputs", nargs="+")
     ap.add_argument("--rotations", type=int, default=2, help="random rotations per input besides the original")
-    ap.add_argument("--directions", type=int, default=48)
+    ap.add_argument("--directions", type=int, default=48, help="sampled directions for the agreement check; 0: replay only")
+    ap.add_argument("--ndbg-option", action="append", default=[], help="passed to every ndbg command, e.g. --ndbg-option=--tolerance=2e-6")
     args = ap.parse_args()
     rng = np.random.default_rng(7)
     passed = failed = 0
@@ -161,7 +164,7 @@ def main():
         for rot in orientations:
             label = f"{path}" + (f" rotated {rot}" if rot else "")
             try:
-                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions)
+                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions, args.ndbg_option)
             except Exception as e:  # a crash of ndbg or coal is a failure of this model
                 plan, compared, agreed, failures = None, 0, 0, [f"error: {e}"]
             if failures:

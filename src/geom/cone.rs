@@ -118,6 +118,18 @@ impl Cone {
     }
 }
 
+/// How two pieces lie, as a distance query tells: apart by more than the tolerance
+/// (with a unit direction from the moving piece towards the staying one along which
+/// they separate), or within it.
+#[derive(Clone, Copy, Debug)]
+pub enum Separation {
+    Apart(Vec3),
+    Near,
+}
+
+/// Edge-direction products beyond which a distance query first pays off.
+const FULL_SAT_AXES: usize = 256;
+
 /// The relation of `moving` to `staying`, with `length_tol` the contact tolerance.
 /// Returns `None` only for degenerate (flat) input.
 pub fn blocking_cone(
@@ -125,13 +137,114 @@ pub fn blocking_cone(
     staying: &ConvexPiece,
     length_tol: f64,
 ) -> Option<PairRelation> {
+    if moving.edges.len() * staying.edges.len() <= FULL_SAT_AXES {
+        return separating_axes(moving, staying, &moving.edges, &staying.edges, length_tol);
+    }
+    let separation = separation(&moving.parry()?, &staying.parry()?, length_tol);
+    blocking_cone_apart(moving, staying, length_tol, separation)
+}
+
+/// [`blocking_cone`] for pieces whose [`Separation`] is known. Apart, the cone is the
+/// one over the vertex differences; near, only edges within reach of the other piece
+/// can carry a facet of M through the origin (or the axis of least interference).
+pub fn blocking_cone_apart(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    length_tol: f64,
+    separation: Separation,
+) -> Option<PairRelation> {
+    match separation {
+        Separation::Apart(s) => Some(PairRelation::Blocks(pointed_cone(
+            &differences(moving, staying),
+            s,
+        ))),
+        Separation::Near => {
+            let reach = 2.0 * length_tol;
+            separating_axes(
+                moving,
+                staying,
+                &near_edges(moving, staying, reach),
+                &near_edges(staying, moving, reach),
+                length_tol,
+            )
+        }
+    }
+}
+
+/// The separation of two parry shapes (at the identity), `a` moving towards `b`.
+pub fn separation(
+    a: &parry3d_f64::shape::ConvexPolyhedron,
+    b: &parry3d_f64::shape::ConvexPolyhedron,
+    length_tol: f64,
+) -> Separation {
+    use parry3d_f64::{math::Pose, query};
+    match query::closest_points(&Pose::IDENTITY, a, &Pose::IDENTITY, b, f64::MAX) {
+        Ok(query::ClosestPoints::WithinMargin(pa, pb)) if (pb - pa).length() > length_tol => {
+            Separation::Apart((pb - pa).normalize())
+        }
+        _ => Separation::Near,
+    }
+}
+
+/// The directions of the edges of `piece` that may come within `reach` of `other`:
+/// some point of the edge is within `reach` of each of `other`'s facet planes (the
+/// edge's nearer end, for each plane). Necessary for touching, also for two edges
+/// crossing in an X whose ends are all far from the other piece.
+fn near_edges(piece: &ConvexPiece, other: &ConvexPiece, reach: f64) -> Vec<Vec3> {
+    let planes: Vec<(Vec3, f64)> = other
+        .normals
+        .iter()
+        .map(|n| {
+            let h = other
+                .vertices
+                .iter()
+                .map(|v| n.dot(*v))
+                .fold(f64::NEG_INFINITY, f64::max);
+            (*n, h)
+        })
+        .collect();
+    let mut edges = super::convex::DirectionSet::new(true);
+    for t in &piece.triangles {
+        for k in 0..3 {
+            let (a, b) = (
+                piece.vertices[t[k] as usize],
+                piece.vertices[t[(k + 1) % 3] as usize],
+            );
+            if planes
+                .iter()
+                .all(|(n, h)| n.dot(a).min(n.dot(b)) - h <= reach)
+            {
+                edges.insert((b - a).normalize_or_zero());
+            }
+        }
+    }
+    edges.items
+}
+
+fn differences(moving: &ConvexPiece, staying: &ConvexPiece) -> Vec<Vec3> {
+    staying
+        .vertices
+        .iter()
+        .flat_map(|b| moving.vertices.iter().map(move |a| *b - *a))
+        .collect()
+}
+
+/// The separating-axis test over both pieces' facet normals and the cross products
+/// of the given edge directions.
+fn separating_axes(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    moving_edges: &[Vec3],
+    staying_edges: &[Vec3],
+    length_tol: f64,
+) -> Option<PairRelation> {
     // By the separating-axis theorem, M's facet normals are among the pieces' facet
     // normals and the cross products of their edges; each candidate n supports M at
     // offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h).
     let mut axes: Vec<Vec3> = staying.normals.clone();
     axes.extend(moving.normals.iter().map(|n| -*n));
-    for e in &staying.edges {
-        for f in &moving.edges {
+    for e in staying_edges {
+        for f in moving_edges {
             let n = e.cross(*f);
             if n.length() > 1e-9 {
                 let n = n.normalize();
@@ -163,12 +276,10 @@ pub fn blocking_cone(
         return Some(PairRelation::Blocks(Cone::from_normals(normals)));
     }
     // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
-    let differences: Vec<Vec3> = staying
-        .vertices
-        .iter()
-        .flat_map(|b| moving.vertices.iter().map(move |a| *b - *a))
-        .collect();
-    Some(PairRelation::Blocks(pointed_cone(&differences, -nearest)))
+    Some(PairRelation::Blocks(pointed_cone(
+        &differences(moving, staying),
+        -nearest,
+    )))
 }
 
 /// The facets of the cone over `points`, all strictly on the positive side of `s`:
@@ -251,4 +362,111 @@ fn dedup(normals: impl Iterator<Item = Vec3>) -> Vec<Vec3> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn random_piece(rnd: &mut impl FnMut() -> f64, centre: Vec3) -> ConvexPiece {
+        let points: Vec<Vec3> = (0..40)
+            .map(|_| centre + Vec3::new(rnd(), rnd(), rnd()))
+            .collect();
+        ConvexPiece::hull(&points).unwrap()
+    }
+
+    /// Touching pieces with many edges: the cone from the edges near the contact is
+    /// the cone from all edge pairs.
+    #[test]
+    fn near_edges_give_the_full_contact_cone() {
+        let mut s: u64 = 7;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 1_000_000) as f64 / 1e6 - 0.5
+        };
+        let tol = 1e-9;
+        let mut tested = 0;
+        for _ in 0..200 {
+            let a = random_piece(&mut rnd, Vec3::ZERO);
+            let dir = Vec3::new(rnd(), rnd(), rnd()).normalize();
+            let mut b = random_piece(&mut rnd, dir * 1.5);
+            // Slide b back along the separating axis until the pieces touch.
+            let Some(PairRelation::Blocks(_)) = separating_axes(&a, &b, &a.edges, &b.edges, tol)
+            else {
+                continue;
+            };
+            let axes: Vec<Vec3> = a
+                .normals
+                .iter()
+                .map(|n| -*n)
+                .chain(b.normals.iter().copied())
+                .collect();
+            let gap = |b: &ConvexPiece| {
+                let all = [a.edges.clone(), b.edges.clone()];
+                let mut ax = axes.clone();
+                for e in &all[1] {
+                    for f in &all[0] {
+                        let n = e.cross(*f);
+                        if n.length() > 1e-9 {
+                            ax.extend([n.normalize(), -n.normalize()]);
+                        }
+                    }
+                }
+                ax.iter()
+                    .map(|n| {
+                        let hi = b
+                            .vertices
+                            .iter()
+                            .map(|y| n.dot(*y))
+                            .fold(f64::MIN, f64::max);
+                        let lo = a
+                            .vertices
+                            .iter()
+                            .map(|x| n.dot(*x))
+                            .fold(f64::MAX, f64::min);
+                        (hi - lo, *n)
+                    })
+                    .min_by(|x, y| x.0.total_cmp(&y.0))
+                    .unwrap()
+            };
+            // Each step closes the widest gap the axes show (vertex contacts may need
+            // several, the axes bound the distance from below).
+            let mut touching = false;
+            for _ in 0..50 {
+                let (h, n) = gap(&b);
+                if h >= -1e-12 {
+                    touching = h <= 1e-12;
+                    break;
+                }
+                for v in &mut b.vertices {
+                    *v += n * -h;
+                }
+            }
+            if !touching {
+                continue;
+            }
+            tested += 1;
+            let full = separating_axes(&a, &b, &a.edges, &b.edges, 1e-7);
+            let near = blocking_cone_apart(&a, &b, 1e-7, Separation::Near);
+            let (Some(PairRelation::Blocks(full)), Some(PairRelation::Blocks(near))) = (full, near)
+            else {
+                panic!("touching pieces must block");
+            };
+            for _ in 0..200 {
+                let d = Vec3::new(rnd(), rnd(), rnd()).normalize();
+                if full
+                    .normals
+                    .iter()
+                    .chain(&near.normals)
+                    .any(|m| m.dot(d).abs() < 1e-6)
+                {
+                    continue;
+                }
+                assert_eq!(full.contains(d, 0.0), near.contains(d, 0.0), "{d:?}");
+            }
+        }
+        assert!(tested > 100, "only {tested} touching pairs");
+    }
 }

@@ -91,6 +91,13 @@ impl ConvexPiece {
         self.as_mesh().volume()
     }
 
+    /// The piece as parry's convex polyhedron, for distance queries.
+    pub fn parry(&self) -> Option<parry3d_f64::shape::ConvexPolyhedron> {
+        use parry3d_f64::shape::ConvexPolyhedron;
+        ConvexPolyhedron::from_convex_mesh(self.vertices.clone(), &self.triangles)
+            .or_else(|| ConvexPolyhedron::from_convex_hull(&self.vertices))
+    }
+
     /// The mean of the hull vertices: an interior point.
     pub fn centroid(&self) -> Vec3 {
         self.vertices.iter().copied().sum::<Vec3>() / self.vertices.len() as f64

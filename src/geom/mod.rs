@@ -9,7 +9,7 @@ pub mod convex;
 pub mod decompose;
 pub mod mesh;
 
-pub use cone::{blocking_cone, Cone, PairRelation};
+pub use cone::{blocking_cone, blocking_cone_apart, separation, Cone, PairRelation, Separation};
 pub use convex::ConvexPiece;
 pub use mesh::TriMesh;
 

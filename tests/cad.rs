@@ -1,0 +1,65 @@
+//! A real CAD assembly nobody here wrote (ASAP's beam assembly): non-convex meshes
+//! with tessellated round features, no pieces given, slight interference.
+
+mod common;
+
+use common::*;
+use ndbg::io::{load, LoadOptions};
+use ndbg::ndbg::Ndbg;
+use ndbg::plan::{plan, Context, Strategy};
+
+const INTERFERENCE_TOLERANCE: f64 = 2e-6;
+
+#[test]
+fn cad_interference_is_reported_by_part_with_the_tolerance_that_accepts_it() {
+    let Some(data) = shared_data() else { return };
+    let path = data.join("asap/beam_assembly/assembly.json");
+    let a = load(&path, &LoadOptions::default()).unwrap();
+    let e = Ndbg::build(&a, a.tolerance(1e-6))
+        .err()
+        .expect("the beams interfere");
+    let message = e.to_string();
+    assert!(
+        message.contains("'part0'") && message.contains("interpenetrate"),
+        "{message}"
+    );
+    assert!(message.contains("--tolerance 2e-6"), "{message}");
+}
+
+#[test]
+fn cad_parts_decompose_exactly_and_come_apart() {
+    let Some(data) = shared_data() else { return };
+    let path = data.join("asap/beam_assembly/assembly.json");
+    let options = LoadOptions {
+        relative_tolerance: INTERFERENCE_TOLERANCE,
+        ..LoadOptions::default()
+    };
+    let a = load(&path, &options).unwrap();
+    let tol = a.tolerance(INTERFERENCE_TOLERANCE);
+    for p in &a.parts {
+        assert!(
+            p.pieces.len() > 10,
+            "{}: tessellated holes need many pieces",
+            p.name
+        );
+        let pieces: f64 = p.pieces.iter().map(|c| c.volume()).sum();
+        let (volume, shell) = (p.mesh.volume(), tol.length * p.mesh.area());
+        assert!(
+            (pieces - volume).abs() <= shell,
+            "{}: {pieces} vs {volume}",
+            p.name
+        );
+    }
+    let n = Ndbg::build(&a, tol).unwrap();
+    let (names, weights) = (a.part_names(), a.part_volumes());
+    let ctx = Context {
+        ndbg: &n,
+        names: &names,
+        weights: &weights,
+    };
+    let p = plan(&ctx, Strategy::Single);
+    assert!(p.feasible, "{:?}", p.stuck);
+    assert_eq!(p.steps.len(), a.parts.len() - 1);
+    let failures = ndbg::validate::replay(&a, &p.steps, tol).unwrap();
+    assert!(failures.is_empty(), "{failures:?}");
+}
