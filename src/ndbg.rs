@@ -248,10 +248,11 @@ impl Ndbg {
     /// Whether some part of `moving` is blocked by some part of `staying` along `d`,
     /// exactly (every piece pair, included or distant).
     pub fn blocks(&self, d: Vec3, moving: &[bool], staying: &[bool]) -> bool {
-        self.dbg_at(d)
-            .arcs
-            .iter()
-            .any(|&(a, b)| moving[a as usize] && staying[b as usize])
+        let angle = self.tolerance.angle;
+        self.index.near(d).iter().any(|&k| {
+            let r = &self.regions[k as usize];
+            moving[r.blocked as usize] && staying[r.blocker as usize] && r.cone.contains(d, angle)
+        }) || self.distant.blocks(d, moving, staying)
     }
 
     /// How far `d` is from blocking `moving` against `staying` (positive: free with
@@ -573,6 +574,32 @@ impl Distant {
             (Some(sa), Some(sb)) => separation(sa, sb, self.tolerance.length),
             _ => Separation::Near,
         }
+    }
+
+    /// Whether a distant pair blocks a piece of a `moving` part by one of a `staying`
+    /// part along `d`: each moving piece against the staying pieces its swept
+    /// bounding sphere meets.
+    fn blocks(&self, d: Vec3, moving: &[bool], staying: &[bool]) -> bool {
+        let (tol, angle) = (self.tolerance.length, self.tolerance.angle);
+        let indices = |mask: &[bool]| -> Vec<u32> {
+            (0..self.pieces.len() as u32)
+                .filter(|&k| mask[self.pieces[k as usize].part as usize])
+                .collect()
+        };
+        let (movers, stayers) = (indices(moving), indices(staying));
+        movers.par_iter().any(|&m| {
+            let pm = &self.pieces[m as usize];
+            stayers.iter().any(|&s| {
+                let ps = &self.pieces[s as usize];
+                let offset = ps.centre - pm.centre;
+                let along = offset.dot(d);
+                let reach = pm.radius + ps.radius + 2.0 * tol;
+                along > -reach
+                    && (offset - d * along).length() < reach
+                    && !self.included.contains(&(m.min(s), m.max(s)))
+                    && self.cone(m, s).is_some_and(|c| c.contains(d, angle))
+            })
+        })
     }
 
     /// The cone of piece `m` moving against piece `s`, computed once.
