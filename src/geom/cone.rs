@@ -229,18 +229,15 @@ fn differences(moving: &ConvexPiece, staying: &ConvexPiece) -> Vec<Vec3> {
         .collect()
 }
 
-/// The separating-axis test over both pieces' facet normals and the cross products
-/// of the given edge directions.
-fn separating_axes(
+/// Each candidate facet normal `n` of M (the pieces' facet normals and the cross
+/// products of the given edges, by the separating-axis theorem) with M's support
+/// offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h).
+fn axis_supports(
     moving: &ConvexPiece,
     staying: &ConvexPiece,
     moving_edges: &[Vec3],
     staying_edges: &[Vec3],
-    length_tol: f64,
-) -> Option<PairRelation> {
-    // By the separating-axis theorem, M's facet normals are among the pieces' facet
-    // normals and the cross products of their edges; each candidate n supports M at
-    // offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h).
+) -> Vec<(Vec3, f64)> {
     let mut axes: Vec<Vec3> = staying.normals.clone();
     axes.extend(moving.normals.iter().map(|n| -*n));
     for e in staying_edges {
@@ -265,7 +262,19 @@ fn separating_axes(
             .fold(f64::INFINITY, f64::min);
         hi - lo
     };
-    let facets: Vec<(Vec3, f64)> = axes.into_iter().map(|n| (n, support(n))).collect();
+    axes.into_iter().map(|n| (n, support(n))).collect()
+}
+
+/// The separating-axis test over both pieces' facet normals and the cross products
+/// of the given edge directions.
+fn separating_axes(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    moving_edges: &[Vec3],
+    staying_edges: &[Vec3],
+    length_tol: f64,
+) -> Option<PairRelation> {
+    let facets = axis_supports(moving, staying, moving_edges, staying_edges);
     let (nearest, outside) = facets.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
     if outside >= -length_tol {
         // The origin is on M (within the tolerance) or inside it, by `outside`.
@@ -397,37 +406,10 @@ mod tests {
             else {
                 continue;
             };
-            let axes: Vec<Vec3> = a
-                .normals
-                .iter()
-                .map(|n| -*n)
-                .chain(b.normals.iter().copied())
-                .collect();
             let gap = |b: &ConvexPiece| {
-                let all = [a.edges.clone(), b.edges.clone()];
-                let mut ax = axes.clone();
-                for e in &all[1] {
-                    for f in &all[0] {
-                        let n = e.cross(*f);
-                        if n.length() > 1e-9 {
-                            ax.extend([n.normalize(), -n.normalize()]);
-                        }
-                    }
-                }
-                ax.iter()
-                    .map(|n| {
-                        let hi = b
-                            .vertices
-                            .iter()
-                            .map(|y| n.dot(*y))
-                            .fold(f64::MIN, f64::max);
-                        let lo = a
-                            .vertices
-                            .iter()
-                            .map(|x| n.dot(*x))
-                            .fold(f64::MAX, f64::min);
-                        (hi - lo, *n)
-                    })
+                axis_supports(&a, b, &a.edges, &b.edges)
+                    .into_iter()
+                    .map(|(n, h)| (h, n))
                     .min_by(|x, y| x.0.total_cmp(&y.0))
                     .unwrap()
             };
