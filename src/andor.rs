@@ -32,9 +32,10 @@ pub struct AndOrGraph {
     pub trees: u128,
     /// Linear sequences: orderings of the N − 1 tasks of every tree.
     pub sequences: u128,
-    /// Nodes and edges of the directed graph of assembly states.
-    pub states: usize,
-    pub state_edges: usize,
+    /// Nodes and edges of the directed graph of assembly states; `None` beyond
+    /// [`MAX_STATES`] states (it grows exponentially: 2^(n−1) for an n-part tower).
+    pub states: Option<usize>,
+    pub state_edges: Option<usize>,
     pub measures: Measures,
 }
 
@@ -92,7 +93,12 @@ pub fn and_or_graph(
         if set.len() < 2 {
             continue;
         }
-        for (s1, d) in decompositions(ctx, &set) {
+        let splits = if allow_disconnected {
+            decompositions(ctx, &set)
+        } else {
+            connected_decompositions(ctx, &set, &adjacent)?
+        };
+        for (s1, d) in splits {
             let s2: Vec<u32> = set.iter().copied().filter(|p| !s1.contains(p)).collect();
             let halves_connected = connected(&s1) && connected(&s2);
             if !(allow_disconnected || halves_connected) {
@@ -131,7 +137,7 @@ pub fn and_or_graph(
             sequences[i] += sequences[*a] * sequences[*b] * binomial(ta + tb, ta);
         }
     }
-    let (states, state_edges) = state_graph(&nodes, &arcs);
+    let (states, state_edges) = state_graph(&nodes, &arcs).unzip();
     let measures = measures(&nodes, &arcs, &order);
     Ok(AndOrGraph {
         nodes: nodes
@@ -205,17 +211,141 @@ fn measures(
 
 /// Every unordered split of `set` some cell allows, as (side holding `set[0]`, a
 /// direction, on a cell, along which that side leaves).
+/// A point of some cell of each DBG: a witness for whatever leaves in that DBG (free
+/// sets are closed, so an edge point of a face serves the face).
+fn witnesses(ctx: &Context) -> Vec<Option<Vec3>> {
+    let mut witness: Vec<Option<Vec3>> = vec![None; ctx.ndbg.dbgs.len()];
+    for c in &ctx.ndbg.cells {
+        witness[c.dbg as usize].get_or_insert(c.point);
+    }
+    witness
+}
+
+/// Connected subsets of a subassembly enumerated per node before giving up.
+const MAX_CONNECTED_SUBSETS: usize = 2_000_000;
+
+/// The splits of `set` into two connected halves where one half leaves in some DBG:
+/// connected subsets are enumerated (each once, growing from its least part), which
+/// stays small where ideals are many (nothing blocks sideways in a tower).
+fn connected_decompositions(
+    ctx: &Context,
+    set: &[u32],
+    adjacent: &[Vec<bool>],
+) -> Result<Vec<(Vec<u32>, [f64; 3])>> {
+    let witness = witnesses(ctx);
+    let position: HashMap<u32, usize> = set.iter().enumerate().map(|(k, &p)| (p, k)).collect();
+    let neighbours: Vec<Vec<usize>> = set
+        .iter()
+        .map(|&a| {
+            (0..set.len())
+                .filter(|&k| adjacent[a as usize][set[k] as usize])
+                .collect()
+        })
+        .collect();
+    // Per DBG, the arcs within the set, as positions.
+    let arcs: Vec<Vec<(usize, usize)>> = ctx
+        .ndbg
+        .dbgs
+        .iter()
+        .map(|g| {
+            g.arcs
+                .iter()
+                .filter_map(|(a, b)| Some((*position.get(a)?, *position.get(b)?)))
+                .collect()
+        })
+        .collect();
+    let mut splits: std::collections::BTreeMap<Vec<u32>, [f64; 3]> = Default::default();
+    let mut count = 0usize;
+    let mut visit = |inside: &[bool]| -> Result<()> {
+        count += 1;
+        if count > MAX_CONNECTED_SUBSETS {
+            return Err(Error::Usage(format!(
+                "more than {MAX_CONNECTED_SUBSETS} connected subassemblies of a {}-part node to try",
+                set.len()
+            )));
+        }
+        let rest: Vec<usize> = (0..set.len()).filter(|&k| !inside[k]).collect();
+        if rest.is_empty() || !connected_within(&rest, &neighbours) {
+            return Ok(());
+        }
+        for (g, arcs) in arcs.iter().enumerate() {
+            let Some(d) = witness[g] else { continue };
+            if arcs.iter().any(|&(a, b)| inside[a] && !inside[b]) {
+                continue;
+            }
+            // Store each split by its side holding set[0], with that side's direction.
+            let (side, dir) = if inside[0] {
+                ((0..set.len()).filter(|&k| inside[k]).collect::<Vec<_>>(), d)
+            } else {
+                (rest.clone(), -d)
+            };
+            let side: Vec<u32> = side.into_iter().map(|k| set[k]).collect();
+            splits.entry(side).or_insert(dir.to_array());
+            break;
+        }
+        Ok(())
+    };
+    // Connected subsets whose least position is `v` (Wernicke's ESU): extend by one
+    // part of the extension, whose new neighbours above `v` that touch nothing chosen
+    // so far join the extension; each subset comes once.
+    fn grow(
+        inside: &mut Vec<bool>,
+        mut extension: Vec<usize>,
+        v: usize,
+        neighbours: &[Vec<usize>],
+        visit: &mut dyn FnMut(&[bool]) -> Result<()>,
+    ) -> Result<()> {
+        visit(inside)?;
+        while let Some(w) = extension.pop() {
+            let mut next = extension.clone();
+            for &u in &neighbours[w] {
+                let touches = inside[u] || neighbours[u].iter().any(|&x| inside[x]);
+                if u > v && !touches && !next.contains(&u) {
+                    next.push(u);
+                }
+            }
+            inside[w] = true;
+            grow(inside, next, v, neighbours, visit)?;
+            inside[w] = false;
+        }
+        Ok(())
+    }
+    let mut inside = vec![false; set.len()];
+    for v in 0..set.len() {
+        inside[v] = true;
+        let extension: Vec<usize> = neighbours[v].iter().copied().filter(|&u| u > v).collect();
+        grow(&mut inside, extension, v, &neighbours, &mut visit)?;
+        inside[v] = false;
+    }
+    Ok(splits.into_iter().collect())
+}
+
+/// Whether `members` (positions) are connected by `neighbours`.
+fn connected_within(members: &[usize], neighbours: &[Vec<usize>]) -> bool {
+    let mut member = vec![false; neighbours.len()];
+    for &m in members {
+        member[m] = true;
+    }
+    let mut seen = vec![members[0]];
+    member[members[0]] = false;
+    let mut k = 0;
+    while k < seen.len() {
+        for &y in &neighbours[seen[k]] {
+            if std::mem::replace(&mut member[y], false) {
+                seen.push(y);
+            }
+        }
+        k += 1;
+    }
+    seen.len() == members.len()
+}
+
 fn decompositions(ctx: &Context, set: &[u32]) -> Vec<(Vec<u32>, [f64; 3])> {
     let mut members = vec![false; ctx.ndbg.part_count];
     for &p in set {
         members[p as usize] = true;
     }
-    // A point of some cell of each DBG: a witness for whatever leaves in that DBG
-    // (free sets are closed, so an edge point of a face serves the face).
-    let mut witness: Vec<Option<Vec3>> = vec![None; ctx.ndbg.dbgs.len()];
-    for c in &ctx.ndbg.cells {
-        witness[c.dbg as usize].get_or_insert(c.point);
-    }
+    let witness = witnesses(ctx);
     let mut splits: std::collections::BTreeMap<Vec<u32>, [f64; 3]> = Default::default();
     for (g, dbg) in ctx.ndbg.dbgs.iter().enumerate() {
         let Some(d) = witness[g] else { continue };
@@ -296,9 +426,16 @@ fn binomial(n: u128, k: u128) -> u128 {
     (0..k).fold(1, |acc, i| acc * (n - i) / (i + 1))
 }
 
+/// States of the directed graph of assembly states enumerated before giving up.
+pub const MAX_STATES: usize = 100_000;
+
 /// The directed graph of assembly states: partitions of the parts into AND/OR nodes,
 /// from the whole assembly down to single parts; an edge applies one decomposition.
-fn state_graph(nodes: &[Vec<u32>], arcs: &[(usize, [usize; 2], [f64; 3])]) -> (usize, usize) {
+/// Its node and edge counts, or `None` beyond [`MAX_STATES`] states.
+fn state_graph(
+    nodes: &[Vec<u32>],
+    arcs: &[(usize, [usize; 2], [f64; 3])],
+) -> Option<(usize, usize)> {
     let mut by_node: HashMap<usize, Vec<[usize; 2]>> = HashMap::new();
     for (node, parts, _) in arcs {
         by_node.entry(*node).or_default().push(*parts);
@@ -322,10 +459,13 @@ fn state_graph(nodes: &[Vec<u32>], arcs: &[(usize, [usize; 2], [f64; 3])]) -> (u
                 next.sort_unstable();
                 edges += 1;
                 if seen.insert(next.clone()) {
+                    if seen.len() > MAX_STATES {
+                        return None;
+                    }
                     todo.push(next);
                 }
             }
         }
     }
-    (seen.len(), edges)
+    Some((seen.len(), edges))
 }

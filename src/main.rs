@@ -347,14 +347,16 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             if input.json {
                 print_json(&g);
             } else {
+                let states = match (g.states, g.state_edges) {
+                    (Some(n), Some(e)) => format!("{n} nodes, {e} edges"),
+                    _ => format!("more than {} nodes", ndbg::andor::MAX_STATES),
+                };
                 println!(
-                    "AND/OR graph: {} nodes, {} hyperarcs; {} assembly trees, {} sequences; state graph {} nodes, {} edges",
+                    "AND/OR graph: {} nodes, {} hyperarcs; {} assembly trees, {} sequences; state graph {states}",
                     g.nodes.len(),
                     g.hyperarcs.len(),
                     g.trees,
                     g.sequences,
-                    g.states,
-                    g.state_edges
                 );
                 let m = &g.measures;
                 let show = |x: Option<u32>| x.map_or("-".to_string(), |v| v.to_string());

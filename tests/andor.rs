@@ -36,11 +36,12 @@ fn flashlight_has_the_papers_ten_sequences() {
 
 /// A linear stack of `n` boxes: only contiguous splits keep both halves connected, so
 /// the nodes are the n(n+1)/2 intervals, the trees Catalan(n − 1), and every order of
-/// making the n − 1 joints is a sequence: (n − 1)!.
+/// making the n − 1 joints is a sequence: (n − 1)!. At 24 parts every subset can slide
+/// sideways, so only enumerating connected subsets keeps this fast.
 #[test]
 fn linear_stacks_match_the_closed_forms() {
     use ndbg::io::{build_assembly, primitives::cuboid, LoadOptions, RawPart};
-    for n in [2usize, 3, 5, 8, 12] {
+    for n in [2usize, 3, 5, 8, 12, 24] {
         let raw = (0..n)
             .map(|k| {
                 let mut m = cuboid([2.0, 2.0, 1.0]);
