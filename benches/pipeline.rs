@@ -1,6 +1,7 @@
 //! Phase benches on the bundled models and (when present) SGAL puzzles: load, every
 //! piece pair's blocking cone, the arrangement, the whole NDBG (cones, arrangement,
-//! DBGs), and planning; plus loading a generated 1M-triangle STL assembly.
+//! DBGs), the exact DBG sweep over every cell, and planning; loading a generated
+//! 1M-triangle STL assembly; and grids of n³ touching cubes for n = 4…10.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ndbg::geom::blocking_cone;
@@ -124,6 +125,15 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("arrangement/{name}"), |b| {
             b.iter(|| Arrangement::build(&cones, &unions, tol.angle))
         });
+        // The exact DBG at every cell's point: included cones, then distant pairs.
+        g.bench_function(format!("dbg-sweep/{name}"), |b| {
+            b.iter(|| {
+                n.cells
+                    .iter()
+                    .map(|c| n.dbg_at(c.point).arcs.len())
+                    .sum::<usize>()
+            })
+        });
         let names = a.part_names();
         let w = a.part_volumes();
         let ctx = Context {
@@ -138,5 +148,48 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// A grid of n³ touching unit cubes, built in memory.
+fn cube_grid(n: usize) -> ndbg::geom::Assembly {
+    use ndbg::io::{build_assembly, primitives::cuboid, RawPart};
+    let raw = (0..n * n * n)
+        .map(|k| {
+            let (x, y, z) = (k % n, (k / n) % n, k / (n * n));
+            let mut m = cuboid([1.0, 1.0, 1.0]);
+            m.map_vertices(|v| v + ndbg::geom::Vec3::new(x as f64, y as f64, z as f64));
+            RawPart {
+                name: format!("c{x}_{y}_{z}"),
+                source: "bench".into(),
+                mesh: m,
+                pieces: Vec::new(),
+            }
+        })
+        .collect();
+    build_assembly("grid".into(), raw, Vec::new(), &LoadOptions::default()).unwrap()
+}
+
+/// The NDBG (arrangement and every cell's DBG) and a plan of grids of n³ cubes.
+fn grids(c: &mut Criterion) {
+    let mut g = c.benchmark_group("grid");
+    g.sample_size(10);
+    for n in 4..=10 {
+        let a = cube_grid(n);
+        let tol = a.tolerance(LoadOptions::default().relative_tolerance);
+        g.bench_function(format!("ndbg/{n}^3"), |b| {
+            b.iter(|| Ndbg::build(&a, tol).unwrap())
+        });
+        let nd = Ndbg::build(&a, tol).unwrap();
+        let (names, w) = (a.part_names(), a.part_volumes());
+        let ctx = Context {
+            ndbg: &nd,
+            names: &names,
+            weights: &w,
+        };
+        g.bench_function(format!("plan/{n}^3"), |b| {
+            b.iter(|| plan(&ctx, Strategy::Single))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, grids);
 criterion_main!(benches);
