@@ -13,7 +13,7 @@ use crate::plan::Context;
 use petgraph::algo::condensation;
 use petgraph::graph::DiGraph;
 use serde::Serialize;
-use std::collections::{BTreeSet, HashMap, HashSet};
+use std::collections::{BTreeMap, BTreeSet, HashMap, HashSet};
 
 /// A decomposition of node `node` into nodes `parts`, with a direction for the first.
 #[derive(Clone, Debug, Serialize)]
@@ -52,9 +52,24 @@ pub struct Measures {
     /// The least total of moving-side sizes over a tree's tasks (the smaller side of
     /// each split moves).
     pub min_moving_parts: Option<u32>,
+    /// The fewest changes of insertion direction (reorientations) over the linear
+    /// sequences; `None` when the product is not linearizable.
+    pub min_direction_changes: Option<u32>,
     /// A tree of least depth, as hyperarc indices from the root down.
     pub shallowest_tree: Vec<usize>,
 }
+
+/// A split of a node: its first half (holding the node's first part), a direction
+/// along which that half leaves, and the DBGs (indices into the NDBG's distinct DBGs)
+/// in which each half leaves, for counting changes of direction.
+#[derive(Clone, Debug, Default)]
+struct Split {
+    direction: [f64; 3],
+    leaves: [Vec<u32>; 2],
+}
+
+/// A hyperarc as built: node, halves, and the split.
+type Arc = (usize, [usize; 2], Split);
 
 /// Builds the AND/OR graph; fails when it would exceed `max_nodes` nodes.
 pub fn and_or_graph(
@@ -85,7 +100,7 @@ pub fn and_or_graph(
     let all: Vec<u32> = (0..n as u32).collect();
     let mut index: HashMap<Vec<u32>, usize> = HashMap::from([(all.clone(), 0)]);
     let mut nodes = vec![all];
-    let mut arcs: Vec<(usize, [usize; 2], [f64; 3])> = Vec::new();
+    let mut arcs: Vec<Arc> = Vec::new();
     let mut k = 0;
     while k < nodes.len() {
         let set = nodes[k].clone();
@@ -98,7 +113,7 @@ pub fn and_or_graph(
         } else {
             connected_decompositions(ctx, &set, &adjacent)?
         };
-        for (s1, d) in splits {
+        for (s1, split) in splits {
             let s2: Vec<u32> = set.iter().copied().filter(|p| !s1.contains(p)).collect();
             let halves_connected = connected(&s1) && connected(&s2);
             if !(allow_disconnected || halves_connected) {
@@ -117,7 +132,7 @@ pub fn and_or_graph(
                     "the AND/OR graph has more than {max_nodes} nodes; raise --max-nodes"
                 )));
             }
-            arcs.push((k - 1, ids, d));
+            arcs.push((k - 1, ids, split));
         }
     }
     // Trees and sequences bottom-up (children are smaller than parents).
@@ -146,10 +161,10 @@ pub fn and_or_graph(
             .collect(),
         hyperarcs: arcs
             .into_iter()
-            .map(|(node, parts, direction)| Hyperarc {
+            .map(|(node, parts, split)| Hyperarc {
                 node,
                 parts,
-                direction,
+                direction: split.direction,
             })
             .collect(),
         trees: trees[0],
@@ -161,11 +176,7 @@ pub fn and_or_graph(
 }
 
 /// Best trees bottom-up: `order` lists nodes by size, so children come first.
-fn measures(
-    nodes: &[Vec<u32>],
-    arcs: &[(usize, [usize; 2], [f64; 3])],
-    order: &[usize],
-) -> Measures {
+fn measures(nodes: &[Vec<u32>], arcs: &[Arc], order: &[usize]) -> Measures {
     let n = nodes.len();
     let mut depth: Vec<Option<(u32, usize)>> = vec![None; n];
     let mut moving: Vec<Option<u32>> = vec![None; n];
@@ -205,8 +216,41 @@ fn measures(
         linearizable: linear[0],
         min_depth: depth[0].map(|d| d.0),
         min_moving_parts: moving[0],
+        min_direction_changes: direction_changes(nodes, arcs, order),
         shallowest_tree,
     }
+}
+
+/// The fewest changes of direction over the linear sequences (one part leaving at a
+/// time): two steps share a direction when some cell lets both parts leave, i.e. they
+/// leave in one DBG. `best[i][g]` is the fewest changes to take node `i` apart when
+/// its first part leaves in DBG `g`.
+fn direction_changes(nodes: &[Vec<u32>], arcs: &[Arc], order: &[usize]) -> Option<u32> {
+    let mut best: Vec<HashMap<u32, u32>> = vec![HashMap::new(); nodes.len()];
+    // The fewest changes to take `i` apart after a step in DBG `g` (0 for one part).
+    let after = |best: &[HashMap<u32, u32>], i: usize, g: u32| -> Option<u32> {
+        if nodes[i].len() == 1 {
+            return Some(0);
+        }
+        best[i].iter().map(|(&h, &c)| c + u32::from(h != g)).min()
+    };
+    for &i in order.iter().filter(|&&i| nodes[i].len() > 1) {
+        for (_, [a, b], split) in arcs.iter().filter(|x| x.0 == i) {
+            // The half that is one part leaves; the other is taken apart next.
+            for (single, rest, leaves) in [(*a, *b, &split.leaves[0]), (*b, *a, &split.leaves[1])] {
+                if nodes[single].len() != 1 {
+                    continue;
+                }
+                for &g in leaves {
+                    if let Some(c) = after(&best, rest, g) {
+                        let e = best[i].entry(g).or_insert(c);
+                        *e = (*e).min(c);
+                    }
+                }
+            }
+        }
+    }
+    best[0].values().min().copied()
 }
 
 /// Every unordered split of `set` some cell allows, as (side holding `set[0]`, a
@@ -231,7 +275,7 @@ fn connected_decompositions(
     ctx: &Context,
     set: &[u32],
     adjacent: &[Vec<bool>],
-) -> Result<Vec<(Vec<u32>, [f64; 3])>> {
+) -> Result<Vec<(Vec<u32>, Split)>> {
     let witness = witnesses(ctx);
     let position: HashMap<u32, usize> = set.iter().enumerate().map(|(k, &p)| (p, k)).collect();
     let neighbours: Vec<Vec<usize>> = set
@@ -254,7 +298,7 @@ fn connected_decompositions(
                 .collect()
         })
         .collect();
-    let mut splits: std::collections::BTreeMap<Vec<u32>, [f64; 3]> = Default::default();
+    let mut splits: BTreeMap<Vec<u32>, Split> = Default::default();
     let mut count = 0usize;
     let mut visit = |inside: &[bool]| -> Result<()> {
         count += 1;
@@ -273,15 +317,13 @@ fn connected_decompositions(
             if arcs.iter().any(|&(a, b)| inside[a] && !inside[b]) {
                 continue;
             }
-            // Store each split by its side holding set[0], with that side's direction.
-            let (side, dir) = if inside[0] {
-                ((0..set.len()).filter(|&k| inside[k]).collect::<Vec<_>>(), d)
+            let first = if inside[0] {
+                (0..set.len()).filter(|&k| inside[k]).collect::<Vec<_>>()
             } else {
-                (rest.clone(), -d)
+                rest.clone()
             };
-            let side: Vec<u32> = side.into_iter().map(|k| set[k]).collect();
-            splits.entry(side).or_insert(dir.to_array());
-            break;
+            let first: Vec<u32> = first.into_iter().map(|k| set[k]).collect();
+            record(&mut splits, first, inside[0], d, g);
         }
         Ok(())
     };
@@ -320,6 +362,22 @@ fn connected_decompositions(
     Ok(splits.into_iter().collect())
 }
 
+/// Notes that in DBG `g` the half `first` of a split (the one holding the node's
+/// first part) leaves along `d` if `leaving_first`, else its complement does.
+fn record(
+    splits: &mut BTreeMap<Vec<u32>, Split>,
+    first: Vec<u32>,
+    leaving_first: bool,
+    d: Vec3,
+    g: usize,
+) {
+    let split = splits.entry(first).or_insert_with(|| Split {
+        direction: if leaving_first { d } else { -d }.to_array(),
+        leaves: Default::default(),
+    });
+    split.leaves[usize::from(!leaving_first)].push(g as u32);
+}
+
 /// Whether `members` (positions) are connected by `neighbours`.
 fn connected_within(members: &[usize], neighbours: &[Vec<usize>]) -> bool {
     let mut member = vec![false; neighbours.len()];
@@ -340,13 +398,13 @@ fn connected_within(members: &[usize], neighbours: &[Vec<usize>]) -> bool {
     seen.len() == members.len()
 }
 
-fn decompositions(ctx: &Context, set: &[u32]) -> Vec<(Vec<u32>, [f64; 3])> {
+fn decompositions(ctx: &Context, set: &[u32]) -> Vec<(Vec<u32>, Split)> {
     let mut members = vec![false; ctx.ndbg.part_count];
     for &p in set {
         members[p as usize] = true;
     }
     let witness = witnesses(ctx);
-    let mut splits: std::collections::BTreeMap<Vec<u32>, [f64; 3]> = Default::default();
+    let mut splits: BTreeMap<Vec<u32>, Split> = Default::default();
     for (g, dbg) in ctx.ndbg.dbgs.iter().enumerate() {
         let Some(d) = witness[g] else { continue };
         let mut graph: DiGraph<u32, ()> = DiGraph::new();
@@ -363,16 +421,12 @@ fn decompositions(ctx: &Context, set: &[u32]) -> Vec<(Vec<u32>, [f64; 3])> {
             if side.len() == set.len() {
                 continue;
             }
-            // Store each split by its side holding set[0], with that side's direction.
-            let (side, dir) = if side.contains(&set[0]) {
-                (side, d)
+            if side.contains(&set[0]) {
+                record(&mut splits, side, true, d, g);
             } else {
-                (
-                    set.iter().copied().filter(|p| !side.contains(p)).collect(),
-                    -d,
-                )
-            };
-            splits.entry(side).or_insert(dir.to_array());
+                let first = set.iter().copied().filter(|p| !side.contains(p)).collect();
+                record(&mut splits, first, false, d, g);
+            }
         }
     }
     splits.into_iter().collect()
@@ -432,10 +486,7 @@ pub const MAX_STATES: usize = 100_000;
 /// The directed graph of assembly states: partitions of the parts into AND/OR nodes,
 /// from the whole assembly down to single parts; an edge applies one decomposition.
 /// Its node and edge counts, or `None` beyond [`MAX_STATES`] states.
-fn state_graph(
-    nodes: &[Vec<u32>],
-    arcs: &[(usize, [usize; 2], [f64; 3])],
-) -> Option<(usize, usize)> {
+fn state_graph(nodes: &[Vec<u32>], arcs: &[Arc]) -> Option<(usize, usize)> {
     let mut by_node: HashMap<usize, Vec<[usize; 2]>> = HashMap::new();
     for (node, parts, _) in arcs {
         by_node.entry(*node).or_default().push(*parts);

@@ -361,11 +361,12 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 let m = &g.measures;
                 let show = |x: Option<u32>| x.map_or("-".to_string(), |v| v.to_string());
                 println!(
-                    "measures: feasible {}, linearizable {}, minimum depth {}, minimum moving parts {}",
+                    "measures: feasible {}, linearizable {}, minimum depth {}, minimum moving parts {}, fewest direction changes {}",
                     m.feasible,
                     m.linearizable,
                     show(m.min_depth),
-                    show(m.min_moving_parts)
+                    show(m.min_moving_parts),
+                    show(m.min_direction_changes)
                 );
             }
             Ok(ExitCode::SUCCESS)

@@ -28,6 +28,8 @@ fn flashlight_has_the_papers_ten_sequences() {
     assert!(g.measures.feasible && g.measures.linearizable);
     assert_eq!(g.measures.min_depth, Some(2));
     assert_eq!(g.measures.min_moving_parts, Some(3));
+    // Cap, stick and receptacle all leave along the axis the same way.
+    assert_eq!(g.measures.min_direction_changes, Some(0));
     assert_eq!(g.measures.shallowest_tree.len(), 3);
     for seed in 0..3 {
         assert_eq!(graph(&rotated(&a, rotation(seed + 40))).sequences, 10);
@@ -62,6 +64,8 @@ fn linear_stacks_match_the_closed_forms() {
         assert_eq!(g.trees, catalan, "n = {n}");
         assert_eq!(g.sequences, factorial, "n = {n}");
         assert!(g.measures.linearizable);
+        // Every box slides off sideways, in one direction.
+        assert_eq!(g.measures.min_direction_changes, Some(0), "n = {n}");
         assert_eq!(
             g.measures.min_depth,
             Some((n as f64).log2().ceil() as u32),
@@ -76,6 +80,7 @@ fn interlocked_rings_have_no_tree() {
     assert_eq!((g.trees, g.sequences), (0, 0));
     assert!(!g.measures.feasible && !g.measures.linearizable);
     assert_eq!(g.measures.min_depth, None);
+    assert_eq!(g.measures.min_direction_changes, None);
 }
 
 #[test]
@@ -103,4 +108,12 @@ fn every_hyperarc_direction_lets_its_side_leave() {
             );
         }
     }
+}
+
+/// The bolted stack comes apart with one reorientation at best: nuts up, then bolts,
+/// base and plates each down; no order does it all one way (the nuts must go up).
+#[test]
+fn bolted_stack_needs_one_change_of_direction() {
+    let g = graph(&load_path(&repo("urdf/stack.urdf")));
+    assert_eq!(g.measures.min_direction_changes, Some(1));
 }
