@@ -265,20 +265,14 @@ impl Ndbg {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// How far `d` is from the nearest cone boundary (an upper bound on the angle to
-    /// it): below the tolerance, `d` is on a boundary and blocking is decided by it.
+    /// How far `d` is from the nearest cone boundary, the arrangement's or a distant
+    /// pair's: a lower bound on the angle to it, so where it exceeds the tolerance,
+    /// `d` is off every boundary and blocking there does not hinge on the tolerance.
     pub fn boundary_distance(&self, d: Vec3) -> f64 {
         self.regions
             .iter()
-            .map(|r| {
-                r.cone
-                    .normals
-                    .iter()
-                    .map(|m| m.dot(d))
-                    .fold(f64::INFINITY, f64::min)
-                    .abs()
-            })
-            .fold(f64::INFINITY, f64::min)
+            .map(|r| r.cone.boundary_distance(d))
+            .fold(self.distant.boundary_distance(d), f64::min)
     }
 
     pub fn counts(&self) -> CellCounts {
@@ -522,9 +516,40 @@ impl Distant {
         side: Vec3,
         skip: impl Fn(u32, u32) -> bool,
     ) -> Vec<(PartPair, (u32, u32))> {
-        let (tol, angle) = (self.tolerance.length, self.tolerance.angle);
+        let angle = self.tolerance.angle;
+        let mut found: Vec<(PartPair, (u32, u32))> = Vec::new();
+        self.ahead_along(d, |m, s| {
+            let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
+            if !skip(parts.0, parts.1)
+                && !found.iter().any(|f| f.0 == parts)
+                && self
+                    .cone(m, s)
+                    .is_some_and(|c| c.contains_beside(d, side, angle))
+            {
+                found.push((parts, (m.min(s), m.max(s))));
+            }
+        });
+        found
+    }
+
+    /// [`Cone::boundary_distance`] over the distant pairs that come near along `d`
+    /// (infinite when none does).
+    fn boundary_distance(&self, d: Vec3) -> f64 {
+        let mut least = f64::INFINITY;
+        self.ahead_along(d, |m, s| {
+            if let Some(c) = self.cone(m, s) {
+                least = least.min(c.boundary_distance(d));
+            }
+        });
+        least
+    }
+
+    /// Calls `visit(moving, staying)` for every distant pair of pieces of different
+    /// parts where the staying piece's bounding sphere meets the moving one's swept
+    /// along `d` (sweep and prune on the circles they project to across `d`).
+    fn ahead_along(&self, d: Vec3, mut visit: impl FnMut(u32, u32)) {
+        let tol = self.tolerance.length;
         let (u, w) = crate::sphere::basis(d);
-        // Bounding circles in the plane across `d`, swept along `d`.
         let mut order: Vec<(f64, f64, f64, u32)> = self
             .pieces
             .iter()
@@ -533,7 +558,6 @@ impl Distant {
             .collect();
         let radius = |k: u32| self.pieces[k as usize].radius + tol;
         order.sort_by(|x, y| (x.0 - radius(x.3)).total_cmp(&(y.0 - radius(y.3))));
-        let mut found: Vec<(PartPair, (u32, u32))> = Vec::new();
         for (k, &(ua, wa, ta, a)) in order.iter().enumerate() {
             let ra = radius(a);
             for &(ub, wb, tb, b) in &order[k + 1..] {
@@ -541,30 +565,21 @@ impl Distant {
                 if ub - rb > ua + ra {
                     break;
                 }
-                let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
-                let key = (a.min(b), a.max(b));
-                if pa.part == pb.part
+                if self.pieces[a as usize].part == self.pieces[b as usize].part
                     || (ua - ub).hypot(wa - wb) > ra + rb
-                    || self.included.contains(&key)
+                    || self.included.contains(&(a.min(b), a.max(b)))
                 {
                     continue;
                 }
                 // Moving m meets staying s only if s reaches ahead of m's back.
-                for (m, s, ahead) in [(a, b, tb + rb > ta - ra), (b, a, ta + ra > tb - rb)] {
-                    let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
-                    if !ahead || skip(parts.0, parts.1) || found.iter().any(|f| f.0 == parts) {
-                        continue;
-                    }
-                    if self
-                        .cone(m, s)
-                        .is_some_and(|c| c.contains_beside(d, side, angle))
-                    {
-                        found.push((parts, key));
-                    }
+                if tb + rb > ta - ra {
+                    visit(a, b);
+                }
+                if ta + ra > tb - rb {
+                    visit(b, a);
                 }
             }
         }
-        found
     }
 
     /// How piece `a` (moving) and piece `b` lie, by parry's distance between them.

@@ -53,6 +53,15 @@ impl Cone {
         self.normals.iter().all(|m| m.dot(d) >= -angle_tol)
     }
 
+    /// How far `d` is from the nearest of the cone's facet planes: a lower bound on
+    /// the angle from `d` to the cone's boundary.
+    pub fn boundary_distance(&self, d: Vec3) -> f64 {
+        self.normals
+            .iter()
+            .map(|m| m.dot(d).abs())
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// How far `d` is outside the cone: the largest `-m·d` (negative when inside).
     pub fn clearance(&self, d: Vec3) -> f64 {
         self.normals
