@@ -131,7 +131,8 @@ pub fn convex_hull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
     std::panic::catch_unwind(|| try_convex_hull(&distinct).ok())
         .ok()
         .flatten()
-        .filter(|(_, t)| !t.is_empty())
+        // A solid hull has four facets at least; fewer means quickhull took it for flat.
+        .filter(|(_, t)| t.len() >= 4)
 }
 
 /// Axis-aligned bounds of a point set (`(+inf, -inf)` when empty).

@@ -3,8 +3,9 @@
 //! convex polytope, clipped from the part's bounding box, so the pieces are convex by
 //! construction: there is never a non-convex outline to cap, which is what makes cuts
 //! through finely tessellated CAD features fail. A cell holding no more faces is wholly
-//! inside (behind the last cut face) or wholly outside; a cell whose faces are all
-//! supporting planes of their own vertices is the convex piece bounded by them. Sibling
+//! inside or wholly outside, as the mesh's winding number at its centre says; a cell
+//! whose faces are all supporting planes of their own vertices is the convex piece
+//! bounded by them (cut by their planes). Sibling
 //! pieces whose union is convex are merged back. The pieces' volumes must add up to
 //! the part's within a shell of the tolerance over its surface, or the decomposition
 //! is refused.
