@@ -19,6 +19,9 @@ use std::sync::RwLock;
 /// Two part indices.
 type PartPair = (u32, u32);
 
+/// An arc (moving part, staying part) a distant pair gives, with that piece pair.
+type FarArc = (PartPair, (u32, u32));
+
 /// Part `blocked` is blocked by part `blocker` along every direction in `cone`.
 #[derive(Clone, Debug)]
 pub struct Region {
@@ -76,6 +79,19 @@ pub struct Dbg {
 }
 
 impl Dbg {
+    /// The DBG of the given arcs (any order, repeats allowed).
+    fn of(arcs: impl Iterator<Item = (u32, u32)>) -> Dbg {
+        let mut arcs: Vec<(u32, u32)> = arcs.collect();
+        arcs.sort_unstable();
+        arcs.dedup();
+        Dbg { arcs }
+    }
+
+    /// This DBG with `more` arcs.
+    fn with(self, more: impl Iterator<Item = (u32, u32)>) -> Dbg {
+        Dbg::of(self.arcs.into_iter().chain(more))
+    }
+
     /// Whether part `a` is blocked by part `b`.
     pub fn has(&self, a: u32, b: u32) -> bool {
         self.arcs.binary_search(&(a, b)).is_ok()
@@ -145,26 +161,11 @@ impl Ndbg {
                 Arrangement::build(&cones, &unions, tolerance.angle)
             };
             let points = cell_points(&arrangement);
-            let angle = tolerance.angle;
             let evaluated: Vec<(Dbg, Vec<(u32, u32)>)> = points
                 .par_iter()
-                .map(|&(kind, p, side, _)| {
-                    let side = if kind == CellKind::Face {
-                        side
-                    } else {
-                        Vec3::ZERO
-                    };
-                    let mut arcs: Vec<(u32, u32)> = index
-                        .near(p)
-                        .iter()
-                        .map(|&k| &regions[k as usize])
-                        .filter(|r| r.cone.contains_beside(p, side, angle))
-                        .map(|r| (r.blocked, r.blocker))
-                        .collect();
-                    arcs.sort_unstable();
-                    arcs.dedup();
-                    let included = Dbg { arcs };
-                    let far = distant.blocking(p, side, |i, j| included.has(i, j));
+                .map(|&(_, p, side, _)| {
+                    let (included, far) =
+                        evaluate(&regions, &index, &distant, tolerance.angle, p, side);
                     // Distant arcs the included ones already imply change no free set.
                     let reach = Reach::of(&included, n as usize);
                     let needed = far
@@ -172,11 +173,7 @@ impl Ndbg {
                         .filter(|f| !reach.reaches(f.0 .0, f.0 .1))
                         .map(|f| f.1)
                         .collect();
-                    let mut arcs = included.arcs;
-                    arcs.extend(far.iter().map(|f| f.0));
-                    arcs.sort_unstable();
-                    arcs.dedup();
-                    (Dbg { arcs }, needed)
+                    (included.with(far.iter().map(|f| f.0)), needed)
                 })
                 .collect();
             let mut needed: Vec<(u32, u32)> =
@@ -224,25 +221,16 @@ impl Ndbg {
     /// The exact DBG at an arbitrary direction: the included regions, then the
     /// distant pairs whose swept bounds meet.
     pub fn dbg_at(&self, d: Vec3) -> Dbg {
-        let mut arcs: Vec<(u32, u32)> = self
-            .index
-            .near(d)
-            .iter()
-            .map(|&k| &self.regions[k as usize])
-            .filter(|r| r.cone.contains(d, self.tolerance.angle))
-            .map(|r| (r.blocked, r.blocker))
-            .collect();
-        arcs.sort_unstable();
-        arcs.dedup();
-        let included = Dbg { arcs };
-        let far = self
-            .distant
-            .blocking(d, Vec3::ZERO, |i, j| included.has(i, j));
-        let mut arcs = included.arcs;
-        arcs.extend(far.into_iter().map(|f| f.0));
-        arcs.sort_unstable();
-        arcs.dedup();
-        Dbg { arcs }
+        let angle = self.tolerance.angle;
+        let (included, far) = evaluate(
+            &self.regions,
+            &self.index,
+            &self.distant,
+            angle,
+            d,
+            Vec3::ZERO,
+        );
+        included.with(far.into_iter().map(|f| f.0))
     }
 
     /// Whether some part of `moving` is blocked by some part of `staying` along `d`,
@@ -289,6 +277,29 @@ pub struct CellCounts {
     pub vertices: usize,
     pub edges: usize,
     pub faces: usize,
+}
+
+/// The DBG of the arrangement's regions at `p` (beside it towards `side`, for a
+/// face; `side` zero otherwise), and the arcs distant pairs add there, each with its
+/// piece pair.
+fn evaluate(
+    regions: &[Region],
+    index: &ConeIndex,
+    distant: &Distant,
+    angle: f64,
+    p: Vec3,
+    side: Vec3,
+) -> (Dbg, Vec<FarArc>) {
+    let included = Dbg::of(
+        index
+            .near(p)
+            .iter()
+            .map(|&k| &regions[k as usize])
+            .filter(|r| r.cone.contains_beside(p, side, angle))
+            .map(|r| (r.blocked, r.blocker)),
+    );
+    let far = distant.blocking(p, side, |i, j| included.has(i, j));
+    (included, far)
 }
 
 /// The points of every cell of an arrangement: (kind, point, side, reach).
@@ -510,14 +521,9 @@ impl Distant {
     /// The arcs `(moving part, staying part)` that pairs outside the arrangement give
     /// at `d` (beside it towards `side`, for a face), each with its piece pair, except
     /// for part pairs `skip` says are known; one piece pair per arc.
-    fn blocking(
-        &self,
-        d: Vec3,
-        side: Vec3,
-        skip: impl Fn(u32, u32) -> bool,
-    ) -> Vec<(PartPair, (u32, u32))> {
+    fn blocking(&self, d: Vec3, side: Vec3, skip: impl Fn(u32, u32) -> bool) -> Vec<FarArc> {
         let angle = self.tolerance.angle;
-        let mut found: Vec<(PartPair, (u32, u32))> = Vec::new();
+        let mut found: Vec<FarArc> = Vec::new();
         self.ahead_along(d, |m, s| {
             let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
             if !skip(parts.0, parts.1)
