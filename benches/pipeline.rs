@@ -7,9 +7,9 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use ndbg::geom::blocking_cone;
 use ndbg::io::{load, LoadOptions};
-use ndbg::ndbg::Ndbg;
+use ndbg::ndbg::{walk, Ndbg};
 use ndbg::plan::{plan, Context, Strategy};
-use ndbg::sphere::Arrangement;
+use ndbg::sphere::{DirectionSpace, Sphere};
 use std::path::{Path, PathBuf};
 
 fn inputs() -> Vec<(String, PathBuf)> {
@@ -124,10 +124,15 @@ fn bench(c: &mut Criterion) {
             .map(|r| r.blocked * n.part_count as u32 + r.blocker)
             .collect();
         g.bench_function(format!("arrangement/{name}"), |b| {
-            b.iter(|| Arrangement::build(&cones, &unions, tol.angle))
+            b.iter(|| Sphere.arrange(&cones, &unions, tol.angle))
         });
-        // The exact DBG at every cell's point: included cones, then distant pairs.
-        g.bench_function(format!("dbg-sweep/{name}"), |b| {
+        // The included regions' DBG at every cell by the crossing rule, against the
+        // exact DBG at every cell's point from scratch (included cones, then distant
+        // pairs).
+        g.bench_function(format!("dbg-walk/{name}"), |b| {
+            b.iter(|| walk(&n.arrangement, &n.regions, &n.index, tol.angle).len())
+        });
+        g.bench_function(format!("dbg-scratch/{name}"), |b| {
             b.iter(|| {
                 n.cells
                     .iter()

@@ -12,7 +12,7 @@ use crate::geom::{
     blocking_cone_apart, separation, Assembly, Cone, FastMap, FastSet, PairRelation, Separation,
     Tolerance, Vec3,
 };
-use crate::sphere::{Arrangement, ConeIndex};
+use crate::sphere::{Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
 use rayon::prelude::*;
 use std::collections::{BTreeSet, HashMap, HashSet};
 use std::sync::{Arc, RwLock};
@@ -171,27 +171,27 @@ impl Ndbg {
             let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
             let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
             let index = ConeIndex::build(&cones, tolerance.angle);
-            let arrangement = if assembly.planar {
-                Arrangement::on_circle(&cones, &unions, tolerance.angle, Vec3::Z)
+            let space: &dyn DirectionSpace = if assembly.planar {
+                &Circle(Vec3::Z)
             } else {
-                Arrangement::build(&cones, &unions, tolerance.angle)
+                &Sphere
             };
-            let points = cell_points(&arrangement);
-            // Per point: its DBG, the arcs distant pairs give, the piece pairs needed.
+            let arrangement = space.arrange(&cones, &unions, tolerance.angle);
+            let cells = walk(&arrangement, &regions, &index, tolerance.angle);
+            // Per cell: its DBG, the arcs distant pairs give, the piece pairs needed.
             type Evaluated = (Dbg, Vec<PartPair>, Vec<(u32, u32)>);
-            let evaluated: Vec<Evaluated> = points
+            let evaluated: Vec<Evaluated> = cells
                 .par_iter()
-                .map(|&(_, p, side, _)| {
-                    let (included, far) =
-                        evaluate(&regions, &index, &distant, tolerance.angle, p, side);
+                .map(|(c, included)| {
+                    let far = distant.blocking(c.point, c.side, |i, j| included.has(i, j));
                     // Distant arcs the included ones already imply change no free set.
                     let mut reach = Reach::of(&included.arcs, n as usize);
                     let needed: Vec<(u32, u32)> = far
                         .iter()
                         .filter(|f| !reach.reaches(f.0, f.1))
-                        .flat_map(|&arc| distant.pairs_giving(p, side, arc))
+                        .flat_map(|&arc| distant.pairs_giving(c.point, c.side, arc))
                         .collect();
-                    (included.with(far.iter().copied()), far, needed)
+                    (included.clone().with(far.iter().copied()), far, needed)
                 })
                 .collect();
             let mut needed: Vec<(u32, u32)> =
@@ -204,21 +204,18 @@ impl Ndbg {
             }
             let mut distinct: HashMap<Dbg, u32> = HashMap::new();
             let mut dbgs = Vec::new();
-            let cells = points
+            let cells = cells
                 .into_iter()
                 .zip(evaluated)
-                .map(|((kind, point, side, reach), (g, far, _))| {
+                .map(|((cell, _), (g, far, _))| {
                     let dbg = *distinct.entry(g.clone()).or_insert_with(|| {
                         dbgs.push(g);
                         dbgs.len() as u32 - 1
                     });
                     Cell {
-                        kind,
-                        point,
-                        side,
-                        reach,
                         dbg,
                         distant: far,
+                        ..cell
                     }
                 })
                 .collect();
@@ -352,15 +349,14 @@ impl Ndbg {
     /// The exact DBG at an arbitrary direction: the included regions, then the
     /// distant pairs whose swept bounds meet.
     pub fn dbg_at(&self, d: Vec3) -> Dbg {
-        let angle = self.tolerance.angle;
-        let (included, far) = evaluate(
-            &self.regions,
-            &self.index,
-            &self.distant,
-            angle,
-            d,
-            Vec3::ZERO,
-        );
+        self.dbg_beside(d, Vec3::ZERO)
+    }
+
+    /// The exact DBG beside `d` towards `side` (facets through `d` decided by the side):
+    /// what a face cell reached from an edge at `d` has, evaluated from scratch.
+    pub fn dbg_beside(&self, d: Vec3, side: Vec3) -> Dbg {
+        let included = included_at(&self.regions, &self.index, self.tolerance.angle, d, side);
+        let far = self.distant.blocking(d, side, |i, j| included.has(i, j));
         included.with(far.into_iter())
     }
 
@@ -410,48 +406,170 @@ pub struct CellCounts {
     pub faces: usize,
 }
 
-/// The DBG of the arrangement's regions at `p` (beside it towards `side`, for a
-/// face; `side` zero otherwise), and the arcs distant pairs add there, each with its
-/// piece pair.
-fn evaluate(
-    regions: &[Region],
-    index: &ConeIndex,
-    distant: &Distant,
-    angle: f64,
-    p: Vec3,
-    side: Vec3,
-) -> (Dbg, Vec<PartPair>) {
-    let included = Dbg::of(
+/// The DBG of the included regions at `p` (beside it towards `side`, for a face;
+/// `side` zero otherwise), from every region near it.
+fn included_at(regions: &[Region], index: &ConeIndex, angle: f64, p: Vec3, side: Vec3) -> Dbg {
+    Dbg::of(
         index
             .near(p)
             .iter()
             .map(|&k| &regions[k as usize])
             .filter(|r| r.cone.contains_beside(p, side, angle))
             .map(|r| (r.blocked, r.blocker)),
-    );
-    let far = distant.blocking(p, side, |i, j| included.has(i, j));
-    (included, far)
+    )
 }
 
-/// The points of every cell of an arrangement: (kind, point, side, reach).
-fn cell_points(arrangement: &Arrangement) -> Vec<(CellKind, Vec3, Vec3, f64)> {
-    let mut cells = Vec::new();
-    for v in &arrangement.vertices {
-        cells.push((CellKind::Vertex, v.direction, Vec3::ZERO, 0.0));
+/// Every cell of an arrangement (vertices, edges, then the two faces beside each
+/// edge), with the DBG of the included regions there, found by the crossing rule: a
+/// DBG changes between neighbouring cells only in the arcs whose union has a
+/// boundary through the point where they meet (a facet within the tolerance of it,
+/// found through the cone index), so only those are re-decided.
+/// - Along a circle, an edge's DBG is the one of the edge before it with the arcs
+///   through the vertex between them re-decided (any other union boundary crossing
+///   the circle there would be a vertex); each run of consecutive edges starts from
+///   one full evaluation.
+/// - A vertex re-decides the arcs through it from an edge at it; a vertex that is no
+///   crossing (put on a circle nothing crosses) is evaluated from scratch.
+/// - A face beside an edge adds to the edge's DBG the arcs through its midpoint whose
+///   union opens towards the face.
+///
+/// The cells' `dbg` and `distant` are left for the caller.
+pub fn walk(
+    arrangement: &Arrangement,
+    regions: &[Region],
+    index: &ConeIndex,
+    angle: f64,
+) -> Vec<(Cell, Dbg)> {
+    let mut by_arc: FastMap<PartPair, Vec<u32>> = FastMap::default();
+    for (k, r) in regions.iter().enumerate() {
+        by_arc
+            .entry((r.blocked, r.blocker))
+            .or_default()
+            .push(k as u32);
     }
-    for e in &arrangement.edges {
-        cells.push((CellKind::Edge, e.midpoint, Vec3::ZERO, e.length));
-    }
-    // Directions in the plane only: vertices and arcs are all the cells.
-    if !arrangement.one_dimensional {
-        for e in &arrangement.edges {
-            let n = arrangement.circles[e.circle as usize];
-            for side in [n, -n] {
-                cells.push((CellKind::Face, e.midpoint, side, e.length));
+    // Whether the union of `arc` holds beside `p` towards `side` (at `p` for zero).
+    let blocks = |arc: &PartPair, p: Vec3, side: Vec3| {
+        by_arc[arc]
+            .iter()
+            .any(|&k| regions[k as usize].cone.contains_beside(p, side, angle))
+    };
+    // The arcs with a boundary through `p`: a facet within a few tolerances (vertices
+    // are merged crossings up to a tolerance apart) of a cone whose closure holds `p`.
+    let through = |p: Vec3| {
+        let mut arcs: Vec<PartPair> = index
+            .near(p)
+            .iter()
+            .map(|&k| &regions[k as usize])
+            .filter(|r| {
+                r.cone.normals.iter().any(|m| m.dot(p).abs() <= 4.0 * angle)
+                    && r.cone.touches(p, 4.0 * angle)
+            })
+            .map(|r| (r.blocked, r.blocker))
+            .collect();
+        arcs.sort_unstable();
+        arcs.dedup();
+        arcs
+    };
+    // `dbg` with the arcs of `arcs` re-decided beside `p` towards `side`.
+    let redecide = |dbg: &Dbg, arcs: &[PartPair], p: Vec3, side: Vec3| {
+        let mut out = dbg.arcs.clone();
+        for arc in arcs {
+            match (out.binary_search(arc), blocks(arc, p, side)) {
+                (Err(at), true) => out.insert(at, *arc),
+                (Ok(at), false) => {
+                    out.remove(at);
+                }
+                _ => {}
             }
         }
-        if arrangement.edges.is_empty() {
-            cells.push((CellKind::Face, Vec3::Z, Vec3::ZERO, 0.0));
+        Dbg { arcs: out }
+    };
+    let edges = &arrangement.edges;
+    let vertices = &arrangement.vertices;
+    // Edges come grouped by circle, in order along it: walk each circle on its own.
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    for k in 0..edges.len() {
+        match runs.last_mut() {
+            Some(r) if edges[k - 1].circle == edges[k].circle => r.end = k + 1,
+            _ => runs.push(k..k + 1),
+        }
+    }
+    let edge_dbgs: Vec<Dbg> = runs
+        .into_par_iter()
+        .flat_map_iter(|run| {
+            let mut out: Vec<Dbg> = Vec::with_capacity(run.len());
+            for k in run.clone() {
+                let e = &edges[k];
+                let dbg = match out.last() {
+                    Some(last) if edges[k - 1].ends[1] == e.ends[0] => {
+                        let v = vertices[e.ends[0] as usize].direction;
+                        redecide(last, &through(v), e.midpoint, Vec3::ZERO)
+                    }
+                    _ => included_at(regions, index, angle, e.midpoint, Vec3::ZERO),
+                };
+                out.push(dbg);
+            }
+            out
+        })
+        .collect();
+    let mut at_vertex: Vec<Option<usize>> = vec![None; vertices.len()];
+    for (k, e) in edges.iter().enumerate() {
+        for v in e.ends {
+            at_vertex[v as usize].get_or_insert(k);
+        }
+    }
+    let cell = |kind, point, side, reach| Cell {
+        kind,
+        point,
+        side,
+        reach,
+        dbg: 0,
+        distant: Vec::new(),
+    };
+    let mut cells: Vec<(Cell, Dbg)> = vertices
+        .par_iter()
+        .zip(at_vertex)
+        .map(|(vertex, edge)| {
+            let p = vertex.direction;
+            let dbg = match edge {
+                Some(k) if vertex.circles.len() > 1 => {
+                    redecide(&edge_dbgs[k], &through(p), p, Vec3::ZERO)
+                }
+                _ => included_at(regions, index, angle, p, Vec3::ZERO),
+            };
+            (cell(CellKind::Vertex, p, Vec3::ZERO, 0.0), dbg)
+        })
+        .collect();
+    cells.extend(edges.iter().zip(&edge_dbgs).map(|(e, d)| {
+        (
+            cell(CellKind::Edge, e.midpoint, Vec3::ZERO, e.length),
+            d.clone(),
+        )
+    }));
+    // Directions in the plane only: vertices and arcs are all the cells.
+    if !arrangement.one_dimensional {
+        let faces: Vec<(Cell, Dbg)> = edges
+            .par_iter()
+            .zip(&edge_dbgs)
+            .flat_map_iter(|(e, dbg)| {
+                let n = arrangement.circles[e.circle as usize];
+                let crossed = through(e.midpoint);
+                [n, -n].map(|side| {
+                    let opening = crossed
+                        .iter()
+                        .filter(|arc| !dbg.has(arc.0, arc.1) && blocks(arc, e.midpoint, side));
+                    (
+                        cell(CellKind::Face, e.midpoint, side, e.length),
+                        dbg.clone().with(opening.copied()),
+                    )
+                })
+            })
+            .collect();
+        cells.extend(faces);
+        if edges.is_empty() {
+            let p = Vec3::Z;
+            let dbg = included_at(regions, index, angle, p, Vec3::ZERO);
+            cells.push((cell(CellKind::Face, p, Vec3::ZERO, 0.0), dbg));
         }
     }
     cells

@@ -34,15 +34,36 @@ pub struct Edge {
 
 #[derive(Clone, Debug, Default)]
 pub struct Arrangement {
-    /// Unit normals of the distinct great circles.
+    /// Unit normals of the distinct great circles of the cones' facets.
     pub circles: Vec<Vec3>,
     pub vertices: Vec<Vertex>,
     pub edges: Vec<Edge>,
     /// Connected components of the graph of vertices and edges.
     pub components: usize,
-    /// Restricted to one great circle (S¹): cells are vertices and arcs only.
+    /// Restricted to one great circle (S¹): cells are vertices and arcs only, and the
+    /// edges lie on that circle rather than on a facet circle ([`DIRECTION_CIRCLE`]).
     pub one_dimensional: bool,
 }
+
+/// The circle of the edges of a one-dimensional arrangement: the direction circle.
+pub const DIRECTION_CIRCLE: u32 = u32::MAX;
+
+/// A space of translation directions and the arrangement of cone boundaries in it: the
+/// sphere S² for solids, one great circle S¹ of it for planar assemblies. Cells, their
+/// DBGs and all planning above them are the same code for both, as parry shares its
+/// queries between dimensions.
+pub trait DirectionSpace: Sync {
+    /// The arrangement of the boundaries of unions of cones: `union[k]` names the union
+    /// cone `k` belongs to, and only the boundary of each union counts (an arc of one
+    /// cone inside another of its union separates nothing).
+    fn arrange(&self, cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement;
+}
+
+/// All directions of space.
+pub struct Sphere;
+
+/// The directions in the plane with this unit normal.
+pub struct Circle(pub Vec3);
 
 impl Arrangement {
     /// Faces, from Euler's formula on the sphere.
@@ -55,25 +76,19 @@ impl Arrangement {
             1 + self.components + self.edges.len() - self.vertices.len()
         }
     }
+}
 
-    /// Builds the arrangement of the boundaries of unions of cones: `union[k]` names the
-    /// union cone `k` belongs to, and only the boundary of each union counts (an arc of
-    /// one cone inside another of its union separates nothing).
-    pub fn build(cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement {
-        let Boundaries {
-            circles,
-            bounds,
-            frames,
-            arcs,
-        } = Boundaries::of(cones, union, angle_tol);
-        let angle_on = |c: usize, p: Vec3| {
-            let (u, w) = frames[c];
-            p.dot(w).atan2(p.dot(u))
-        };
-        let on_arc = |c: usize, p: Vec3| arcs[c].contains(angle_on(c, p));
+impl DirectionSpace for Sphere {
+    /// Vertices where union boundaries on two circles meet; edges the boundary arcs
+    /// between consecutive vertices on a circle, in order along it.
+    fn arrange(&self, cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement {
+        let b = Boundaries::of(cones, union, angle_tol);
+        let (circles, frames, arcs) = (&b.circles, &b.frames, &b.arcs);
+        let on_arc = |c: usize, p: Vec3| b.on_arc(c, p);
         // Arcs meet only where their boxes overlap: pair circles by sweep and prune.
         let margin = Vec3::splat(2.0 * angle_tol);
-        let boxes: Vec<[Vec3; 2]> = bounds
+        let boxes: Vec<[Vec3; 2]> = b
+            .bounds
             .iter()
             .map(|[lo, hi]| [*lo - margin, *hi + margin])
             .collect();
@@ -164,7 +179,7 @@ impl Arrangement {
         }
         let components = count_components(vertices.len(), &edges);
         Arrangement {
-            circles,
+            circles: b.circles,
             vertices,
             edges,
             components,
@@ -221,12 +236,12 @@ impl Boundaries {
     }
 }
 
-impl Arrangement {
-    /// The arrangement restricted to the great circle with unit normal `normal` (the
-    /// direction circle S¹ of a planar assembly): vertices where a union boundary
-    /// crosses it, edges the arcs between consecutive vertices (every arc is a cell in
-    /// one dimension; a circle no boundary crosses is one loop edge).
-    pub fn on_circle(cones: &[&Cone], union: &[u32], angle_tol: f64, normal: Vec3) -> Arrangement {
+impl DirectionSpace for Circle {
+    /// Vertices where a union boundary crosses the circle, edges the arcs between
+    /// consecutive vertices in order around it (every arc is a cell in one dimension;
+    /// a circle no boundary crosses is one loop edge).
+    fn arrange(&self, cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement {
+        let normal = self.0;
         let b = Boundaries::of(cones, union, angle_tol);
         let raw: Vec<(Vec3, u32, u32)> = (0..b.circles.len())
             .flat_map(|c| {
@@ -268,19 +283,18 @@ impl Arrangement {
                     a1 += std::f64::consts::TAU;
                 }
                 Edge {
-                    circle: u32::MAX,
+                    circle: DIRECTION_CIRCLE,
                     ends: [v0, v1],
                     midpoint: at((a0 + a1) / 2.0),
                     length: a1 - a0,
                 }
             })
             .collect::<Vec<_>>();
-        let components = 1;
         Arrangement {
-            circles: vec![normal],
+            circles: b.circles,
             vertices,
             edges,
-            components,
+            components: 1,
             one_dimensional: true,
         }
     }

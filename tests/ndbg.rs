@@ -274,8 +274,9 @@ fn split_star_partitions_do_not_depend_on_the_decomposition() {
 }
 
 /// The lazy arrangement (contacts first, distant pairs where they change a cell)
-/// finds exactly the partitions of the full one, and every cell DBG it reports is the
-/// exact DBG at the cell's point, on every bundled and SGAL model.
+/// finds exactly the partitions of the full one, and every cell DBG it reports (found
+/// by the crossing rule along the arrangement) is the exact DBG evaluated from scratch
+/// at the cell's point (beside it, for a face), on every bundled and SGAL model.
 #[test]
 fn lazy_arrangement_gives_the_full_answers() {
     let mut models = bundled();
@@ -297,10 +298,10 @@ fn lazy_arrangement_gives_the_full_answers() {
             "{name}: partitions differ"
         );
         assert!(lazy.regions.len() <= full.regions.len(), "{name}");
-        for c in lazy.cells.iter().filter(|c| c.kind != CellKind::Face) {
+        for c in &lazy.cells {
             assert_eq!(
                 lazy.dbgs[c.dbg as usize],
-                full.dbg_at(c.point),
+                full.dbg_beside(c.point, c.side),
                 "{name}: the DBG at a {:?} point",
                 c.kind
             );
