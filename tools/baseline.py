@@ -9,7 +9,13 @@ partitions`. Prints one table: model, parts, pieces, triangles, ndbg time, basel
 time, speed ratio, and the partitions each found (and which only ndbg found: exact
 fits the samples miss).
 
-Usage: baseline.py NDBG_BINARY INPUT... [--directions K]
+With --budget S, the baseline stops after S seconds per model (checked after each
+part's row of sweep tests) and its time is extrapolated from the fraction of the work
+done: shown as `~T`, with the partitions of the directions it finished (marked
+`partial`). This is how the table reaches the big grids, where the full baseline would
+take hours.
+
+Usage: baseline.py NDBG_BINARY INPUT... [--directions K] [--budget S]
 """
 
 import argparse
@@ -57,6 +63,7 @@ def main():
     ap.add_argument("binary")
     ap.add_argument("inputs", nargs="+")
     ap.add_argument("--directions", type=int, default=2000)
+    ap.add_argument("--budget", type=float, default=None, help="seconds per model, then extrapolate")
     args = ap.parse_args()
     print(f"{'model':<28} {'parts':>5} {'pieces':>6} {'tris':>7} {'ndbg s':>8} {'base s':>9} {'ratio':>7}  partitions (ndbg / baseline / only ndbg)")
     for path in args.inputs:
@@ -77,15 +84,27 @@ def main():
         dirs = np.vstack([fibonacci(args.directions), np.asarray(normals)])
         dirs = np.unique(np.round(dirs, 12), axis=0)
         reach = 3.0 * model.diagonal
-        per_direction = []
+        # Spread the directions first, so that a budget cut keeps a fair sample.
+        dirs = dirs[np.random.default_rng(0).permutation(len(dirs))]
+        per_direction, rows = [], 0
         for d in dirs:
             arcs = {}
             for i in range(n):
                 for j in range(n):
                     if i != j and model.depth(i, d * reach, j) > 2 * model.tol:
                         arcs.setdefault(i, []).append(j)
-            per_direction.append(closures(n, arcs))
+                rows += 1
+                if args.budget is not None and time.perf_counter() - t > args.budget:
+                    break
+            else:
+                per_direction.append(closures(n, arcs))
+                continue
+            break
         base_s = time.perf_counter() - t
+        done = rows / (len(dirs) * n)
+        estimated = done < 1.0
+        if estimated:
+            base_s /= done
         name = {i: nm for i, nm in enumerate(model.names)}
         theirs = {frozenset(name[i] for i in s) for s in splits(n, per_direction, weights)}
         mine = {frozenset(p["moving"]) for p in ours["partitions"]}
@@ -95,8 +114,12 @@ def main():
         mine_s, theirs_s = {as_split(s) for s in mine}, {as_split(s) for s in theirs}
         only = mine_s - theirs_s
         missing = theirs_s - mine_s
-        print(f"{info['name']:<28} {n:>5} {info['pieces']:>6} {info['triangles']:>7} {ndbg_s:>8.3f} {base_s:>9.2f} {base_s / ndbg_s:>7.0f}x  "
-              f"{len(mine_s)} / {len(theirs_s)} / {len(only)}" + (f"  BASELINE-ONLY: {len(missing)}" if missing else ""))
+        base = f"~{base_s:.0f}" if estimated else f"{base_s:.2f}"
+        partial = f" (partial: {len(per_direction)} of {len(dirs)} directions)" if estimated else ""
+        # Splits only a partial sample found are not held against ndbg.
+        against = f"  BASELINE-ONLY: {len(missing)}" if missing else ""
+        print(f"{info['name']:<28} {n:>5} {info['pieces']:>6} {info['triangles']:>7} {ndbg_s:>8.3f} {base:>9} {base_s / ndbg_s:>7.0f}x  "
+              f"{len(mine_s)} / {len(theirs_s)} / {len(only)}{partial}{against}")
     sys.stdout.flush()
 
 

@@ -2,11 +2,11 @@
 //!
 //! Piece `a` translated along `d` to infinity meets the interior of piece `b` iff the ray
 //! `t·d, t > 0` meets the interior of the Minkowski difference `M = b ⊖ a`, the hull of
-//! the vertex differences. Those directions form the open cone over `M`, whose facets
+//! the vertex differences. Those directions form the open cone over `M`.
 //! When the origin is on `M` (contact), the cone is `M`'s tangent cone there: the facets
 //! of `M` through the origin give a half-space (face contact), a wedge (edge contact) or
 //! a pointed cone (vertex contact). With a gap, the cone's facets come from the 2D hull
-//! of `M`'s vertices projected along a separating direction.
+//! of `M` projected along a separating direction, found from support queries.
 //!
 //! The one tolerance rule: facets of `M` passing within the length tolerance of the
 //! origin count as through it, so pieces that are apart or interfere (a CAD overlap) by
@@ -163,10 +163,7 @@ pub fn blocking_cone_apart(
     separation: Separation,
 ) -> Option<PairRelation> {
     match separation {
-        Separation::Apart(s) => Some(PairRelation::Blocks(pointed_cone(
-            &differences(moving, staying),
-            s,
-        ))),
+        Separation::Apart(s) => Some(PairRelation::Blocks(pointed_cone(moving, staying, s))),
         Separation::Near => {
             let reach = 2.0 * length_tol;
             separating_axes(
@@ -230,14 +227,6 @@ fn near_edges(piece: &ConvexPiece, other: &ConvexPiece, reach: f64) -> Vec<Vec3>
     edges.items
 }
 
-fn differences(moving: &ConvexPiece, staying: &ConvexPiece) -> Vec<Vec3> {
-    staying
-        .vertices
-        .iter()
-        .flat_map(|b| moving.vertices.iter().map(move |a| *b - *a))
-        .collect()
-}
-
 /// Each candidate facet normal `n` of M (the pieces' facet normals and the cross
 /// products of the given edges, by the separating-axis theorem) with M's support
 /// offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h).
@@ -295,49 +284,55 @@ fn separating_axes(
     }
     // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
     Some(PairRelation::Blocks(pointed_cone(
-        &differences(moving, staying),
-        -nearest,
+        moving, staying, -nearest,
     )))
 }
 
-/// The facets of the cone over `points`, all strictly on the positive side of `s`:
-/// project them onto the plane s·x = 1 and take their 2D hull (exact orientation
-/// predicates); each hull edge spans one facet with the origin.
-fn pointed_cone(points: &[Vec3], s: Vec3) -> Cone {
+/// The cone over M = staying ⊖ moving, all of it strictly on the positive side of
+/// `s`. Centrally projected onto the plane s·x = 1, M becomes a convex polygon whose
+/// edges span the cone's facets with the origin. Its vertices are found from M's
+/// support function alone (a vertex of each piece per direction), never from all
+/// Va·Vb vertex differences: starting from the extremes along the frame's axes, each
+/// edge asks for the farthest point beyond it, and splits if one lies outside (exact
+/// orientation predicates, beyond rounding), as quickhull does in 2D.
+fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
     let (u, w) = crate::sphere::basis(s);
-    let mut projected: Vec<(robust::Coord<f64>, Vec3)> = points
-        .iter()
-        .map(|x| {
-            let y = *x / s.dot(*x);
-            (
-                robust::Coord {
-                    x: y.dot(u),
-                    y: y.dot(w),
-                },
-                *x,
-            )
-        })
-        .collect();
-    projected.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
-    projected.dedup_by(|a, b| a.0.x == b.0.x && a.0.y == b.0.y);
-    // Andrew's monotone chain, counter-clockwise, collinear points dropped.
-    let mut hull: Vec<(robust::Coord<f64>, Vec3)> = Vec::new();
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &(robust::Coord<f64>, Vec3)>> = if pass == 0 {
-            Box::new(projected.iter())
-        } else {
-            Box::new(projected.iter().rev())
-        };
-        for p in iter {
-            while hull.len() >= start + 2
-                && robust::orient2d(hull[hull.len() - 2].0, hull[hull.len() - 1].0, p.0) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(*p);
-        }
+    let extreme = |d: (f64, f64)| {
+        let x = projected_support(moving, staying, s, u * d.0 + w * d.1);
+        let y = x / s.dot(x);
+        (
+            robust::Coord {
+                x: y.dot(u),
+                y: y.dot(w),
+            },
+            x,
+        )
+    };
+    let mut hull: Vec<(robust::Coord<f64>, Vec3)> =
+        [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
+            .map(extreme)
+            .to_vec();
+    hull.dedup_by(|a, b| a.1 == b.1);
+    if hull.len() > 1 && hull[0].1 == hull[hull.len() - 1].1 {
         hull.pop();
+    }
+    // Counter-clockwise: an edge p → q is final when nothing lies to its right.
+    let mut k = 0;
+    while hull.len() > 1 && k < hull.len() {
+        let (p, q) = (hull[k].0, hull[(k + 1) % hull.len()].0);
+        let r = extreme((q.y - p.y, p.x - q.x));
+        // Beyond the edge by more than rounding: points on its line (ties of the
+        // support, which may lie past the edge's ends) are no new vertices.
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        let scale = [p, q, r.0]
+            .iter()
+            .map(|c| c.x.abs().max(c.y.abs()))
+            .fold(0.0, f64::max);
+        if robust::orient2d(p, q, r.0) < -1e-12 * dx.hypot(dy) * scale {
+            hull.insert(k + 1, r);
+        } else {
+            k += 1;
+        }
     }
     let centre = hull.iter().map(|h| h.1.normalize()).sum::<Vec3>();
     let mut normals = Vec::new();
@@ -366,6 +361,34 @@ fn pointed_cone(points: &[Vec3], s: Vec3) -> Cone {
     }
 }
 
+/// The point x of M = staying ⊖ moving (a vertex difference) maximising g·x / s·x,
+/// where s·x > 0 on M: the farthest point of M's central projection along g. By
+/// Dinkelbach's iteration, each step a support query of M, that is of each piece.
+fn projected_support(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3, g: Vec3) -> Vec3 {
+    let support = |n: Vec3| {
+        let best = |piece: &ConvexPiece, n: Vec3| {
+            piece
+                .vertices
+                .iter()
+                .copied()
+                .max_by(|a, b| n.dot(*a).total_cmp(&n.dot(*b)))
+                .unwrap_or_default()
+        };
+        best(staying, n) - best(moving, -n)
+    };
+    let mut x = support(g);
+    let mut t = g.dot(x) / s.dot(x);
+    // Each step strictly increases the ratio over M's finitely many vertices.
+    loop {
+        let y = support(g - s * t);
+        let ty = g.dot(y) / s.dot(y);
+        if ty <= t {
+            return x;
+        }
+        (x, t) = (y, ty);
+    }
+}
+
 /// The box holding the great circle with unit normal `n`.
 fn circle_bounds(n: Vec3) -> [Vec3; 2] {
     let e = (Vec3::ONE - n * n).max(Vec3::ZERO).powf(0.5) + Vec3::splat(1e-9);
@@ -391,6 +414,70 @@ mod tests {
             .map(|_| centre + Vec3::new(rnd(), rnd(), rnd()))
             .collect();
         ConvexPiece::hull(&points).unwrap()
+    }
+
+    /// Apart pieces: every vertex difference lies in the closure of the cone found
+    /// from support queries, and every extreme ray of the cone is a vertex difference
+    /// on its boundary (so the cone is the cone over M, no more, no less).
+    #[test]
+    fn the_cone_of_apart_pieces_is_the_cone_over_all_differences() {
+        let mut s: u64 = 11;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 1_000_000) as f64 / 1e6 - 0.5
+        };
+        // Boxes on a grid (ties everywhere) and random hulls.
+        // (Sides and offsets in thirds: coordinates that round, collinear points.)
+        let cube = |c: Vec3, size: Vec3| {
+            let corners: Vec<Vec3> = (0..8)
+                .map(|k| {
+                    let corner = Vec3::new((k & 1) as f64, (k >> 1 & 1) as f64, (k >> 2) as f64);
+                    (c + corner * size) / 3.0
+                })
+                .collect();
+            ConvexPiece::hull(&corners).unwrap()
+        };
+        for k in 0..600 {
+            let (a, b) = if k % 2 == 0 {
+                let a = random_piece(&mut rnd, Vec3::ZERO);
+                let dir = Vec3::new(rnd(), rnd(), rnd()).normalize();
+                let far = 1.1 + 2.0 * rnd().abs();
+                (a, random_piece(&mut rnd, dir * far))
+            } else {
+                let mut third = || Vec3::new(rnd(), rnd(), rnd());
+                let (sa, sb) = (
+                    (third() * 6.0).round().abs() + 1.0,
+                    (third() * 6.0).round().abs() + 1.0,
+                );
+                (cube(Vec3::ZERO, sa), cube((third() * 24.0).round(), sb))
+            };
+            let Some(PairRelation::Blocks(cone)) = blocking_cone(&a, &b, 1e-9) else {
+                continue;
+            };
+            let differences: Vec<Vec3> = b
+                .vertices
+                .iter()
+                .flat_map(|y| {
+                    a.vertices
+                        .iter()
+                        .map(move |x| (*y - *x).normalize_or_zero())
+                })
+                .filter(|d| *d != Vec3::ZERO)
+                .collect();
+            for d in &differences {
+                assert!(cone.touches(*d, 1e-9), "a difference outside the cone");
+            }
+            // Each facet holds at least two differences (its extreme rays).
+            for m in &cone.normals {
+                let on = differences
+                    .iter()
+                    .filter(|d| m.dot(**d).abs() < 1e-9)
+                    .count();
+                assert!(on >= 2, "a facet through {on} differences");
+            }
+        }
     }
 
     /// Touching pieces with many edges: the cone from the edges near the contact is
