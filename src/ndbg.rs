@@ -625,7 +625,7 @@ struct PieceRef {
 /// bounding spheres, with each pair's cone computed once when first met.
 struct Distant {
     pieces: Vec<PieceRef>,
-    included: HashSet<(u32, u32)>,
+    included: FastSet<(u32, u32)>,
     cones: ConeCache,
     tolerance: Tolerance,
 }
@@ -652,7 +652,7 @@ impl Distant {
             .collect();
         Distant {
             pieces,
-            included: HashSet::new(),
+            included: FastSet::default(),
             cones: Default::default(),
             tolerance,
         }

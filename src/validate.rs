@@ -116,6 +116,7 @@ fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
         triangles: Vec::new(),
         normals,
         edges,
+        neighbours: Default::default(),
     };
     penetration_depth(&swept, b)
 }

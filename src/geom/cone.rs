@@ -297,8 +297,11 @@ fn separating_axes(
 /// orientation predicates, beyond rounding), as quickhull does in 2D.
 fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
     let (u, w) = crate::sphere::basis(s);
-    let extreme = |d: (f64, f64)| {
-        let x = projected_support(moving, staying, s, u * d.0 + w * d.1);
+    // Support queries start where the last one ended: neighbouring edges ask nearby
+    // directions.
+    let mut from = (0, 0);
+    let mut extreme = |d: (f64, f64)| {
+        let x = projected_support(moving, staying, s, u * d.0 + w * d.1, &mut from);
         let y = x / s.dot(x);
         (
             robust::Coord {
@@ -310,7 +313,7 @@ fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
     };
     let mut hull: Vec<(robust::Coord<f64>, Vec3)> =
         [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
-            .map(extreme)
+            .map(&mut extreme)
             .to_vec();
     hull.dedup_by(|a, b| a.1 == b.1);
     if hull.len() > 1 && hull[0].1 == hull[hull.len() - 1].1 {
@@ -364,17 +367,16 @@ fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
 /// The point x of M = staying ⊖ moving (a vertex difference) maximising g·x / s·x,
 /// where s·x > 0 on M: the farthest point of M's central projection along g. By
 /// Dinkelbach's iteration, each step a support query of M, that is of each piece.
-fn projected_support(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3, g: Vec3) -> Vec3 {
-    let support = |n: Vec3| {
-        let best = |piece: &ConvexPiece, n: Vec3| {
-            piece
-                .vertices
-                .iter()
-                .copied()
-                .max_by(|a, b| n.dot(*a).total_cmp(&n.dot(*b)))
-                .unwrap_or_default()
-        };
-        best(staying, n) - best(moving, -n)
+fn projected_support(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    s: Vec3,
+    g: Vec3,
+    from: &mut (u32, u32),
+) -> Vec3 {
+    let mut support = |n: Vec3| {
+        *from = (moving.support(-n, from.0), staying.support(n, from.1));
+        staying.vertices[from.1 as usize] - moving.vertices[from.0 as usize]
     };
     let mut x = support(g);
     let mut t = g.dot(x) / s.dot(x);

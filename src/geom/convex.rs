@@ -11,6 +11,46 @@ pub struct ConvexPiece {
     pub triangles: Vec<[u32; 3]>,
     pub normals: Vec<Vec3>,
     pub edges: Vec<Vec3>,
+    /// Per vertex, the vertices it shares a hull triangle with: support queries climb
+    /// them instead of scanning every vertex. Built on the first query (loading never
+    /// needs them).
+    pub(crate) neighbours: std::sync::OnceLock<Neighbours>,
+}
+
+/// Vertex adjacency in one flat list: the neighbours of vertex `v` are
+/// `adjacent[offsets[v]..offsets[v + 1]]`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Neighbours {
+    offsets: Vec<u32>,
+    adjacent: Vec<u32>,
+}
+
+impl Neighbours {
+    /// The adjacency of a triangle mesh over `vertex_count` vertices.
+    fn of(vertex_count: usize, triangles: &[[u32; 3]]) -> Neighbours {
+        let mut pairs: Vec<(u32, u32)> = triangles
+            .iter()
+            .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+            .flat_map(|(a, b)| [(a, b), (b, a)])
+            .collect();
+        pairs.sort_unstable();
+        pairs.dedup();
+        let mut offsets = vec![0u32; vertex_count + 1];
+        for &(a, _) in &pairs {
+            offsets[a as usize + 1] += 1;
+        }
+        for v in 0..vertex_count {
+            offsets[v + 1] += offsets[v];
+        }
+        Neighbours {
+            offsets,
+            adjacent: pairs.into_iter().map(|p| p.1).collect(),
+        }
+    }
+
+    fn of_vertex(&self, v: u32) -> &[u32] {
+        &self.adjacent[self.offsets[v as usize] as usize..self.offsets[v as usize + 1] as usize]
+    }
 }
 
 impl ConvexPiece {
@@ -44,12 +84,42 @@ impl ConvexPiece {
             }
         }
         let piece = ConvexPiece {
+            neighbours: Default::default(),
             vertices,
             triangles,
             normals: normals.items,
             edges: edges.items,
         };
         (piece.volume() > 0.0).then_some(piece)
+    }
+
+    /// The index of a vertex farthest along `n`, climbing from vertex `from` to better
+    /// neighbours: on a convex polytope, a vertex none of its neighbours improves on is
+    /// a farthest one. (A piece without triangles is scanned.)
+    pub fn support(&self, n: Vec3, from: u32) -> u32 {
+        if self.triangles.is_empty() {
+            return (0..self.vertices.len() as u32)
+                .max_by(|&a, &b| {
+                    n.dot(self.vertices[a as usize])
+                        .total_cmp(&n.dot(self.vertices[b as usize]))
+                })
+                .unwrap_or(0);
+        }
+        let neighbours = self
+            .neighbours
+            .get_or_init(|| Neighbours::of(self.vertices.len(), &self.triangles));
+        let mut at = from;
+        let mut best = n.dot(self.vertices[at as usize]);
+        'climb: loop {
+            for &v in neighbours.of_vertex(at) {
+                let h = n.dot(self.vertices[v as usize]);
+                if h > best {
+                    (at, best) = (v, h);
+                    continue 'climb;
+                }
+            }
+            return at;
+        }
     }
 
     /// The polytope bounded by convex faces, each an outward unit normal and its
