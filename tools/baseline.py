@@ -12,7 +12,9 @@ fits the samples miss).
 With --budget S, the baseline stops after S seconds per model (checked after each
 part's row of sweep tests) and its time is extrapolated from the fraction of the work
 done: shown as `~T`, with the partitions of the directions it finished (marked
-`partial`). This is how the table reaches the big grids, where the full baseline would
+`partial`; the axes and face normals come first). A partial sample can take a part's
+closure for minimal when the smaller one lies in a direction it did not reach, so
+only complete runs report splits the baseline found and ndbg did not. This is how the table reaches the big grids, where the full baseline would
 take hours.
 
 Usage: baseline.py NDBG_BINARY INPUT... [--directions K] [--budget S]
@@ -80,12 +82,16 @@ def main():
         hulls = [[trimesh.convex.convex_hull(q) for q in part] for part in model.pieces]
         weights = [sum(h.volume for h in part) for part in hulls]
         t = time.perf_counter()
+        # The axes and face normals first (where a practitioner looks first: exact
+        # fits and sliding faces), then the Fibonacci sphere in a spread-out order,
+        # so that a budget cut keeps a fair sample.
         normals = [nrm for part in hulls for h in part for nrm in h.face_normals]
-        dirs = np.vstack([fibonacci(args.directions), np.asarray(normals)])
-        dirs = np.unique(np.round(dirs, 12), axis=0)
+        sampled = fibonacci(args.directions)
+        first = np.unique(np.round(np.vstack([sampled[-6:], np.asarray(normals)]), 12), axis=0)
+        rest = np.unique(np.round(sampled[:-6], 12), axis=0)
+        rest = rest[np.random.default_rng(0).permutation(len(rest))]
+        dirs = np.vstack([first, rest])
         reach = 3.0 * model.diagonal
-        # Spread the directions first, so that a budget cut keeps a fair sample.
-        dirs = dirs[np.random.default_rng(0).permutation(len(dirs))]
         per_direction, rows = [], 0
         for d in dirs:
             arcs = {}
@@ -116,8 +122,9 @@ def main():
         missing = theirs_s - mine_s
         base = f"~{base_s:.0f}" if estimated else f"{base_s:.2f}"
         partial = f" (partial: {len(per_direction)} of {len(dirs)} directions)" if estimated else ""
-        # Splits only a partial sample found are not held against ndbg.
-        against = f"  BASELINE-ONLY: {len(missing)}" if missing else ""
+        # A partial sample misses a part's smallest closures, so what it takes for
+        # minimal need not be: only a complete run can fault ndbg for a split.
+        against = f"  BASELINE-ONLY: {len(missing)}" if missing and not estimated else ""
         print(f"{info['name']:<28} {n:>5} {info['pieces']:>6} {info['triangles']:>7} {ndbg_s:>8.3f} {base:>9} {base_s / ndbg_s:>7.0f}x  "
               f"{len(mine_s)} / {len(theirs_s)} / {len(only)}{partial}{against}")
     sys.stdout.flush()

@@ -411,6 +411,16 @@ fn dedup(normals: impl Iterator<Item = Vec3>) -> Vec<Vec3> {
 mod tests {
     use super::*;
 
+    /// A xorshift generator of numbers in [−0.5, 0.5).
+    fn uniform(mut s: u64) -> impl FnMut() -> f64 {
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 1_000_000) as f64 / 1e6 - 0.5
+        }
+    }
+
     fn random_piece(rnd: &mut impl FnMut() -> f64, centre: Vec3) -> ConvexPiece {
         let points: Vec<Vec3> = (0..40)
             .map(|_| centre + Vec3::new(rnd(), rnd(), rnd()))
@@ -423,15 +433,9 @@ mod tests {
     /// on its boundary (so the cone is the cone over M, no more, no less).
     #[test]
     fn the_cone_of_apart_pieces_is_the_cone_over_all_differences() {
-        let mut s: u64 = 11;
-        let mut rnd = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 1_000_000) as f64 / 1e6 - 0.5
-        };
-        // Boxes on a grid (ties everywhere) and random hulls.
-        // (Sides and offsets in thirds: coordinates that round, collinear points.)
+        let mut rnd = uniform(11);
+        // Random hulls, and boxes with sides and offsets in thirds (ties everywhere,
+        // coordinates that round, collinear points).
         let cube = |c: Vec3, size: Vec3| {
             let corners: Vec<Vec3> = (0..8)
                 .map(|k| {
@@ -486,13 +490,7 @@ mod tests {
     /// the cone from all edge pairs.
     #[test]
     fn near_edges_give_the_full_contact_cone() {
-        let mut s: u64 = 7;
-        let mut rnd = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 1_000_000) as f64 / 1e6 - 0.5
-        };
+        let mut rnd = uniform(7);
         let tol = 1e-9;
         let mut tested = 0;
         for _ in 0..200 {
