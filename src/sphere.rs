@@ -146,16 +146,21 @@ impl DirectionSpace for Sphere {
                 })
                 .collect();
             if around.is_empty() {
-                // A whole circle with no vertex (a half-space's boundary): give it one.
-                // (Slivers a few tolerances wide, where a cone's closure meets the
-                // interior of another of its union, are no arcs.)
-                if arcs[c].0.iter().any(|(lo, hi)| hi - lo > 8.0 * angle_tol) && on_arc(c, u) {
+                // No other boundary meets this circle's arcs: a half-space's boundary
+                // (the whole circle, given one vertex), or arcs whose ends no crossing
+                // marks (they end within the tolerance of another circle), whose ends
+                // become vertices of this circle alone. (Slivers a few tolerances
+                // wide, where a cone's closure meets the interior of another of its
+                // union, are no arcs.)
+                for a in arcs[c].ends(8.0 * angle_tol) {
+                    let d = at(a);
                     vertices.push(Vertex {
-                        direction: u,
+                        direction: d,
                         circles: vec![c as u32],
                     });
-                    around.push((0.0, vertices.len() as u32 - 1));
-                } else {
+                    around.push((d.dot(w).atan2(d.dot(u)), vertices.len() as u32 - 1));
+                }
+                if around.is_empty() {
                     continue;
                 }
             }
@@ -599,6 +604,28 @@ impl Arcs {
             }
         }
         Arcs(out)
+    }
+
+    /// The ends of the intervals longer than `min_len`, one interval that wraps
+    /// around ±π counted once; a whole circle's one end is angle 0.
+    fn ends(&self, min_len: f64) -> Vec<f64> {
+        let mut spans = self.0.clone();
+        if spans.len() > 1 && spans[0].0 <= -PI && spans[spans.len() - 1].1 >= PI {
+            let first = spans.remove(0);
+            let last = spans.last_mut().expect("more than one interval");
+            last.1 = first.1 + 2.0 * PI;
+        }
+        spans
+            .iter()
+            .filter(|(lo, hi)| hi - lo > min_len)
+            .flat_map(|&(lo, hi)| {
+                if hi - lo >= 2.0 * PI {
+                    vec![0.0]
+                } else {
+                    vec![lo, hi]
+                }
+            })
+            .collect()
     }
 
     fn contains(&self, theta: f64) -> bool {
