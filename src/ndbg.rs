@@ -179,9 +179,9 @@ impl Ndbg {
             let arrangement = space.arrange(&cones, &unions, tolerance.angle);
             let cells = walk(&arrangement, &regions, &index, tolerance.angle);
             // Per cell: its DBG, the arcs distant pairs give, the piece pairs needed.
-            type Evaluated = (Dbg, Vec<PartPair>, Vec<(u32, u32)>);
+            type Evaluated = (Cell, Dbg, Vec<PartPair>, Vec<(u32, u32)>);
             let evaluated: Vec<Evaluated> = cells
-                .par_iter()
+                .into_par_iter()
                 .map(|(c, included)| {
                     let far = distant.blocking(c.point, c.side, |i, j| included.has(i, j));
                     // Distant arcs the included ones already imply change no free set.
@@ -191,11 +191,12 @@ impl Ndbg {
                         .filter(|f| !reach.reaches(f.0, f.1))
                         .flat_map(|&arc| distant.pairs_giving(c.point, c.side, arc))
                         .collect();
-                    (included.clone().with(far.iter().copied()), far, needed)
+                    let dbg = included.with(far.iter().copied());
+                    (c, dbg, far, needed)
                 })
                 .collect();
             let mut needed: Vec<(u32, u32)> =
-                evaluated.iter().flat_map(|e| e.2.iter().copied()).collect();
+                evaluated.iter().flat_map(|e| e.3.iter().copied()).collect();
             needed.sort_unstable();
             needed.dedup();
             if !needed.is_empty() {
@@ -204,10 +205,9 @@ impl Ndbg {
             }
             let mut distinct: HashMap<Dbg, u32> = HashMap::new();
             let mut dbgs = Vec::new();
-            let cells = cells
+            let cells = evaluated
                 .into_iter()
-                .zip(evaluated)
-                .map(|((cell, _), (g, far, _))| {
+                .map(|(cell, g, far, _)| {
                     let dbg = *distinct.entry(g.clone()).or_insert_with(|| {
                         dbgs.push(g);
                         dbgs.len() as u32 - 1
@@ -540,15 +540,10 @@ pub fn walk(
             (cell(CellKind::Vertex, p, Vec3::ZERO, 0.0), dbg)
         })
         .collect();
-    cells.extend(edges.iter().zip(&edge_dbgs).map(|(e, d)| {
-        (
-            cell(CellKind::Edge, e.midpoint, Vec3::ZERO, e.length),
-            d.clone(),
-        )
-    }));
     // Directions in the plane only: vertices and arcs are all the cells.
+    let mut faces: Vec<(Cell, Dbg)> = Vec::new();
     if !arrangement.one_dimensional {
-        let faces: Vec<(Cell, Dbg)> = edges
+        faces = edges
             .par_iter()
             .zip(&edge_dbgs)
             .flat_map_iter(|(e, dbg)| {
@@ -565,13 +560,19 @@ pub fn walk(
                 })
             })
             .collect();
-        cells.extend(faces);
         if edges.is_empty() {
             let p = Vec3::Z;
             let dbg = included_at(regions, index, angle, p, Vec3::ZERO);
-            cells.push((cell(CellKind::Face, p, Vec3::ZERO, 0.0), dbg));
+            faces.push((cell(CellKind::Face, p, Vec3::ZERO, 0.0), dbg));
         }
     }
+    cells.extend(
+        edges
+            .iter()
+            .zip(edge_dbgs)
+            .map(|(e, d)| (cell(CellKind::Edge, e.midpoint, Vec3::ZERO, e.length), d)),
+    );
+    cells.extend(faces);
     cells
 }
 

@@ -95,16 +95,9 @@ impl ConvexPiece {
 
     /// The index of a vertex farthest along `n`, climbing from vertex `from` to better
     /// neighbours: on a convex polytope, a vertex none of its neighbours improves on is
-    /// a farthest one. (A piece without triangles is scanned.)
+    /// a farthest one.
     pub fn support(&self, n: Vec3, from: u32) -> u32 {
-        if self.triangles.is_empty() {
-            return (0..self.vertices.len() as u32)
-                .max_by(|&a, &b| {
-                    n.dot(self.vertices[a as usize])
-                        .total_cmp(&n.dot(self.vertices[b as usize]))
-                })
-                .unwrap_or(0);
-        }
+        debug_assert!(!self.triangles.is_empty(), "support needs hull triangles");
         let neighbours = self
             .neighbours
             .get_or_init(|| Neighbours::of(self.vertices.len(), &self.triangles));
