@@ -96,7 +96,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| load(&path, &opts).unwrap())
         });
         let a = load(&path, &opts).unwrap();
-        let tol = a.tolerance(opts.relative_tolerance);
+        let tol = a.tolerance;
         g.bench_function(format!("ndbg/{name}"), |b| {
             b.iter(|| Ndbg::build(&a, tol).unwrap())
         });
@@ -109,7 +109,7 @@ fn bench(c: &mut Criterion) {
                     for q in &a.parts[i + 1..] {
                         for x in &p.pieces {
                             for y in &q.pieces {
-                                k += usize::from(blocking_cone(x, y, tol.length).is_some());
+                                k += usize::from(blocking_cone(x, y, tol.length()).is_some());
                             }
                         }
                     }
@@ -124,13 +124,13 @@ fn bench(c: &mut Criterion) {
             .map(|r| r.blocked * n.part_count as u32 + r.blocker)
             .collect();
         g.bench_function(format!("arrangement/{name}"), |b| {
-            b.iter(|| Sphere.arrange(&cones, &unions, tol.angle))
+            b.iter(|| Sphere.arrange(&cones, &unions, tol.angle()))
         });
         // The included regions' DBG at every cell by the crossing rule, against the
         // exact DBG at every cell's point from scratch (included cones, then distant
         // pairs).
         g.bench_function(format!("dbg-walk/{name}"), |b| {
-            b.iter(|| walk(&n.arrangement, &n.regions, &n.index, tol.angle).len())
+            b.iter(|| walk(&n.arrangement, &n.regions, &n.index, tol.angle()).len())
         });
         g.bench_function(format!("dbg-scratch/{name}"), |b| {
             b.iter(|| {
@@ -179,7 +179,7 @@ fn grids(c: &mut Criterion) {
     g.sample_size(10);
     for n in 4..=10 {
         let a = cube_grid(n);
-        let tol = a.tolerance(LoadOptions::default().relative_tolerance);
+        let tol = a.tolerance;
         g.bench_function(format!("ndbg/{n}^3"), |b| {
             b.iter(|| Ndbg::build(&a, tol).unwrap())
         });
@@ -210,7 +210,7 @@ fn and_or(c: &mut Criterion) {
             &LoadOptions::default(),
         )
         .unwrap();
-        let tol = a.tolerance(LoadOptions::default().relative_tolerance);
+        let tol = a.tolerance;
         let w = Weights::default();
         g.bench_function(format!("settled/{m}"), |b| {
             b.iter(|| settled(&a, Ndbg::build(&a, tol).unwrap(), false, 100_000, w).unwrap())

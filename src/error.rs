@@ -9,17 +9,17 @@ pub enum Error {
     Input { path: PathBuf, message: String },
     #[error("part '{part}': {message}")]
     Part { part: String, message: String },
-    #[error(
-        "parts '{a}' and '{b}' interpenetrate by {depth:.3e} (tolerance {tolerance:.3e}); if that is CAD interference, --tolerance {suggested:.0e} counts it as contact"
-    )]
+    #[error("{}", overlap_message(a, b, *depth, *tolerance, *suggested))]
     Overlap {
         a: String,
         b: String,
+        /// How deep they interpenetrate (user units).
         depth: f64,
+        /// The contact tolerance (user units).
         tolerance: f64,
-        /// The relative tolerance (one significant digit, rounded up) that would
-        /// accept this depth.
-        suggested: f64,
+        /// The relative tolerance that would accept this depth, where the depth is
+        /// small enough to be CAD interference.
+        suggested: Option<f64>,
     },
     #[error("{0}")]
     Usage(String),
@@ -38,6 +38,15 @@ impl Error {
             part: part.into(),
             message: message.into(),
         }
+    }
+}
+
+fn overlap_message(a: &str, b: &str, depth: f64, tolerance: f64, suggested: Option<f64>) -> String {
+    let head =
+        format!("parts '{a}' and '{b}' interpenetrate by {depth:.3e} (tolerance {tolerance:.3e})");
+    match suggested {
+        Some(s) => format!("{head}; if that is CAD interference, --tolerance {s:.0e} counts it as contact"),
+        None => format!("{head}: too deep for interference, the parts overlap and this is not an assembled pose"),
     }
 }
 

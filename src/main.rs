@@ -4,7 +4,7 @@ use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use ndbg::geom::{Assembly, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::io::{load, LoadOptions};
-use ndbg::ndbg::{Ndbg, Pairs};
+use ndbg::ndbg::{CellKind, Ndbg, Pairs};
 use ndbg::plan::{self, Context, Plan, Strategy};
 use ndbg::precedence::Precedence;
 use parry3d_f64::glamx::{DQuat, EulerRot};
@@ -108,7 +108,8 @@ struct Input {
     /// Multiply all coordinates (e.g. 0.001 for mm to m).
     #[arg(long, default_value_t = 1.0)]
     scale: f64,
-    /// Contact tolerance relative to the bounding-box diagonal.
+    /// Contact tolerance relative to the model size (the diameter of the bounding
+    /// sphere about the surface centroid).
     #[arg(long, default_value_t = DEFAULT_RELATIVE_TOLERANCE)]
     tolerance: f64,
     /// Sides of tessellated URDF cylinders and spheres.
@@ -161,9 +162,16 @@ fn parse_weights(s: &str) -> Result<ndbg::andor::Weights, String> {
     }
 }
 
-/// Exit codes: 0 success/feasible, 1 error, 2 infeasible (or validation failed).
+/// Exit codes: 0 success/feasible, 1 error (bad input or usage), 2 a negative
+/// answer: infeasible plan, nothing separates, or validation failed.
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(u8::from(e.use_stderr()));
+        }
+    };
     match run(cli) {
         Ok(code) => code,
         Err(e) => {
@@ -222,14 +230,23 @@ fn planned(strategy: Strategy) -> impl FnMut(&Context) -> ndbg::Result<(Plan, Ve
 
 impl Input {
     fn options(&self) -> ndbg::Result<LoadOptions> {
-        let valid = self.tolerance > 0.0
-            && self.tolerance < 1.0
-            && self.scale > 0.0
-            && self.scale.is_finite();
-        if !valid {
-            return Err(ndbg::Error::Usage(
-                "--tolerance must be in (0, 1) and --scale positive".into(),
-            ));
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(ndbg::Error::Usage(format!(
+                "--tolerance must be in (0, 1), got {}",
+                self.tolerance
+            )));
+        }
+        if !(self.scale > 0.0 && self.scale.is_finite()) {
+            return Err(ndbg::Error::Usage(format!(
+                "--scale must be positive and finite, got {}",
+                self.scale
+            )));
+        }
+        if self.segments < 3 {
+            return Err(ndbg::Error::Usage(format!(
+                "--segments must be at least 3, got {}",
+                self.segments
+            )));
         }
         let packages = self
             .packages
@@ -258,6 +275,11 @@ impl Input {
             if r.len() != 3 || r.iter().any(|x| !x.is_finite()) {
                 return Err(ndbg::Error::Usage(
                     "--rotate expects three angles RX,RY,RZ in degrees".into(),
+                ));
+            }
+            if a.planar && (r[0] != 0.0 || r[1] != 0.0) {
+                return Err(ndbg::Error::Usage(
+                    "a 2D assembly turns in its plane only: --rotate 0,0,RZ".into(),
                 ));
             }
             let q = DQuat::from_euler(
@@ -300,12 +322,19 @@ impl Input {
         } else {
             Pairs::Lazy
         };
-        let ndbg = Ndbg::build_with(&assembly, assembly.tolerance(self.tolerance), pairs)?;
+        let ndbg = Ndbg::build_with(&assembly, assembly.tolerance, pairs)?;
         let ndbg_s = t.elapsed().as_secs_f64();
         bar.finish_and_clear();
         if !self.quiet {
             for note in &assembly.notes {
                 eprintln!("note: {note}");
+            }
+            if self.tolerance > 1e-3 {
+                eprintln!(
+                    "note: --tolerance {} is coarse: interference up to {:.3e} counts as contact and parts may pass through features that small",
+                    self.tolerance,
+                    assembly.tolerance.to_user(assembly.tolerance.length())
+                );
             }
         }
         if assembly.approximate && !self.json {
@@ -329,8 +358,41 @@ fn print_json(value: &impl serde::Serialize) {
     );
 }
 
+/// A direction to four decimals, with no negative zeros.
 fn fmt_dir(d: [f64; 3]) -> String {
-    format!("({:+.4}, {:+.4}, {:+.4})", d[0], d[1], d[2])
+    let c = d.map(|x| if (x * 1e4).round() == 0.0 { 0.0 } else { x });
+    format!("({:+.4}, {:+.4}, {:+.4})", c[0], c[1], c[2])
+}
+
+/// `n` and the noun, singular or plural.
+fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// A set of names in braces, the first few of a long one.
+fn fmt_set(names: &[String]) -> String {
+    const SHOWN: usize = 6;
+    if names.len() <= SHOWN + 1 {
+        format!("{{{}}}", names.join(", "))
+    } else {
+        format!(
+            "{{{}, … {} more}}",
+            names[..SHOWN].join(", "),
+            names.len() - SHOWN
+        )
+    }
+}
+
+fn kind_name(k: CellKind) -> &'static str {
+    match k {
+        CellKind::Vertex => "vertex",
+        CellKind::Edge => "edge",
+        CellKind::Face => "face",
+    }
 }
 
 fn run(cli: Cli) -> ndbg::Result<ExitCode> {
@@ -348,6 +410,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             let l = input.load()?;
             let ctx = l.context();
             let partitions = plan::partitions(&ctx);
+            let code = ExitCode::from(if partitions.is_empty() { 2 } else { 0 });
             if input.json {
                 print_json(&serde_json::json!({
                     "parts": l.names,
@@ -358,24 +421,27 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             } else {
                 let c = l.ndbg.counts();
                 println!(
-                    "{} parts; {} cells ({} vertices, {} edges, {} faces); {} partitions",
-                    l.names.len(),
-                    c.vertices + c.edges + c.faces,
-                    c.vertices,
-                    c.edges,
-                    c.faces,
-                    partitions.len()
+                    "{}; {} ({}, {}, {}); {}",
+                    count(l.names.len(), "part"),
+                    count(c.vertices + c.edges + c.faces, "cell"),
+                    count(c.vertices, "vertex").replace("vertexs", "vertices"),
+                    count(c.edges, "edge"),
+                    count(c.faces, "face"),
+                    count(partitions.len(), "partition")
                 );
                 for p in &partitions {
                     println!(
-                        "  {{{}}} along {} ({:?})",
-                        p.moving.join(", "),
+                        "  {} along {} ({})",
+                        fmt_set(&p.moving),
                         fmt_dir(p.direction),
-                        p.cell
+                        kind_name(p.cell)
                     );
                 }
+                if partitions.is_empty() {
+                    println!("  nothing can be translated away: every subset is blocked in every direction");
+                }
             }
-            Ok(ExitCode::SUCCESS)
+            Ok(code)
         }
         Command::Validate { input, plan } => {
             let assembly = input.assembly()?;
@@ -383,21 +449,17 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 .map_err(|e| ndbg::Error::input(&plan, e.to_string()))?;
             let parsed: Plan = serde_json::from_str(&text)
                 .map_err(|e| ndbg::Error::input(&plan, format!("not a plan: {e}")))?;
-            let failures = ndbg::validate::replay(
-                &assembly,
-                &parsed.steps,
-                assembly.tolerance(input.tolerance),
-            )?;
+            let failures = ndbg::validate::replay(&assembly, &parsed)?;
             if input.json {
                 print_json(&serde_json::json!({"steps": parsed.steps.len(), "failures": failures}));
             } else if failures.is_empty() {
-                println!("{} steps replayed: no interpenetration", parsed.steps.len());
+                println!(
+                    "{} replayed from the whole assembly: no interpenetration",
+                    count(parsed.steps.len(), "step")
+                );
             } else {
                 for f in &failures {
-                    println!(
-                        "step {}: '{}' penetrates '{}' by {:.3e}",
-                        f.step, f.moving, f.staying, f.depth
-                    );
+                    println!("{f}");
                 }
             }
             Ok(ExitCode::from(if failures.is_empty() { 0 } else { 2 }))
@@ -488,7 +550,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     }
                 }
             }
-            Ok(ExitCode::SUCCESS)
+            Ok(ExitCode::from(if g.measures.feasible { 0 } else { 2 }))
         }
         Command::Connections { input } => {
             let l = input.load()?;
@@ -510,7 +572,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
         }
         Command::Pieces { input } => {
             let a = input.assembly()?;
-            let t = a.tolerance(input.tolerance);
+            let t = a.tolerance;
             let parts: Vec<_> = a
                 .parts
                 .iter()
@@ -518,15 +580,20 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     let pieces: Vec<Vec<[f64; 3]>> = p
                         .pieces
                         .iter()
-                        .map(|q| q.vertices.iter().map(|v| v.to_array()).collect())
+                        .map(|q| {
+                            q.vertices
+                                .iter()
+                                .map(|v| a.frame.to_user(*v).to_array())
+                                .collect()
+                        })
                         .collect();
                     serde_json::json!({"name": p.name, "pieces": pieces})
                 })
                 .collect();
             print_json(&serde_json::json!({
                 "parts": parts,
-                "diagonal": a.diagonal(),
-                "tolerance": {"length": t.length, "angle": t.angle},
+                "size": t.to_user(t.size()),
+                "tolerance": {"length": t.to_user(t.length()), "angle": t.angle(), "relative": t.relative()},
             }));
             Ok(ExitCode::SUCCESS)
         }
@@ -537,11 +604,28 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             let dirs: Vec<[f64; 3]> = serde_json::from_str(&text).map_err(|e| {
                 ndbg::Error::input(&directions, format!("expected [[x,y,z], ...]: {e}"))
             })?;
-            let out: Vec<_> = dirs
+            let units = dirs
                 .iter()
+                .enumerate()
+                .map(|(k, d)| {
+                    ndbg::validate::unit_direction(*d).ok_or_else(|| {
+                        ndbg::Error::input(
+                            &directions,
+                            format!(
+                                "direction {} [{}, {}, {}] is not a finite non-zero vector",
+                                k + 1,
+                                d[0],
+                                d[1],
+                                d[2]
+                            ),
+                        )
+                    })
+                })
+                .collect::<ndbg::Result<Vec<_>>>()?;
+            let names = l.assembly.part_names();
+            let out: Vec<_> = units
+                .into_iter()
                 .map(|d| {
-                    let d = ndbg::geom::Vec3::from(*d).normalize();
-                    let names = l.assembly.part_names();
                     let arcs: Vec<[&String; 2]> = l
                         .ndbg
                         .dbg_at(d)
@@ -603,7 +687,11 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { inputs } => {
+            if inputs.is_empty() {
+                return Err(ndbg::Error::Usage("bench needs at least one input".into()));
+            }
             let exe = std::env::current_exe().map_err(|e| ndbg::Error::Usage(e.to_string()))?;
+            let mut failed = 0;
             println!(
                 "{:<36} {:>6} {:>6} {:>8} {:>8} {:>9} {:>9} {:>9} {:>8}",
                 "model",
@@ -616,22 +704,25 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 "plan s",
                 "peak MiB"
             );
-            for input in inputs {
+            for input in &inputs {
                 let out = std::process::Command::new(&exe)
                     .args(["info", "--json", "--quiet"])
-                    .arg(&input)
+                    .arg(input)
                     .output()
                     .map_err(|e| ndbg::Error::Usage(e.to_string()))?;
                 let Ok(v) = serde_json::from_slice::<serde_json::Value>(&out.stdout) else {
+                    failed += 1;
+                    let stderr = String::from_utf8_lossy(&out.stderr);
+                    let message = stderr.trim();
                     println!(
                         "{:<36} error: {}",
                         input.display(),
-                        String::from_utf8_lossy(&out.stderr).trim()
+                        message.strip_prefix("error: ").unwrap_or(message)
                     );
                     continue;
                 };
                 let label = v["name"].as_str().unwrap_or_default();
-                let count = |k: &str| v[k].as_u64().unwrap_or(0);
+                let number = |k: &str| v[k].as_u64().unwrap_or(0);
                 let c = &v["cells"];
                 let cells = c["vertices"].as_u64().unwrap_or(0)
                     + c["edges"].as_u64().unwrap_or(0)
@@ -640,15 +731,21 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                 println!(
                     "{:<36} {:>6} {:>6} {:>8} {:>8} {:>9.4} {:>9.4} {:>9.4} {:>8.0}",
                     label,
-                    count("parts"),
-                    count("pieces"),
-                    count("triangles"),
+                    number("parts"),
+                    number("pieces"),
+                    number("triangles"),
                     cells,
                     t["load"].as_f64().unwrap_or(f64::NAN),
                     t["ndbg"].as_f64().unwrap_or(f64::NAN),
                     t["plan"].as_f64().unwrap_or(f64::NAN),
                     v["peak_rss_mib"].as_f64().unwrap_or(f64::NAN)
                 );
+            }
+            if failed == inputs.len() {
+                return Err(ndbg::Error::Usage(format!(
+                    "every one of the {} inputs failed",
+                    inputs.len()
+                )));
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -669,29 +766,40 @@ fn peak_rss_mib() -> f64 {
 
 fn print_plan(plan: &Plan) {
     println!(
-        "{}: {} parts, {} steps",
+        "{}: {}, {}",
         if plan.feasible {
             "feasible"
         } else {
             "infeasible"
         },
-        plan.parts.len(),
-        plan.steps.len()
+        count(plan.parts.len(), "part"),
+        count(plan.steps.len(), "step")
     );
     for (k, s) in plan.steps.iter().enumerate() {
+        let rest: Vec<String> = s
+            .from
+            .iter()
+            .filter(|p| !s.moving.contains(p))
+            .cloned()
+            .collect();
+        let from = if s.from.len() == plan.parts.len() {
+            "the whole assembly".to_string()
+        } else {
+            fmt_set(&s.from)
+        };
         println!(
-            "  {:>3}. move {{{}}} along {} ({:?}), leaving {} parts",
+            "  {:>3}. split {from}: move {} along {} ({}), leaving {}",
             k + 1,
-            s.moving.join(", "),
+            fmt_set(&s.moving),
             fmt_dir(s.direction),
-            s.cell,
-            s.from.len() - s.moving.len()
+            kind_name(s.cell),
+            fmt_set(&rest)
         );
     }
     for s in &plan.stuck {
         println!(
-            "  stuck: {{{}}}: interlocked, their blocking graph is strongly connected in every direction",
-            s.join(", ")
+            "  stuck: {}: interlocked, their blocking graph is strongly connected in every direction",
+            fmt_set(s)
         );
     }
 }

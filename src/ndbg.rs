@@ -170,14 +170,14 @@ impl Ndbg {
             rounds += 1;
             let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
             let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
-            let index = ConeIndex::build(&cones, tolerance.angle);
+            let index = ConeIndex::build(&cones, tolerance.angle());
             let space: &dyn DirectionSpace = if assembly.planar {
                 &Circle(Vec3::Z)
             } else {
                 &Sphere
             };
-            let arrangement = space.arrange(&cones, &unions, tolerance.angle);
-            let cells = walk(&arrangement, &regions, &index, tolerance.angle);
+            let arrangement = space.arrange(&cones, &unions, tolerance.angle());
+            let cells = walk(&arrangement, &regions, &index, tolerance.angle());
             // Per cell: its DBG, the arcs distant pairs give, the piece pairs needed.
             type Evaluated = (Cell, Dbg, Vec<PartPair>, Vec<(u32, u32)>);
             let evaluated: Vec<Evaluated> = cells
@@ -355,7 +355,7 @@ impl Ndbg {
     /// The exact DBG beside `d` towards `side` (facets through `d` decided by the side):
     /// what a face cell reached from an edge at `d` has, evaluated from scratch.
     pub fn dbg_beside(&self, d: Vec3, side: Vec3) -> Dbg {
-        let included = included_at(&self.regions, &self.index, self.tolerance.angle, d, side);
+        let included = included_at(&self.regions, &self.index, self.tolerance.angle(), d, side);
         let far = self.distant.blocking(d, side, |i, j| included.has(i, j));
         included.with(far.into_iter())
     }
@@ -363,7 +363,7 @@ impl Ndbg {
     /// Whether some part of `moving` is blocked by some part of `staying` along `d`,
     /// exactly (every piece pair, included or distant).
     pub fn blocks(&self, d: Vec3, moving: &[bool], staying: &[bool]) -> bool {
-        let angle = self.tolerance.angle;
+        let angle = self.tolerance.angle();
         self.index.near(d).iter().any(|&k| {
             let r = &self.regions[k as usize];
             moving[r.blocked as usize] && staying[r.blocker as usize] && r.cone.contains(d, angle)
@@ -561,7 +561,7 @@ pub fn walk(
             })
             .collect();
         if edges.is_empty() {
-            let p = Vec3::Z;
+            let p = point_off(regions);
             let dbg = included_at(regions, index, angle, p, Vec3::ZERO);
             faces.push((cell(CellKind::Face, p, Vec3::ZERO, 0.0), dbg));
         }
@@ -574,6 +574,39 @@ pub fn walk(
     );
     cells.extend(faces);
     cells
+}
+
+/// A direction inside the one face of an arrangement without edges (the sphere less
+/// its isolated vertices): of a fixed spread of directions, the one farthest from
+/// every region's facet planes, so from every vertex too. A fixed spread, so the face
+/// is the same cell in every pose whatever it turns to; the sides of a cube and its
+/// corners first, then a Fibonacci sphere.
+fn point_off(regions: &[Region]) -> Vec3 {
+    let spread = (0..27)
+        .filter(|&k| k != 13)
+        .map(|k| Vec3::from([k % 3, k / 3 % 3, k / 9].map(|x| x as f64 - 1.0)).normalize())
+        .chain((0..256).map(|k| {
+            let z = 1.0 - (2 * k + 1) as f64 / 256.0;
+            let a = k as f64 * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+            let r = (1.0 - z * z).sqrt();
+            Vec3::new(r * a.cos(), r * a.sin(), z)
+        }));
+    let margin = |d: Vec3| {
+        regions
+            .iter()
+            .map(|r| r.cone.boundary_distance(d))
+            .fold(f64::INFINITY, f64::min)
+    };
+    spread
+        .map(|d| (margin(d), d))
+        .fold((f64::NEG_INFINITY, Vec3::Z), |best, x| {
+            if x.0 > best.0 {
+                x
+            } else {
+                best
+            }
+        })
+        .1
 }
 
 /// Reachability over sorted arcs, by one search from each asked part.
@@ -671,7 +704,7 @@ impl Distant {
     /// The pairs of pieces of different parts whose bounding boxes come within the
     /// tolerance: all that can touch or interfere (sweep and prune along x).
     fn near_pairs(&self) -> Vec<(u32, u32)> {
-        let tol = self.tolerance.length;
+        let tol = self.tolerance.length();
         let boxes: Vec<(Vec3, Vec3)> = self.pieces.iter().map(|p| p.piece.bounds()).collect();
         let mut order: Vec<u32> = (0..self.pieces.len() as u32).collect();
         order.sort_by(|&a, &b| boxes[a as usize].0.x.total_cmp(&boxes[b as usize].0.x));
@@ -706,7 +739,7 @@ impl Distant {
         pairs: &[(u32, u32)],
         contacts_only: bool,
     ) -> Result<(Vec<Region>, Vec<PartPair>)> {
-        let tol = self.tolerance.length;
+        let tol = self.tolerance.length();
         let found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
             .par_iter()
             .map(|&(a, b)| {
@@ -721,13 +754,18 @@ impl Distant {
                     Some(PairRelation::Blocks(cone)) => {
                         Ok(Some(((pa.part, pb.part), cone, touching)))
                     }
-                    Some(PairRelation::Overlap { depth }) => Err(Error::Overlap {
-                        a: name(pa).clone(),
-                        b: name(pb).clone(),
-                        depth,
-                        tolerance: tol,
-                        suggested: round_up(depth / tol * self.tolerance.angle),
-                    }),
+                    Some(PairRelation::Overlap { depth }) => {
+                        let t = &self.tolerance;
+                        let shallow = depth <= t.suggestable_overlap()
+                            && depth <= 0.1 * pa.radius.min(pb.radius);
+                        Err(Error::Overlap {
+                            a: name(pa).clone(),
+                            b: name(pb).clone(),
+                            depth: t.to_user(depth),
+                            tolerance: t.to_user(tol),
+                            suggested: shallow.then(|| t.accepting(depth)),
+                        })
+                    }
                     None => Err(Error::part(
                         name(pa),
                         format!("degenerate piece pair with part '{}'", name(pb)),
@@ -735,6 +773,25 @@ impl Distant {
                 }
             })
             .collect();
+        // Of several overlaps, the deepest: the tolerance it suggests accepts them all.
+        let deepest = found
+            .iter()
+            .filter_map(|f| match f {
+                Err(Error::Overlap { depth, .. }) => Some(*depth),
+                _ => None,
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        if let Some(k) = found
+            .iter()
+            .position(|f| matches!(f, Err(Error::Overlap { depth, .. }) if *depth == deepest))
+        {
+            return Err(found
+                .into_iter()
+                .nth(k)
+                .expect("found")
+                .err()
+                .expect("an overlap"));
+        }
         let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
         let mut contacts = HashSet::new();
         for (&pair, f) in pairs.iter().zip(found) {
@@ -807,7 +864,7 @@ impl Distant {
 
     fn blocks_beside(&self, m: u32, s: u32, d: Vec3, side: Vec3) -> bool {
         self.cone(m, s)
-            .is_some_and(|c| c.contains_beside(d, side, self.tolerance.angle))
+            .is_some_and(|c| c.contains_beside(d, side, self.tolerance.angle()))
     }
 
     /// [`Cone::boundary_distance`] over the distant pairs that come near along `d`
@@ -826,7 +883,7 @@ impl Distant {
     /// parts where the staying piece's bounding sphere meets the moving one's swept
     /// along `d` (sweep and prune on the circles they project to across `d`).
     fn ahead_along(&self, d: Vec3, mut visit: impl FnMut(u32, u32)) {
-        let tol = self.tolerance.length;
+        let tol = self.tolerance.length();
         let (u, w) = crate::sphere::basis(d);
         let mut order: Vec<(f64, f64, f64, u32)> = self
             .pieces
@@ -864,7 +921,7 @@ impl Distant {
     fn separation(&self, a: u32, b: u32) -> Separation {
         let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
         match (&pa.shape, &pb.shape) {
-            (Some(sa), Some(sb)) => separation(sa, sb, self.tolerance.length),
+            (Some(sa), Some(sb)) => separation(sa, sb, self.tolerance.length()),
             _ => Separation::Near,
         }
     }
@@ -873,7 +930,7 @@ impl Distant {
     /// part along `d`: each moving piece against the staying pieces its swept
     /// bounding sphere meets.
     fn blocks(&self, d: Vec3, moving: &[bool], staying: &[bool]) -> bool {
-        let (tol, angle) = (self.tolerance.length, self.tolerance.angle);
+        let (tol, angle) = (self.tolerance.length(), self.tolerance.angle());
         let indices = |mask: &[bool]| -> Vec<u32> {
             (0..self.pieces.len() as u32)
                 .filter(|&k| mask[self.pieces[k as usize].part as usize])
@@ -905,7 +962,7 @@ impl Distant {
         let cone = match blocking_cone_apart(
             &pm.piece,
             &ps.piece,
-            self.tolerance.length,
+            self.tolerance.length(),
             self.separation(m, s),
         ) {
             Some(PairRelation::Blocks(c)) => Some(Arc::new(c)),
@@ -940,10 +997,4 @@ impl ConeCache {
         let k = (m.wrapping_mul(0x9E37_79B9) ^ s) as usize % self.shards.len();
         &self.shards[k]
     }
-}
-
-/// `x` rounded up to one significant digit.
-fn round_up(x: f64) -> f64 {
-    let unit = 10f64.powf(x.log10().floor());
-    (x / unit).ceil() * unit
 }

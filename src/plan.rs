@@ -167,12 +167,19 @@ impl Context<'_> {
             CellKind::Edge => 1,
             CellKind::Vertex => 2,
         };
-        candidates.sort_by(|a, b| {
-            rank(a.kind)
-                .cmp(&rank(b.kind))
-                .then(b.reach.total_cmp(&a.reach))
+        // In a fixed order whatever the rounding (reach to the tolerance, then the
+        // point to 1e-9), so that the sample below is the same in every pose and scale.
+        let tol = self.ndbg.tolerance.angle();
+        let at = |d: &Vec3| d.to_array().map(|x| (x * 1e9).round() as i64);
+        candidates.sort_by_cached_key(|c| {
+            let reach = (c.reach / tol).round() as i64;
+            (
+                rank(c.kind),
+                std::cmp::Reverse(reach),
+                at(&c.point),
+                at(&c.side),
+            )
         });
-        let tol = self.ndbg.tolerance.angle;
         let stride = (candidates.len() / 256).max(1);
         let scored: Vec<(f64, Vec3, &Cell)> = candidates
             .iter()
@@ -191,10 +198,25 @@ impl Context<'_> {
                 .cmp(&rank(b.2.kind))
                 .then(b.0.total_cmp(&a.0))
         });
-        scored
-            .into_iter()
-            .find(|(_, d, _)| !self.ndbg.blocks(*d, &mov, &stay))
-            .map(|(_, d, c)| (d, c.kind))
+        // A face's witness must be free with a margin (off the boundary of every cone
+        // that could block it): a point that only a vertex or an edge frees would be
+        // an exact fit reported as loose.
+        let inside = 2.0 * tol;
+        let passes = |(m, d, c): &(f64, Vec3, &Cell)| {
+            (c.kind != CellKind::Face || *m > inside) && !self.ndbg.blocks(*d, &mov, &stay)
+        };
+        let first = scored.iter().position(passes)?;
+        // Margins within the tolerance of the best tie, and ties go to the least
+        // direction (coordinates to 1e-9), so that rounding (of a scale, say) does not
+        // pick another of two symmetric directions.
+        let (best, kind) = (scored[first].0, scored[first].2.kind);
+        scored[first..]
+            .iter()
+            .take_while(|(m, _, c)| c.kind == kind && *m >= best - tol)
+            .filter(|x| passes(x))
+            .min_by_key(|(_, d, _)| at(d))
+            // Adding +0 turns negative zeros positive: one spelling per direction.
+            .map(|(_, d, c)| (*d + Vec3::ZERO, c.kind))
     }
 }
 

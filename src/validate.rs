@@ -1,77 +1,195 @@
-//! Replaying a plan: every moving piece is swept along its step's direction (the hull of
+//! Replaying a plan from the whole assembly: the steps must form a disassembly of
+//! this assembly, and every moving piece is swept along its step's direction (the hull of
 //! the piece and its far translate) and its exact penetration depth
 //! into every staying piece of the same subassembly is found by the separating-axis
 //! theorem. Independent of the cones the plan was made from. (parry's EPA depth was
 //! tried first and reports 0 for long sweeps that do intersect.)
 
-use crate::error::{Error, Result};
-use crate::geom::{Assembly, ConvexPiece, Tolerance, Vec3};
-use crate::plan::Step;
+use crate::error::Result;
+use crate::geom::tolerance::PARALLEL;
+use crate::geom::{Assembly, ConvexPiece, Vec3};
+use crate::plan::Plan;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::collections::{BTreeSet, HashMap};
 
-/// A step whose motion interpenetrates a staying part deeper than the tolerance.
+/// What is wrong with a plan. Steps are numbered from 1, as `plan` prints them.
 #[derive(Clone, Debug, Serialize)]
-pub struct Failure {
-    pub step: usize,
-    pub moving: String,
-    pub staying: String,
-    pub depth: f64,
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Failure {
+    /// The step's motion interpenetrates a staying part deeper than the tolerance
+    /// (`depth` in the user's units).
+    Collision {
+        step: usize,
+        moving: String,
+        staying: String,
+        depth: f64,
+    },
+    /// The plan does not describe a disassembly of this assembly (`step` absent for
+    /// the plan as a whole).
+    Invalid { step: Option<usize>, reason: String },
 }
 
-/// Replays `steps`; returns the failures (empty when the plan is clean).
-pub fn replay(assembly: &Assembly, steps: &[Step], tolerance: Tolerance) -> Result<Vec<Failure>> {
-    let index = |name: &String| {
-        assembly
-            .parts
-            .iter()
-            .position(|p| &p.name == name)
-            .ok_or_else(|| {
-                Error::Usage(format!(
-                    "plan names part '{name}', which the assembly does not have"
-                ))
-            })
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Collision {
+                step,
+                moving,
+                staying,
+                depth,
+            } => write!(
+                f,
+                "step {step}: '{moving}' penetrates '{staying}' by {depth:.3e}"
+            ),
+            Failure::Invalid {
+                step: Some(step),
+                reason,
+            } => write!(f, "step {step}: {reason}"),
+            Failure::Invalid { step: None, reason } => write!(f, "plan: {reason}"),
+        }
+    }
+}
+
+/// Replays `plan` from the whole assembly: each step must split a current
+/// subassembly, move along a finite non-zero direction without interpenetration, and
+/// at the end every part must be alone or in a listed stuck set. Returns the failures
+/// (empty when the plan is clean).
+pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
+    let mut failures = Vec::new();
+    let invalid = |step: Option<usize>, reason: String| Failure::Invalid { step, reason };
+    let index: HashMap<&str, usize> = assembly
+        .parts
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (p.name.as_str(), k))
+        .collect();
+    let listed: BTreeSet<&str> = plan.parts.iter().map(|s| s.as_str()).collect();
+    let ours: BTreeSet<&str> = index.keys().copied().collect();
+    if listed != ours || listed.len() != plan.parts.len() {
+        let missing: Vec<&&str> = ours.difference(&listed).collect();
+        let foreign: Vec<&&str> = listed.difference(&ours).collect();
+        failures.push(invalid(
+            None,
+            format!(
+                "its parts are not the assembly's (missing {missing:?}, unknown {foreign:?}, {} listed for {} parts)",
+                plan.parts.len(),
+                ours.len()
+            ),
+        ));
+        return Ok(failures);
+    }
+    let set_of = |names: &[String]| -> std::result::Result<BTreeSet<usize>, String> {
+        let mut set = BTreeSet::new();
+        for n in names {
+            let k = *index
+                .get(n.as_str())
+                .ok_or_else(|| format!("names part '{n}', which the assembly does not have"))?;
+            if !set.insert(k) {
+                return Err(format!("names part '{n}' twice"));
+            }
+        }
+        Ok(set)
     };
-    let reach = 3.0 * assembly.diagonal();
+    let reach = assembly.tolerance.sweep_length();
+    let mut current: Vec<BTreeSet<usize>> = vec![(0..assembly.parts.len()).collect()];
     let mut checks = Vec::new();
-    for (k, step) in steps.iter().enumerate() {
-        let from = step.from.iter().map(index).collect::<Result<Vec<_>>>()?;
-        let moving = step.moving.iter().map(index).collect::<Result<Vec<_>>>()?;
-        if moving.is_empty()
-            || moving.len() >= from.len()
-            || moving.iter().any(|m| !from.contains(m))
-        {
-            return Err(Error::Usage(format!(
-                "step {k}: 'moving' must be a non-empty proper subset of 'from'"
-            )));
+    for (k, step) in plan.steps.iter().enumerate() {
+        let number = k + 1;
+        let sets = set_of(&step.from).and_then(|f| Ok((f, set_of(&step.moving)?)));
+        let (from, moving) = match sets {
+            Ok(sets) => sets,
+            Err(reason) => {
+                failures.push(invalid(Some(number), reason));
+                continue;
+            }
+        };
+        let Some(at) = current.iter().position(|c| *c == from) else {
+            failures.push(invalid(
+                Some(number),
+                "'from' is not a current subassembly (not the whole assembly or a side of an earlier split)".into(),
+            ));
+            continue;
+        };
+        if moving.is_empty() || moving.len() >= from.len() || !moving.is_subset(&from) {
+            failures.push(invalid(
+                Some(number),
+                "'moving' must be a non-empty proper subset of 'from'".into(),
+            ));
+            continue;
         }
-        let d = Vec3::from(step.direction);
-        if !d.is_finite() || d.length() < 1e-12 {
-            return Err(Error::Usage(format!(
-                "step {k}: invalid direction {:?}",
-                step.direction
-            )));
-        }
-        let d = d.normalize() * reach;
+        let Some(d) = unit_direction(step.direction) else {
+            failures.push(invalid(
+                Some(number),
+                format!(
+                    "direction [{}, {}, {}] is not a finite non-zero vector",
+                    step.direction[0], step.direction[1], step.direction[2]
+                ),
+            ));
+            continue;
+        };
+        let staying: BTreeSet<usize> = from.difference(&moving).copied().collect();
         for &m in &moving {
-            for &s in from.iter().filter(|s| !moving.contains(s)) {
-                checks.push((k, m, s, d));
+            for &s in &staying {
+                checks.push((number, m, s, d * reach));
+            }
+        }
+        current.swap_remove(at);
+        current.push(moving);
+        current.push(staying);
+    }
+    let stuck = plan
+        .stuck
+        .iter()
+        .map(|s| set_of(s))
+        .collect::<std::result::Result<Vec<_>, _>>();
+    match stuck {
+        Err(reason) => failures.push(invalid(None, format!("'stuck' {reason}"))),
+        Ok(stuck) => {
+            for c in current.iter().filter(|c| c.len() > 1) {
+                if !stuck.contains(c) {
+                    let names: Vec<&str> =
+                        c.iter().map(|&p| assembly.parts[p].name.as_str()).collect();
+                    failures.push(invalid(
+                        None,
+                        format!(
+                            "it leaves {{{}}} together, which is neither split nor listed as stuck",
+                            names.join(", ")
+                        ),
+                    ));
+                }
+            }
+            if stuck.iter().any(|s| !current.contains(s)) {
+                failures.push(invalid(
+                    None,
+                    "a 'stuck' set is not a subassembly the plan leaves".into(),
+                ));
             }
         }
     }
-    let failures: Vec<Option<Failure>> = checks
+    let tolerance = assembly.tolerance;
+    let collisions: Vec<Option<Failure>> = checks
         .par_iter()
-        .map(|&(k, m, s, d)| {
+        .map(|&(step, m, s, d)| {
             let depth = part_sweep_depth(assembly, m, s, d);
-            (depth > tolerance.length).then(|| Failure {
-                step: k,
+            (depth > tolerance.length()).then(|| Failure::Collision {
+                step,
                 moving: assembly.parts[m].name.clone(),
                 staying: assembly.parts[s].name.clone(),
-                depth,
+                depth: tolerance.to_user(depth),
             })
         })
         .collect();
-    Ok(failures.into_iter().flatten().collect())
+    failures.extend(collisions.into_iter().flatten());
+    Ok(failures)
+}
+
+/// `d` as a unit vector, if it is finite and not zero (scaled first, so that huge
+/// components do not overflow).
+pub fn unit_direction(d: [f64; 3]) -> Option<Vec3> {
+    let d = Vec3::from(d);
+    let big = d.abs().max_element();
+    (d.is_finite() && big > 0.0).then(|| (d / big).normalize())
 }
 
 /// The deepest penetration of part `moving` swept by `d` (a translation vector) into
@@ -106,7 +224,7 @@ fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
         a.edges
             .iter()
             .map(|e| e.cross(along))
-            .filter(|n| n.length() > 1e-9)
+            .filter(|n| n.length() > PARALLEL)
             .map(|n| n.normalize()),
     );
     let mut edges = a.edges.clone();
@@ -136,7 +254,7 @@ fn penetration_depth(a: &ConvexPiece, b: &ConvexPiece) -> f64 {
         .edges
         .iter()
         .flat_map(|e| b.edges.iter().map(move |f| e.cross(*f)))
-        .filter(|n| n.length() > 1e-9)
+        .filter(|n| n.length() > PARALLEL)
         .map(|n| n.normalize())
         .collect();
     a.normals

@@ -8,22 +8,37 @@ use ndbg::io::{load, LoadOptions};
 use ndbg::ndbg::Ndbg;
 use ndbg::plan::{plan, Context, Strategy};
 
-const INTERFERENCE_TOLERANCE: f64 = 2e-6;
+const INTERFERENCE_TOLERANCE: f64 = 3e-6;
 
 #[test]
 fn cad_interference_is_reported_by_part_with_the_tolerance_that_accepts_it() {
     let Some(data) = shared_data() else { return };
     let path = data.join("asap/beam_assembly/assembly.json");
     let a = load(&path, &LoadOptions::default()).unwrap();
-    let e = Ndbg::build(&a, a.tolerance(1e-6))
+    let e = Ndbg::build(&a, a.tolerance)
         .err()
         .expect("the beams interfere");
     let message = e.to_string();
+    assert!(message.contains("interpenetrate"), "{message}");
+    let ndbg::Error::Overlap {
+        suggested: Some(suggested),
+        ..
+    } = e
+    else {
+        panic!("CAD interference gets a suggestion: {message}");
+    };
     assert!(
-        message.contains("'part0'") && message.contains("interpenetrate"),
+        message.contains(&format!("--tolerance {suggested:.0e}")),
         "{message}"
     );
-    assert!(message.contains("--tolerance 2e-6"), "{message}");
+    // The suggestion accepts every overlap, not only the one reported.
+    let options = LoadOptions {
+        relative_tolerance: suggested,
+        ..LoadOptions::default()
+    };
+    let a = load(&path, &options).unwrap();
+    Ndbg::build(&a, a.tolerance).expect("the suggested tolerance accepts the interference");
+    assert_eq!(suggested, INTERFERENCE_TOLERANCE);
 }
 
 #[test]
@@ -35,7 +50,7 @@ fn cad_parts_decompose_exactly_and_come_apart() {
         ..LoadOptions::default()
     };
     let a = load(&path, &options).unwrap();
-    let tol = a.tolerance(INTERFERENCE_TOLERANCE);
+    let tol = a.tolerance;
     for p in &a.parts {
         assert!(
             p.pieces.len() > 10,
@@ -43,7 +58,7 @@ fn cad_parts_decompose_exactly_and_come_apart() {
             p.name
         );
         let pieces: f64 = p.pieces.iter().map(|c| c.volume()).sum();
-        let (volume, shell) = (p.mesh.volume(), tol.length * p.mesh.area());
+        let (volume, shell) = (p.mesh.volume(), tol.length() * p.mesh.area());
         assert!(
             (pieces - volume).abs() <= shell,
             "{}: {pieces} vs {volume}",
@@ -60,6 +75,6 @@ fn cad_parts_decompose_exactly_and_come_apart() {
     let p = plan(&ctx, Strategy::Single);
     assert!(p.feasible, "{:?}", p.stuck);
     assert_eq!(p.steps.len(), a.parts.len() - 1);
-    let failures = ndbg::validate::replay(&a, &p.steps, tol).unwrap();
+    let failures = ndbg::validate::replay(&a, &p).unwrap();
     assert!(failures.is_empty(), "{failures:?}");
 }

@@ -168,10 +168,13 @@ fn approximate_decomposition_is_explicit_and_announced() {
     };
     let a = ndbg::io::load(&dir, &options).unwrap();
     assert!(a.approximate && a.notes.iter().any(|n| n.contains("'el'")));
-    let pieces = &a.parts.iter().find(|p| p.name == "el").unwrap().pieces;
+    let part = a.parts.iter().find(|p| p.name == "el").unwrap();
+    let pieces = &part.pieces;
     let covered: f64 = pieces.iter().map(|p| p.volume()).sum();
+    // Model units, as the part's own mesh is.
+    assert!((a.tolerance.to_user_volume(part.mesh.volume()) - el.volume()).abs() < 1e-9);
     assert!(
-        pieces.len() >= 2 && covered >= 0.99 * el.volume(),
+        pieces.len() >= 2 && covered >= 0.99 * part.mesh.volume(),
         "{} pieces, {covered}",
         pieces.len()
     );

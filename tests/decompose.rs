@@ -43,8 +43,9 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
             };
             let mut m = mesh.clone();
             m.map_vertices(|v: Vec3| q * v);
-            let pieces = exact_convex_decomposition(&m, 1e-9)
-                .unwrap_or_else(|e| panic!("{name} rotation {seed}: {e}"));
+            let pieces =
+                exact_convex_decomposition(&m, &ndbg::geom::Tolerance::new(1e-9, 1.0, 1.0))
+                    .unwrap_or_else(|e| panic!("{name} rotation {seed}: {e}"));
             assert!(
                 pieces.len() >= 2,
                 "{name}: a non-convex part needs two pieces at least"
@@ -98,5 +99,6 @@ fn a_ring_without_pieces_loads_as_exact_convex_pieces() {
         "a ring needs four convex pieces at least"
     );
     let total: f64 = pieces.iter().map(|p| p.volume()).sum();
+    let total = a.tolerance.to_user_volume(total);
     assert!((total - 8.0).abs() < 8e-9, "{total}");
 }

@@ -104,7 +104,7 @@ fn stl_ascii_and_binary_and_obj_folders_load() {
     assert_eq!(a.part_names(), vec!["a", "b", "c"]);
     for p in &a.parts {
         assert_eq!(p.pieces.len(), 1);
-        assert!((p.pieces[0].volume() - 1.0).abs() < 1e-9);
+        assert!((a.tolerance.to_user_volume(p.pieces[0].volume()) - 1.0).abs() < 1e-9);
     }
 }
 
@@ -191,7 +191,7 @@ fn overlapping_parts_are_reported_with_both_names_and_depth() {
     std::fs::write(d.join("a.obj"), cube_obj(0.0)).unwrap();
     std::fs::write(d.join("b.obj"), cube_obj(0.5)).unwrap();
     let a = load_path(&d);
-    let e = ndbg::ndbg::Ndbg::build(&a, a.tolerance(1e-6))
+    let e = ndbg::ndbg::Ndbg::build(&a, a.tolerance)
         .err()
         .expect("overlap")
         .to_string();

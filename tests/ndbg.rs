@@ -9,7 +9,7 @@ use ndbg::plan::{partitions, Context, Partition};
 use std::collections::BTreeSet;
 
 fn build(a: &Assembly) -> Ndbg {
-    Ndbg::build(a, a.tolerance(1e-6)).unwrap()
+    Ndbg::build(a, a.tolerance).unwrap()
 }
 
 fn parts_of(a: &Assembly, n: &Ndbg) -> Vec<Partition> {
@@ -58,8 +58,8 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
     let mut compared = 0;
     for (name, a) in bundled().into_iter().chain(small_sgal()) {
         let n = build(&a);
-        let reach = 3.0 * a.diagonal();
-        let tol = a.tolerance(1e-6);
+        let reach = a.tolerance.sweep_length();
+        let tol = a.tolerance;
         for seed in 0..40 {
             let d = direction(seed + 1000);
             // Only directions clearly inside or outside every cone.
@@ -73,7 +73,7 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
                         continue;
                     }
                     let swept =
-                        ndbg::validate::part_sweep_depth(&a, i, j, d * reach) > 2.0 * tol.length;
+                        ndbg::validate::part_sweep_depth(&a, i, j, d * reach) > 2.0 * tol.length();
                     let arc = dbg.arcs.binary_search(&(i as u32, j as u32)).is_ok();
                     assert_eq!(
                         arc, swept,
@@ -289,7 +289,7 @@ fn lazy_arrangement_gives_the_full_answers() {
         }
     }
     for (name, a) in models {
-        let tol = a.tolerance(1e-6);
+        let tol = a.tolerance;
         let lazy = Ndbg::build_with(&a, tol, Pairs::Lazy).unwrap();
         let full = Ndbg::build_with(&a, tol, Pairs::All).unwrap();
         assert_eq!(

@@ -91,7 +91,7 @@ def main():
         rest = np.unique(np.round(sampled[:-6], 12), axis=0)
         rest = rest[np.random.default_rng(0).permutation(len(rest))]
         dirs = np.vstack([first, rest])
-        reach = 3.0 * model.diagonal
+        reach = 3.0 * model.size
         per_direction, rows = [], 0
         for d in dirs:
             arcs = {}

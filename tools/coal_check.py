@@ -3,7 +3,7 @@
 
 For every INPUT (any form ndbg loads) and each orientation (as given, then rotated):
   * replay: every step of `ndbg plan` is replayed; each moving convex piece is swept
-    (the hull of the piece and its translate by 3x the bounding-box diagonal along the
+    (the hull of the piece and its translate by 3x the model size along the
     step's direction) against every staying piece with coal's signed distance;
     penetration deeper than the tolerance fails, naming the step, parts and depth;
   * agreement: at sampled directions (a Fibonacci sphere, the axes) at least 1e-3 rad
@@ -66,7 +66,7 @@ class Model:
     def __init__(self, data):
         self.names = [p["name"] for p in data["parts"]]
         self.pieces = [[np.asarray(q, dtype=float) for q in p["pieces"]] for p in data["parts"]]
-        self.diagonal = data["diagonal"]
+        self.size = data["size"]
         self.tol = data["tolerance"]["length"]
         self.hulls = [[coal_hull(q) for q in part] for part in self.pieces]
         self.request = coal.DistanceRequest()
@@ -88,7 +88,7 @@ class Model:
                 res = coal.DistanceResult()
                 dist = coal.distance(sweep_hull, self.identity, hb, self.identity, self.request, res)
                 depth = -dist
-                if depth > self.diagonal or not math.isfinite(depth):
+                if depth > self.size or not math.isfinite(depth):
                     depth = sat_depth(swept, b)  # a solver failure: decide exactly
                 worst = max(worst, depth)
         return worst
@@ -108,7 +108,7 @@ def check(binary, path, rotate, k, options):
     model = Model(ndbg(binary, ["pieces", path, *extra]))
     plan = ndbg(binary, ["plan", path, "--json", *extra])
     index = {n: i for i, n in enumerate(model.names)}
-    reach = 3.0 * model.diagonal
+    reach = 3.0 * model.size
     failures = []
     for s, step in enumerate(plan["steps"]):
         d = np.asarray(step["direction"], dtype=float)
@@ -155,7 +155,7 @@ def main():
     ap.add_argument("inputs", nargs="+")
     ap.add_argument("--rotations", type=int, default=2, help="random rotations per input besides the original")
     ap.add_argument("--directions", type=int, default=48, help="sampled directions for the agreement check; 0: replay only")
-    ap.add_argument("--ndbg-option", action="append", default=[], help="passed to every ndbg command, e.g. --ndbg-option=--tolerance=2e-6")
+    ap.add_argument("--ndbg-option", action="append", default=[], help="passed to every ndbg command, e.g. --ndbg-option=--tolerance=3e-6")
     args = ap.parse_args()
     rng = np.random.default_rng(7)
     passed = failed = 0

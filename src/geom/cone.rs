@@ -12,6 +12,7 @@
 //! origin count as through it, so pieces that are apart or interfere (a CAD overlap) by
 //! at most the tolerance are in contact.
 
+use super::tolerance::{PARALLEL, UNIT_ROUNDING};
 use super::{ConvexPiece, Vec3};
 
 /// An open convex cone `{d : m·d > 0 for every normal m}` of blocked directions.
@@ -70,12 +71,12 @@ impl Cone {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
-    /// Whether two cones have the same facets (to 1e-12), in any order.
+    /// Whether two cones have the same facets (to [`UNIT_ROUNDING`]), in any order.
     pub fn same_as(&self, other: &Cone) -> bool {
         let covers = |a: &Cone, b: &Cone| {
             a.normals
                 .iter()
-                .all(|m| b.normals.iter().any(|n| (*m - *n).length() < 1e-12))
+                .all(|m| b.normals.iter().any(|n| (*m - *n).length() < UNIT_ROUNDING))
         };
         covers(self, other) && covers(other, self)
     }
@@ -163,7 +164,15 @@ pub fn blocking_cone_apart(
     separation: Separation,
 ) -> Option<PairRelation> {
     match separation {
-        Separation::Apart(s) => Some(PairRelation::Blocks(pointed_cone(moving, staying, s))),
+        // The distance query's direction must separate M from the origin by more than
+        // the tolerance; where its own rounding leaves it short, the separating axes
+        // decide (they find any gap exactly).
+        Separation::Apart(s) if separates(moving, staying, s, length_tol) => {
+            Some(PairRelation::Blocks(pointed_cone(moving, staying, s)))
+        }
+        Separation::Apart(_) => {
+            separating_axes(moving, staying, &moving.edges, &staying.edges, length_tol)
+        }
         Separation::Near => {
             let reach = 2.0 * length_tol;
             separating_axes(
@@ -190,6 +199,12 @@ pub fn separation(
         }
         _ => Separation::Near,
     }
+}
+
+/// Whether every point of M = staying ⊖ moving lies beyond `length_tol` along `s`.
+fn separates(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3, length_tol: f64) -> bool {
+    let (a, b) = (moving.support(s, 0), staying.support(-s, 0));
+    s.dot(staying.vertices[b as usize] - moving.vertices[a as usize]) > length_tol
 }
 
 /// The directions of the edges of `piece` that may come within `reach` of `other`:
@@ -241,7 +256,7 @@ fn axis_supports(
     for e in staying_edges {
         for f in moving_edges {
             let n = e.cross(*f);
-            if n.length() > 1e-9 {
+            if n.length() > PARALLEL {
                 let n = n.normalize();
                 axes.extend([n, -n]);
             }
@@ -331,7 +346,7 @@ fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
             .iter()
             .map(|c| c.x.abs().max(c.y.abs()))
             .fold(0.0, f64::max);
-        if robust::orient2d(p, q, r.0) < -1e-12 * dx.hypot(dy) * scale {
+        if robust::orient2d(p, q, r.0) < -UNIT_ROUNDING * dx.hypot(dy) * scale {
             hull.insert(k + 1, r);
         } else {
             k += 1;
@@ -344,7 +359,7 @@ fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
         let (a, b) = (hull[k].1, hull[(k + 1) % hull.len()].1);
         let m = a.cross(b);
         let len = m.length();
-        if len <= 1e-12 * a.length() * b.length() {
+        if len <= UNIT_ROUNDING * a.length() * b.length() {
             continue;
         }
         let m = if m.dot(centre) < 0.0 {
@@ -354,7 +369,7 @@ fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
         };
         let (p, q) = (a.normalize(), b.normalize());
         // The arc bulges from its chord by at most the sagitta, below |p − q|²/2.
-        let bulge = Vec3::splat((p - q).length_squared() / 2.0 + 1e-9);
+        let bulge = Vec3::splat((p - q).length_squared() / 2.0 + PARALLEL);
         normals.push(m);
         arc_bounds.push([p.min(q) - bulge, p.max(q) + bulge]);
     }
@@ -380,8 +395,10 @@ fn projected_support(
     };
     let mut x = support(g);
     let mut t = g.dot(x) / s.dot(x);
-    // Each step strictly increases the ratio over M's finitely many vertices.
-    loop {
+    // Each step strictly increases the ratio over M's finitely many vertices (s·x > 0
+    // on M, checked by the caller), so the loop ends; the count is a guard only.
+    let vertex_pairs = moving.vertices.len() * staying.vertices.len();
+    for _ in 0..vertex_pairs {
         let y = support(g - s * t);
         let ty = g.dot(y) / s.dot(y);
         if ty <= t {
@@ -389,18 +406,19 @@ fn projected_support(
         }
         (x, t) = (y, ty);
     }
+    x
 }
 
 /// The box holding the great circle with unit normal `n`.
 fn circle_bounds(n: Vec3) -> [Vec3; 2] {
-    let e = (Vec3::ONE - n * n).max(Vec3::ZERO).powf(0.5) + Vec3::splat(1e-9);
+    let e = (Vec3::ONE - n * n).max(Vec3::ZERO).powf(0.5) + Vec3::splat(PARALLEL);
     [-e, e]
 }
 
 fn dedup(normals: impl Iterator<Item = Vec3>) -> Vec<Vec3> {
     let mut out: Vec<Vec3> = Vec::new();
     for m in normals {
-        if !out.iter().any(|o| (*o - m).length() < 1e-12) {
+        if !out.iter().any(|o| (*o - m).length() < UNIT_ROUNDING) {
             out.push(m);
         }
     }

@@ -1,5 +1,6 @@
 //! Convex pieces: the unit of every interference decision.
 
+use super::tolerance::{COORDINATE_ROUNDING, PARALLEL, UNIT_ROUNDING};
 use super::{TriMesh, Vec3};
 use parry3d_f64::transformation::try_convex_hull;
 
@@ -66,7 +67,7 @@ impl ConvexPiece {
             let cross = (q - p).cross(r - p);
             // Quickhull keeps collinear points: their needle triangles have no normal
             // of their own (rounding points it anywhere, even inward).
-            let needle = cross.length() <= 1e-9 * (q - p).length() * (r - p).length();
+            let needle = cross.length() <= PARALLEL * (q - p).length() * (r - p).length();
             let n = cross.normalize_or_zero();
             if !needle && n.dot(centre - p) < 0.0 {
                 normals.insert(n);
@@ -75,7 +76,7 @@ impl ConvexPiece {
                 let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
                 if let Some(m) = facet_of_edge.insert((a, b), n) {
                     // A real edge between two facets, not a diagonal of a flat face.
-                    if m.dot(n) < 1.0 - 1e-9 {
+                    if m.dot(n) < 1.0 - PARALLEL {
                         edges.insert(
                             (vertices[b as usize] - vertices[a as usize]).normalize_or_zero(),
                         );
@@ -184,7 +185,7 @@ pub fn convex_hull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
     // Quickhull goes wrong on points a rounding error apart (the same corner computed
     // from two faces): keep one of each cluster, on a grid relative to the extent.
     let (lo, hi) = bounds(points);
-    let cell = (hi - lo).max_element() * 1e-10;
+    let cell = (hi - lo).max_element() * COORDINATE_ROUNDING;
     let mut seen = super::FastSet::default();
     let distinct: Vec<Vec3> = points
         .iter()
@@ -206,15 +207,36 @@ pub fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
     )
 }
 
-/// How far a closed mesh is from its hull: the volume gap divided by the hull's
-/// surface area, i.e. the mean thickness of the missing material. A convex mesh gives
-/// ~0; compare with the length tolerance.
+/// How far a mesh is from its hull: the largest distance by which a face of the mesh
+/// lies inside the hull, i.e. over every face plane (with a well-defined normal) the
+/// smaller of the hull's reach beyond it on either side. A face of a convex mesh lies
+/// on the hull's boundary, so one side has no reach and the defect is ~0, whatever the
+/// winding; a notch or a cavity is as deep as its face is from the hull. Compare with
+/// [`super::Tolerance::convexity_slack`].
 pub fn convexity_defect(mesh: &TriMesh, hull: &ConvexPiece) -> f64 {
-    let area = hull.as_mesh().area();
-    (hull.volume() - mesh.volume()).abs() / area.max(f64::MIN_POSITIVE)
+    let mut from = (0, 0);
+    let mut defect = 0.0f64;
+    for t in &mesh.triangles {
+        let [p, q, r] = t.map(|i| mesh.vertices[i as usize]);
+        let cross = (q - p).cross(r - p);
+        if cross.length() <= PARALLEL * (q - p).length() * (r - p).length() {
+            continue;
+        }
+        let n = cross.normalize();
+        let (lo, hi) = [p, q, r]
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(n.dot(*v)), hi.max(n.dot(*v)))
+            });
+        from = (hull.support(n, from.0), hull.support(-n, from.1));
+        let ahead = n.dot(hull.vertices[from.0 as usize]) - hi;
+        let behind = lo - n.dot(hull.vertices[from.1 as usize]);
+        defect = defect.max(ahead.min(behind));
+    }
+    defect
 }
 
-/// A set of unit vectors, equal within 1e-12 (and, if `up_to_sign`, up to sign),
+/// A set of unit vectors, equal within [`UNIT_ROUNDING`] (and, if `up_to_sign`, up to sign),
 /// hashed on a grid so that large hulls dedupe in linear time.
 pub struct DirectionSet {
     up_to_sign: bool,
@@ -260,8 +282,9 @@ impl DirectionSet {
         self.items.push(u);
     }
 
-    const CELL: f64 = 1e-9;
-    const SAME: f64 = 1e-12;
+    /// Grid cells of a thousand roundings: neighbours hold every near match.
+    const CELL: f64 = 1e3 * UNIT_ROUNDING;
+    const SAME: f64 = UNIT_ROUNDING;
 
     /// The grid cells within `SAME` of `v`: its own, and a neighbour along each axis
     /// where `v` is that close to the cell's side.

@@ -10,7 +10,7 @@
 //! the part's within a shell of the tolerance over its surface, or the decomposition
 //! is refused.
 
-use super::{ConvexPiece, TriMesh, Vec3};
+use super::{ConvexPiece, Tolerance, TriMesh, Vec3};
 
 /// Cells beyond this mean the mesh is too finely curved for exact decomposition.
 pub const MAX_PIECES: usize = 20_000;
@@ -49,14 +49,14 @@ enum Node {
     Split(usize, usize),
 }
 
-/// Decomposes `mesh` (closed, outward triangles) into convex pieces; `length_tol` is
-/// the contact tolerance. Fails with a reason when the pieces do not add up.
+/// Decomposes `mesh` (closed, outward triangles) into convex pieces. Fails with a
+/// reason when the pieces do not add up.
 pub fn exact_convex_decomposition(
     mesh: &TriMesh,
-    length_tol: f64,
+    tolerance: &Tolerance,
 ) -> Result<Vec<ConvexPiece>, String> {
-    // Rounding of clipped points stays far below the contact tolerance.
-    let eps = length_tol * 1e-3;
+    let length_tol = tolerance.length();
+    let eps = tolerance.clipping();
     let faces: Vec<Face> = mesh
         .triangles
         .iter()
@@ -126,7 +126,10 @@ pub fn exact_convex_decomposition(
     let shell = length_tol * mesh.area();
     if (total - volume).abs() > shell {
         return Err(format!(
-            "pieces hold volume {total} but the mesh {volume} (shell of the tolerance: {shell:.3e}): the mesh is not a consistent solid"
+            "pieces hold volume {:.6e} but the mesh {:.6e} (shell of the tolerance: {:.3e}): the mesh is not a consistent solid",
+            tolerance.to_user_volume(total),
+            tolerance.to_user_volume(volume),
+            tolerance.to_user_volume(shell)
         ));
     }
     Ok(pieces)
@@ -333,7 +336,7 @@ fn leaf_piece(cell: &Cell, eps: f64, length_tol: f64) -> Option<ConvexPiece> {
 
 /// The pieces of the partition, children before parents, with sibling pieces merged
 /// where their union is convex within the tolerance.
-fn merged(nodes: Vec<Node>, length_tol: f64) -> Vec<ConvexPiece> {
+fn merged(nodes: Vec<Node>, slack: f64) -> Vec<ConvexPiece> {
     let mut pieces: Vec<Vec<ConvexPiece>> = Vec::with_capacity(nodes.len());
     pieces.resize_with(nodes.len(), Vec::new);
     for (at, node) in nodes.into_iter().enumerate().rev() {
@@ -345,7 +348,7 @@ fn merged(nodes: Vec<Node>, length_tol: f64) -> Vec<ConvexPiece> {
                     std::mem::take(&mut pieces[front]),
                 );
                 match (b.len(), f.len()) {
-                    (1, 1) => match union_if_convex(&b[0], &f[0], length_tol) {
+                    (1, 1) => match union_if_convex(&b[0], &f[0], slack) {
                         Some(u) => vec![u],
                         None => [b, f].concat(),
                     },
@@ -357,12 +360,42 @@ fn merged(nodes: Vec<Node>, length_tol: f64) -> Vec<ConvexPiece> {
     std::mem::take(&mut pieces[0])
 }
 
-/// The hull of two pieces when it adds no more than a tolerance shell to them.
-fn union_if_convex(a: &ConvexPiece, b: &ConvexPiece, length_tol: f64) -> Option<ConvexPiece> {
+/// The hull of two pieces when their union is convex within `slack`: every triangle
+/// of the hull that bridges the two (has corners of both) lies on one of them, tested
+/// at its centroid and edge midpoints, the deepest points of a bridging notch. Depth
+/// outside a piece is the largest excess over its facet planes.
+fn union_if_convex(a: &ConvexPiece, b: &ConvexPiece, slack: f64) -> Option<ConvexPiece> {
     let points = [a.vertices.as_slice(), b.vertices.as_slice()].concat();
     let hull = ConvexPiece::hull(&points)?;
-    let gap = hull.volume() - a.volume() - b.volume();
-    (gap <= length_tol * hull.as_mesh().area()).then_some(hull)
+    let planes = |p: &ConvexPiece| -> Vec<(Vec3, f64)> {
+        p.normals
+            .iter()
+            .map(|&n| (n, n.dot(p.vertices[p.support(n, 0) as usize])))
+            .collect()
+    };
+    let (pa, pb) = (planes(a), planes(b));
+    let excess = |planes: &[(Vec3, f64)], x: Vec3| {
+        planes
+            .iter()
+            .map(|(n, h)| n.dot(x) - h)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let of_a = |v: Vec3| excess(&pa, v) <= slack;
+    let convex = hull.triangles.iter().all(|t| {
+        let [p, q, r] = t.map(|i| hull.vertices[i as usize]);
+        if [p, q, r].iter().all(|&v| of_a(v)) || [p, q, r].iter().all(|&v| !of_a(v)) {
+            return true;
+        }
+        [
+            (p + q + r) / 3.0,
+            (p + q) / 2.0,
+            (q + r) / 2.0,
+            (r + p) / 2.0,
+        ]
+        .iter()
+        .all(|&x| excess(&pa, x).min(excess(&pb, x)) <= slack)
+    });
+    convex.then_some(hull)
 }
 
 /// An approximate convex decomposition (parry's V-HACD: voxel clusters, each

@@ -8,10 +8,12 @@ pub mod cone;
 pub mod convex;
 pub mod decompose;
 pub mod mesh;
+pub mod tolerance;
 
 pub use cone::{blocking_cone, blocking_cone_apart, separation, Cone, PairRelation, Separation};
 pub use convex::ConvexPiece;
 pub use mesh::TriMesh;
+pub use tolerance::{Frame, Tolerance};
 
 /// Vectors and points (f64), the type parry uses.
 pub type Vec3 = parry3d_f64::math::Vector;
@@ -21,7 +23,7 @@ pub type Vec3 = parry3d_f64::math::Vector;
 pub type FastMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
 pub type FastSet<K> = std::collections::HashSet<K, foldhash::fast::FixedState>;
 
-/// The default length tolerance, relative to the assembly's bounding-box diagonal.
+/// The default length tolerance, relative to the model size ([`tolerance`]).
 pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-6;
 
 /// One part: its mesh as given and the convex pieces whose union it is.
@@ -30,27 +32,6 @@ pub struct Part {
     pub name: String,
     pub mesh: TriMesh,
     pub pieces: Vec<ConvexPiece>,
-}
-
-/// The contact tolerance, one number in two units.
-///
-/// `length` decides contact versus gap versus overlap: interference of at most `length`
-/// is contact. `angle` = `length / diagonal` is the same rule for directions: a sweep
-/// along a direction within `angle` of a contact plane penetrates at most about
-/// `length` over the size of the assembly, so it counts as sliding, not blocked.
-#[derive(Clone, Copy, Debug)]
-pub struct Tolerance {
-    pub length: f64,
-    pub angle: f64,
-}
-
-impl Tolerance {
-    pub fn relative(relative: f64, diagonal: f64) -> Tolerance {
-        Tolerance {
-            length: relative * diagonal,
-            angle: relative,
-        }
-    }
 }
 
 /// An assembled product: parts in their assembled pose.
@@ -66,28 +47,25 @@ pub struct Assembly {
     /// Some part's pieces come from the approximate decomposition: every answer is
     /// approximate.
     pub approximate: bool,
+    /// The contact tolerance, fixed at loading from the pose-invariant model size.
+    pub tolerance: Tolerance,
+    /// Model coordinates (every vertex here) from the user's.
+    pub frame: Frame,
 }
 
 impl Assembly {
+    /// Axis-aligned bounds of every piece, in the user's coordinates.
     pub fn bounds(&self) -> (Vec3, Vec3) {
-        self.parts
+        let (lo, hi) = self
+            .parts
             .iter()
             .flat_map(|p| p.pieces.iter())
             .map(|p| p.bounds())
             .fold(
                 (Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)),
                 |(lo, hi), (a, b)| (lo.min(a), hi.max(b)),
-            )
-    }
-
-    /// The bounding-box diagonal, the length every tolerance is relative to.
-    pub fn diagonal(&self) -> f64 {
-        let (lo, hi) = self.bounds();
-        (hi - lo).length()
-    }
-
-    pub fn tolerance(&self, relative: f64) -> Tolerance {
-        Tolerance::relative(relative, self.diagonal())
+            );
+        (self.frame.to_user(lo), self.frame.to_user(hi))
     }
 
     pub fn piece_count(&self) -> usize {

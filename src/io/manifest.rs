@@ -14,13 +14,20 @@ use crate::error::{Error, Result};
 use crate::geom::{TriMesh, Vec3};
 use parry3d_f64::glamx::{DAffine3, DQuat};
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::Path;
 
 #[derive(Deserialize)]
 struct Manifest {
     name: Option<String>,
     parts: Vec<ManifestPart>,
+    /// Keys the reader does not know: provenance is welcome (and noted), a near-miss
+    /// of a known key is a typo and an error.
+    #[serde(flatten)]
+    other: BTreeMap<String, serde_json::Value>,
 }
+
+const MANIFEST_KEYS: [&str; 2] = ["name", "parts"];
 
 #[derive(Deserialize)]
 struct ManifestPart {
@@ -29,9 +36,59 @@ struct ManifestPart {
     #[serde(default)]
     convex_pieces: Vec<String>,
     pose: Option<ManifestPose>,
+    #[serde(flatten)]
+    other: BTreeMap<String, serde_json::Value>,
+}
+
+const PART_KEYS: [&str; 4] = ["name", "mesh", "convex_pieces", "pose"];
+
+/// A key that is no known key but within two edits of one (or one's prefix): a typo.
+fn typo<'a>(key: &str, known: &[&'a str]) -> Option<&'a str> {
+    let distance = |a: &str, b: &str| {
+        let b: Vec<char> = b.chars().collect();
+        let mut row: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut last = row[0];
+            row[0] = i + 1;
+            for (j, cb) in b.iter().enumerate() {
+                let next = (last + usize::from(ca != *cb))
+                    .min(row[j] + 1)
+                    .min(row[j + 1] + 1);
+                last = row[j + 1];
+                row[j + 1] = next;
+            }
+        }
+        row[b.len()]
+    };
+    known.iter().copied().find(|k| {
+        distance(key, k) <= 2 || (key.len() >= 3 && (k.starts_with(key) || key.starts_with(k)))
+    })
+}
+
+/// Checks the keys of one object: a typo is an error naming the known keys, other
+/// unknown keys are returned (to be noted as not read).
+fn unknown_keys(
+    path: &Path,
+    at: &str,
+    other: &BTreeMap<String, serde_json::Value>,
+    known: &[&str],
+) -> Result<Vec<String>> {
+    for key in other.keys() {
+        if let Some(k) = typo(key, known) {
+            return Err(Error::input(
+                path,
+                format!(
+                    "{at}: unknown key '{key}' (did you mean '{k}'? known keys: {})",
+                    known.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(other.keys().cloned().collect())
 }
 
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct ManifestPose {
     #[serde(default)]
     translation: [f64; 3],
@@ -48,6 +105,24 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
     let manifest: Manifest = serde_json::from_str(&text)
         .map_err(|e| Error::input(path, format!("malformed manifest: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
+    let mut ignored = unknown_keys(path, "manifest", &manifest.other, &MANIFEST_KEYS)?;
+    for (k, p) in manifest.parts.iter().enumerate() {
+        let at = format!("part {} ('{}')", k + 1, p.name);
+        for key in unknown_keys(path, &at, &p.other, &PART_KEYS)? {
+            if !ignored.contains(&key) {
+                ignored.push(key);
+            }
+        }
+    }
+    let notes = if ignored.is_empty() {
+        Vec::new()
+    } else {
+        vec![format!(
+            "{}: keys not read (no meaning to ndbg): {}",
+            path.display(),
+            ignored.join(", ")
+        )]
+    };
     let parts = manifest
         .parts
         .into_iter()
@@ -57,12 +132,15 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
                     let [x, y, z, w] = pose.quaternion;
                     let q = DQuat::from_xyzw(x, y, z, w);
                     let valid = q.is_finite()
-                        && q.length() > 1e-12
+                        && q.length() > 0.0
                         && Vec3::from(pose.translation).is_finite();
                     if !valid {
                         return Err(Error::input(
                             path,
-                            format!("part '{}': invalid pose", p.name),
+                            format!(
+                                "part '{}': invalid pose (the quaternion must be finite and non-zero, the translation finite)",
+                                p.name
+                            ),
                         ));
                     }
                     DAffine3::from_rotation_translation(q.normalize(), pose.translation.into())
@@ -96,5 +174,5 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
         })
         .collect::<Result<Vec<_>>>()?;
     let name = manifest.name.unwrap_or_else(|| super::mesh_file::stem(dir));
-    Ok((name, parts, Vec::new()))
+    Ok((name, parts, notes))
 }

@@ -30,12 +30,6 @@ pub fn read_mesh_file(path: &Path) -> Result<Vec<MeshGroup>> {
         }
     };
     for g in &groups {
-        if let Some(i) = g.mesh.non_finite_vertex() {
-            return Err(Error::input(
-                path,
-                format!("vertex {} is not finite ({:?})", i + 1, g.mesh.vertices[i]),
-            ));
-        }
         if let Some(t) = g
             .mesh
             .triangles
@@ -55,10 +49,58 @@ pub fn read_mesh_file(path: &Path) -> Result<Vec<MeshGroup>> {
     Ok(groups)
 }
 
+/// Three numbers as a user wrote them.
+fn fmt_point(p: [f64; 3]) -> String {
+    format!("{} {} {}", p[0], p[1], p[2])
+}
+
 fn read_stl(path: &Path) -> Result<MeshGroup> {
-    let mut file = std::fs::File::open(path).map_err(|e| Error::input(path, e.to_string()))?;
-    let stl = stl_io::read_stl(&mut file)
+    let bytes = std::fs::read(path).map_err(|e| Error::input(path, e.to_string()))?;
+    let ascii = bytes.trim_ascii_start().starts_with(b"solid")
+        && std::str::from_utf8(&bytes).is_ok_and(|t| t.contains("facet"));
+    if ascii {
+        check_ascii_stl(path, std::str::from_utf8(&bytes).expect("checked"))?;
+    } else {
+        if bytes.len() < 84 {
+            return Err(Error::input(
+                path,
+                format!(
+                    "truncated STL: {} bytes, a binary STL has an 84-byte header",
+                    bytes.len()
+                ),
+            ));
+        }
+        let n = u32::from_le_bytes(bytes[80..84].try_into().expect("4 bytes")) as usize;
+        let expected = 84 + 50 * n;
+        if bytes.len() < expected {
+            return Err(Error::input(
+                path,
+                format!(
+                    "truncated binary STL: the header announces {n} triangles ({expected} bytes) but the file has {} bytes ({} whole triangles)",
+                    bytes.len(),
+                    (bytes.len() - 84) / 50
+                ),
+            ));
+        }
+    }
+    let stl = stl_io::read_stl(&mut std::io::Cursor::new(&bytes))
         .map_err(|e| Error::input(path, format!("malformed STL: {e}")))?;
+    for (k, f) in stl.faces.iter().enumerate() {
+        if let Some(&v) = f
+            .vertices
+            .iter()
+            .find(|&&v| stl.vertices[v].0.iter().any(|x| !x.is_finite()))
+        {
+            return Err(Error::input(
+                path,
+                format!(
+                    "triangle {} has a vertex that is not finite ({})",
+                    k + 1,
+                    fmt_point(stl.vertices[v].0.map(f64::from))
+                ),
+            ));
+        }
+    }
     let mesh = TriMesh {
         vertices: stl
             .vertices
@@ -77,7 +119,75 @@ fn read_stl(path: &Path) -> Result<MeshGroup> {
     })
 }
 
+/// Line-numbered errors for an ASCII STL: every `vertex` line has three numbers.
+fn check_ascii_stl(path: &Path, text: &str) -> Result<()> {
+    for (k, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("vertex") {
+            let coords: Vec<f64> = words.filter_map(|w| w.parse().ok()).collect();
+            if coords.len() != 3 {
+                return Err(Error::input(
+                    path,
+                    format!(
+                        "line {}: a vertex needs three numbers: '{}'",
+                        k + 1,
+                        line.trim()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Line-numbered errors for an OBJ, with vertex numbers 1-based as in the file:
+/// every `v` has three finite numbers, every `f` names vertices defined before it.
+fn check_obj(path: &Path) -> Result<()> {
+    let text = std::fs::read(path).map_err(|e| Error::input(path, e.to_string()))?;
+    let text = String::from_utf8_lossy(&text);
+    let mut vertices = 0i64;
+    for (k, line) in text.lines().enumerate() {
+        let at = |m: String| Error::input(path, format!("line {}: {m}", k + 1));
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                vertices += 1;
+                let coords: Vec<f64> = words.take(3).map_while(|w| w.parse().ok()).collect();
+                if coords.len() != 3 {
+                    return Err(at(format!(
+                        "vertex {vertices} needs three numbers: '{}'",
+                        line.trim()
+                    )));
+                }
+                if coords.iter().any(|x| !x.is_finite()) {
+                    return Err(at(format!(
+                        "vertex {vertices} is not finite ({})",
+                        fmt_point([coords[0], coords[1], coords[2]])
+                    )));
+                }
+            }
+            Some("f") => {
+                for w in words {
+                    let index = w.split('/').next().unwrap_or_default();
+                    let i: i64 = index
+                        .parse()
+                        .map_err(|_| at(format!("face corner '{w}' is not a vertex number")))?;
+                    let resolved = if i < 0 { vertices + 1 + i } else { i };
+                    if i == 0 || resolved < 1 || resolved > vertices {
+                        return Err(at(format!(
+                            "face refers to vertex {i}, but {vertices} vertices are defined before it"
+                        )));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 fn read_obj(path: &Path) -> Result<Vec<MeshGroup>> {
+    check_obj(path)?;
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,

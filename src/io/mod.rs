@@ -15,7 +15,8 @@ pub use mesh_file::{read_mesh_file, MeshGroup};
 use crate::error::{Error, Result};
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
 use crate::geom::{
-    convex::convexity_defect, Assembly, ConvexPiece, Part, TriMesh, DEFAULT_RELATIVE_TOLERANCE,
+    convex::convexity_defect, Assembly, ConvexPiece, Frame, Part, Tolerance, TriMesh,
+    DEFAULT_RELATIVE_TOLERANCE,
 };
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -29,7 +30,7 @@ pub struct LoadOptions {
     pub segments: usize,
     /// `package://NAME/...` roots given by the user.
     pub packages: Vec<(String, PathBuf)>,
-    /// The contact tolerance relative to the bounding-box diagonal.
+    /// The contact tolerance relative to the model size.
     pub relative_tolerance: f64,
     /// Decompose non-convex parts without given pieces approximately (V-HACD) instead
     /// of exactly.
@@ -82,7 +83,8 @@ impl RawPart {
 /// Loads an assembly from a URDF file, a folder of mesh files, or a manifest.
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
     let (name, raw, notes) = if path.is_dir() {
-        (mesh_file::stem(path), read_folder(path)?, Vec::new())
+        let (parts, notes) = read_folder(path)?;
+        (mesh_file::stem(path), parts, notes)
     } else if !path.exists() {
         return Err(Error::input(path, "no such file or folder"));
     } else {
@@ -109,26 +111,67 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
     build_assembly(name, raw, notes, options)
 }
 
-fn read_folder(dir: &Path) -> Result<Vec<RawPart>> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+/// The parts of a folder, one per `.stl`/`.obj` file, and a note naming what else
+/// is there (subfolders, other formats), which is not read.
+fn read_folder(dir: &Path) -> Result<(Vec<RawPart>, Vec<String>)> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| Error::input(dir, e.to_string()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort();
+    let is_mesh = |p: &PathBuf| {
+        p.is_file()
+            && matches!(
+                p.extension()
+                    .and_then(|e| e.to_str())
+                    .map(|e| e.to_ascii_lowercase())
+                    .as_deref(),
+                Some("stl" | "obj")
+            )
+    };
+    let (files, others): (Vec<PathBuf>, Vec<PathBuf>) = entries.into_iter().partition(is_mesh);
+    let mut notes = Vec::new();
+    // Companions of the meshes (materials, a manifest, licences) are no parts.
+    let skipped: Vec<String> = others
+        .iter()
         .filter(|p| {
-            p.is_file()
-                && matches!(
+            p.is_dir()
+                || !matches!(
                     p.extension()
                         .and_then(|e| e.to_str())
                         .map(|e| e.to_ascii_lowercase())
                         .as_deref(),
-                    Some("stl" | "obj")
+                    Some("mtl" | "json" | "txt" | "md" | "urdf")
                 )
         })
+        .map(|p| {
+            let name = p.file_name().unwrap_or_default().to_string_lossy();
+            if p.is_dir() {
+                format!("{name}/ (a subfolder)")
+            } else {
+                name.into_owned()
+            }
+        })
         .collect();
-    files.sort();
     if files.is_empty() {
-        return Err(Error::input(dir, "folder holds no .stl or .obj files"));
+        let found = if skipped.is_empty() {
+            String::new()
+        } else {
+            format!(" (found {})", skipped.join(", "))
+        };
+        return Err(Error::input(
+            dir,
+            format!("folder holds no .stl or .obj files{found}; only those are read"),
+        ));
     }
-    files
+    if !skipped.is_empty() {
+        notes.push(format!(
+            "{}: not read (parts are the .stl and .obj files directly in the folder): {}",
+            dir.display(),
+            skipped.join(", ")
+        ));
+    }
+    let parts = files
         .into_iter()
         .map(|f| {
             Ok(RawPart::from_groups(
@@ -137,7 +180,8 @@ fn read_folder(dir: &Path) -> Result<Vec<RawPart>> {
                 read_mesh_file(&f)?,
             ))
         })
-        .collect()
+        .collect::<Result<Vec<_>>>()?;
+    Ok((parts, notes))
 }
 
 /// Checks raw parts and gives each its convex pieces.
@@ -178,23 +222,32 @@ pub fn build_assembly(
             ));
         }
     }
-    let (lo, hi) = raw.iter().flat_map(|p| p.mesh.vertices.iter()).fold(
-        (
-            crate::geom::Vec3::splat(f64::INFINITY),
-            crate::geom::Vec3::splat(f64::NEG_INFINITY),
-        ),
-        |(lo, hi), v| (lo.min(*v), hi.max(*v)),
-    );
-    let length_tol = options.relative_tolerance * (hi - lo).length();
+    // Model units: the size and centre from the meshes as given, once.
+    let (centre, size) = crate::geom::tolerance::model_size(raw.iter().map(|p| &p.mesh))
+        .expect("every part has triangles");
+    if !(size > 0.0 && size.is_finite()) {
+        return Err(Error::Usage(format!(
+            "assembly '{name}' has no extent (every vertex at one point) or overflows"
+        )));
+    }
+    let frame = Frame::of(centre, size);
+    for part in &mut raw {
+        part.mesh.map_vertices(|v| frame.to_model(v));
+        for p in &mut part.pieces {
+            p.map_vertices(|v| frame.to_model(v));
+        }
+    }
+    let tolerance = Tolerance::new(options.relative_tolerance, size * frame.unit, frame.unit);
     let built = raw
         .into_par_iter()
-        .map(|p| build_part(p, length_tol, options.approximate))
+        .map(|p| build_part(p, &tolerance, options.approximate))
         .collect::<Result<Vec<_>>>()?;
     let mut notes = notes;
     let mut parts = Vec::new();
     let mut approximate = false;
-    for (part, approximated) in built {
+    for (part, approximated, note) in built {
         approximate |= approximated;
+        notes.extend(note);
         if approximated {
             notes.push(format!(
                 "part '{}' is not convex and was decomposed approximately (V-HACD, {} hulls): answers are approximate",
@@ -210,12 +263,19 @@ pub fn build_assembly(
         notes,
         planar: false,
         approximate,
+        tolerance,
+        frame,
     })
 }
 
 /// The part with its convex pieces, and whether they are approximate.
-fn build_part(raw: RawPart, length_tol: f64, approximate: bool) -> Result<(Part, bool)> {
+fn build_part(
+    mut raw: RawPart,
+    tolerance: &Tolerance,
+    approximate: bool,
+) -> Result<(Part, bool, Option<String>)> {
     let mut approximated = false;
+    let mut note = None;
     let pieces = if raw.pieces.is_empty() {
         raw.mesh.welded().check_closed_manifold().map_err(|m| {
             Error::part(
@@ -227,7 +287,17 @@ fn build_part(raw: RawPart, length_tol: f64, approximate: bool) -> Result<(Part,
                 ),
             )
         })?;
-        match convex_piece(&raw.name, 0, &raw.mesh, length_tol)? {
+        if raw.mesh.volume() < 0.0 {
+            // Closed and consistent, but every triangle faces inward: the solid is the
+            // same, its outside is not.
+            raw.mesh.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+            note = Some(format!(
+                "part '{}': its triangles face inward (negative volume); turned outward ({})",
+                raw.name,
+                raw.source.display()
+            ));
+        }
+        match convex_piece(&raw.name, 0, &raw.mesh, tolerance)? {
             Ok(piece) => vec![piece],
             Err(_) if approximate => {
                 approximated = true;
@@ -235,7 +305,7 @@ fn build_part(raw: RawPart, length_tol: f64, approximate: bool) -> Result<(Part,
                     Error::part(&raw.name, format!("{why} ({})", raw.source.display()))
                 })?
             }
-            Err(_) => exact_convex_decomposition(&raw.mesh, length_tol).map_err(|why| {
+            Err(_) => exact_convex_decomposition(&raw.mesh, tolerance).map_err(|why| {
                 Error::part(
                     &raw.name,
                     format!(
@@ -250,11 +320,14 @@ fn build_part(raw: RawPart, length_tol: f64, approximate: bool) -> Result<(Part,
             .iter()
             .enumerate()
             .map(|(k, m)| {
-                convex_piece(&raw.name, k, m, length_tol)?.map_err(|defect| {
+                convex_piece(&raw.name, k, m, tolerance)?.map_err(|defect| {
                     Error::part(
                         &raw.name,
                         format!(
-                            "convex piece {k} is not convex (defect {defect:.3e}) in {}",
+                            "convex piece {} is not convex: a face lies {:.3e} inside its hull, more than the tolerance {:.3e} ({})",
+                            k + 1,
+                            tolerance.to_user(defect),
+                            tolerance.to_user(tolerance.convexity_slack()),
                             raw.source.display()
                         ),
                     )
@@ -267,7 +340,7 @@ fn build_part(raw: RawPart, length_tol: f64, approximate: bool) -> Result<(Part,
         mesh: raw.mesh,
         pieces,
     };
-    Ok((part, approximated))
+    Ok((part, approximated, note))
 }
 
 /// The hull of a mesh that should be convex, or the convexity defect when it is not.
@@ -275,12 +348,16 @@ fn convex_piece(
     part: &str,
     k: usize,
     mesh: &TriMesh,
-    length_tol: f64,
+    tolerance: &Tolerance,
 ) -> Result<std::result::Result<ConvexPiece, f64>> {
-    let hull = ConvexPiece::hull(&mesh.vertices)
-        .ok_or_else(|| Error::part(part, format!("piece {k} is flat or degenerate (no volume)")))?;
+    let hull = ConvexPiece::hull(&mesh.vertices).ok_or_else(|| {
+        Error::part(
+            part,
+            format!("piece {} is flat or degenerate (no volume)", k + 1),
+        )
+    })?;
     let defect = convexity_defect(mesh, &hull);
-    Ok(if defect <= length_tol {
+    Ok(if defect <= tolerance.convexity_slack() {
         Ok(hull)
     } else {
         Err(defect)

@@ -31,10 +31,19 @@ pub fn read_urdf(
             }
         }
         if j.joint_type != JointType::Fixed {
-            notes.push(format!(
-                "joint '{}' ({:?}) taken at its zero position",
-                j.name, j.joint_type
-            ));
+            let kind = format!("{:?}", j.joint_type).to_lowercase();
+            let (lo, hi) = (j.limit.lower, j.limit.upper);
+            let outside = matches!(j.joint_type, JointType::Revolute | JointType::Prismatic)
+                && lo <= hi
+                && (lo > 0.0 || hi < 0.0);
+            notes.push(if outside {
+                format!(
+                    "joint '{}' ({kind}) taken at its zero position, which is outside its limits [{lo}, {hi}]",
+                    j.name
+                )
+            } else {
+                format!("joint '{}' ({kind}) taken at its zero position", j.name)
+            });
         }
         children.entry(j.parent.link.as_str()).or_default().push(j);
         has_parent.insert(j.child.link.as_str());
@@ -121,7 +130,12 @@ fn geometry_meshes(
     g: &Geometry,
     options: &LoadOptions,
 ) -> Result<Vec<TriMesh>> {
-    let n = options.segments.max(3);
+    let n = options.segments;
+    if n < 3 {
+        return Err(Error::Usage(format!(
+            "a tessellation needs 3 segments at least, got {n}"
+        )));
+    }
     Ok(match g {
         Geometry::Box { size } => vec![primitives::cuboid(size.0)],
         Geometry::Cylinder { radius, length } => vec![primitives::cylinder(*radius, *length, n)],
@@ -130,7 +144,8 @@ fn geometry_meshes(
         Geometry::Mesh { filename, scale } => {
             let file = resolve(urdf, dir, link, filename, options)?;
             let s = DVec3::from(scale.as_ref().map(|s| s.0).unwrap_or([1.0; 3]));
-            read_mesh_file(&file)?
+            read_mesh_file(&file)
+                .map_err(|e| Error::input(urdf, format!("link '{link}', mesh '{filename}': {e}")))?
                 .into_iter()
                 .map(|g| {
                     let mut m = g.mesh;

@@ -135,7 +135,7 @@ pub struct Solved {
 impl Solved {
     pub fn of(a: &Assembly) -> Solved {
         Solved {
-            ndbg: ndbg::ndbg::Ndbg::build(a, a.tolerance(1e-6)).unwrap(),
+            ndbg: ndbg::ndbg::Ndbg::build(a, a.tolerance).unwrap(),
             names: a.part_names(),
             weights: a.part_volumes(),
         }

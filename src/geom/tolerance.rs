@@ -1,0 +1,253 @@
+//! The one tolerance rule, the model size it is relative to, and the model frame.
+//!
+//! **The rule.** Two pieces whose Minkowski difference comes within [`Tolerance::length`]
+//! of the origin touch; deeper interference is an overlap. For directions the same rule
+//! reads: a direction within [`Tolerance::angle`] radians of a contact plane slides, it
+//! is not blocked (a sweep that close to a plane penetrates at most about `length` over
+//! the size of the model).
+//!
+//! **The size.** `length = relative × size`, where the size is pose-invariant: twice the
+//! largest distance of a vertex from the area-weighted centroid of all surfaces (the
+//! diameter of that bounding sphere). It is computed once, from the meshes as loaded,
+//! and never from axis-aligned boxes, so the tolerance is the same in every pose.
+//!
+//! **The frame.** Geometry is computed in model units: coordinates translated by a
+//! centre and multiplied by a power of two that brings the size near 1. Scaling by a
+//! power of two is exact, so a model and its copy scaled by 2^k compute the same
+//! numbers, and the absolute epsilons inside parry's queries see the same magnitudes
+//! whatever the user's units. Lengths shown to users go back through [`Frame`].
+//!
+//! Every slack derived from the rule is a named method here, with its reason; the
+//! constants for rounding of unit vectors are the only other thresholds.
+
+use super::Vec3;
+
+/// Rounding of unit-length quantities (normals, edge directions, their products):
+/// two unit vectors closer than this are the same direction. Independent of the
+/// model, since unit vectors are.
+pub const UNIT_ROUNDING: f64 = 1e-12;
+
+/// Rounding of coordinates computed twice (the same corner from two faces), relative
+/// to the extent of the points: such points are one.
+pub const COORDINATE_ROUNDING: f64 = 1e-10;
+
+/// A cross product of unit vectors shorter than this has no reliable direction: the
+/// two are parallel for every test built on the product (separating axes).
+pub const PARALLEL: f64 = 1e-9;
+
+/// The contact tolerance of one model, in model units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance {
+    relative: f64,
+    size: f64,
+    /// Model units per user unit (the frame's scale).
+    unit: f64,
+}
+
+impl Tolerance {
+    /// The tolerance `relative × size`, for a model of `size` (model units), whose
+    /// frame has `unit` model units per user unit.
+    pub fn new(relative: f64, size: f64, unit: f64) -> Tolerance {
+        Tolerance {
+            relative,
+            size,
+            unit,
+        }
+    }
+
+    /// The relative tolerance as the user gave it.
+    pub fn relative(&self) -> f64 {
+        self.relative
+    }
+
+    /// The pose-invariant model size (model units).
+    pub fn size(&self) -> f64 {
+        self.size
+    }
+
+    /// Interference of at most this much is contact, a gap of more is apart.
+    pub fn length(&self) -> f64 {
+        self.relative * self.size
+    }
+
+    /// A direction within this many radians of a contact plane slides along it.
+    pub fn angle(&self) -> f64 {
+        self.relative
+    }
+
+    /// How near another piece an edge must come to take part in a contact cone: both
+    /// pieces may be off by the tolerance, so twice it.
+    pub fn contact_reach(&self) -> f64 {
+        2.0 * self.length()
+    }
+
+    /// How far a concave mesh face may be from its part's hull (or a merged piece
+    /// from the union of its parts) and still count as on it: the contact tolerance
+    /// itself, never more, so that replacing a part by its hull changes no contact.
+    pub fn convexity_slack(&self) -> f64 {
+        self.length()
+    }
+
+    /// Rounding allowance for points clipped by planes in the exact decomposition:
+    /// far below the contact tolerance, so that no clip changes a contact.
+    pub fn clipping(&self) -> f64 {
+        self.length() * 1e-3
+    }
+
+    /// How far a replayed motion goes: three model sizes take every piece past every
+    /// other.
+    pub fn sweep_length(&self) -> f64 {
+        3.0 * self.size
+    }
+
+    /// Angles nearer than this to a cone boundary are on it, for grouping circles and
+    /// merging arrangement vertices: a few tolerances, since each end was itself
+    /// decided within one.
+    pub fn near_boundary(&self) -> f64 {
+        4.0 * self.angle()
+    }
+
+    /// A face witness nearer than this to any boundary is not inside its face.
+    pub fn inside_face(&self) -> f64 {
+        16.0 * self.angle()
+    }
+
+    /// An overlap this shallow against the model may be CAD interference, and a
+    /// tolerance is worth suggesting; a deeper one means the parts overlap.
+    pub fn suggestable_overlap(&self) -> f64 {
+        1e-3 * self.size
+    }
+
+    /// A model length in the user's units.
+    pub fn to_user(&self, length: f64) -> f64 {
+        length / self.unit
+    }
+
+    /// A model volume in the user's units.
+    pub fn to_user_volume(&self, volume: f64) -> f64 {
+        volume / self.unit.powi(3)
+    }
+
+    /// The relative tolerance (rounded up to one significant digit, with a quarter
+    /// more for rounding of the pieces) that accepts an interference of `depth`.
+    pub fn accepting(&self, depth: f64) -> f64 {
+        let x = 1.25 * depth / self.size;
+        let unit = 10f64.powf(x.log10().floor());
+        (x / unit).ceil() * unit
+    }
+}
+
+/// Where model coordinates come from: `model = (user − origin) × unit`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub origin: Vec3,
+    /// A power of two.
+    pub unit: f64,
+}
+
+impl Frame {
+    /// The frame of points whose model size is `size` about `centre` (user units):
+    /// the centre rounded to a grid of 1/256 of the size (so that most subtractions
+    /// are exact), and the power of two nearest to 1/size.
+    pub fn of(centre: Vec3, size: f64) -> Frame {
+        let unit = (-size.log2().round()).exp2();
+        let grid = 256.0 * unit;
+        Frame {
+            origin: (centre * grid).round() / grid,
+            unit,
+        }
+    }
+
+    pub fn to_model(&self, p: Vec3) -> Vec3 {
+        (p - self.origin) * self.unit
+    }
+
+    pub fn to_user(&self, p: Vec3) -> Vec3 {
+        p / self.unit + self.origin
+    }
+}
+
+/// The pose-invariant size of a set of triangle meshes and its centre: the
+/// area-weighted centroid of the triangles, and twice the largest distance of a vertex
+/// from it. `None` when there is no vertex.
+pub fn model_size<'a>(
+    meshes: impl Iterator<Item = &'a super::TriMesh> + Clone,
+) -> Option<(Vec3, f64)> {
+    let (mut weighted, mut area, mut sum, mut count) = (Vec3::ZERO, 0.0, Vec3::ZERO, 0usize);
+    for m in meshes.clone() {
+        for t in &m.triangles {
+            let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+            let w = (b - a).cross(c - a).length();
+            weighted += (a + b + c) * (w / 3.0);
+            area += w;
+        }
+        sum += m.vertices.iter().copied().sum::<Vec3>();
+        count += m.vertices.len();
+    }
+    if count == 0 {
+        return None;
+    }
+    let centre = if area > 0.0 {
+        weighted / area
+    } else {
+        sum / count as f64
+    };
+    let radius = meshes
+        .flat_map(|m| m.vertices.iter())
+        .map(|v| (*v - centre).length())
+        .fold(0.0, f64::max);
+    Some((centre, 2.0 * radius))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::TriMesh;
+
+    fn tetra(shift: Vec3, s: f64) -> TriMesh {
+        TriMesh {
+            vertices: [Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z]
+                .map(|v| v * s + shift)
+                .to_vec(),
+            triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+        }
+    }
+
+    #[test]
+    fn the_size_does_not_depend_on_the_pose() {
+        let a = tetra(Vec3::new(3.0, -1.0, 2.0), 1.0);
+        let (_, s0) = model_size([&a].into_iter()).unwrap();
+        let q = parry3d_f64::glamx::DQuat::from_euler(
+            parry3d_f64::glamx::EulerRot::XYZ,
+            0.3,
+            1.1,
+            -0.7,
+        );
+        let mut b = a.clone();
+        b.map_vertices(|v| q * v + Vec3::new(10.0, 0.0, -5.0));
+        let (_, s1) = model_size([&b].into_iter()).unwrap();
+        assert!((s0 - s1).abs() <= 1e-12 * s0, "{s0} vs {s1}");
+    }
+
+    #[test]
+    fn frames_of_scaled_models_by_powers_of_two_agree_exactly() {
+        let a = tetra(Vec3::new(0.1, 0.7, -0.3), 1.0);
+        let b = tetra(Vec3::new(0.1, 0.7, -0.3) * 1024.0, 1024.0);
+        let (ca, sa) = model_size([&a].into_iter()).unwrap();
+        let (cb, sb) = model_size([&b].into_iter()).unwrap();
+        let (fa, fb) = (Frame::of(ca, sa), Frame::of(cb, sb));
+        for (p, q) in a.vertices.iter().zip(&b.vertices) {
+            assert_eq!(fa.to_model(*p), fb.to_model(*q));
+        }
+        assert!((0.5..=2.0).contains(&(sa * fa.unit)));
+    }
+
+    #[test]
+    fn accepting_tolerances_accept() {
+        let t = Tolerance::new(1e-6, 2.0, 1.0);
+        for depth in [3.05e-5, 2.6e-5, 1e-7, 4.4e-4] {
+            let r = t.accepting(depth);
+            assert!(Tolerance::new(r, 2.0, 1.0).length() >= depth, "{depth} {r}");
+        }
+    }
+}
