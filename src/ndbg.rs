@@ -785,12 +785,10 @@ impl Distant {
             .iter()
             .position(|f| matches!(f, Err(Error::Overlap { depth, .. }) if *depth == deepest))
         {
-            return Err(found
-                .into_iter()
-                .nth(k)
-                .expect("found")
-                .err()
-                .expect("an overlap"));
+            if let Some(Err(e)) = found.into_iter().nth(k) {
+                return Err(e);
+            }
+            unreachable!("position found an overlap");
         }
         let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
         let mut contacts = HashSet::new();
