@@ -154,5 +154,18 @@ fn exact_fits_along_an_axis_are_vertices() {
         let p = partitions(&s.ctx());
         assert_eq!(p.len(), 1, "{m}");
         assert_eq!(p[0].cell, CellKind::Vertex, "{m}: {:?}", p[0]);
+        // The AND/OR measures read the same cells: the peg is free along one
+        // direction only (freedom 1), so taking it out needs aim (complexity 2).
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_ndbg"))
+            .args(["andor", repo(&format!("urdf/{m}.urdf")).to_str().unwrap()])
+            .args(["--json", "--quiet"])
+            .output()
+            .unwrap();
+        let g: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let root = (0..g["nodes"].as_array().unwrap().len())
+            .max_by_key(|&k| g["nodes"][k].as_array().unwrap().len())
+            .unwrap();
+        assert_eq!(g["freedom"][root], 1, "{m}: {g}");
+        assert_eq!(g["hyperarcs"][0]["complexity"], 2, "{m}: {g}");
     }
 }
