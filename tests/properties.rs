@@ -12,8 +12,9 @@ use parry3d_f64::glamx::{DQuat, DVec3};
 use proptest::prelude::*;
 
 type Splits = Vec<(Vec<String>, Vec<String>, CellKind)>;
+type Answer = (Vec<(Vec<String>, CellKind)>, [usize; 3], Splits);
 
-fn answer(a: &Assembly) -> (Vec<(Vec<String>, CellKind)>, [usize; 3], Splits) {
+fn answer(a: &Assembly) -> Answer {
     let s = Solved::of(a);
     let ctx = s.ctx();
     let mut parts: Vec<_> = partitions(&ctx)
