@@ -5,19 +5,6 @@ mod common;
 
 use common::*;
 use serde_json::{json, Value};
-use std::process::Command;
-
-fn ndbg(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_ndbg"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn pen() -> String {
     repo("urdf/pen.urdf").to_str().unwrap().to_string()

@@ -27,6 +27,31 @@ pub fn shared_data() -> Option<PathBuf> {
     None
 }
 
+/// Runs the `ndbg` binary: exit code, stdout, stderr. A run over a minute is killed
+/// and fails the test (a hang is a defect).
+pub fn ndbg(args: &[&str]) -> (i32, String, String) {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ndbg"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("ndbg {args:?} did not finish in 60 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
 /// The SGAL puzzle folders listed in `index.json`.
 pub fn sgal_puzzles(data: &Path) -> Vec<(String, serde_json::Value)> {
     let index: serde_json::Value =
