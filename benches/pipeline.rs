@@ -109,7 +109,7 @@ fn bench(c: &mut Criterion) {
                     for q in &a.parts[i + 1..] {
                         for x in &p.pieces {
                             for y in &q.pieces {
-                                k += usize::from(blocking_cone(x, y, tol.length()).is_some());
+                                k += usize::from(blocking_cone(x, y, &tol).is_some());
                             }
                         }
                     }
@@ -124,13 +124,13 @@ fn bench(c: &mut Criterion) {
             .map(|r| r.blocked * n.part_count as u32 + r.blocker)
             .collect();
         g.bench_function(format!("arrangement/{name}"), |b| {
-            b.iter(|| Sphere.arrange(&cones, &unions, tol.angle()))
+            b.iter(|| Sphere.arrange(&cones, &unions, &tol))
         });
         // The included regions' DBG at every cell by the crossing rule, against the
         // exact DBG at every cell's point from scratch (included cones, then distant
         // pairs).
         g.bench_function(format!("dbg-walk/{name}"), |b| {
-            b.iter(|| walk(&n.arrangement, &n.regions, &n.index, tol.angle()).len())
+            b.iter(|| walk(&n.arrangement, &n.regions, &n.index, &tol).len())
         });
         g.bench_function(format!("dbg-scratch/{name}"), |b| {
             b.iter(|| {

@@ -329,7 +329,7 @@ impl Input {
             for note in &assembly.notes {
                 eprintln!("note: {note}");
             }
-            if self.tolerance > 1e-3 {
+            if assembly.tolerance.is_coarse() {
                 eprintln!(
                     "note: --tolerance {} is coarse: interference up to {:.3e} counts as contact and parts may pass through features that small",
                     self.tolerance,

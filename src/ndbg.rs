@@ -57,10 +57,10 @@ impl Cell {
     /// decreasing distances from its edge, but never closer than 16 angle tolerances
     /// (nearer, a direction is as good as on the edge); vertices and edges their point,
     /// and so does the one face of an arrangement without edges (the whole sphere).
-    pub fn witnesses(&self, angle_tol: f64) -> Vec<Vec3> {
+    pub fn witnesses(&self, tol: &Tolerance) -> Vec<Vec3> {
         match self.kind {
             CellKind::Face if self.reach > 0.0 => {
-                let closest = 16.0 * angle_tol;
+                let closest = tol.face_step();
                 let mut step = (self.reach / 2.0).min(0.5);
                 let mut out = Vec::new();
                 while step >= closest {
@@ -170,14 +170,14 @@ impl Ndbg {
             rounds += 1;
             let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
             let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
-            let index = ConeIndex::build(&cones, tolerance.angle());
+            let index = ConeIndex::build(&cones, &tolerance);
             let space: &dyn DirectionSpace = if assembly.planar {
                 &Circle(Vec3::Z)
             } else {
                 &Sphere
             };
-            let arrangement = space.arrange(&cones, &unions, tolerance.angle());
-            let cells = walk(&arrangement, &regions, &index, tolerance.angle());
+            let arrangement = space.arrange(&cones, &unions, &tolerance);
+            let cells = walk(&arrangement, &regions, &index, &tolerance);
             // Per cell: its DBG, the arcs distant pairs give, the piece pairs needed.
             type Evaluated = (Cell, Dbg, Vec<PartPair>, Vec<(u32, u32)>);
             let evaluated: Vec<Evaluated> = cells
@@ -438,8 +438,9 @@ pub fn walk(
     arrangement: &Arrangement,
     regions: &[Region],
     index: &ConeIndex,
-    angle: f64,
+    tol: &Tolerance,
 ) -> Vec<(Cell, Dbg)> {
+    let (angle, near) = (tol.angle(), tol.near_boundary());
     let mut by_arc: FastMap<PartPair, Vec<u32>> = FastMap::default();
     for (k, r) in regions.iter().enumerate() {
         by_arc
@@ -461,8 +462,7 @@ pub fn walk(
             .iter()
             .map(|&k| &regions[k as usize])
             .filter(|r| {
-                r.cone.normals.iter().any(|m| m.dot(p).abs() <= 4.0 * angle)
-                    && r.cone.touches(p, 4.0 * angle)
+                r.cone.normals.iter().any(|m| m.dot(p).abs() <= near) && r.cone.touches(p, near)
             })
             .map(|r| (r.blocked, r.blocker))
             .collect();
@@ -750,7 +750,7 @@ impl Distant {
                 if contacts_only && !touching {
                     return Ok(None);
                 }
-                match blocking_cone_apart(&pa.piece, &pb.piece, tol, separation) {
+                match blocking_cone_apart(&pa.piece, &pb.piece, &self.tolerance, separation) {
                     Some(PairRelation::Blocks(cone)) => {
                         Ok(Some(((pa.part, pb.part), cone, touching)))
                     }
@@ -919,7 +919,7 @@ impl Distant {
     fn separation(&self, a: u32, b: u32) -> Separation {
         let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
         match (&pa.shape, &pb.shape) {
-            (Some(sa), Some(sb)) => separation(sa, sb, self.tolerance.length()),
+            (Some(sa), Some(sb)) => separation(sa, sb, &self.tolerance),
             _ => Separation::Near,
         }
     }
@@ -928,7 +928,7 @@ impl Distant {
     /// part along `d`: each moving piece against the staying pieces its swept
     /// bounding sphere meets.
     fn blocks(&self, d: Vec3, moving: &[bool], staying: &[bool]) -> bool {
-        let (tol, angle) = (self.tolerance.length(), self.tolerance.angle());
+        let angle = self.tolerance.angle();
         let indices = |mask: &[bool]| -> Vec<u32> {
             (0..self.pieces.len() as u32)
                 .filter(|&k| mask[self.pieces[k as usize].part as usize])
@@ -941,7 +941,7 @@ impl Distant {
                 let ps = &self.pieces[s as usize];
                 let offset = ps.centre - pm.centre;
                 let along = offset.dot(d);
-                let reach = pm.radius + ps.radius + 2.0 * tol;
+                let reach = pm.radius + ps.radius + self.tolerance.contact_reach();
                 along > -reach
                     && (offset - d * along).length() < reach
                     && !self.included.contains(&(m.min(s), m.max(s)))
@@ -957,15 +957,12 @@ impl Distant {
             return c.clone();
         }
         let (pm, ps) = (&self.pieces[m as usize], &self.pieces[s as usize]);
-        let cone = match blocking_cone_apart(
-            &pm.piece,
-            &ps.piece,
-            self.tolerance.length(),
-            self.separation(m, s),
-        ) {
-            Some(PairRelation::Blocks(c)) => Some(Arc::new(c)),
-            _ => None,
-        };
+        let cone =
+            match blocking_cone_apart(&pm.piece, &ps.piece, &self.tolerance, self.separation(m, s))
+            {
+                Some(PairRelation::Blocks(c)) => Some(Arc::new(c)),
+                _ => None,
+            };
         shard
             .write()
             .expect("cone cache")

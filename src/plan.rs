@@ -5,6 +5,7 @@
 //! part `p` is `p`'s closure under "blocked by". Subassemblies are planned from the same
 //! cells (the arrangement of all cones refines the arrangement of any subset).
 
+use crate::geom::tolerance::{COORDINATE_ROUNDING, PARALLEL};
 use crate::geom::Vec3;
 use crate::ndbg::{Cell, CellKind, Dbg, Ndbg};
 use serde::{Deserialize, Serialize};
@@ -118,15 +119,16 @@ impl Context<'_> {
 
     /// The side of a split that moves: the one without the heaviest part.
     pub fn mover(&self, set: &[u32], side: &[u32]) -> Vec<u32> {
-        // Weights equal within 1e-9 (relative) tie, and the lowest index wins, so that
-        // rounding (e.g. of a rotation) cannot flip the choice.
+        // Weights equal within a rounding (relative, [`COORDINATE_ROUNDING`]) tie, and
+        // the lowest index wins, so that rounding (of a rotation, say) cannot flip the
+        // choice.
         let top = set
             .iter()
             .map(|&p| self.weights[p as usize])
             .fold(f64::NEG_INFINITY, f64::max);
         let heaviest = *set
             .iter()
-            .find(|&&p| self.weights[p as usize] >= top - 1e-9 * top.abs())
+            .find(|&&p| self.weights[p as usize] >= top - COORDINATE_ROUNDING * top.abs())
             .expect("non-empty set");
         if side.contains(&heaviest) {
             set.iter().copied().filter(|p| !side.contains(p)).collect()
@@ -168,9 +170,9 @@ impl Context<'_> {
             CellKind::Vertex => 2,
         };
         // In a fixed order whatever the rounding (reach to the tolerance, then the
-        // point to 1e-9), so that the sample below is the same in every pose and scale.
+        // point to [`PARALLEL`]), so that the sample below is the same in every pose and scale.
         let tol = self.ndbg.tolerance.angle();
-        let at = |d: &Vec3| d.to_array().map(|x| (x * 1e9).round() as i64);
+        let at = |d: &Vec3| d.to_array().map(|x| (x / PARALLEL).round() as i64);
         candidates.sort_by_cached_key(|c| {
             let reach = (c.reach / tol).round() as i64;
             (
@@ -184,7 +186,11 @@ impl Context<'_> {
         let scored: Vec<(f64, Vec3, &Cell)> = candidates
             .iter()
             .step_by(stride)
-            .flat_map(|c| c.witnesses(tol).into_iter().map(move |d| (d, *c)))
+            .flat_map(|c| {
+                c.witnesses(&self.ndbg.tolerance)
+                    .into_iter()
+                    .map(move |d| (d, *c))
+            })
             .map(|(d, c)| (self.ndbg.clearance(d, &mov, &stay), d, c))
             .filter(|(m, _, _)| *m >= -tol)
             .collect();
@@ -201,13 +207,13 @@ impl Context<'_> {
         // A face's witness must be free with a margin (off the boundary of every cone
         // that could block it): a point that only a vertex or an edge frees would be
         // an exact fit reported as loose.
-        let inside = 2.0 * tol;
+        let inside = self.ndbg.tolerance.free_margin();
         let passes = |(m, d, c): &(f64, Vec3, &Cell)| {
             (c.kind != CellKind::Face || *m > inside) && !self.ndbg.blocks(*d, &mov, &stay)
         };
         let first = scored.iter().position(passes)?;
         // Margins within the tolerance of the best tie, and ties go to the least
-        // direction (coordinates to 1e-9), so that rounding (of a scale, say) does not
+        // direction (coordinates to [`PARALLEL`]), so that rounding (of a scale, say) does not
         // pick another of two symmetric directions.
         let (best, kind) = (scored[first].0, scored[first].2.kind);
         scored[first..]

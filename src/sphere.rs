@@ -9,7 +9,8 @@
 //! The arrangement knows nothing about parts: it sees cones and which of them form one
 //! union, as CGAL's arrangements see curves.
 
-use crate::geom::{Cone, Vec3};
+use crate::geom::tolerance::{PARALLEL, UNIT_ROUNDING};
+use crate::geom::{Cone, Tolerance, Vec3};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -56,7 +57,7 @@ pub trait DirectionSpace: Sync {
     /// The arrangement of the boundaries of unions of cones: `union[k]` names the union
     /// cone `k` belongs to, and only the boundary of each union counts (an arc of one
     /// cone inside another of its union separates nothing).
-    fn arrange(&self, cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement;
+    fn arrange(&self, cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Arrangement;
 }
 
 /// All directions of space.
@@ -81,12 +82,13 @@ impl Arrangement {
 impl DirectionSpace for Sphere {
     /// Vertices where union boundaries on two circles meet; edges the boundary arcs
     /// between consecutive vertices on a circle, in order along it.
-    fn arrange(&self, cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement {
-        let b = Boundaries::of(cones, union, angle_tol);
+    fn arrange(&self, cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Arrangement {
+        let angle_tol = tol.angle();
+        let b = Boundaries::of(cones, union, tol);
         let (circles, frames, arcs) = (&b.circles, &b.frames, &b.arcs);
         let on_arc = |c: usize, p: Vec3| b.on_arc(c, p);
         // Arcs meet only where their boxes overlap: pair circles by sweep and prune.
-        let margin = Vec3::splat(2.0 * angle_tol);
+        let margin = Vec3::splat(tol.box_margin());
         let boxes: Vec<[Vec3; 2]> = b
             .bounds
             .iter()
@@ -152,7 +154,7 @@ impl DirectionSpace for Sphere {
                 // become vertices of this circle alone. (Slivers a few tolerances
                 // wide, where a cone's closure meets the interior of another of its
                 // union, are no arcs.)
-                for a in arcs[c].ends(8.0 * angle_tol) {
+                for a in arcs[c].ends(tol.sliver()) {
                     let d = at(a);
                     vertices.push(Vertex {
                         direction: d,
@@ -205,7 +207,8 @@ struct Boundaries {
 }
 
 impl Boundaries {
-    fn of(cones: &[&Cone], union: &[u32], angle_tol: f64) -> Boundaries {
+    fn of(cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Boundaries {
+        let angle_tol = tol.angle();
         let (circles, members, bounds) = distinct_circles(cones, angle_tol);
         let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
         let mut by_union: HashMap<u32, Vec<u32>> = HashMap::new();
@@ -223,7 +226,7 @@ impl Boundaries {
                     &regions,
                     &members[c],
                     frames[c],
-                    angle_tol,
+                    tol,
                 )
             })
             .collect();
@@ -245,9 +248,10 @@ impl DirectionSpace for Circle {
     /// Vertices where a union boundary crosses the circle, edges the arcs between
     /// consecutive vertices in order around it (every arc is a cell in one dimension;
     /// a circle no boundary crosses is one loop edge).
-    fn arrange(&self, cones: &[&Cone], union: &[u32], angle_tol: f64) -> Arrangement {
+    fn arrange(&self, cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Arrangement {
+        let angle_tol = tol.angle();
         let normal = self.0;
-        let b = Boundaries::of(cones, union, angle_tol);
+        let b = Boundaries::of(cones, union, tol);
         let raw: Vec<(Vec3, u32, u32)> = (0..b.circles.len())
             .flat_map(|c| {
                 let x = b.circles[c].cross(normal);
@@ -311,7 +315,7 @@ type Circles = (Vec<Vec3>, Vec<Vec<u32>>, Vec<[Vec3; 2]>);
 
 /// Groups cone facets into distinct great circles (within `angle_tol`).
 fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
-    let cell = angle_tol.max(1e-12) * 4.0;
+    let cell = angle_tol.max(UNIT_ROUNDING) * 4.0;
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut circles: Vec<Vec3> = Vec::new();
     let mut members: Vec<Vec<u32>> = Vec::new();
@@ -351,7 +355,7 @@ fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
 
 /// Merges intersection points closer than `angle_tol` into vertices.
 fn merge_vertices(raw: &[(Vec3, u32, u32)], angle_tol: f64) -> Vec<Vertex> {
-    let cell = angle_tol.max(1e-12) * 2.0;
+    let cell = angle_tol.max(UNIT_ROUNDING) * 2.0;
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut vertices: Vec<Vertex> = Vec::new();
     for &(p, a, b) in raw {
@@ -450,7 +454,7 @@ const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
 ];
 
 impl ConeIndex {
-    pub fn build(cones: &[&Cone], angle_tol: f64) -> ConeIndex {
+    pub fn build(cones: &[&Cone], tol: &Tolerance) -> ConeIndex {
         let resolution = ((cones.len() as f64 / 8.0).sqrt() as usize).clamp(2, 48);
         let g = resolution as f64;
         let caps: Vec<(Vec3, f64)> = (0..6 * resolution * resolution)
@@ -474,7 +478,7 @@ impl ConeIndex {
                             .acos()
                     })
                     .fold(0.0, f64::max);
-                (centre, (radius + 1e-9).sin() + 2.0 * angle_tol)
+                (centre, (radius + PARALLEL).sin() + tol.box_margin())
             })
             .collect();
         let per_cone: Vec<Vec<u32>> = cones
@@ -644,8 +648,9 @@ fn union_boundary(
     regions: &[[Vec3; 2]],
     members: &[u32],
     (u, w): (Vec3, Vec3),
-    angle_tol: f64,
+    tol: &Tolerance,
 ) -> Arcs {
+    let angle_tol = tol.angle();
     let on_circle = |cone: &Cone, level: f64| {
         cone.normals.iter().fold(Arcs::full(), |acc, m| {
             acc.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level))
@@ -660,7 +665,7 @@ fn union_boundary(
             continue;
         }
         let [lo, hi] = regions[k as usize];
-        let margin = Vec3::splat(2.0 * angle_tol);
+        let margin = Vec3::splat(tol.box_margin());
         let mates = by_union[&union[k as usize]].iter().filter(|&&o| {
             let [a, b] = regions[o as usize];
             o != k && (a - margin).cmple(hi).all() && lo.cmple(b + margin).all()

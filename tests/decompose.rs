@@ -58,7 +58,11 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
             // Disjoint interiors: no piece pair penetrates deeper than the tolerance.
             for (i, a) in pieces.iter().enumerate() {
                 for b in &pieces[i + 1..] {
-                    match ndbg::geom::blocking_cone(a, b, 1e-9) {
+                    match ndbg::geom::blocking_cone(
+                        a,
+                        b,
+                        &ndbg::geom::Tolerance::new(1e-9, 1.0, 1.0),
+                    ) {
                         Some(ndbg::geom::PairRelation::Blocks(_)) => {}
                         other => panic!("{name} {seed}: pieces overlap: {other:?}"),
                     }

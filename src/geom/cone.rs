@@ -13,7 +13,7 @@
 //! at most the tolerance are in contact.
 
 use super::tolerance::{PARALLEL, UNIT_ROUNDING};
-use super::{ConvexPiece, Vec3};
+use super::{ConvexPiece, Tolerance, Vec3};
 
 /// An open convex cone `{d : m·d > 0 for every normal m}` of blocked directions.
 #[derive(Clone, Debug, PartialEq)]
@@ -140,18 +140,19 @@ pub enum Separation {
 /// Edge-direction products beyond which a distance query first pays off.
 const FULL_SAT_AXES: usize = 256;
 
-/// The relation of `moving` to `staying`, with `length_tol` the contact tolerance.
+/// The relation of `moving` to `staying` under the contact tolerance.
 /// Returns `None` only for degenerate (flat) input.
 pub fn blocking_cone(
     moving: &ConvexPiece,
     staying: &ConvexPiece,
-    length_tol: f64,
+    tol: &Tolerance,
 ) -> Option<PairRelation> {
+    let length_tol = tol.length();
     if moving.edges.len() * staying.edges.len() <= FULL_SAT_AXES {
         return separating_axes(moving, staying, &moving.edges, &staying.edges, length_tol);
     }
-    let separation = separation(&moving.parry()?, &staying.parry()?, length_tol);
-    blocking_cone_apart(moving, staying, length_tol, separation)
+    let separation = separation(&moving.parry()?, &staying.parry()?, tol);
+    blocking_cone_apart(moving, staying, tol, separation)
 }
 
 /// [`blocking_cone`] for pieces whose [`Separation`] is known. Apart, the cone is the
@@ -160,9 +161,10 @@ pub fn blocking_cone(
 pub fn blocking_cone_apart(
     moving: &ConvexPiece,
     staying: &ConvexPiece,
-    length_tol: f64,
+    tol: &Tolerance,
     separation: Separation,
 ) -> Option<PairRelation> {
+    let length_tol = tol.length();
     match separation {
         // The distance query's direction must separate M from the origin by more than
         // the tolerance; where its own rounding leaves it short, the separating axes
@@ -174,7 +176,7 @@ pub fn blocking_cone_apart(
             separating_axes(moving, staying, &moving.edges, &staying.edges, length_tol)
         }
         Separation::Near => {
-            let reach = 2.0 * length_tol;
+            let reach = tol.contact_reach();
             separating_axes(
                 moving,
                 staying,
@@ -190,8 +192,9 @@ pub fn blocking_cone_apart(
 pub fn separation(
     a: &parry3d_f64::shape::ConvexPolyhedron,
     b: &parry3d_f64::shape::ConvexPolyhedron,
-    length_tol: f64,
+    tol: &Tolerance,
 ) -> Separation {
+    let length_tol = tol.length();
     use parry3d_f64::{math::Pose, query};
     match query::closest_points(&Pose::IDENTITY, a, &Pose::IDENTITY, b, f64::MAX) {
         Ok(query::ClosestPoints::WithinMargin(pa, pb)) if (pb - pa).length() > length_tol => {
@@ -477,7 +480,9 @@ mod tests {
                 );
                 (cube(Vec3::ZERO, sa), cube((third() * 24.0).round(), sb))
             };
-            let Some(PairRelation::Blocks(cone)) = blocking_cone(&a, &b, 1e-9) else {
+            let Some(PairRelation::Blocks(cone)) =
+                blocking_cone(&a, &b, &Tolerance::new(1e-9, 1.0, 1.0))
+            else {
                 continue;
             };
             let differences: Vec<Vec3> = b
@@ -545,7 +550,8 @@ mod tests {
             }
             tested += 1;
             let full = separating_axes(&a, &b, &a.edges, &b.edges, 1e-7);
-            let near = blocking_cone_apart(&a, &b, 1e-7, Separation::Near);
+            let near =
+                blocking_cone_apart(&a, &b, &Tolerance::new(1e-7, 1.0, 1.0), Separation::Near);
             let (Some(PairRelation::Blocks(full)), Some(PairRelation::Blocks(near))) = (full, near)
             else {
                 panic!("touching pieces must block");

@@ -100,22 +100,46 @@ impl Tolerance {
         3.0 * self.size
     }
 
-    /// Angles nearer than this to a cone boundary are on it, for grouping circles and
-    /// merging arrangement vertices: a few tolerances, since each end was itself
-    /// decided within one.
+    /// A boundary passes through a point when a facet comes this near it: vertices
+    /// are merged crossings up to a few angles apart, each decided within one.
     pub fn near_boundary(&self) -> f64 {
         4.0 * self.angle()
     }
 
-    /// A face witness nearer than this to any boundary is not inside its face.
-    pub fn inside_face(&self) -> f64 {
+    /// Face witnesses step from an edge into the face by no less than this: nearer, a
+    /// direction is as good as on the edge.
+    pub fn face_step(&self) -> f64 {
         16.0 * self.angle()
+    }
+
+    /// A face's witness must be free with this margin against every cone that could
+    /// block it: twice the angle, so that neither side's tolerance decides it.
+    pub fn free_margin(&self) -> f64 {
+        2.0 * self.angle()
+    }
+
+    /// Boxes around arcs and cones on the sphere grow by this, so that a point decided
+    /// within the angle of either side is found in both.
+    pub fn box_margin(&self) -> f64 {
+        2.0 * self.angle()
+    }
+
+    /// A piece of an arc shorter than this at the end of a partial boundary is a
+    /// sliver of the tolerance (vertices are merged a few angles apart).
+    pub fn sliver(&self) -> f64 {
+        8.0 * self.angle()
     }
 
     /// An overlap this shallow against the model may be CAD interference, and a
     /// tolerance is worth suggesting; a deeper one means the parts overlap.
     pub fn suggestable_overlap(&self) -> f64 {
         1e-3 * self.size
+    }
+
+    /// Above 1e-3 of the model size, interference that deep counts as contact and
+    /// parts pass through features that small: worth a warning.
+    pub fn is_coarse(&self) -> bool {
+        self.relative > 1e-3
     }
 
     /// A model length in the user's units.
