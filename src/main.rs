@@ -136,6 +136,17 @@ struct Input {
     /// approximate, and says so).
     #[arg(long, value_enum, default_value_t = Decompose::Exact)]
     decompose: Decompose,
+    /// Where parts without given pieces get them: `auto` (a closed solid is decomposed,
+    /// anything else planned as a surface of its faces) or `faces` (every part a
+    /// surface).
+    #[arg(long, value_enum, default_value_t = Pieces::Auto)]
+    pieces: Pieces,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Pieces {
+    Auto,
+    Faces,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -265,6 +276,7 @@ impl Input {
             packages,
             relative_tolerance: self.tolerance,
             approximate: self.decompose == Decompose::Approx,
+            faces: self.pieces == Pieces::Faces,
         })
     }
 

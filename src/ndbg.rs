@@ -9,8 +9,8 @@
 
 use crate::error::{Error, Result};
 use crate::geom::{
-    blocking_cone_apart, separation, Assembly, Cone, FastMap, FastSet, PairRelation, Separation,
-    Tolerance, Vec3,
+    blocking_cone_apart, separation, separation_by_axes, Assembly, Cone, FastMap, FastSet,
+    PairRelation, Separation, Tolerance, Vec3,
 };
 use crate::sphere::{Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
 use rayon::prelude::*;
@@ -920,7 +920,7 @@ impl Distant {
         let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
         match (&pa.shape, &pb.shape) {
             (Some(sa), Some(sb)) => separation(sa, sb, &self.tolerance),
-            _ => Separation::Near,
+            _ => separation_by_axes(&pa.piece, &pb.piece, &self.tolerance),
         }
     }
 

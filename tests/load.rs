@@ -137,8 +137,17 @@ fn bad_input_gives_clear_errors() {
             .join("\n"),
     )
     .unwrap();
-    let e = err(&open);
-    assert!(e.contains("'open'") && e.contains("open: edge"), "{e}");
+    // An open mesh is no solid: it is planned as a surface, and a note says why.
+    let a = load_path(&open);
+    assert!(
+        a.notes.iter().any(|n| n.contains("part 'open'")
+            && n.contains("open: edge")
+            && n.contains("planned as a surface")),
+        "{:?}",
+        a.notes
+    );
+    assert!(a.parts[0].pieces.iter().all(|p| p.is_flat()));
+    assert_eq!(a.parts[0].pieces.len(), a.parts[0].mesh.triangles.len());
 
     let nan = tmp("nan");
     std::fs::write(
@@ -163,10 +172,14 @@ fn bad_input_gives_clear_errors() {
             .replace("o ring_a_3\n", ""),
     )
     .unwrap();
-    let e = err(&nonconvex);
+    // Its pieces share faces: one mesh of them is non-manifold, so a surface.
+    let a = load_path(&nonconvex);
     assert!(
-        e.contains("not convex") || e.contains("non-manifold"),
-        "{e}"
+        a.notes
+            .iter()
+            .any(|n| n.contains("non-manifold") && n.contains("surface")),
+        "{:?}",
+        a.notes
     );
 
     std::fs::write(

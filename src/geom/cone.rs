@@ -147,9 +147,8 @@ pub fn blocking_cone(
     staying: &ConvexPiece,
     tol: &Tolerance,
 ) -> Option<PairRelation> {
-    let length_tol = tol.length();
     if moving.edges.len() * staying.edges.len() <= FULL_SAT_AXES {
-        return separating_axes(moving, staying, &moving.edges, &staying.edges, length_tol);
+        return separating_axes(moving, staying, &moving.edges, &staying.edges, tol);
     }
     let separation = separation(&moving.parry()?, &staying.parry()?, tol);
     blocking_cone_apart(moving, staying, tol, separation)
@@ -173,7 +172,10 @@ pub fn blocking_cone_apart(
             Some(PairRelation::Blocks(pointed_cone(moving, staying, s)))
         }
         Separation::Apart(_) => {
-            separating_axes(moving, staying, &moving.edges, &staying.edges, length_tol)
+            separating_axes(moving, staying, &moving.edges, &staying.edges, tol)
+        }
+        Separation::Near if moving.edges.len() * staying.edges.len() <= FULL_SAT_AXES => {
+            separating_axes(moving, staying, &moving.edges, &staying.edges, tol)
         }
         Separation::Near => {
             let reach = tol.contact_reach();
@@ -182,7 +184,7 @@ pub fn blocking_cone_apart(
                 staying,
                 &near_edges(moving, staying, reach),
                 &near_edges(staying, moving, reach),
-                length_tol,
+                tol,
             )
         }
     }
@@ -200,6 +202,20 @@ pub fn separation(
         Ok(query::ClosestPoints::WithinMargin(pa, pb)) if (pb - pa).length() > length_tol => {
             Separation::Apart((pb - pa).normalize())
         }
+        _ => Separation::Near,
+    }
+}
+
+/// The separation of two pieces by the separating-axis test over every axis (for
+/// flat pieces, which parry's distance queries do not take, and small ones).
+pub fn separation_by_axes(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    tol: &Tolerance,
+) -> Separation {
+    let axes = axis_supports(moving, staying, &moving.edges, &staying.edges, tol.angle());
+    match axes.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+        Some(&(n, h)) if h < -tol.length() => Separation::Apart(-n),
         _ => Separation::Near,
     }
 }
@@ -247,19 +263,22 @@ fn near_edges(piece: &ConvexPiece, other: &ConvexPiece, reach: f64) -> Vec<Vec3>
 
 /// Each candidate facet normal `n` of M (the pieces' facet normals and the cross
 /// products of the given edges, by the separating-axis theorem) with M's support
-/// offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h).
+/// offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h). Edges within `angle` of
+/// parallel are one direction (the tolerance rule): their product, whose direction
+/// is rounding noise, is no axis.
 fn axis_supports(
     moving: &ConvexPiece,
     staying: &ConvexPiece,
     moving_edges: &[Vec3],
     staying_edges: &[Vec3],
+    angle: f64,
 ) -> Vec<(Vec3, f64)> {
     let mut axes: Vec<Vec3> = staying.normals.clone();
     axes.extend(moving.normals.iter().map(|n| -*n));
     for e in staying_edges {
         for f in moving_edges {
             let n = e.cross(*f);
-            if n.length() > PARALLEL {
+            if n.length() > angle.max(PARALLEL) {
                 let n = n.normalize();
                 axes.extend([n, -n]);
             }
@@ -288,16 +307,22 @@ fn separating_axes(
     staying: &ConvexPiece,
     moving_edges: &[Vec3],
     staying_edges: &[Vec3],
-    length_tol: f64,
+    tol: &Tolerance,
 ) -> Option<PairRelation> {
-    let facets = axis_supports(moving, staying, moving_edges, staying_edges);
+    let length_tol = tol.length();
+    let facets = axis_supports(moving, staying, moving_edges, staying_edges, tol.angle());
     let (nearest, outside) = facets.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
     if outside >= -length_tol {
         // The origin is on M (within the tolerance) or inside it, by `outside`.
         if outside > length_tol {
             return Some(PairRelation::Overlap { depth: outside });
         }
-        let normals = dedup(facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0));
+        // Contact planes within the angle of each other are one plane (the rule for
+        // directions): noisy tessellations of one face give one facet.
+        let normals = dedup(
+            facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0),
+            tol.angle(),
+        );
         return Some(PairRelation::Blocks(Cone::from_normals(normals)));
     }
     // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
@@ -418,10 +443,14 @@ fn circle_bounds(n: Vec3) -> [Vec3; 2] {
     [-e, e]
 }
 
-fn dedup(normals: impl Iterator<Item = Vec3>) -> Vec<Vec3> {
+/// The normals, one of each group within `angle` of each other.
+fn dedup(normals: impl Iterator<Item = Vec3>, angle: f64) -> Vec<Vec3> {
     let mut out: Vec<Vec3> = Vec::new();
     for m in normals {
-        if !out.iter().any(|o| (*o - m).length() < UNIT_ROUNDING) {
+        if !out
+            .iter()
+            .any(|o| (*o - m).length() <= angle.max(UNIT_ROUNDING))
+        {
             out.push(m);
         }
     }
@@ -521,12 +550,13 @@ mod tests {
             let dir = Vec3::new(rnd(), rnd(), rnd()).normalize();
             let mut b = random_piece(&mut rnd, dir * 1.5);
             // Slide b back along the separating axis until the pieces touch.
-            let Some(PairRelation::Blocks(_)) = separating_axes(&a, &b, &a.edges, &b.edges, tol)
+            let Some(PairRelation::Blocks(_)) =
+                separating_axes(&a, &b, &a.edges, &b.edges, &Tolerance::new(tol, 1.0, 1.0))
             else {
                 continue;
             };
             let gap = |b: &ConvexPiece| {
-                axis_supports(&a, b, &a.edges, &b.edges)
+                axis_supports(&a, b, &a.edges, &b.edges, 0.0)
                     .into_iter()
                     .map(|(n, h)| (h, n))
                     .min_by(|x, y| x.0.total_cmp(&y.0))
@@ -549,7 +579,7 @@ mod tests {
                 continue;
             }
             tested += 1;
-            let full = separating_axes(&a, &b, &a.edges, &b.edges, 1e-7);
+            let full = separating_axes(&a, &b, &a.edges, &b.edges, &Tolerance::new(1e-7, 1.0, 1.0));
             let near =
                 blocking_cone_apart(&a, &b, &Tolerance::new(1e-7, 1.0, 1.0), Separation::Near);
             let (Some(PairRelation::Blocks(full)), Some(PairRelation::Blocks(near))) = (full, near)

@@ -94,6 +94,32 @@ impl ConvexPiece {
         (piece.volume() > 0.0).then_some(piece)
     }
 
+    /// A flat convex polygon (counter-clockwise about its unit normal `n`) as a piece
+    /// of zero volume: both sides are facets, its sides are the edges. What a surface
+    /// is made of where a part is no closed solid: two such pieces block each other
+    /// only where one crosses the other, never where they lie in one plane.
+    pub fn flat(polygon: &[Vec3], n: Vec3) -> ConvexPiece {
+        let k = polygon.len() as u32;
+        let mut triangles: Vec<[u32; 3]> = (1..k - 1).map(|i| [0, i, i + 1]).collect();
+        triangles.extend((1..k - 1).map(|i| [0, i + 1, i]));
+        let mut edges = DirectionSet::new(true);
+        for (i, &a) in polygon.iter().enumerate() {
+            edges.insert((polygon[(i + 1) % polygon.len()] - a).normalize_or_zero());
+        }
+        ConvexPiece {
+            neighbours: Default::default(),
+            vertices: polygon.to_vec(),
+            triangles,
+            normals: vec![n, -n],
+            edges: edges.items,
+        }
+    }
+
+    /// Whether the piece is a flat polygon of a surface ([`ConvexPiece::flat`]).
+    pub fn is_flat(&self) -> bool {
+        self.normals.len() == 2 && self.normals[0] == -self.normals[1]
+    }
+
     /// The index of a vertex farthest along `n`, climbing from vertex `from` to better
     /// neighbours: on a convex polytope, a vertex none of its neighbours improves on is
     /// a farthest one.
@@ -155,8 +181,12 @@ impl ConvexPiece {
         self.as_mesh().volume()
     }
 
-    /// The piece as parry's convex polyhedron, for distance queries.
+    /// The piece as parry's convex polyhedron, for distance queries (`None` for a
+    /// flat piece: separating axes decide those).
     pub fn parry(&self) -> Option<parry3d_f64::shape::ConvexPolyhedron> {
+        if self.is_flat() {
+            return None;
+        }
         use parry3d_f64::shape::ConvexPolyhedron;
         ConvexPolyhedron::from_convex_mesh(self.vertices.clone(), &self.triangles)
             .or_else(|| ConvexPolyhedron::from_convex_hull(&self.vertices))

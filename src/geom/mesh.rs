@@ -1,6 +1,6 @@
 //! Triangle meshes as loaded: vertices, triangles, and the checks a solid must pass.
 
-use super::{FastMap, Vec3};
+use super::{FastMap, FastSet, Vec3};
 
 /// A triangle mesh; triangles are counter-clockwise seen from outside.
 #[derive(Clone, Debug, Default)]
@@ -101,6 +101,168 @@ impl TriMesh {
             vertices,
             triangles,
         }
+    }
+
+    /// The mesh with vertices closer than `weld` made one, triangles that collapse or
+    /// repeat another dropped, and each connected sheet oriented consistently (closed
+    /// shells outward), with a note for each kind of change. What a real export needs
+    /// before it can be checked for closedness.
+    pub fn repaired(&self, weld: f64) -> (TriMesh, Vec<String>) {
+        let mut notes = Vec::new();
+        // Weld on a grid of `weld` cells: the first vertex within reach wins.
+        let exact = self.welded();
+        let cell = weld.max(f64::MIN_POSITIVE);
+        let key = |v: Vec3| (v / cell).floor().as_i64vec3().to_array();
+        let mut grid: FastMap<[i64; 3], Vec<u32>> = FastMap::default();
+        let mut vertices: Vec<Vec3> = Vec::new();
+        let mut merged = 0;
+        let remap: Vec<u32> = exact
+            .vertices
+            .iter()
+            .map(|&v| {
+                let k = key(v);
+                let near = (0..27).find_map(|n| {
+                    let g = [k[0] + n % 3 - 1, k[1] + n / 3 % 3 - 1, k[2] + n / 9 - 1];
+                    grid.get(&g)?
+                        .iter()
+                        .copied()
+                        .find(|&j| (vertices[j as usize] - v).length() <= weld)
+                });
+                near.inspect(|_| merged += 1).unwrap_or_else(|| {
+                    vertices.push(v);
+                    let j = (vertices.len() - 1) as u32;
+                    grid.entry(k).or_default().push(j);
+                    j
+                })
+            })
+            .collect();
+        if merged > 0 {
+            notes.push(format!(
+                "welded {merged} vertices within {weld:.1e} of another"
+            ));
+        }
+        let mut seen: FastSet<[u32; 3]> = FastSet::default();
+        let (mut degenerate, mut repeated) = (0, 0);
+        let mut triangles = Vec::with_capacity(exact.triangles.len());
+        for t in &exact.triangles {
+            let t = t.map(|i| remap[i as usize]);
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                degenerate += 1;
+                continue;
+            }
+            let mut sorted = t;
+            sorted.sort_unstable();
+            if !seen.insert(sorted) {
+                repeated += 1;
+                continue;
+            }
+            triangles.push(t);
+        }
+        if degenerate > 0 {
+            notes.push(format!("dropped {degenerate} degenerate triangles"));
+        }
+        if repeated > 0 {
+            notes.push(format!("dropped {repeated} repeated triangles"));
+        }
+        let mut mesh = TriMesh {
+            vertices,
+            triangles,
+        };
+        let (flipped, outward) = mesh.orient();
+        if flipped > 0 {
+            notes.push(format!(
+                "turned {flipped} triangles to agree with their neighbours"
+            ));
+        }
+        if outward > 0 {
+            notes.push(format!(
+                "closed shells turned outward: {outward} (their triangles faced the wrong way for their nesting)"
+            ));
+        }
+        (mesh, notes)
+    }
+
+    /// Orients each sheet (triangles joined by edges two of them share) like its first
+    /// triangle, then turns each closed sheet to face out of the solid (a cavity's
+    /// into the cavity); returns how
+    /// many triangles were turned against the others of their sheet, and how many
+    /// closed sheets were turned outward.
+    fn orient(&mut self) -> (usize, usize) {
+        let mut by_edge: FastMap<(u32, u32), Vec<u32>> = FastMap::default();
+        for (k, t) in self.triangles.iter().enumerate() {
+            for e in 0..3 {
+                let (a, b) = (t[e], t[(e + 1) % 3]);
+                by_edge
+                    .entry((a.min(b), a.max(b)))
+                    .or_default()
+                    .push(k as u32);
+            }
+        }
+        let n = self.triangles.len();
+        let mut sheet = vec![u32::MAX; n];
+        let mut flipped = 0;
+        let mut sheets = 0u32;
+        let mut shells: Vec<Vec<usize>> = Vec::new();
+        for start in 0..n {
+            if sheet[start] != u32::MAX {
+                continue;
+            }
+            sheet[start] = sheets;
+            let (mut stack, mut members, mut closed) = (vec![start], Vec::new(), true);
+            while let Some(k) = stack.pop() {
+                members.push(k);
+                let t = self.triangles[k];
+                for e in 0..3 {
+                    let (a, b) = (t[e], t[(e + 1) % 3]);
+                    let users = &by_edge[&(a.min(b), a.max(b))];
+                    if users.len() != 2 {
+                        closed = false;
+                        continue;
+                    }
+                    let o = users[if users[0] as usize == k { 1 } else { 0 }] as usize;
+                    if sheet[o] != u32::MAX {
+                        continue;
+                    }
+                    sheet[o] = sheets;
+                    // A consistent neighbour runs the shared edge the other way.
+                    let u = self.triangles[o];
+                    let same = (0..3).any(|f| u[f] == a && u[(f + 1) % 3] == b);
+                    if same {
+                        self.triangles[o].swap(1, 2);
+                        flipped += 1;
+                    }
+                    stack.push(o);
+                }
+            }
+            if closed {
+                shells.push(members);
+            }
+            sheets += 1;
+        }
+        // A closed shell inside an odd number of others bounds a cavity and faces into
+        // it (negative volume); any other faces outward.
+        let shell_mesh = |m: &[usize]| TriMesh {
+            vertices: self.vertices.clone(),
+            triangles: m.iter().map(|&k| self.triangles[k]).collect(),
+        };
+        let meshes: Vec<TriMesh> = shells.iter().map(|m| shell_mesh(m)).collect();
+        let mut outward = 0;
+        for (i, members) in shells.iter().enumerate() {
+            let p = self.vertices[self.triangles[members[0]][0] as usize];
+            let depth = meshes
+                .iter()
+                .enumerate()
+                .filter(|(j, o)| *j != i && o.winding_number(p).abs() > 0.5)
+                .count();
+            let volume = meshes[i].volume();
+            if (volume < 0.0) == (depth % 2 == 0) {
+                outward += 1;
+                for &k in members {
+                    self.triangles[k].swap(1, 2);
+                }
+            }
+        }
+        (flipped, outward)
     }
 
     /// Appends another mesh (indices shifted).

@@ -10,7 +10,10 @@ pub mod decompose;
 pub mod mesh;
 pub mod tolerance;
 
-pub use cone::{blocking_cone, blocking_cone_apart, separation, Cone, PairRelation, Separation};
+pub use cone::{
+    blocking_cone, blocking_cone_apart, separation, separation_by_axes, Cone, PairRelation,
+    Separation,
+};
 pub use convex::ConvexPiece;
 pub use mesh::TriMesh;
 pub use tolerance::{Frame, Tolerance};
@@ -77,11 +80,18 @@ impl Assembly {
     }
 
     /// Each part's volume, the sum of its pieces' (the planner's weights: the heaviest
-    /// part stays put).
+    /// part stays put); a surface's (flat pieces) is that of its hull.
     pub fn part_volumes(&self) -> Vec<f64> {
         self.parts
             .iter()
-            .map(|p| p.pieces.iter().map(|q| q.volume()).sum())
+            .map(|p| {
+                let solid: f64 = p.pieces.iter().map(|q| q.volume()).sum();
+                if solid > 0.0 {
+                    solid
+                } else {
+                    ConvexPiece::hull(&p.mesh.vertices).map_or(0.0, |h| h.volume())
+                }
+            })
             .collect()
     }
 

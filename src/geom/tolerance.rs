@@ -75,6 +75,12 @@ impl Tolerance {
         self.relative
     }
 
+    /// Vertices of one mesh closer than this are one point (the contact rule within a
+    /// part: an export's rounding is no gap).
+    pub fn weld(&self) -> f64 {
+        self.length()
+    }
+
     /// How near another piece an edge must come to take part in a contact cone: both
     /// pieces may be off by the tolerance, so twice it.
     pub fn contact_reach(&self) -> f64 {

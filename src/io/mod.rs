@@ -14,6 +14,7 @@ pub use mesh_file::{read_mesh_file, MeshGroup};
 
 use crate::error::{Error, Result};
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
+use crate::geom::tolerance::PARALLEL;
 use crate::geom::{
     convex::convexity_defect, Assembly, ConvexPiece, Frame, Part, Tolerance, TriMesh,
     DEFAULT_RELATIVE_TOLERANCE,
@@ -35,6 +36,8 @@ pub struct LoadOptions {
     /// Decompose non-convex parts without given pieces approximately (V-HACD) instead
     /// of exactly.
     pub approximate: bool,
+    /// Every part without given pieces as a surface: its faces are its pieces.
+    pub faces: bool,
 }
 
 impl Default for LoadOptions {
@@ -45,6 +48,7 @@ impl Default for LoadOptions {
             packages: Vec::new(),
             relative_tolerance: DEFAULT_RELATIVE_TOLERANCE,
             approximate: false,
+            faces: false,
         }
     }
 }
@@ -240,14 +244,14 @@ pub fn build_assembly(
     let tolerance = Tolerance::new(options.relative_tolerance, size * frame.unit, frame.unit);
     let built = raw
         .into_par_iter()
-        .map(|p| build_part(p, &tolerance, options.approximate))
+        .map(|p| build_part(p, &tolerance, options))
         .collect::<Result<Vec<_>>>()?;
     let mut notes = notes;
     let mut parts = Vec::new();
     let mut approximate = false;
-    for (part, approximated, note) in built {
+    for (part, approximated, part_notes) in built {
         approximate |= approximated;
-        notes.extend(note);
+        notes.extend(part_notes);
         if approximated {
             notes.push(format!(
                 "part '{}' is not convex and was decomposed approximately (V-HACD, {} hulls): answers are approximate",
@@ -272,48 +276,44 @@ pub fn build_assembly(
 fn build_part(
     mut raw: RawPart,
     tolerance: &Tolerance,
-    approximate: bool,
-) -> Result<(Part, bool, Option<String>)> {
+    options: &LoadOptions,
+) -> Result<(Part, bool, Vec<String>)> {
     let mut approximated = false;
-    let mut note = None;
+    let mut notes = Vec::new();
     let pieces = if raw.pieces.is_empty() {
-        raw.mesh.welded().check_closed_manifold().map_err(|m| {
-            Error::part(
-                &raw.name,
-                format!(
-                    "{} ({}) and no convex pieces are given",
-                    m,
-                    raw.source.display()
-                ),
-            )
-        })?;
-        if raw.mesh.volume() < 0.0 {
-            // Closed and consistent, but every triangle faces inward: the solid is the
-            // same, its outside is not.
-            raw.mesh.triangles.iter_mut().for_each(|t| t.swap(1, 2));
-            note = Some(format!(
-                "part '{}': its triangles face inward (negative volume); turned outward ({})",
-                raw.name,
-                raw.source.display()
-            ));
-        }
-        match convex_piece(&raw.name, 0, &raw.mesh, tolerance)? {
-            Ok(piece) => vec![piece],
-            Err(_) if approximate => {
-                approximated = true;
-                approximate_convex_decomposition(&raw.mesh).map_err(|why| {
-                    Error::part(&raw.name, format!("{why} ({})", raw.source.display()))
-                })?
+        let (mesh, repairs) = raw.mesh.repaired(tolerance.weld());
+        let about = |what: &str| format!("part '{}': {what} ({})", raw.name, raw.source.display());
+        notes.extend(repairs.iter().map(|r| about(r)));
+        raw.mesh = mesh;
+        let solid = if options.faces {
+            Err("its faces are asked for as pieces (--pieces faces)".to_string())
+        } else {
+            raw.mesh
+                .check_closed_manifold()
+                .map_err(|m| format!("no closed solid ({m})"))
+        };
+        let pieces = match solid {
+            Err(why) => Err(why),
+            Ok(()) => match convex_piece(&raw.name, 0, &raw.mesh, tolerance)? {
+                Ok(piece) => Ok(vec![piece]),
+                Err(_) if options.approximate => {
+                    approximated = true;
+                    Ok(approximate_convex_decomposition(&raw.mesh).map_err(|why| {
+                        Error::part(&raw.name, format!("{why} ({})", raw.source.display()))
+                    })?)
+                }
+                Err(_) => exact_convex_decomposition(&raw.mesh, tolerance)
+                    .map_err(|why| format!("not convex, and exact decomposition failed: {why}")),
+            },
+        };
+        match pieces {
+            Ok(pieces) => pieces,
+            Err(why) => {
+                notes.push(about(&format!(
+                    "{why}: planned as a surface, each face a piece (other parts may not cross it)"
+                )));
+                surface_pieces(&raw.mesh)
             }
-            Err(_) => exact_convex_decomposition(&raw.mesh, tolerance).map_err(|why| {
-                Error::part(
-                    &raw.name,
-                    format!(
-                        "not convex, and exact decomposition failed: {why} ({})",
-                        raw.source.display()
-                    ),
-                )
-            })?,
         }
     } else {
         raw.pieces
@@ -340,7 +340,21 @@ fn build_part(
         mesh: raw.mesh,
         pieces,
     };
-    Ok((part, approximated, note))
+    Ok((part, approximated, notes))
+}
+
+/// A surface's pieces: its triangles, flat (see [`ConvexPiece::flat`]), those of no
+/// area left out (they block nothing).
+fn surface_pieces(mesh: &TriMesh) -> Vec<ConvexPiece> {
+    mesh.triangles
+        .iter()
+        .filter_map(|t| {
+            let p = t.map(|i| mesh.vertices[i as usize]);
+            let n = (p[1] - p[0]).cross(p[2] - p[0]);
+            let sides = (p[1] - p[0]).length() * (p[2] - p[0]).length();
+            (n.length() > PARALLEL * sides).then(|| ConvexPiece::flat(&p, n.normalize()))
+        })
+        .collect()
 }
 
 /// The hull of a mesh that should be convex, or the convexity defect when it is not.

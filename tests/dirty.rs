@@ -1,0 +1,200 @@
+//! Real exports are dirty: the same product written with float32 round-off, vertex
+//! noise, flipped or repeated triangles gives the clean product's partitions once the
+//! intake repairs it; with a face missing it is planned as a surface, and its plan
+//! replays clean.
+
+mod common;
+
+use common::*;
+use ndbg::geom::{TriMesh, Vec3};
+use ndbg::ndbg::CellKind;
+use std::path::Path;
+
+/// A peg standing in the hole of a ring on a base plate, turned off the axes.
+fn product() -> Vec<(&'static str, TriMesh)> {
+    let base: Vec<[i32; 3]> = (0..9).map(|k| [k % 3, k / 3, -1]).collect();
+    let q = rotation(77);
+    [
+        ("base", voxel_mesh(&base)),
+        ("ring", voxel_mesh(&RING)),
+        ("peg", voxel_mesh(&[[1, 1, 0], [1, 1, 1]])),
+    ]
+    .map(|(n, mut m)| {
+        m.map_vertices(|v| q * v);
+        (n, m)
+    })
+    .to_vec()
+}
+
+/// Writes each part as an OBJ with one vertex per triangle corner (a soup, as many
+/// exporters write), coordinates through `coordinate`, triangles through `triangles`.
+fn write(
+    dir: &Path,
+    parts: &[(&str, TriMesh)],
+    coordinate: impl Fn(usize, Vec3) -> Vec3,
+    triangles: impl Fn(&[[u32; 3]]) -> Vec<[u32; 3]>,
+) {
+    let _ = std::fs::remove_dir_all(dir);
+    std::fs::create_dir_all(dir).unwrap();
+    for (name, m) in parts {
+        let mut s = String::new();
+        let mut corner = 0;
+        for t in triangles(&m.triangles) {
+            for i in t {
+                let v = coordinate(corner, m.vertices[i as usize]);
+                s += &format!("v {} {} {}\n", v.x, v.y, v.z);
+                corner += 1;
+            }
+            s += &format!("f {} {} {}\n", corner - 2, corner - 1, corner);
+        }
+        std::fs::write(dir.join(format!("{name}.obj")), s).unwrap();
+    }
+}
+
+fn partitions_of(
+    dir: &Path,
+    relative_tolerance: f64,
+) -> (Vec<(Vec<String>, CellKind)>, Vec<String>) {
+    let options = ndbg::io::LoadOptions {
+        relative_tolerance,
+        ..Default::default()
+    };
+    let a = ndbg::io::load(dir, &options).unwrap();
+    let s = Solved::of(&a);
+    let mut p: Vec<_> = ndbg::plan::partitions(&s.ctx())
+        .into_iter()
+        .map(|p| (p.moving, p.cell))
+        .collect();
+    p.sort_by(|x, y| x.0.cmp(&y.0));
+    (p, a.notes)
+}
+
+/// A noise in [−1, 1) from a corner index (deterministic).
+fn noise(k: usize, axis: u64) -> f64 {
+    let mut x =
+        (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ axis.wrapping_mul(0xD1B5_4A32_D192_ED03);
+    x ^= x >> 29;
+    x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    x ^= x >> 32;
+    (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+}
+
+#[test]
+fn repaired_exports_give_the_clean_partitions() {
+    let root = std::env::temp_dir().join(format!("ndbg-dirty-{}", std::process::id()));
+    let parts = product();
+    let clean = root.join("clean");
+    write(&clean, &parts, |_, v| v, |t| t.to_vec());
+    let (reference, notes) = partitions_of(&clean, 1e-6);
+    assert!(notes.is_empty(), "{notes:?}");
+    assert!(
+        reference
+            .iter()
+            .any(|(m, k)| m == &["peg"] && *k == CellKind::Vertex),
+        "{reference:?}"
+    );
+    type Variant = (
+        &'static str,
+        Box<dyn Fn(usize, Vec3) -> Vec3>,
+        Box<dyn Fn(&[[u32; 3]]) -> Vec<[u32; 3]>>,
+        &'static str,
+    );
+    let variants: Vec<Variant> = vec![
+        (
+            "float32",
+            Box::new(|_, v: Vec3| v.as_vec3().as_dvec3()),
+            Box::new(|t: &[[u32; 3]]| t.to_vec()),
+            "",
+        ),
+        (
+            "noise",
+            // 1e-7, each corner on its own (2e-8 of the model size; the normals of unit
+            // faces move by less than the angle tolerance): welded back.
+            Box::new(|k, v: Vec3| v + Vec3::new(noise(k, 1), noise(k, 2), noise(k, 3)) * 1e-7),
+            Box::new(|t: &[[u32; 3]]| t.to_vec()),
+            "welded",
+        ),
+        (
+            "flipped",
+            Box::new(|_, v| v),
+            Box::new(|t: &[[u32; 3]]| {
+                t.iter()
+                    .enumerate()
+                    .map(|(k, t)| if k % 7 == 3 { [t[0], t[2], t[1]] } else { *t })
+                    .collect()
+            }),
+            "agree with their neighbours",
+        ),
+        (
+            "inverted",
+            Box::new(|_, v| v),
+            Box::new(|t: &[[u32; 3]]| t.iter().map(|t| [t[0], t[2], t[1]]).collect()),
+            "turned outward",
+        ),
+        (
+            "repeated",
+            Box::new(|_, v| v),
+            Box::new(|t: &[[u32; 3]]| {
+                let mut out = t.to_vec();
+                out.extend(t.iter().step_by(5).map(|t| [t[1], t[2], t[0]]));
+                out
+            }),
+            "repeated triangles",
+        ),
+    ];
+    for (name, coordinate, triangles, note) in variants {
+        let dir = root.join(name);
+        write(&dir, &parts, coordinate, triangles);
+        let (answer, notes) = partitions_of(&dir, 1e-6);
+        assert_eq!(answer, reference, "{name}: {notes:?}");
+        assert!(
+            notes.iter().all(|n| !n.contains("surface")),
+            "{name} must repair to a solid: {notes:?}"
+        );
+        assert!(
+            note.is_empty() || notes.iter().any(|n| n.contains(note)),
+            "{name}: no note saying '{note}': {notes:?}"
+        );
+    }
+}
+
+/// Noise of 1e-6 of the model size is absorbed by a tolerance that covers what it
+/// does to directions: the normals of the unit faces (a quarter of the model) move by
+/// up to ~1.5e-5, so at --tolerance 1e-4 they are the same planes.
+#[test]
+fn noise_below_the_tolerance_is_absorbed() {
+    let root = std::env::temp_dir().join(format!("ndbg-dirty-noise-{}", std::process::id()));
+    let parts = product();
+    let size = 4.3;
+    write(&root.join("clean"), &parts, |_, v| v, |t| t.to_vec());
+    write(
+        &root.join("noisy"),
+        &parts,
+        |k, v| v + Vec3::new(noise(k, 1), noise(k, 2), noise(k, 3)) * 1e-6 * size,
+        |t| t.to_vec(),
+    );
+    let (reference, _) = partitions_of(&root.join("clean"), 1e-4);
+    let (answer, notes) = partitions_of(&root.join("noisy"), 1e-4);
+    assert_eq!(answer, reference, "{notes:?}");
+}
+
+/// With a face of the ring missing, the ring is an open surface: planned so, and the
+/// plan replays with no part crossing another.
+#[test]
+fn a_missing_face_plans_as_a_surface_that_replays_clean() {
+    let dir = std::env::temp_dir().join(format!("ndbg-dirty-open-{}", std::process::id()));
+    let mut parts = product();
+    parts[1].1.triangles.remove(0);
+    write(&dir, &parts, |_, v| v, |t| t.to_vec());
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = ndbg(&["plan", d, "--json"]);
+    assert!(
+        err.contains("part 'ring'") && err.contains("planned as a surface"),
+        "{err}"
+    );
+    assert_eq!(code, 0, "{err}");
+    let file = dir.join("plan.json");
+    std::fs::write(&file, &out).unwrap();
+    let (code, out, err) = ndbg(&["validate", d, file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+}
