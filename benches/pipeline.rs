@@ -167,6 +167,7 @@ fn cube_grid(n: usize) -> ndbg::geom::Assembly {
                 source: "bench".into(),
                 mesh: m,
                 pieces: Vec::new(),
+                pieces_from_groups: false,
             }
         })
         .collect();

@@ -33,6 +33,10 @@ pub struct Hyperarc {
 pub struct AndOrGraph {
     /// Built on approximate convex pieces (`--decompose approx`).
     pub approximate: bool,
+    /// Interference accepted as contact (`--interference`, relative to the model
+    /// size), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interference: Option<f64>,
     /// Subassemblies (sorted part names); node 0 is the whole assembly.
     pub nodes: Vec<Vec<String>>,
     /// Per node, D(n): the relative degrees of freedom of its loosest way apart (0
@@ -271,6 +275,7 @@ pub fn and_or_graph(
     };
     Ok(AndOrGraph {
         approximate: ctx.ndbg.approximate,
+        interference: ctx.ndbg.tolerance.accepted_interference(),
         nodes: nodes
             .iter()
             .map(|s| s.iter().map(|&p| ctx.names[p as usize].clone()).collect())

@@ -9,7 +9,7 @@ pub enum Error {
     Input { path: PathBuf, message: String },
     #[error("part '{part}': {message}")]
     Part { part: String, message: String },
-    #[error("{}", overlap_message(a, b, *depth, *tolerance, *suggested))]
+    #[error("{}", overlap_message(a, b, *depth, *tolerance, *suggested, *interference))]
     Overlap {
         a: String,
         b: String,
@@ -20,6 +20,8 @@ pub enum Error {
         /// The relative tolerance that would accept this depth, where the depth is
         /// small enough to be CAD interference.
         suggested: Option<f64>,
+        /// The relative `--interference` that would accept it as contact.
+        interference: f64,
     },
     #[error("{0}")]
     Usage(String),
@@ -41,12 +43,19 @@ impl Error {
     }
 }
 
-fn overlap_message(a: &str, b: &str, depth: f64, tolerance: f64, suggested: Option<f64>) -> String {
+fn overlap_message(
+    a: &str,
+    b: &str,
+    depth: f64,
+    tolerance: f64,
+    suggested: Option<f64>,
+    interference: f64,
+) -> String {
     let head =
         format!("parts '{a}' and '{b}' interpenetrate by {depth:.3e} (tolerance {tolerance:.3e})");
     match suggested {
         Some(s) => format!("{head}; if that is CAD interference, --tolerance {s:.0e} counts it as contact"),
-        None => format!("{head}: too deep for interference, the parts overlap and this is not an assembled pose"),
+        None => format!("{head}: too deep for slight interference, the parts overlap; if the overlap is modelled (a hole the mesh lacks), --interference {interference:.0e} accepts it as contact"),
     }
 }
 

@@ -136,6 +136,11 @@ struct Input {
     /// approximate, and says so).
     #[arg(long, value_enum, default_value_t = Decompose::Exact)]
     decompose: Decompose,
+    /// Accept interference up to this depth (relative to the model size) as contact:
+    /// for modelled overlaps, such as a dowel in a hole the panel's mesh lacks. Every
+    /// answer then says so.
+    #[arg(long, value_name = "DEPTH", default_value_t = 0.0)]
+    interference: f64,
     /// Where parts without given pieces get them: `auto` (a closed solid is decomposed,
     /// anything else planned as a surface of its faces) or `faces` (every part a
     /// surface).
@@ -253,6 +258,12 @@ impl Input {
                 self.scale
             )));
         }
+        if !(0.0..1.0).contains(&self.interference) {
+            return Err(ndbg::Error::Usage(format!(
+                "--interference must be in [0, 1), got {}",
+                self.interference
+            )));
+        }
         if self.segments < 3 {
             return Err(ndbg::Error::Usage(format!(
                 "--segments must be at least 3, got {}",
@@ -277,6 +288,7 @@ impl Input {
             relative_tolerance: self.tolerance,
             approximate: self.decompose == Decompose::Approx,
             faces: self.pieces == Pieces::Faces,
+            interference: self.interference,
         })
     }
 
@@ -305,6 +317,35 @@ impl Input {
         Ok(a)
     }
 
+    /// The notes on stderr (unless quiet), and what makes every answer below
+    /// qualified on stdout (unless JSON, which carries it in fields).
+    fn announce(&self, assembly: &Assembly) {
+        if !self.quiet {
+            for note in &assembly.notes {
+                eprintln!("note: {note}");
+            }
+            if assembly.tolerance.is_coarse() {
+                eprintln!(
+                    "note: --tolerance {} is coarse: interference up to {:.3e} counts as contact and parts may pass through features that small",
+                    self.tolerance,
+                    assembly.tolerance.to_user(assembly.tolerance.length())
+                );
+            }
+        }
+        if self.json {
+            return;
+        }
+        if let Some(depth) = assembly.tolerance.accepted_interference() {
+            println!(
+                "INTERFERENCE ACCEPTED: overlaps up to {depth:.1e} of the model size ({:.3e}) count as contact; the answers below hold for parts that may interpenetrate that deep",
+                assembly.tolerance.to_user(assembly.tolerance.contact())
+            );
+        }
+        if assembly.approximate {
+            println!("APPROXIMATE: some parts were decomposed by V-HACD (--decompose approx); the answers below hold for those hulls, not exactly for the parts");
+        }
+    }
+
     fn progress(&self) -> ProgressBar {
         if self.quiet || !std::io::stderr().is_terminal() {
             return ProgressBar::hidden();
@@ -323,6 +364,7 @@ impl Input {
         let t = Instant::now();
         let assembly = self.assembly()?;
         let load_s = t.elapsed().as_secs_f64();
+        bar.suspend(|| self.announce(&assembly));
         bar.set_message(format!(
             "blocking cones and arrangement: {} parts, {} pieces",
             assembly.parts.len(),
@@ -337,21 +379,6 @@ impl Input {
         let ndbg = Ndbg::build_with(&assembly, assembly.tolerance, pairs)?;
         let ndbg_s = t.elapsed().as_secs_f64();
         bar.finish_and_clear();
-        if !self.quiet {
-            for note in &assembly.notes {
-                eprintln!("note: {note}");
-            }
-            if assembly.tolerance.is_coarse() {
-                eprintln!(
-                    "note: --tolerance {} is coarse: interference up to {:.3e} counts as contact and parts may pass through features that small",
-                    self.tolerance,
-                    assembly.tolerance.to_user(assembly.tolerance.length())
-                );
-            }
-        }
-        if assembly.approximate && !self.json {
-            println!("APPROXIMATE: some parts were decomposed by V-HACD (--decompose approx); the answers below hold for those hulls, not exactly for the parts");
-        }
         Ok(Loaded {
             names: assembly.part_names(),
             weights: assembly.part_volumes(),
@@ -429,6 +456,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     "partitions": partitions,
                     "cells": l.ndbg.counts(),
                     "approximate": l.ndbg.approximate,
+                    "interference": l.ndbg.tolerance.accepted_interference(),
                 }));
             } else {
                 let c = l.ndbg.counts();
@@ -457,6 +485,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
         }
         Command::Validate { input, plan } => {
             let assembly = input.assembly()?;
+            input.announce(&assembly);
             let text = std::fs::read_to_string(&plan)
                 .map_err(|e| ndbg::Error::input(&plan, e.to_string()))?;
             let parsed: Plan = serde_json::from_str(&text)
@@ -605,7 +634,8 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
             print_json(&serde_json::json!({
                 "parts": parts,
                 "size": t.to_user(t.size()),
-                "tolerance": {"length": t.to_user(t.length()), "angle": t.angle(), "relative": t.relative()},
+                "tolerance": {"length": t.to_user(t.contact()), "angle": t.angle(), "relative": t.relative()},
+                "interference": t.accepted_interference(),
             }));
             Ok(ExitCode::SUCCESS)
         }

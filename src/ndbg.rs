@@ -704,7 +704,7 @@ impl Distant {
     /// The pairs of pieces of different parts whose bounding boxes come within the
     /// tolerance: all that can touch or interfere (sweep and prune along x).
     fn near_pairs(&self) -> Vec<(u32, u32)> {
-        let tol = self.tolerance.length();
+        let tol = self.tolerance.contact();
         let boxes: Vec<(Vec3, Vec3)> = self.pieces.iter().map(|p| p.piece.bounds()).collect();
         let mut order: Vec<u32> = (0..self.pieces.len() as u32).collect();
         order.sort_by(|&a, &b| boxes[a as usize].0.x.total_cmp(&boxes[b as usize].0.x));
@@ -739,7 +739,7 @@ impl Distant {
         pairs: &[(u32, u32)],
         contacts_only: bool,
     ) -> Result<(Vec<Region>, Vec<PartPair>)> {
-        let tol = self.tolerance.length();
+        let tol = self.tolerance.contact();
         let found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
             .par_iter()
             .map(|&(a, b)| {
@@ -764,6 +764,7 @@ impl Distant {
                             depth: t.to_user(depth),
                             tolerance: t.to_user(tol),
                             suggested: shallow.then(|| t.accepting(depth)),
+                            interference: t.accepting(depth),
                         })
                     }
                     None => Err(Error::part(
@@ -881,7 +882,7 @@ impl Distant {
     /// parts where the staying piece's bounding sphere meets the moving one's swept
     /// along `d` (sweep and prune on the circles they project to across `d`).
     fn ahead_along(&self, d: Vec3, mut visit: impl FnMut(u32, u32)) {
-        let tol = self.tolerance.length();
+        let tol = self.tolerance.contact();
         let (u, w) = crate::sphere::basis(d);
         let mut order: Vec<(f64, f64, f64, u32)> = self
             .pieces

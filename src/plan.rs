@@ -39,6 +39,10 @@ pub struct Plan {
     /// Built on approximate convex pieces (`--decompose approx`).
     #[serde(default)]
     pub approximate: bool,
+    /// Interference accepted as contact (`--interference`, relative to the model
+    /// size), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interference: Option<f64>,
     pub parts: Vec<String>,
     pub feasible: bool,
     pub steps: Vec<Step>,
@@ -345,6 +349,7 @@ pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
     }
     Plan {
         approximate: ctx.ndbg.approximate,
+        interference: ctx.ndbg.tolerance.accepted_interference(),
         parts: ctx.names.to_vec(),
         feasible: stuck.is_empty(),
         steps,

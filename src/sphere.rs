@@ -666,9 +666,14 @@ fn union_boundary(
         }
         let [lo, hi] = regions[k as usize];
         let margin = Vec3::splat(tol.box_margin());
+        // Mates whose region box meets this one's and reaches the circle's plane.
+        let normal = u.cross(w);
         let mates = by_union[&union[k as usize]].iter().filter(|&&o| {
             let [a, b] = regions[o as usize];
-            o != k && (a - margin).cmple(hi).all() && lo.cmple(b + margin).all()
+            let (a, b) = (a - margin, b + margin);
+            let centre = (a + b) / 2.0;
+            let reach = ((b - a) / 2.0).dot(normal.abs());
+            o != k && a.cmple(hi).all() && lo.cmple(b).all() && normal.dot(centre).abs() <= reach
         });
         for &o in mates {
             let inside = interiors

@@ -172,7 +172,7 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
         .par_iter()
         .map(|&(step, m, s, d)| {
             let depth = part_sweep_depth(assembly, m, s, d);
-            (depth > tolerance.length()).then(|| Failure::Collision {
+            (depth > tolerance.contact()).then(|| Failure::Collision {
                 step,
                 moving: assembly.parts[m].name.clone(),
                 staying: assembly.parts[s].name.clone(),

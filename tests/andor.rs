@@ -200,6 +200,7 @@ fn linear_stacks_match_the_closed_forms() {
                     source: "test".into(),
                     mesh: m,
                     pieces: Vec::new(),
+                    pieces_from_groups: false,
                 }
             })
             .collect();

@@ -146,8 +146,10 @@ fn bad_input_gives_clear_errors() {
         "{:?}",
         a.notes
     );
-    assert!(a.parts[0].pieces.iter().all(|p| p.is_flat()));
-    assert_eq!(a.parts[0].pieces.len(), a.parts[0].mesh.triangles.len());
+    // The five faces left, each a square (its two triangles in one plane).
+    let pieces = &a.parts[0].pieces;
+    assert!(pieces.iter().all(|p| p.is_flat() && p.vertices.len() == 4), "{pieces:?}");
+    assert_eq!(pieces.len(), 5);
 
     let nan = tmp("nan");
     std::fs::write(

@@ -167,10 +167,45 @@ fn overlapping_parts_get_a_tolerance_hint_only_when_shallow() {
     refused(
         &d,
         &[],
-        &["'a' and 'b' interpenetrate", "not an assembled pose"],
+        &["'a' and 'b' interpenetrate", "the parts overlap"],
     );
     let (_, _, err) = ndbg(&["plan", d.to_str().unwrap(), "--quiet"]);
     assert!(!err.contains("--tolerance"), "{err}");
+    // A modelled overlap of 2 % of a part: refused, with the --interference that
+    // accepts it; with it, the plan says so and replays at that depth only.
+    let d = dir("modelled");
+    std::fs::write(d.join("a.obj"), cube_at(0)).unwrap();
+    let pin = obj(&{
+        let mut m = voxel_mesh(&[[1, 0, 0]]);
+        m.map_vertices(|v| v - ndbg::geom::Vec3::X * 0.02);
+        m
+    });
+    std::fs::write(d.join("b.obj"), pin).unwrap();
+    let p = d.to_str().unwrap();
+    let (code, _, err) = ndbg(&["plan", p, "--quiet"]);
+    assert_eq!(code, 1, "{err}");
+    let accept = err
+        .split("--interference ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .unwrap_or_else(|| panic!("no --interference hint: {err}"));
+    let (code, out, err) = ndbg(&["plan", p, "--quiet", "--interference", accept]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("INTERFERENCE ACCEPTED"), "{out}");
+    let (code, out, err) = ndbg(&["plan", p, "--quiet", "--json", "--interference", accept]);
+    assert_eq!(code, 0, "{err}");
+    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(plan["interference"].as_f64().unwrap() > 0.0, "{out}");
+    let file = d.join("plan.json");
+    std::fs::write(&file, &out).unwrap();
+    let f = file.to_str().unwrap();
+    let (code, out, err) = ndbg(&["validate", p, f, "--interference", accept]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, _) = ndbg(&["validate", p, f]);
+    assert_eq!(
+        code, 2,
+        "without the option the overlap is a collision: {out}"
+    );
     // Interference of 1e-5 of the model: the hint's tolerance plans it.
     let shifted = obj(&{
         let mut m = voxel_mesh(&[[1, 0, 0]]);

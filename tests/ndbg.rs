@@ -160,12 +160,14 @@ fn a_block_in_a_slot_slides_along_an_arc() {
             source: "test".into(),
             mesh,
             pieces: slot,
+            pieces_from_groups: false,
         },
         RawPart {
             name: "block".into(),
             source: "test".into(),
             mesh: block,
             pieces: Vec::new(),
+            pieces_from_groups: false,
         },
     ];
     let a = build_assembly("slot".into(), raw, Vec::new(), &LoadOptions::default()).unwrap();

@@ -163,7 +163,7 @@ pub fn blocking_cone_apart(
     tol: &Tolerance,
     separation: Separation,
 ) -> Option<PairRelation> {
-    let length_tol = tol.length();
+    let length_tol = tol.contact();
     match separation {
         // The distance query's direction must separate M from the origin by more than
         // the tolerance; where its own rounding leaves it short, the separating axes
@@ -196,7 +196,7 @@ pub fn separation(
     b: &parry3d_f64::shape::ConvexPolyhedron,
     tol: &Tolerance,
 ) -> Separation {
-    let length_tol = tol.length();
+    let length_tol = tol.contact();
     use parry3d_f64::{math::Pose, query};
     match query::closest_points(&Pose::IDENTITY, a, &Pose::IDENTITY, b, f64::MAX) {
         Ok(query::ClosestPoints::WithinMargin(pa, pb)) if (pb - pa).length() > length_tol => {
@@ -215,7 +215,7 @@ pub fn separation_by_axes(
 ) -> Separation {
     let axes = axis_supports(moving, staying, &moving.edges, &staying.edges, tol.angle());
     match axes.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
-        Some(&(n, h)) if h < -tol.length() => Separation::Apart(-n),
+        Some(&(n, h)) if h < -tol.contact() => Separation::Apart(-n),
         _ => Separation::Near,
     }
 }
@@ -309,7 +309,7 @@ fn separating_axes(
     staying_edges: &[Vec3],
     tol: &Tolerance,
 ) -> Option<PairRelation> {
-    let length_tol = tol.length();
+    let length_tol = tol.contact();
     let facets = axis_supports(moving, staying, moving_edges, staying_edges, tol.angle());
     let (nearest, outside) = facets.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
     if outside >= -length_tol {

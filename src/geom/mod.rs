@@ -8,6 +8,7 @@ pub mod cone;
 pub mod convex;
 pub mod decompose;
 pub mod mesh;
+pub mod surface;
 pub mod tolerance;
 
 pub use cone::{

@@ -42,6 +42,8 @@ pub struct Tolerance {
     size: f64,
     /// Model units per user unit (the frame's scale).
     unit: f64,
+    /// Interference the user accepts as contact (model units; 0 when none).
+    interference: f64,
 }
 
 impl Tolerance {
@@ -52,7 +54,30 @@ impl Tolerance {
             relative,
             size,
             unit,
+            interference: 0.0,
         }
+    }
+
+    /// The same tolerance, with interference up to `relative × size` accepted as
+    /// contact (`--interference`): modelled overlaps (a dowel in a hole the panel's
+    /// mesh lacks) then touch instead of refusing the pose. Directions keep the angle.
+    pub fn with_interference(self, relative: f64) -> Tolerance {
+        Tolerance {
+            interference: relative * self.size,
+            ..self
+        }
+    }
+
+    /// The accepted interference relative to the size, when one is accepted beyond
+    /// the contact tolerance: every answer says so.
+    pub fn accepted_interference(&self) -> Option<f64> {
+        (self.interference > self.length()).then(|| self.interference / self.size)
+    }
+
+    /// Pieces interfering by at most this much touch, apart by more they do not: the
+    /// contact tolerance, or the accepted interference where that is larger.
+    pub fn contact(&self) -> f64 {
+        self.length().max(self.interference)
     }
 
     /// The relative tolerance as the user gave it.
@@ -84,7 +109,7 @@ impl Tolerance {
     /// How near another piece an edge must come to take part in a contact cone: both
     /// pieces may be off by the tolerance, so twice it.
     pub fn contact_reach(&self) -> f64 {
-        2.0 * self.length()
+        2.0 * self.contact()
     }
 
     /// How far a concave mesh face may be from its part's hull (or a merged piece

@@ -155,6 +155,7 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
                 read_mesh_file(&mesh_path)?,
             );
             if !p.convex_pieces.is_empty() {
+                raw.pieces_from_groups = false;
                 raw.pieces = p
                     .convex_pieces
                     .iter()

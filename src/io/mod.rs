@@ -14,7 +14,7 @@ pub use mesh_file::{read_mesh_file, MeshGroup};
 
 use crate::error::{Error, Result};
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
-use crate::geom::tolerance::PARALLEL;
+use crate::geom::surface::surface_pieces;
 use crate::geom::{
     convex::convexity_defect, Assembly, ConvexPiece, Frame, Part, Tolerance, TriMesh,
     DEFAULT_RELATIVE_TOLERANCE,
@@ -38,6 +38,9 @@ pub struct LoadOptions {
     pub approximate: bool,
     /// Every part without given pieces as a surface: its faces are its pieces.
     pub faces: bool,
+    /// Interference accepted as contact, relative to the model size (0: none beyond
+    /// the tolerance).
+    pub interference: f64,
 }
 
 impl Default for LoadOptions {
@@ -49,6 +52,7 @@ impl Default for LoadOptions {
             relative_tolerance: DEFAULT_RELATIVE_TOLERANCE,
             approximate: false,
             faces: false,
+            interference: 0.0,
         }
     }
 }
@@ -61,6 +65,9 @@ pub struct RawPart {
     pub mesh: TriMesh,
     /// Convex-piece candidates; empty means the part must be convex itself.
     pub pieces: Vec<TriMesh>,
+    /// The candidates are a mesh file's OBJ groups, which may be an exporter's
+    /// objects rather than convex pieces: if one is not convex, the part is its mesh.
+    pub pieces_from_groups: bool,
 }
 
 impl RawPart {
@@ -76,6 +83,7 @@ impl RawPart {
             Vec::new()
         };
         RawPart {
+            pieces_from_groups: !pieces.is_empty(),
             name,
             source,
             mesh,
@@ -241,7 +249,8 @@ pub fn build_assembly(
             p.map_vertices(|v| frame.to_model(v));
         }
     }
-    let tolerance = Tolerance::new(options.relative_tolerance, size * frame.unit, frame.unit);
+    let tolerance = Tolerance::new(options.relative_tolerance, size * frame.unit, frame.unit)
+        .with_interference(options.interference);
     let built = raw
         .into_par_iter()
         .map(|p| build_part(p, &tolerance, options))
@@ -272,68 +281,92 @@ pub fn build_assembly(
     })
 }
 
-/// The part with its convex pieces, and whether they are approximate.
+/// The part with its convex pieces, whether they are approximate, and notes on what
+/// was repaired or chosen.
 fn build_part(
     mut raw: RawPart,
     tolerance: &Tolerance,
     options: &LoadOptions,
 ) -> Result<(Part, bool, Vec<String>)> {
-    let mut approximated = false;
     let mut notes = Vec::new();
-    let pieces = if raw.pieces.is_empty() {
-        let (mesh, repairs) = raw.mesh.repaired(tolerance.weld());
-        let about = |what: &str| format!("part '{}': {what} ({})", raw.name, raw.source.display());
-        notes.extend(repairs.iter().map(|r| about(r)));
-        raw.mesh = mesh;
-        let solid = if options.faces {
-            Err("its faces are asked for as pieces (--pieces faces)".to_string())
-        } else {
-            raw.mesh
-                .check_closed_manifold()
-                .map_err(|m| format!("no closed solid ({m})"))
-        };
-        let pieces = match solid {
-            Err(why) => Err(why),
-            Ok(()) => match convex_piece(&raw.name, 0, &raw.mesh, tolerance)? {
-                Ok(piece) => Ok(vec![piece]),
-                Err(_) if options.approximate => {
-                    approximated = true;
-                    Ok(approximate_convex_decomposition(&raw.mesh).map_err(|why| {
-                        Error::part(&raw.name, format!("{why} ({})", raw.source.display()))
-                    })?)
+    let about = |raw: &RawPart, what: &str| {
+        format!("part '{}': {what} ({})", raw.name, raw.source.display())
+    };
+    if !raw.pieces.is_empty() {
+        let mut given = Vec::new();
+        for (k, m) in raw.pieces.iter().enumerate() {
+            match convex_piece(&raw.name, k, m, tolerance)? {
+                Ok(piece) => given.push(piece),
+                Err(defect) => {
+                    let why = format!(
+                        "convex piece {} is not convex: a face lies {:.3e} inside its hull, more than the tolerance {:.3e}",
+                        k + 1,
+                        tolerance.to_user(defect),
+                        tolerance.to_user(tolerance.convexity_slack())
+                    );
+                    if !raw.pieces_from_groups {
+                        return Err(Error::part(
+                            &raw.name,
+                            format!("{why} ({})", raw.source.display()),
+                        ));
+                    }
+                    // OBJ groups are a guess at pieces (an exporter's objects): the
+                    // part is its mesh instead.
+                    notes.push(about(
+                        &raw,
+                        &format!(
+                            "{why}, so its OBJ groups are taken as one mesh, not as convex pieces"
+                        ),
+                    ));
+                    break;
                 }
-                Err(_) => exact_convex_decomposition(&raw.mesh, tolerance)
-                    .map_err(|why| format!("not convex, and exact decomposition failed: {why}")),
-            },
-        };
-        match pieces {
-            Ok(pieces) => pieces,
-            Err(why) => {
-                notes.push(about(&format!(
-                    "{why}: planned as a surface, each face a piece (other parts may not cross it)"
-                )));
-                surface_pieces(&raw.mesh)
             }
         }
+        if given.len() == raw.pieces.len() {
+            let part = Part {
+                name: raw.name,
+                mesh: raw.mesh,
+                pieces: given,
+            };
+            return Ok((part, false, notes));
+        }
+    }
+    let (mesh, repairs) = raw.mesh.repaired(tolerance.weld());
+    notes.extend(repairs.iter().map(|r| about(&raw, r)));
+    raw.mesh = mesh;
+    let solid = if options.faces {
+        Err("its faces are asked for as pieces (--pieces faces)".to_string())
     } else {
-        raw.pieces
-            .iter()
-            .enumerate()
-            .map(|(k, m)| {
-                convex_piece(&raw.name, k, m, tolerance)?.map_err(|defect| {
-                    Error::part(
-                        &raw.name,
-                        format!(
-                            "convex piece {} is not convex: a face lies {:.3e} inside its hull, more than the tolerance {:.3e} ({})",
-                            k + 1,
-                            tolerance.to_user(defect),
-                            tolerance.to_user(tolerance.convexity_slack()),
-                            raw.source.display()
-                        ),
-                    )
-                })
-            })
-            .collect::<Result<Vec<_>>>()?
+        raw.mesh
+            .check_closed_manifold()
+            .map_err(|m| format!("no closed solid ({m})"))
+    };
+    let mut approximated = false;
+    let pieces = match solid {
+        Err(why) => Err(why),
+        Ok(()) => match convex_piece(&raw.name, 0, &raw.mesh, tolerance)? {
+            Ok(piece) => Ok(vec![piece]),
+            Err(_) if options.approximate => {
+                approximated = true;
+                Ok(approximate_convex_decomposition(&raw.mesh).map_err(|why| {
+                    Error::part(&raw.name, format!("{why} ({})", raw.source.display()))
+                })?)
+            }
+            Err(_) => exact_convex_decomposition(&raw.mesh, tolerance)
+                .map_err(|why| format!("not convex, and exact decomposition failed: {why}")),
+        },
+    };
+    let pieces = match pieces {
+        Ok(pieces) => pieces,
+        Err(why) => {
+            notes.push(about(
+                &raw,
+                &format!(
+                    "{why}: planned as a surface, each face a piece (other parts may not cross it)"
+                ),
+            ));
+            surface_pieces(&raw.mesh, tolerance)
+        }
     };
     let part = Part {
         name: raw.name,
@@ -341,20 +374,6 @@ fn build_part(
         pieces,
     };
     Ok((part, approximated, notes))
-}
-
-/// A surface's pieces: its triangles, flat (see [`ConvexPiece::flat`]), those of no
-/// area left out (they block nothing).
-fn surface_pieces(mesh: &TriMesh) -> Vec<ConvexPiece> {
-    mesh.triangles
-        .iter()
-        .filter_map(|t| {
-            let p = t.map(|i| mesh.vertices[i as usize]);
-            let n = (p[1] - p[0]).cross(p[2] - p[0]);
-            let sides = (p[1] - p[0]).length() * (p[2] - p[0]).length();
-            (n.length() > PARALLEL * sides).then(|| ConvexPiece::flat(&p, n.normalize()))
-        })
-        .collect()
 }
 
 /// The hull of a mesh that should be convex, or the convexity defect when it is not.

@@ -83,6 +83,7 @@ pub fn read_planar(path: &Path, text: &str) -> Result<(String, Vec<RawPart>)> {
                 mesh,
                 // One polygon: the part is that piece (checked convex like any part).
                 pieces: if pieces.len() > 1 { pieces } else { Vec::new() },
+                pieces_from_groups: false,
             })
         })
         .collect::<Result<Vec<_>>>()?;

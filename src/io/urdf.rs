@@ -110,6 +110,7 @@ pub fn read_urdf(
             source: path.to_path_buf(),
             mesh,
             pieces,
+            pieces_from_groups: false,
         });
     }
     Ok((robot.name.clone(), parts, notes))

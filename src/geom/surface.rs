@@ -1,0 +1,142 @@
+//! A part that is no closed solid, as a surface: flat convex pieces (see
+//! [`ConvexPiece::flat`]) that other parts may touch and slide along but never cross.
+//! The blocking cone of two parts is then the union of their face pairs' cones
+//! (Latombe & Wilson §8: a part sweeps into another only if a face of it sweeps across
+//! a face of the other), so no decomposition is needed, for any triangle soup.
+//!
+//! Coplanar neighbouring triangles whose union is convex (a rectangle's two halves, a
+//! panel's face) become one polygon: fewer pieces, the same surface.
+
+use super::tolerance::{PARALLEL, UNIT_ROUNDING};
+use super::{ConvexPiece, FastMap, Tolerance, TriMesh, Vec3};
+
+/// The flat pieces of `mesh`: per group of edge-connected coplanar triangles, their
+/// hull polygon if the group's union is convex (within the tolerance), else each
+/// triangle; triangles of no area are left out (they block nothing).
+pub fn surface_pieces(mesh: &TriMesh, tol: &Tolerance) -> Vec<ConvexPiece> {
+    let normal = |t: &[u32; 3]| {
+        let p = t.map(|i| mesh.vertices[i as usize]);
+        let n = (p[1] - p[0]).cross(p[2] - p[0]);
+        let sides = (p[1] - p[0]).length() * (p[2] - p[0]).length();
+        (n.length() > PARALLEL * sides).then(|| n.normalize())
+    };
+    let normals: Vec<Option<Vec3>> = mesh.triangles.iter().map(normal).collect();
+    // Union-find over edges two coplanar triangles share.
+    let mut parent: Vec<usize> = (0..mesh.triangles.len()).collect();
+    fn root(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    let mut by_edge: FastMap<(u32, u32), Vec<usize>> = FastMap::default();
+    for (k, t) in mesh.triangles.iter().enumerate() {
+        for e in 0..3 {
+            let (a, b) = (t[e], t[(e + 1) % 3]);
+            by_edge.entry((a.min(b), a.max(b))).or_default().push(k);
+        }
+    }
+    for users in by_edge.values() {
+        if let [x, y] = users[..] {
+            let coplanar = match (normals[x], normals[y]) {
+                (Some(a), Some(b)) => (a - b).length() <= tol.angle().max(UNIT_ROUNDING),
+                _ => false,
+            };
+            if coplanar {
+                let (rx, ry) = (root(&mut parent, x), root(&mut parent, y));
+                parent[rx] = ry;
+            }
+        }
+    }
+    let mut groups: FastMap<usize, Vec<usize>> = FastMap::default();
+    for k in 0..mesh.triangles.len() {
+        if normals[k].is_some() {
+            let r = root(&mut parent, k);
+            groups.entry(r).or_default().push(k);
+        }
+    }
+    let mut keys: Vec<usize> = groups.keys().copied().collect();
+    keys.sort_unstable();
+    let mut pieces = Vec::new();
+    for key in keys {
+        let members = &groups[&key];
+        let n = normals[members[0]].expect("grouped triangles have normals");
+        match convex_union(mesh, members, n, tol) {
+            Some(polygon) => pieces.push(ConvexPiece::flat(&polygon, n)),
+            None => pieces.extend(members.iter().map(|&k| {
+                let p = mesh.triangles[k].map(|i| mesh.vertices[i as usize]);
+                ConvexPiece::flat(&p, normals[k].expect("has a normal"))
+            })),
+        }
+    }
+    pieces
+}
+
+/// The hull polygon (counter-clockwise about `n`) of coplanar triangles, if their
+/// union is it: every corner within the tolerance of the plane, and the hull's area
+/// no more than the triangles' by a strip of the tolerance along its boundary.
+fn convex_union(mesh: &TriMesh, members: &[usize], n: Vec3, tol: &Tolerance) -> Option<Vec<Vec3>> {
+    if members.len() == 1 {
+        return Some(
+            mesh.triangles[members[0]]
+                .map(|i| mesh.vertices[i as usize])
+                .to_vec(),
+        );
+    }
+    let (u, w) = crate::sphere::basis(n);
+    let corners: Vec<Vec3> = members
+        .iter()
+        .flat_map(|&k| mesh.triangles[k].map(|i| mesh.vertices[i as usize]))
+        .collect();
+    let level = n.dot(corners[0]);
+    if corners
+        .iter()
+        .any(|c| (n.dot(*c) - level).abs() > tol.length())
+    {
+        return None;
+    }
+    let area: f64 = members
+        .iter()
+        .map(|&k| {
+            let p = mesh.triangles[k].map(|i| mesh.vertices[i as usize]);
+            (p[1] - p[0]).cross(p[2] - p[0]).dot(n) / 2.0
+        })
+        .sum();
+    let mut flat: Vec<(f64, f64, Vec3)> =
+        corners.iter().map(|c| (c.dot(u), c.dot(w), *c)).collect();
+    flat.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    flat.dedup_by(|a, b| a.2 == b.2);
+    // Andrew's monotone chain, counter-clockwise.
+    let cross = |o: &(f64, f64, Vec3), a: &(f64, f64, Vec3), b: &(f64, f64, Vec3)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut hull: Vec<(f64, f64, Vec3)> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let points: Vec<_> = if pass == 0 {
+            flat.clone()
+        } else {
+            flat.iter().rev().cloned().collect()
+        };
+        for p in points {
+            while hull.len() >= start + 2
+                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], &p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    if hull.len() < 3 {
+        return None;
+    }
+    let (mut hull_area, mut perimeter) = (0.0, 0.0);
+    for k in 0..hull.len() {
+        let (a, b) = (&hull[k], &hull[(k + 1) % hull.len()]);
+        hull_area += (a.0 * b.1 - a.1 * b.0) / 2.0;
+        perimeter += (b.2 - a.2).length();
+    }
+    (hull_area - area <= tol.length() * perimeter).then(|| hull.into_iter().map(|h| h.2).collect())
+}
