@@ -4,6 +4,9 @@
 //! pieces its blocking cone → [`sphere`] arranges the cones' boundaries on the sphere of
 //! directions → [`ndbg`] holds the directional blocking graph of every cell → [`plan`]
 //! finds partitions and disassembly plans → [`validate`] replays plans.
+//!
+//! The one tolerance rule, the model size it is relative to and the model frame live
+//! in [`geom::tolerance`].
 
 pub mod andor;
 pub mod error;
@@ -16,3 +19,7 @@ pub mod sphere;
 pub mod validate;
 
 pub use error::{Error, Result};
+pub use geom::{Assembly, Tolerance};
+pub use io::{load, LoadOptions};
+pub use ndbg::Ndbg;
+pub use plan::{Plan, Strategy};

@@ -148,7 +148,10 @@ fn bad_input_gives_clear_errors() {
     );
     // The five faces left, each a square (its two triangles in one plane).
     let pieces = &a.parts[0].pieces;
-    assert!(pieces.iter().all(|p| p.is_flat() && p.vertices.len() == 4), "{pieces:?}");
+    assert!(
+        pieces.iter().all(|p| p.is_flat() && p.vertices.len() == 4),
+        "{pieces:?}"
+    );
     assert_eq!(pieces.len(), 5);
 
     let nan = tmp("nan");

@@ -50,8 +50,8 @@ pub fn surface_pieces(mesh: &TriMesh, tol: &Tolerance) -> Vec<ConvexPiece> {
         }
     }
     let mut groups: FastMap<usize, Vec<usize>> = FastMap::default();
-    for k in 0..mesh.triangles.len() {
-        if normals[k].is_some() {
+    for (k, n) in normals.iter().enumerate() {
+        if n.is_some() {
             let r = root(&mut parent, k);
             groups.entry(r).or_default().push(k);
         }
