@@ -197,4 +197,14 @@ fn a_missing_face_plans_as_a_surface_that_replays_clean() {
     std::fs::write(&file, &out).unwrap();
     let (code, out, err) = ndbg(&["validate", d, file.to_str().unwrap()]);
     assert_eq!(code, 0, "{out}{err}");
+    // A surface turns like a solid: the same partitions in another pose.
+    let (reference, _) = partitions_of(&dir, 1e-6);
+    let a = load_path(&dir);
+    let s = Solved::of(&rotated(&a, rotation(5)));
+    let mut turned: Vec<_> = ndbg::plan::partitions(&s.ctx())
+        .into_iter()
+        .map(|p| (p.moving, p.cell))
+        .collect();
+    turned.sort_by(|x, y| x.0.cmp(&y.0));
+    assert_eq!(turned, reference);
 }

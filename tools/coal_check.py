@@ -10,7 +10,9 @@ For every INPUT (any form ndbg loads) and each orientation (as given, then rotat
     from every cone boundary, ndbg's blocking relation must equal coal's sweep test
     for every ordered pair of parts.
 coal's signed distance can return garbage for sliding contacts (depths beyond the
-model size); such answers are re-decided by an exact separating-axis test.
+model size); such answers are re-decided by an exact separating-axis test, which also
+decides every pair with a flat piece (a face of a part planned as a surface), for
+which coal has no convex hull.
 
 Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT]
 Prints one line per model and orientation, then 'N passed, M failed'.
@@ -43,20 +45,50 @@ def coal_hull(points):
     return coal.Convex.convexHull(v, False, "")
 
 
-def sat_depth(a, b):
-    """Exact-enough penetration depth of two convex point sets by separating axes."""
-    axes = []
-    for pts in (a, b):
-        hull = trimesh.convex.convex_hull(pts)
-        axes.extend(hull.face_normals)
-    edges = []
-    for pts in (a, b):
+def flat_normal(pts):
+    """The unit normal of a flat point set (a surface's face), or None for a solid."""
+    centred = pts - pts.mean(0)
+    _, sv, vt = np.linalg.svd(centred)
+    return vt[2] if sv[2] <= 1e-9 * max(sv[0], 1e-300) else None
+
+
+def axes_of(pts, extra_edge=None):
+    """Facet normals and edge directions of the convex hull of pts (flat sets too:
+    their plane's normal, the in-plane normals of their sides, and the sides)."""
+    n = flat_normal(pts)
+    if n is None:
         hull = trimesh.convex.convex_hull(pts)
         e = hull.vertices[hull.edges_unique[:, 1]] - hull.vertices[hull.edges_unique[:, 0]]
-        edges.append(e / np.linalg.norm(e, axis=1)[:, None])
+        normals, edges = list(hull.face_normals), list(e)
+    else:
+        centred = pts - pts.mean(0)
+        u = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+        u /= np.linalg.norm(u)
+        w = np.cross(n, u)
+        order = np.argsort(np.arctan2(centred @ w, centred @ u))
+        ring = pts[order]
+        edges = list(np.roll(ring, -1, axis=0) - ring)
+        normals = [n] + [np.cross(n, e) for e in edges]
+    if extra_edge is not None:
+        edges.append(extra_edge)
+        normals += [np.cross(e, extra_edge) for e in edges[:-1]]
+    unit = lambda v: [x / np.linalg.norm(x) for x in v if np.linalg.norm(x) > 1e-12]
+    return unit(normals), unit(edges)
+
+
+def sat_depth(a, b, sweep=None):
+    """Exact-enough penetration depth of two convex point sets by separating axes
+    (a swept by the vector sweep, when given)."""
+    if sweep is not None:
+        a_axes = axes_of(a, sweep)
+        a = np.vstack([a, a + sweep])
+    else:
+        a_axes = axes_of(a)
+    b_axes = axes_of(b)
+    edges = [np.asarray(a_axes[1]), np.asarray(b_axes[1])]
     cross = np.cross(edges[0][:, None, :], edges[1][None, :, :]).reshape(-1, 3)
     norms = np.linalg.norm(cross, axis=1)
-    axes = np.vstack([np.asarray(axes), cross[norms > 1e-9] / norms[norms > 1e-9, None]])
+    axes = np.vstack([np.asarray(a_axes[0] + b_axes[0]), cross[norms > 1e-9] / norms[norms > 1e-9, None]])
     pa, pb = a @ axes.T, b @ axes.T
     overlap = np.minimum(pa.max(0) - pb.min(0), pb.max(0) - pa.min(0))
     return max(0.0, float(overlap.min()))
@@ -68,7 +100,8 @@ class Model:
         self.pieces = [[np.asarray(q, dtype=float) for q in p["pieces"]] for p in data["parts"]]
         self.size = data["size"]
         self.tol = data["tolerance"]["length"]
-        self.hulls = [[coal_hull(q) for q in part] for part in self.pieces]
+        # Flat pieces (faces of a surface) have no hull for coal: separating axes.
+        self.hulls = [[None if flat_normal(q) is not None else coal_hull(q) for q in part] for part in self.pieces]
         self.request = coal.DistanceRequest()
         self.request.enable_signed_distance = True
         self.identity = coal.Transform3s()
@@ -76,12 +109,15 @@ class Model:
     def depth(self, moving, d, staying):
         """Deepest penetration of part `moving` swept by vector d into part `staying`."""
         worst = 0.0
-        for a in self.pieces[moving]:
+        for a, ha in zip(self.pieces[moving], self.hulls[moving]):
             swept = np.vstack([a, a + d])
             lo, hi = swept.min(0), swept.max(0)
             sweep_hull = None
             for b, hb in zip(self.pieces[staying], self.hulls[staying]):
                 if np.any(b.min(0) > hi) or np.any(b.max(0) < lo):
+                    continue
+                if ha is None or hb is None:
+                    worst = max(worst, sat_depth(a, b, d))
                     continue
                 if sweep_hull is None:
                     sweep_hull = coal_hull(swept)
@@ -89,7 +125,7 @@ class Model:
                 dist = coal.distance(sweep_hull, self.identity, hb, self.identity, self.request, res)
                 depth = -dist
                 if depth > self.size or not math.isfinite(depth):
-                    depth = sat_depth(swept, b)  # a solver failure: decide exactly
+                    depth = sat_depth(a, b, d)  # a solver failure: decide exactly
                 worst = max(worst, depth)
         return worst
 

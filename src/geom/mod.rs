@@ -100,13 +100,19 @@ impl Assembly {
         self.parts.iter().map(|p| p.name.clone()).collect()
     }
 
-    /// Applies a rigid motion (or any map) to every vertex of every part and piece.
+    /// Applies a rigid motion to every vertex of every part and piece.
     pub fn map_vertices(&mut self, f: impl Fn(Vec3) -> Vec3 + Copy) {
         for part in &mut self.parts {
             part.mesh.map_vertices(f);
             for piece in &mut part.pieces {
                 let moved: Vec<Vec3> = piece.vertices.iter().map(|v| f(*v)).collect();
-                *piece = ConvexPiece::hull(&moved).expect("a rigid motion keeps a solid solid");
+                *piece = if piece.is_flat() {
+                    // A face stays a face: its normal moves with it.
+                    let (o, n) = (piece.vertices[0], piece.normals[0]);
+                    ConvexPiece::flat(&moved, (f(o + n) - f(o)).normalize())
+                } else {
+                    ConvexPiece::hull(&moved).expect("a rigid motion keeps a solid solid")
+                };
             }
         }
     }
