@@ -67,12 +67,20 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
     let listed: BTreeSet<&str> = plan.parts.iter().map(|s| s.as_str()).collect();
     let ours: BTreeSet<&str> = index.keys().copied().collect();
     if listed != ours || listed.len() != plan.parts.len() {
-        let missing: Vec<&&str> = ours.difference(&listed).collect();
-        let foreign: Vec<&&str> = listed.difference(&ours).collect();
+        let names = |set: Vec<&&str>| {
+            let list: Vec<&str> = set.into_iter().copied().collect();
+            if list.is_empty() {
+                "none".to_string()
+            } else {
+                list.join(", ")
+            }
+        };
+        let missing = names(ours.difference(&listed).collect());
+        let foreign = names(listed.difference(&ours).collect());
         failures.push(invalid(
             None,
             format!(
-                "its parts are not the assembly's (missing {missing:?}, unknown {foreign:?}, {} listed for {} parts)",
+                "its parts are not the assembly's (missing: {missing}; unknown: {foreign}; {} listed for {} parts)",
                 plan.parts.len(),
                 ours.len()
             ),
