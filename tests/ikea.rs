@@ -65,3 +65,23 @@ fn small_ikea_objects_plan_and_replay_clean() {
         assert!(failures.is_empty(), "{name}: {failures:?}");
     }
 }
+
+/// Turning an assembly moves its pieces as they are: a thin piece that a new hull
+/// would round flat (Chair_stefan in this pose once panicked) keeps its shape.
+#[test]
+fn turned_ikea_pieces_keep_their_shape() {
+    let Some(data) = shared_data() else { return };
+    let a = load_path(&data.join("ikea/Chair_stefan"));
+    let [x, y, z] = [-178.104f64, 115.642, 106.945].map(f64::to_radians);
+    let q = parry3d_f64::glamx::DQuat::from_euler(parry3d_f64::glamx::EulerRot::XYZ, x, y, z);
+    let turned = rotated(&a, q);
+    for (p, t) in a.parts.iter().zip(&turned.parts) {
+        assert_eq!(p.pieces.len(), t.pieces.len());
+        for (u, v) in p.pieces.iter().zip(&t.pieces) {
+            // Model units (the size near 1): rounding of a sum of triple products.
+            assert!((u.volume() - v.volume()).abs() <= 1e-12 + 1e-9 * u.volume().abs());
+        }
+    }
+    let s = Solved::of(&turned);
+    assert!(ndbg::plan::plan(&s.ctx(), ndbg::Strategy::Single).feasible);
+}

@@ -115,6 +115,27 @@ impl ConvexPiece {
         }
     }
 
+    /// The piece moved by the rigid motion `f`: the same hull, its vertices moved and
+    /// its directions turned (no new hull, which rounding could flatten).
+    pub fn moved(&self, f: impl Fn(Vec3) -> Vec3) -> ConvexPiece {
+        let o = self.vertices[0];
+        let turn = |d: &Vec3| (f(o + *d) - f(o)).normalize();
+        // A face's two sides stay exactly opposite.
+        let normals = if self.is_flat() {
+            let n = turn(&self.normals[0]);
+            vec![n, -n]
+        } else {
+            self.normals.iter().map(turn).collect()
+        };
+        ConvexPiece {
+            neighbours: Default::default(),
+            vertices: self.vertices.iter().map(|v| f(*v)).collect(),
+            triangles: self.triangles.clone(),
+            normals,
+            edges: self.edges.iter().map(turn).collect(),
+        }
+    }
+
     /// Whether the piece is a flat polygon of a surface ([`ConvexPiece::flat`]).
     pub fn is_flat(&self) -> bool {
         self.normals.len() == 2 && self.normals[0] == -self.normals[1]

@@ -105,14 +105,7 @@ impl Assembly {
         for part in &mut self.parts {
             part.mesh.map_vertices(f);
             for piece in &mut part.pieces {
-                let moved: Vec<Vec3> = piece.vertices.iter().map(|v| f(*v)).collect();
-                *piece = if piece.is_flat() {
-                    // A face stays a face: its normal moves with it.
-                    let (o, n) = (piece.vertices[0], piece.normals[0]);
-                    ConvexPiece::flat(&moved, (f(o + n) - f(o)).normalize())
-                } else {
-                    ConvexPiece::hull(&moved).expect("a rigid motion keeps a solid solid")
-                };
+                *piece = piece.moved(f);
             }
         }
     }
