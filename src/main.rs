@@ -403,12 +403,12 @@ fn fmt_dir(d: [f64; 3]) -> String {
     format!("({:+.4}, {:+.4}, {:+.4})", c[0], c[1], c[2])
 }
 
-/// `n` and the noun, singular or plural.
+/// `n` and the noun, singular or plural (an `s` added, `vertex` made `vertices`).
 fn count(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
+    match (n, noun) {
+        (1, _) => format!("1 {noun}"),
+        (_, "vertex") => format!("{n} vertices"),
+        _ => format!("{n} {noun}s"),
     }
 }
 
@@ -464,7 +464,7 @@ fn run(cli: Cli) -> ndbg::Result<ExitCode> {
                     "{}; {} ({}, {}, {}); {}",
                     count(l.names.len(), "part"),
                     count(c.vertices + c.edges + c.faces, "cell"),
-                    count(c.vertices, "vertex").replace("vertexs", "vertices"),
+                    count(c.vertices, "vertex"),
                     count(c.edges, "edge"),
                     count(c.faces, "face"),
                     count(partitions.len(), "partition")
