@@ -131,16 +131,13 @@ fn read_folder(dir: &Path) -> Result<(Vec<RawPart>, Vec<String>)> {
         .filter_map(|e| e.ok().map(|e| e.path()))
         .collect();
     entries.sort();
-    let is_mesh = |p: &PathBuf| {
-        p.is_file()
-            && matches!(
-                p.extension()
-                    .and_then(|e| e.to_str())
-                    .map(|e| e.to_ascii_lowercase())
-                    .as_deref(),
-                Some("stl" | "obj")
-            )
+    let extension = |p: &Path| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
     };
+    let is_mesh =
+        |p: &PathBuf| p.is_file() && matches!(extension(p).as_deref(), Some("stl" | "obj"));
     let (files, others): (Vec<PathBuf>, Vec<PathBuf>) = entries.into_iter().partition(is_mesh);
     let mut notes = Vec::new();
     // Companions of the meshes (materials, a manifest, licences) are no parts.
@@ -149,10 +146,7 @@ fn read_folder(dir: &Path) -> Result<(Vec<RawPart>, Vec<String>)> {
         .filter(|p| {
             p.is_dir()
                 || !matches!(
-                    p.extension()
-                        .and_then(|e| e.to_str())
-                        .map(|e| e.to_ascii_lowercase())
-                        .as_deref(),
+                    extension(p).as_deref(),
                     Some("mtl" | "json" | "txt" | "md" | "urdf")
                 )
         })
