@@ -181,6 +181,14 @@ fn parse_weights(s: &str) -> Result<ndbg::andor::Weights, String> {
 /// Exit codes: 0 success/feasible, 1 error (bad input or usage), 2 a negative
 /// answer: infeasible plan, nothing separates, or validation failed.
 fn main() -> ExitCode {
+    // Output piped into a reader that stops early (`| head`) ends the program quietly,
+    // as command-line tools do, instead of a panic on the broken pipe.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of one signal at start-up, before any
+    // thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

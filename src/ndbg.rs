@@ -597,16 +597,11 @@ fn point_off(regions: &[Region]) -> Vec3 {
             .map(|r| r.cone.boundary_distance(d))
             .fold(f64::INFINITY, f64::min)
     };
+    // The first of equal margins (`min_by` keeps the first of equals).
     spread
         .map(|d| (margin(d), d))
-        .fold((f64::NEG_INFINITY, Vec3::Z), |best, x| {
-            if x.0 > best.0 {
-                x
-            } else {
-                best
-            }
-        })
-        .1
+        .min_by(|a, b| b.0.total_cmp(&a.0))
+        .map_or(Vec3::Z, |best| best.1)
 }
 
 /// Reachability over sorted arcs, by one search from each asked part.
@@ -740,7 +735,7 @@ impl Distant {
         contacts_only: bool,
     ) -> Result<(Vec<Region>, Vec<PartPair>)> {
         let tol = self.tolerance.contact();
-        let found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
+        let mut found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
             .par_iter()
             .map(|&(a, b)| {
                 let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
@@ -777,19 +772,14 @@ impl Distant {
         // Of several overlaps, the deepest: the tolerance it suggests accepts them all.
         let deepest = found
             .iter()
-            .filter_map(|f| match f {
-                Err(Error::Overlap { depth, .. }) => Some(*depth),
+            .enumerate()
+            .filter_map(|(k, f)| match f {
+                Err(Error::Overlap { depth, .. }) => Some((k, *depth)),
                 _ => None,
             })
-            .fold(f64::NEG_INFINITY, f64::max);
-        if let Some(k) = found
-            .iter()
-            .position(|f| matches!(f, Err(Error::Overlap { depth, .. }) if *depth == deepest))
-        {
-            if let Some(Err(e)) = found.into_iter().nth(k) {
-                return Err(e);
-            }
-            unreachable!("position found an overlap");
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((k, _)) = deepest {
+            return Err(found.swap_remove(k).expect_err("an overlap"));
         }
         let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
         let mut contacts = HashSet::new();

@@ -220,10 +220,12 @@ impl Context<'_> {
         // direction (coordinates to [`PARALLEL`]), so that rounding (of a scale, say) does not
         // pick another of two symmetric directions.
         let (best, kind) = (scored[first].0, scored[first].2.kind);
-        scored[first..]
+        let ties = scored[first + 1..]
             .iter()
             .take_while(|(m, _, c)| c.kind == kind && *m >= best - tol)
-            .filter(|x| passes(x))
+            .filter(|x| passes(x));
+        std::iter::once(&scored[first])
+            .chain(ties)
             .min_by_key(|(_, d, _)| at(d))
             // Adding +0 turns negative zeros positive: one spelling per direction.
             .map(|(_, d, c)| (*d + Vec3::ZERO, c.kind))

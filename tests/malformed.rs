@@ -306,3 +306,22 @@ fn coarse_tolerances_do_not_fill_concavities() {
         );
     }
 }
+
+/// A reader that stops early (`ndbg plan … | head -1`) ends ndbg quietly, no panic.
+#[test]
+fn a_closed_pipe_is_no_panic() {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ndbg"))
+        .args([
+            "plan",
+            repo("urdf/gearbox.urdf").to_str().unwrap(),
+            "--quiet",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+}
