@@ -5,9 +5,9 @@
 //! of the bundled products up to the 23-part gearbox.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use ndbg::blocking::{walk, Ndbg};
 use ndbg::geom::blocking_cone;
 use ndbg::io::{load, LoadOptions};
-use ndbg::ndbg::{walk, Ndbg};
 use ndbg::plan::{plan, Context, Strategy};
 use ndbg::sphere::{DirectionSpace, Sphere};
 use std::path::{Path, PathBuf};
@@ -117,11 +117,11 @@ fn bench(c: &mut Criterion) {
                 k
             })
         });
-        let cones: Vec<&ndbg::geom::Cone> = n.regions.iter().map(|r| &r.cone).collect();
+        let cones: Vec<&ndbg::geom::Cone> = n.regions().iter().map(|r| &r.cone).collect();
         let unions: Vec<u32> = n
-            .regions
+            .regions()
             .iter()
-            .map(|r| r.blocked * n.part_count as u32 + r.blocker)
+            .map(|r| r.blocked * n.part_count() as u32 + r.blocker)
             .collect();
         g.bench_function(format!("arrangement/{name}"), |b| {
             b.iter(|| Sphere.arrange(&cones, &unions, &tol))
@@ -130,23 +130,19 @@ fn bench(c: &mut Criterion) {
         // exact DBG at every cell's point from scratch (included cones, then distant
         // pairs).
         g.bench_function(format!("dbg-walk/{name}"), |b| {
-            b.iter(|| walk(&n.arrangement, &n.regions, &n.index, &tol).len())
+            b.iter(|| walk(n.arrangement(), n.regions(), n.cone_index(), &tol).len())
         });
         g.bench_function(format!("dbg-scratch/{name}"), |b| {
             b.iter(|| {
-                n.cells
+                n.cells()
                     .iter()
-                    .map(|c| n.dbg_at(c.point).arcs.len())
+                    .map(|c| n.dbg_at(c.point).arcs().len())
                     .sum::<usize>()
             })
         });
         let names = a.part_names();
         let w = a.part_volumes();
-        let ctx = Context {
-            ndbg: &n,
-            names: &names,
-            weights: &w,
-        };
+        let ctx = Context::new(&n, &names, &w);
         g.bench_function(format!("plan/{name}"), |b| {
             b.iter(|| plan(&ctx, Strategy::Single))
         });
@@ -155,7 +151,7 @@ fn bench(c: &mut Criterion) {
 }
 
 /// A grid of n³ touching unit cubes, built in memory.
-fn cube_grid(n: usize) -> ndbg::geom::Assembly {
+fn cube_grid(n: usize) -> ndbg::Assembly {
     use ndbg::io::{build_assembly, primitives::cuboid, RawPart};
     let raw = (0..n * n * n)
         .map(|k| {
@@ -186,11 +182,7 @@ fn grids(c: &mut Criterion) {
         });
         let nd = Ndbg::build(&a, tol).unwrap();
         let (names, w) = (a.part_names(), a.part_volumes());
-        let ctx = Context {
-            ndbg: &nd,
-            names: &names,
-            weights: &w,
-        };
+        let ctx = Context::new(&nd, &names, &w);
         g.bench_function(format!("plan/{n}^3"), |b| {
             b.iter(|| plan(&ctx, Strategy::Single))
         });
@@ -201,7 +193,7 @@ fn grids(c: &mut Criterion) {
 /// The AND/OR graph of products with 4 to 23 parts: the NDBG refined for every
 /// subassembly (what `ndbg andor` runs), and the graph alone over the refined NDBG.
 fn and_or(c: &mut Criterion) {
-    use ndbg::andor::{and_or_graph, settled, Weights};
+    use ndbg::sequences::{and_or_graph, settled, Weights};
     let mut g = c.benchmark_group("andor");
     g.sample_size(10);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -218,11 +210,7 @@ fn and_or(c: &mut Criterion) {
         });
         let (_, nd) = settled(&a, Ndbg::build(&a, tol).unwrap(), false, 100_000, w).unwrap();
         let (names, volumes) = (a.part_names(), a.part_volumes());
-        let ctx = Context {
-            ndbg: &nd,
-            names: &names,
-            weights: &volumes,
-        };
+        let ctx = Context::new(&nd, &names, &volumes);
         g.bench_function(format!("graph/{m}"), |b| {
             b.iter(|| and_or_graph(&ctx, false, 100_000, w).unwrap())
         });

@@ -1,25 +1,29 @@
 //! ndbg: assembly planning over real meshes with non-directional blocking graphs.
 //!
-//! Data flow: [`io`] loads an [`geom::Assembly`] → [`geom`] gives each pair of convex
-//! pieces its blocking cone → [`sphere`] arranges the cones' boundaries on the sphere of
-//! directions → [`ndbg`] holds the directional blocking graph of every cell → [`plan`]
-//! finds partitions and disassembly plans → [`validate`] replays plans.
+//! Data flow: [`io`] loads an [`Assembly`] ([`model`]: parts, part sets, the one
+//! tolerance policy) → [`geom`] gives each pair of convex pieces its blocking cone →
+//! [`sphere`] arranges the cones' boundaries on the sphere (or circle) of directions →
+//! [`blocking`] holds the directional blocking graph of every cell → [`plan`] finds
+//! partitions and disassembly plans, [`sequences`] every assembly sequence → [`validate`]
+//! replays plans. [`graph`] holds the graph algorithms they share.
 //!
-//! The one tolerance rule, the model size it is relative to and the model frame live
-//! in [`geom::tolerance`].
+//! See ARCHITECTURE.md for where to add an input format, a motion type or a kind of
+//! blocking region.
 
-pub mod andor;
+pub mod blocking;
 pub mod error;
 pub mod geom;
+pub mod graph;
 pub mod io;
-pub mod ndbg;
+pub mod model;
 pub mod plan;
-pub mod precedence;
+pub mod report;
+pub mod sequences;
 pub mod sphere;
 pub mod validate;
 
+pub use blocking::Ndbg;
 pub use error::{Error, Result};
-pub use geom::{Assembly, Tolerance};
 pub use io::{load, LoadOptions};
-pub use ndbg::Ndbg;
+pub use model::{Assembly, PartId, PartSet, Tolerance};
 pub use plan::{Plan, Strategy};

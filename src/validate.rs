@@ -6,8 +6,10 @@
 //! tried first and reports 0 for long sweeps that do intersect.)
 
 use crate::error::Result;
-use crate::geom::tolerance::PARALLEL;
-use crate::geom::{Assembly, ConvexPiece, Vec3};
+use crate::geom::sat::{penetration_depth, Polytope};
+use crate::geom::{ConvexPiece, Vec3};
+use crate::model::tolerance::PARALLEL;
+use crate::model::Assembly;
 use crate::plan::Plan;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -228,51 +230,20 @@ fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
     }
     let along = d.normalize();
     let mut normals = a.normals.clone();
+    // The sweep's side facets, spanned by an edge and `d`, face either way.
     normals.extend(
         a.edges
             .iter()
             .map(|e| e.cross(along))
             .filter(|n| n.length() > PARALLEL)
-            .map(|n| n.normalize()),
+            .flat_map(|n| [n.normalize(), -n.normalize()]),
     );
     let mut edges = a.edges.clone();
     edges.push(along);
-    let swept = ConvexPiece {
-        vertices,
-        triangles: Vec::new(),
-        normals,
-        edges,
-        neighbours: Default::default(),
+    let swept = Polytope {
+        vertices: &vertices,
+        normals: &normals,
+        edges: &edges,
     };
-    penetration_depth(&swept, b)
-}
-
-/// The exact penetration depth of two convex polytopes by the separating-axis theorem:
-/// the smallest overlap of their projections over facet normals and edge-edge cross
-/// products (0 when some axis separates them).
-fn penetration_depth(a: &ConvexPiece, b: &ConvexPiece) -> f64 {
-    let span = |pts: &[Vec3], n: Vec3| {
-        pts.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                let x = p.dot(n);
-                (lo.min(x), hi.max(x))
-            })
-    };
-    let cross: Vec<Vec3> = a
-        .edges
-        .iter()
-        .flat_map(|e| b.edges.iter().map(move |f| e.cross(*f)))
-        .filter(|n| n.length() > PARALLEL)
-        .map(|n| n.normalize())
-        .collect();
-    a.normals
-        .iter()
-        .chain(&b.normals)
-        .chain(&cross)
-        .map(|&n| {
-            let ((al, ah), (bl, bh)) = (span(&a.vertices, n), span(&b.vertices, n));
-            (ah - bl).min(bh - al)
-        })
-        .fold(f64::INFINITY, f64::min)
-        .max(0.0)
+    penetration_depth(swept, b.polytope(), PARALLEL)
 }

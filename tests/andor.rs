@@ -3,27 +3,27 @@
 mod common;
 
 use common::*;
-use ndbg::andor::Weights;
-use ndbg::geom::Assembly;
-use ndbg::ndbg::Ndbg;
-use ndbg::precedence::{Precedence, Relations};
+use ndbg::blocking::Ndbg;
+use ndbg::sequences::Weights;
+use ndbg::sequences::{Precedence, Relations};
+use ndbg::Assembly;
 use std::collections::BTreeSet;
 
 /// The AND/OR graph of `a` weighted by `w`, with the NDBG it came from, refined for
 /// the graph's subassemblies.
-fn settled(a: &Assembly, w: Weights) -> (ndbg::andor::AndOrGraph, Ndbg) {
-    ndbg::andor::settled(a, Solved::of(a).ndbg, false, 100_000, w).unwrap()
+fn settled(a: &Assembly, w: Weights) -> (ndbg::sequences::AndOrGraph, Ndbg) {
+    ndbg::sequences::settled(a, Solved::of(a).ndbg, false, 100_000, w).unwrap()
 }
 
-fn graph_and_ndbg(a: &Assembly) -> (ndbg::andor::AndOrGraph, Ndbg) {
+fn graph_and_ndbg(a: &Assembly) -> (ndbg::sequences::AndOrGraph, Ndbg) {
     settled(a, Weights::default())
 }
 
-fn graph(a: &Assembly) -> ndbg::andor::AndOrGraph {
+fn graph(a: &Assembly) -> ndbg::sequences::AndOrGraph {
     graph_and_ndbg(a).0
 }
 
-fn weighted(a: &Assembly, freedom: f64, complexity: f64) -> ndbg::andor::AndOrGraph {
+fn weighted(a: &Assembly, freedom: f64, complexity: f64) -> ndbg::sequences::AndOrGraph {
     let w = Weights {
         freedom,
         complexity,
@@ -84,7 +84,7 @@ fn flashlight_has_the_papers_ten_sequences() {
     }
 }
 
-fn relations(g: &ndbg::andor::AndOrGraph) -> &Relations {
+fn relations(g: &ndbg::sequences::AndOrGraph) -> &Relations {
     match &g.precedence {
         Precedence::Computed(r) => r,
         Precedence::Skipped { reason } => panic!("no relations: {reason}"),
@@ -256,7 +256,7 @@ fn every_hyperarc_direction_lets_its_side_leave() {
             let rest: Vec<u32> = g.nodes[h.parts[1]].iter().map(index).collect();
             let dbg = n.dbg_at(ndbg::geom::Vec3::from(h.direction));
             assert!(
-                !dbg.arcs
+                !dbg.arcs()
                     .iter()
                     .any(|(x, y)| side.contains(x) && rest.contains(y)),
                 "{model}: {:?} cannot leave {:?} along {:?}",
@@ -285,7 +285,7 @@ fn bolted_stack_needs_one_change_of_direction() {
 #[test]
 fn gearbox_comes_apart_as_designed() {
     let a = load_path(&repo("urdf/gearbox.urdf"));
-    let counts = |g: &ndbg::andor::AndOrGraph| (g.nodes.len(), g.hyperarcs.len(), g.trees);
+    let counts = |g: &ndbg::sequences::AndOrGraph| (g.nodes.len(), g.hyperarcs.len(), g.trees);
     let g = graph(&a);
     assert!(g.measures.feasible && g.measures.linearizable);
     let splits_of = |node: usize| g.hyperarcs.iter().filter(|h| h.node == node).count();

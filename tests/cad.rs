@@ -4,8 +4,8 @@
 mod common;
 
 use common::*;
+use ndbg::blocking::Ndbg;
 use ndbg::io::{load, LoadOptions};
-use ndbg::ndbg::Ndbg;
 use ndbg::plan::{plan, Context, Strategy};
 
 const INTERFERENCE_TOLERANCE: f64 = 3e-6;
@@ -67,11 +67,7 @@ fn cad_parts_decompose_exactly_and_come_apart() {
     }
     let n = Ndbg::build(&a, tol).unwrap();
     let (names, weights) = (a.part_names(), a.part_volumes());
-    let ctx = Context {
-        ndbg: &n,
-        names: &names,
-        weights: &weights,
-    };
+    let ctx = Context::new(&n, &names, &weights);
     let p = plan(&ctx, Strategy::Single);
     assert!(p.feasible, "{:?}", p.stuck);
     assert_eq!(p.steps.len(), a.parts.len() - 1);

@@ -43,9 +43,8 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
             };
             let mut m = mesh.clone();
             m.map_vertices(|v: Vec3| q * v);
-            let pieces =
-                exact_convex_decomposition(&m, &ndbg::geom::Tolerance::new(1e-9, 1.0, 1.0))
-                    .unwrap_or_else(|e| panic!("{name} rotation {seed}: {e}"));
+            let pieces = exact_convex_decomposition(&m, &ndbg::Tolerance::new(1e-9, 1.0, 1.0))
+                .unwrap_or_else(|e| panic!("{name} rotation {seed}: {e}"));
             assert!(
                 pieces.len() >= 2,
                 "{name}: a non-convex part needs two pieces at least"
@@ -58,11 +57,7 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
             // Disjoint interiors: no piece pair penetrates deeper than the tolerance.
             for (i, a) in pieces.iter().enumerate() {
                 for b in &pieces[i + 1..] {
-                    match ndbg::geom::blocking_cone(
-                        a,
-                        b,
-                        &ndbg::geom::Tolerance::new(1e-9, 1.0, 1.0),
-                    ) {
+                    match ndbg::geom::blocking_cone(a, b, &ndbg::Tolerance::new(1e-9, 1.0, 1.0)) {
                         Some(ndbg::geom::PairRelation::Blocks(_)) => {}
                         other => panic!("{name} {seed}: pieces overlap: {other:?}"),
                     }

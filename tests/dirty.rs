@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
+use ndbg::blocking::CellKind;
 use ndbg::geom::{TriMesh, Vec3};
-use ndbg::ndbg::CellKind;
 use std::path::Path;
 
 /// A peg standing in the hole of a ring on a base plate, turned off the axes.

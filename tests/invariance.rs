@@ -4,10 +4,11 @@
 mod common;
 
 use common::*;
-use ndbg::geom::{Assembly, Vec3};
+use ndbg::blocking::CellKind;
+use ndbg::geom::Vec3;
 use ndbg::io::{load, LoadOptions};
-use ndbg::ndbg::CellKind;
 use ndbg::plan::{partitions, plan, Strategy};
+use ndbg::Assembly;
 use parry3d_f64::glamx::DQuat;
 use std::path::PathBuf;
 

@@ -73,7 +73,7 @@ fn bundled_models_load_in_every_form() {
         let manifest = load_path(&repo(&format!("meshes/{m}/assembly.json")));
         let folder = load_path(&repo(&format!("meshes/{m}")));
         let urdf = load_path(&repo(&format!("urdf/{m}.urdf")));
-        let sorted = |a: &ndbg::geom::Assembly| {
+        let sorted = |a: &ndbg::Assembly| {
             let mut n = a.part_names();
             n.sort();
             n
@@ -209,7 +209,7 @@ fn overlapping_parts_are_reported_with_both_names_and_depth() {
     std::fs::write(d.join("a.obj"), cube_obj(0.0)).unwrap();
     std::fs::write(d.join("b.obj"), cube_obj(0.5)).unwrap();
     let a = load_path(&d);
-    let e = ndbg::ndbg::Ndbg::build(&a, a.tolerance)
+    let e = ndbg::blocking::Ndbg::build(&a, a.tolerance)
         .err()
         .expect("overlap")
         .to_string();

@@ -3,9 +3,10 @@
 mod common;
 
 use common::*;
-use ndbg::geom::{Assembly, Vec3};
-use ndbg::ndbg::{CellKind, Ndbg, Pairs};
+use ndbg::blocking::{CellKind, Ndbg, Pairs};
+use ndbg::geom::Vec3;
 use ndbg::plan::{partitions, Context, Partition};
+use ndbg::Assembly;
 use std::collections::BTreeSet;
 
 fn build(a: &Assembly) -> Ndbg {
@@ -14,11 +15,7 @@ fn build(a: &Assembly) -> Ndbg {
 
 fn parts_of(a: &Assembly, n: &Ndbg) -> Vec<Partition> {
     let (names, weights) = (a.part_names(), a.part_volumes());
-    partitions(&Context {
-        ndbg: n,
-        names: &names,
-        weights: &weights,
-    })
+    partitions(&Context::new(n, &names, &weights))
 }
 
 fn moving_sets(p: &[Partition]) -> BTreeSet<Vec<String>> {
@@ -74,7 +71,7 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
                     }
                     let swept =
                         ndbg::validate::part_sweep_depth(&a, i, j, d * reach) > 2.0 * tol.length();
-                    let arc = dbg.arcs.binary_search(&(i as u32, j as u32)).is_ok();
+                    let arc = dbg.arcs().binary_search(&(i as u32, j as u32)).is_ok();
                     assert_eq!(
                         arc, swept,
                         "{name}: {} blocked by {} along {d:?}",
@@ -132,7 +129,7 @@ fn exact_fits_are_free_only_along_their_axis() {
             // A thousandth of a radian off the axis, the peg is blocked.
             let off = (axis + q * Vec3::X * 1e-3).normalize();
             let peg = r.parts.iter().position(|x| x.name == part).unwrap() as u32;
-            assert!(n.dbg_at(off).arcs.iter().any(|&(i, _)| i == peg));
+            assert!(n.dbg_at(off).arcs().iter().any(|&(i, _)| i == peg));
         }
     }
 }
@@ -220,7 +217,7 @@ fn sgal_single_part_axis_freedom_matches_the_converter() {
         let stated = &entry["converter_single_part_free_axis_translations"];
         for (i, part) in a.parts.iter().enumerate() {
             for (label, axis) in axes {
-                let free = !n.dbg_at(axis).arcs.iter().any(|&(b, _)| b == i as u32);
+                let free = !n.dbg_at(axis).arcs().iter().any(|&(b, _)| b == i as u32);
                 let listed = stated[&part.name]
                     .as_array()
                     .map(|l| l.iter().any(|x| x == label))
@@ -267,7 +264,7 @@ fn split_star_partitions_do_not_depend_on_the_decomposition() {
         (
             moving_sets(&parts_of(&a, &n)),
             n.counts().faces,
-            n.dbgs.len(),
+            n.dbgs().len(),
         )
     })
     .collect();
@@ -299,10 +296,10 @@ fn lazy_arrangement_gives_the_full_answers() {
             moving_sets(&parts_of(&a, &full)),
             "{name}: partitions differ"
         );
-        assert!(lazy.regions.len() <= full.regions.len(), "{name}");
-        for c in &lazy.cells {
+        assert!(lazy.regions().len() <= full.regions().len(), "{name}");
+        for c in lazy.cells() {
             assert_eq!(
-                lazy.dbgs[c.dbg as usize],
+                lazy.dbgs()[c.dbg as usize],
                 full.dbg_beside(c.point, c.side),
                 "{name}: the DBG at a {:?} point",
                 c.kind

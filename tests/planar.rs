@@ -3,12 +3,12 @@
 mod common;
 
 use common::*;
+use ndbg::blocking::CellKind;
 use ndbg::geom::Vec3;
-use ndbg::ndbg::CellKind;
 use ndbg::plan::{partitions, plan, Strategy};
 use parry3d_f64::glamx::DQuat;
 
-fn solve(a: &ndbg::geom::Assembly) -> (Vec<ndbg::plan::Partition>, ndbg::plan::Plan) {
+fn solve(a: &ndbg::Assembly) -> (Vec<ndbg::plan::Partition>, ndbg::plan::Plan) {
     let s = Solved::of(a);
     let ctx = s.ctx();
     assert_eq!(

@@ -4,10 +4,10 @@
 mod common;
 
 use common::*;
-use ndbg::geom::Assembly;
+use ndbg::blocking::CellKind;
 use ndbg::io::{load, LoadOptions};
-use ndbg::ndbg::CellKind;
 use ndbg::plan::{partitions, plan, Strategy};
+use ndbg::Assembly;
 use parry3d_f64::glamx::{DQuat, DVec3};
 use proptest::prelude::*;
 

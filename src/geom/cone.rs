@@ -12,16 +12,18 @@
 //! origin count as through it, so pieces that are apart or interfere (a CAD overlap) by
 //! at most the tolerance are in contact.
 
-use super::tolerance::{PARALLEL, UNIT_ROUNDING};
-use super::{ConvexPiece, Tolerance, Vec3};
+use super::sat::axis_supports;
+use super::{ConvexPiece, Vec3};
+use crate::model::tolerance::{PARALLEL, UNIT_ROUNDING};
+use crate::model::Tolerance;
 
 /// An open convex cone `{d : m·d > 0 for every normal m}` of blocked directions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cone {
-    pub normals: Vec<Vec3>,
+    normals: Vec<Vec3>,
     /// Per facet, a box (min, max corners) holding the facet's arc on the unit sphere:
     /// the arc between two extreme rays for a pointed cone, the whole circle otherwise.
-    pub arc_bounds: Vec<[Vec3; 2]>,
+    arc_bounds: Vec<[Vec3; 2]>,
 }
 
 /// What a pair of pieces is to each other.
@@ -34,6 +36,20 @@ pub enum PairRelation {
 }
 
 impl Cone {
+    /// The facets' inward unit normals.
+    pub fn normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// Each facet's normal with a box (min, max corners) holding its arc on the unit
+    /// sphere.
+    pub fn facets(&self) -> impl Iterator<Item = (Vec3, [Vec3; 2])> + '_ {
+        self.normals
+            .iter()
+            .copied()
+            .zip(self.arc_bounds.iter().copied())
+    }
+
     /// Whether `d` is blocked, deeper than `angle_tol` inside every facet.
     pub fn contains(&self, d: Vec3, angle_tol: f64) -> bool {
         self.normals.iter().all(|m| m.dot(d) > angle_tol)
@@ -119,7 +135,7 @@ impl Cone {
     }
 
     /// A cone whose facets' arcs are not known: each may span its whole circle.
-    fn from_normals(normals: Vec<Vec3>) -> Cone {
+    pub fn from_normals(normals: Vec<Vec3>) -> Cone {
         let arc_bounds = normals.iter().map(|m| circle_bounds(*m)).collect();
         Cone {
             normals,
@@ -213,7 +229,7 @@ pub fn separation_by_axes(
     staying: &ConvexPiece,
     tol: &Tolerance,
 ) -> Separation {
-    let axes = axis_supports(moving, staying, &moving.edges, &staying.edges, tol.angle());
+    let axes = axis_supports(moving.polytope(), staying.polytope(), tol.angle());
     match axes.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
         Some(&(n, h)) if h < -tol.contact() => Separation::Apart(-n),
         _ => Separation::Near,
@@ -261,45 +277,6 @@ fn near_edges(piece: &ConvexPiece, other: &ConvexPiece, reach: f64) -> Vec<Vec3>
     edges.items
 }
 
-/// Each candidate facet normal `n` of M (the pieces' facet normals and the cross
-/// products of the given edges, by the separating-axis theorem) with M's support
-/// offset h(n) = max_b n·y − min_a n·x (M lies on n·x <= h). Edges within `angle` of
-/// parallel are one direction (the tolerance rule): their product, whose direction
-/// is rounding noise, is no axis.
-fn axis_supports(
-    moving: &ConvexPiece,
-    staying: &ConvexPiece,
-    moving_edges: &[Vec3],
-    staying_edges: &[Vec3],
-    angle: f64,
-) -> Vec<(Vec3, f64)> {
-    let mut axes: Vec<Vec3> = staying.normals.clone();
-    axes.extend(moving.normals.iter().map(|n| -*n));
-    for e in staying_edges {
-        for f in moving_edges {
-            let n = e.cross(*f);
-            if n.length() > angle.max(PARALLEL) {
-                let n = n.normalize();
-                axes.extend([n, -n]);
-            }
-        }
-    }
-    let support = |n: Vec3| {
-        let hi = staying
-            .vertices
-            .iter()
-            .map(|y| n.dot(*y))
-            .fold(f64::NEG_INFINITY, f64::max);
-        let lo = moving
-            .vertices
-            .iter()
-            .map(|x| n.dot(*x))
-            .fold(f64::INFINITY, f64::min);
-        hi - lo
-    };
-    axes.into_iter().map(|n| (n, support(n))).collect()
-}
-
 /// The separating-axis test over both pieces' facet normals and the cross products
 /// of the given edge directions.
 fn separating_axes(
@@ -310,7 +287,11 @@ fn separating_axes(
     tol: &Tolerance,
 ) -> Option<PairRelation> {
     let length_tol = tol.contact();
-    let facets = axis_supports(moving, staying, moving_edges, staying_edges, tol.angle());
+    let facets = axis_supports(
+        moving.polytope().with_edges(moving_edges),
+        staying.polytope().with_edges(staying_edges),
+        tol.angle(),
+    );
     let (nearest, outside) = facets.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
     if outside >= -length_tol {
         // The origin is on M (within the tolerance) or inside it, by `outside`.
@@ -339,7 +320,7 @@ fn separating_axes(
 /// edge asks for the farthest point beyond it, and splits if one lies outside (exact
 /// orientation predicates, beyond rounding), as quickhull does in 2D.
 fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
-    let (u, w) = crate::sphere::basis(s);
+    let (u, w) = crate::geom::basis(s);
     // Support queries start where the last one ended: neighbouring edges ask nearby
     // directions.
     let mut from = (0, 0);
@@ -556,7 +537,7 @@ mod tests {
                 continue;
             };
             let gap = |b: &ConvexPiece| {
-                axis_supports(&a, b, &a.edges, &b.edges, 0.0)
+                axis_supports(a.polytope(), b.polytope(), 0.0)
                     .into_iter()
                     .map(|(n, h)| (h, n))
                     .min_by(|x, y| x.0.total_cmp(&y.0))

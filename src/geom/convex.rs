@@ -1,7 +1,7 @@
 //! Convex pieces: the unit of every interference decision.
 
-use super::tolerance::{COORDINATE_ROUNDING, PARALLEL, UNIT_ROUNDING};
 use super::{TriMesh, Vec3};
+use crate::model::tolerance::{COORDINATE_ROUNDING, PARALLEL, UNIT_ROUNDING};
 use parry3d_f64::transformation::try_convex_hull;
 
 /// A convex polytope given by its hull vertices and hull triangles, with the unit
@@ -133,6 +133,15 @@ impl ConvexPiece {
             triangles: self.triangles.clone(),
             normals,
             edges: self.edges.iter().map(turn).collect(),
+        }
+    }
+
+    /// The piece as the separating-axis test sees it.
+    pub fn polytope(&self) -> super::sat::Polytope<'_> {
+        super::sat::Polytope {
+            vertices: &self.vertices,
+            normals: &self.normals,
+            edges: &self.edges,
         }
     }
 

@@ -10,7 +10,8 @@
 //! the part's within a shell of the tolerance over its surface, or the decomposition
 //! is refused.
 
-use super::{ConvexPiece, Tolerance, TriMesh, Vec3};
+use super::{ConvexPiece, TriMesh, Vec3};
+use crate::model::Tolerance;
 
 /// Cells beyond this mean the mesh is too finely curved for exact decomposition.
 pub const MAX_PIECES: usize = 20_000;

@@ -7,8 +7,9 @@
 //! Coplanar neighbouring triangles whose union is convex (a rectangle's two halves, a
 //! panel's face) become one polygon: fewer pieces, the same surface.
 
-use super::tolerance::{PARALLEL, UNIT_ROUNDING};
-use super::{ConvexPiece, FastMap, Tolerance, TriMesh, Vec3};
+use super::{ConvexPiece, FastMap, TriMesh, Vec3};
+use crate::model::tolerance::{PARALLEL, UNIT_ROUNDING};
+use crate::model::Tolerance;
 
 /// The flat pieces of `mesh`: per group of edge-connected coplanar triangles, their
 /// hull polygon if the group's union is convex (within the tolerance), else each
@@ -84,7 +85,7 @@ fn convex_union(mesh: &TriMesh, members: &[usize], n: Vec3, tol: &Tolerance) -> 
                 .to_vec(),
         );
     }
-    let (u, w) = crate::sphere::basis(n);
+    let (u, w) = crate::geom::basis(n);
     let corners: Vec<Vec3> = members
         .iter()
         .flat_map(|&k| mesh.triangles[k].map(|i| mesh.vertices[i as usize]))

@@ -15,10 +15,8 @@ pub use mesh_file::{read_mesh_file, MeshGroup};
 use crate::error::{Error, Result};
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
 use crate::geom::surface::surface_pieces;
-use crate::geom::{
-    convex::convexity_defect, Assembly, ConvexPiece, Frame, Part, Tolerance, TriMesh,
-    DEFAULT_RELATIVE_TOLERANCE,
-};
+use crate::geom::{convex::convexity_defect, ConvexPiece, TriMesh};
+use crate::model::{Assembly, Frame, Part, Tolerance, DEFAULT_RELATIVE_TOLERANCE};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -229,7 +227,7 @@ pub fn build_assembly(
         }
     }
     // Model units: the size and centre from the meshes as given, once.
-    let (centre, size) = crate::geom::tolerance::model_size(raw.iter().map(|p| &p.mesh))
+    let (centre, size) = crate::model::tolerance::model_size(raw.iter().map(|p| &p.mesh))
         .expect("every part has triangles");
     if !(size > 0.0 && size.is_finite()) {
         return Err(Error::Usage(format!(

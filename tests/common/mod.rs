@@ -1,8 +1,9 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use ndbg::geom::{Assembly, Vec3};
+use ndbg::geom::Vec3;
 use ndbg::io::{load, LoadOptions};
+use ndbg::Assembly;
 use parry3d_f64::glamx::DQuat;
 use std::path::{Path, PathBuf};
 
@@ -152,7 +153,7 @@ pub fn voxel_mesh(cells: &[[i32; 3]]) -> ndbg::geom::TriMesh {
 /// An assembly's NDBG with the part names and weights the planner reads, so that a
 /// test can make a `Context` in one line.
 pub struct Solved {
-    pub ndbg: ndbg::ndbg::Ndbg,
+    pub ndbg: ndbg::blocking::Ndbg,
     pub names: Vec<String>,
     pub weights: Vec<f64>,
 }
@@ -160,18 +161,14 @@ pub struct Solved {
 impl Solved {
     pub fn of(a: &Assembly) -> Solved {
         Solved {
-            ndbg: ndbg::ndbg::Ndbg::build(a, a.tolerance).unwrap(),
+            ndbg: ndbg::blocking::Ndbg::build(a, a.tolerance).unwrap(),
             names: a.part_names(),
             weights: a.part_volumes(),
         }
     }
 
     pub fn ctx(&self) -> ndbg::plan::Context<'_> {
-        ndbg::plan::Context {
-            ndbg: &self.ndbg,
-            names: &self.names,
-            weights: &self.weights,
-        }
+        ndbg::plan::Context::new(&self.ndbg, &self.names, &self.weights)
     }
 }
 

@@ -20,7 +20,10 @@
 //! Every slack derived from the rule is a named method here, with its reason; the
 //! constants for rounding of unit vectors are the only other thresholds.
 
-use super::Vec3;
+use crate::geom::{TriMesh, Vec3};
+
+/// The default length tolerance, relative to the model size.
+pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-6;
 
 /// Rounding of unit-length quantities (normals, edge directions, their products):
 /// two unit vectors closer than this are the same direction. Independent of the
@@ -225,9 +228,7 @@ impl Frame {
 /// The pose-invariant size of a set of triangle meshes and its centre: the
 /// area-weighted centroid of the triangles, and twice the largest distance of a vertex
 /// from it. `None` when there is no vertex.
-pub fn model_size<'a>(
-    meshes: impl Iterator<Item = &'a super::TriMesh> + Clone,
-) -> Option<(Vec3, f64)> {
+pub fn model_size<'a>(meshes: impl Iterator<Item = &'a TriMesh> + Clone) -> Option<(Vec3, f64)> {
     let (mut weighted, mut area, mut sum, mut count) = (Vec3::ZERO, 0.0, Vec3::ZERO, 0usize);
     for m in meshes.clone() {
         for t in &m.triangles {
@@ -257,7 +258,6 @@ pub fn model_size<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::TriMesh;
 
     fn tetra(shift: Vec3, s: f64) -> TriMesh {
         TriMesh {

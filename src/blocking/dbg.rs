@@ -1,0 +1,114 @@
+//! The directional blocking graph of one cell, and the cells and regions it comes
+//! from.
+
+use crate::geom::{Cone, Vec3};
+use crate::model::{PartId, Tolerance};
+
+/// Part `blocked` is blocked by part `blocker` along every direction in `cone`.
+#[derive(Clone, Debug)]
+pub struct Region {
+    pub blocked: PartId,
+    pub blocker: PartId,
+    pub cone: Cone,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CellKind {
+    Vertex,
+    Edge,
+    Face,
+}
+
+/// A cell of the arrangement: a vertex, an edge (at its midpoint), or the face on side
+/// `side` of an edge.
+#[derive(Clone, Debug)]
+pub struct Cell {
+    pub kind: CellKind,
+    pub point: Vec3,
+    /// For a face: the unit normal of the edge's circle pointing into the face.
+    pub side: Vec3,
+    /// For a face: the length of the edge it was reached from (bounds how far to step).
+    pub reach: f64,
+    pub dbg: u32,
+    /// The arcs of the DBG that distant pairs outside the arrangement give at the
+    /// point: they need not hold across the cell.
+    pub distant: Vec<(u32, u32)>,
+}
+
+impl Cell {
+    /// Directions inside the cell to try, best-placed first: a face offers points at
+    /// decreasing distances from its edge, but never closer than 16 angle tolerances
+    /// (nearer, a direction is as good as on the edge); vertices and edges their point,
+    /// and so does the one face of an arrangement without edges (the whole sphere).
+    pub fn witnesses(&self, tol: &Tolerance) -> Vec<Vec3> {
+        match self.kind {
+            CellKind::Face if self.reach > 0.0 => {
+                let closest = tol.face_step();
+                let mut step = (self.reach / 2.0).min(0.5);
+                let mut out = Vec::new();
+                while step >= closest {
+                    out.push((self.point + self.side * step.tan()).normalize());
+                    step /= 4.0;
+                }
+                out
+            }
+            _ => vec![self.point],
+        }
+    }
+}
+
+/// A directional blocking graph: sorted, distinct arcs `(blocked, blocker)`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Dbg {
+    arcs: Vec<(PartId, PartId)>,
+}
+
+impl Dbg {
+    /// The DBG of the given arcs (any order, repeats allowed).
+    pub(crate) fn of(arcs: impl Iterator<Item = (u32, u32)>) -> Dbg {
+        let mut arcs: Vec<(u32, u32)> = arcs.collect();
+        arcs.sort_unstable();
+        arcs.dedup();
+        Dbg { arcs }
+    }
+
+    /// The arcs, sorted and distinct: a graph for [`crate::graph`].
+    pub fn arcs(&self) -> &[(PartId, PartId)] {
+        &self.arcs
+    }
+
+    /// This DBG with `more` arcs.
+    pub(crate) fn with(self, more: impl Iterator<Item = (u32, u32)>) -> Dbg {
+        Dbg::of(self.arcs.into_iter().chain(more))
+    }
+
+    /// Whether part `a` is blocked by part `b`.
+    pub fn has(&self, a: u32, b: u32) -> bool {
+        self.arcs.binary_search(&(a, b)).is_ok()
+    }
+
+    /// The arcs out of part `p` (the parts blocking it), a contiguous run.
+    pub fn blockers_of(&self, p: PartId) -> &[(PartId, PartId)] {
+        crate::graph::out_of(&self.arcs, p)
+    }
+
+    /// This DBG with each of `arcs` present exactly where `holds` says it is.
+    pub(crate) fn redecided(
+        &self,
+        arcs: &[(PartId, PartId)],
+        holds: impl Fn(&(PartId, PartId)) -> bool,
+    ) -> Dbg {
+        let mut out = self.arcs.clone();
+        for arc in arcs {
+            match (out.binary_search(arc), holds(arc)) {
+                (Err(at), true) => out.insert(at, *arc),
+                (Ok(at), false) => {
+                    out.remove(at);
+                }
+                _ => {}
+            }
+        }
+        Dbg { arcs: out }
+    }
+}

@@ -1,0 +1,363 @@
+//! The broad phase for piece pairs outside the arrangement: bounding spheres swept
+//! along a direction, each pair's cone computed once when first met.
+
+use super::{PartPair, Region};
+use crate::error::{Error, Result};
+use crate::geom::{
+    blocking_cone_apart, separation, separation_by_axes, Cone, FastMap, FastSet, PairRelation,
+    Separation, Vec3,
+};
+use crate::model::{Assembly, PartSet, Tolerance};
+use rayon::prelude::*;
+use std::collections::{HashMap, HashSet};
+use std::sync::{Arc, RwLock};
+
+/// A piece, for pairs: its part, bounding sphere and parry shape.
+struct PieceRef {
+    part: u32,
+    piece: crate::geom::ConvexPiece,
+    shape: Option<parry3d_f64::shape::ConvexPolyhedron>,
+    centre: Vec3,
+    radius: f64,
+}
+
+/// The pieces of an assembly and which of their pairs have regions in the
+/// arrangement; for the others, the blocking tests along a direction, culled by
+/// bounding spheres, with each pair's cone computed once when first met.
+pub(super) struct Distant {
+    pieces: Vec<PieceRef>,
+    included: FastSet<(u32, u32)>,
+    cones: ConeCache,
+    tolerance: Tolerance,
+}
+
+impl Distant {
+    pub(super) fn new(assembly: &Assembly, tolerance: Tolerance) -> Distant {
+        let pieces = assembly
+            .parts
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| p.pieces.iter().map(move |c| (i as u32, c)))
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|(part, piece)| {
+                let (lo, hi) = piece.bounds();
+                PieceRef {
+                    part,
+                    shape: piece.parry(),
+                    piece: piece.clone(),
+                    centre: (lo + hi) / 2.0,
+                    radius: (hi - lo).length() / 2.0,
+                }
+            })
+            .collect();
+        Distant {
+            pieces,
+            included: FastSet::default(),
+            cones: Default::default(),
+            tolerance,
+        }
+    }
+
+    /// Every pair of pieces of different parts.
+    pub(super) fn all_pairs(&self) -> Vec<(u32, u32)> {
+        let n = self.pieces.len() as u32;
+        (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+            .filter(|&(a, b)| self.pieces[a as usize].part != self.pieces[b as usize].part)
+            .collect()
+    }
+
+    /// The pairs of pieces of different parts whose bounding boxes come within the
+    /// tolerance: all that can touch or interfere (sweep and prune along x).
+    pub(super) fn near_pairs(&self) -> Vec<(u32, u32)> {
+        let tol = self.tolerance.contact();
+        let boxes: Vec<(Vec3, Vec3)> = self.pieces.iter().map(|p| p.piece.bounds()).collect();
+        let mut order: Vec<u32> = (0..self.pieces.len() as u32).collect();
+        order.sort_by(|&a, &b| boxes[a as usize].0.x.total_cmp(&boxes[b as usize].0.x));
+        let mut pairs = Vec::new();
+        for (k, &a) in order.iter().enumerate() {
+            let (la, ha) = boxes[a as usize];
+            for &b in &order[k + 1..] {
+                let (lb, hb) = boxes[b as usize];
+                if lb.x > ha.x + tol {
+                    break;
+                }
+                let apart = (lb - ha).max(la - hb);
+                if apart.y <= tol
+                    && apart.z <= tol
+                    && self.pieces[a as usize].part != self.pieces[b as usize].part
+                {
+                    pairs.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+        pairs.sort_unstable();
+        pairs
+    }
+
+    /// The regions of `pairs` (both ways, equal cones of a part pair once; only the
+    /// touching ones if `contacts_only`, which keeps the set independent of how
+    /// the boxes lie), marking them included, and the part pairs in contact.
+    /// Interpenetration deeper than the tolerance is an error.
+    pub(super) fn include(
+        &mut self,
+        assembly: &Assembly,
+        pairs: &[(u32, u32)],
+        contacts_only: bool,
+    ) -> Result<(Vec<Region>, Vec<PartPair>)> {
+        let tol = self.tolerance.contact();
+        let mut found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
+            .par_iter()
+            .map(|&(a, b)| {
+                let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
+                let name = |p: &PieceRef| &assembly.parts[p.part as usize].name;
+                let separation = self.separation(a, b);
+                let touching = matches!(separation, Separation::Near);
+                if contacts_only && !touching {
+                    return Ok(None);
+                }
+                match blocking_cone_apart(&pa.piece, &pb.piece, &self.tolerance, separation) {
+                    Some(PairRelation::Blocks(cone)) => {
+                        Ok(Some(((pa.part, pb.part), cone, touching)))
+                    }
+                    Some(PairRelation::Overlap { depth }) => {
+                        let t = &self.tolerance;
+                        let shallow = depth <= t.suggestable_overlap()
+                            && depth <= 0.1 * pa.radius.min(pb.radius);
+                        Err(Error::Overlap {
+                            a: name(pa).clone(),
+                            b: name(pb).clone(),
+                            depth: t.to_user(depth),
+                            tolerance: t.to_user(tol),
+                            suggested: shallow.then(|| t.accepting(depth)),
+                            interference: t.accepting(depth),
+                        })
+                    }
+                    None => Err(Error::part(
+                        name(pa),
+                        format!("degenerate piece pair with part '{}'", name(pb)),
+                    )),
+                }
+            })
+            .collect();
+        // Of several overlaps, the deepest: the tolerance it suggests accepts them all.
+        let deepest = found
+            .iter()
+            .enumerate()
+            .filter_map(|(k, f)| match f {
+                Err(Error::Overlap { depth, .. }) => Some((k, *depth)),
+                _ => None,
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((k, _)) = deepest {
+            return Err(found.swap_remove(k).expect_err("an overlap"));
+        }
+        let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
+        let mut contacts = HashSet::new();
+        for (&pair, f) in pairs.iter().zip(found) {
+            let Some(((i, j), cone, touching)) = f? else {
+                continue;
+            };
+            if touching {
+                contacts.insert((i.min(j), i.max(j)));
+            }
+            self.included.insert(pair);
+            // Equal cones of one part pair (gridded pieces) block the same directions.
+            let cones = by_parts.entry((i, j)).or_default();
+            if !cones.iter().any(|c| c.same_as(&cone)) {
+                cones.push(cone);
+            }
+        }
+        let mut keys: Vec<PartPair> = by_parts.keys().copied().collect();
+        keys.sort_unstable();
+        let mut regions = Vec::new();
+        for (i, j) in keys {
+            for cone in by_parts.remove(&(i, j)).into_iter().flatten() {
+                regions.push(Region {
+                    blocked: j,
+                    blocker: i,
+                    cone: cone.reversed(),
+                });
+                regions.push(Region {
+                    blocked: i,
+                    blocker: j,
+                    cone,
+                });
+            }
+        }
+        let mut contacts: Vec<PartPair> = contacts.into_iter().collect();
+        contacts.sort_unstable();
+        Ok((regions, contacts))
+    }
+
+    /// The arcs `(moving part, staying part)` that pairs outside the arrangement give
+    /// at `d` (beside it towards `side`, for a face), except for part pairs `skip`
+    /// says are known.
+    pub(super) fn blocking(
+        &self,
+        d: Vec3,
+        side: Vec3,
+        skip: impl Fn(u32, u32) -> bool,
+    ) -> Vec<PartPair> {
+        let mut found: FastSet<PartPair> = FastSet::default();
+        self.ahead_along(d, |m, s| {
+            let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
+            if !skip(parts.0, parts.1)
+                && !found.contains(&parts)
+                && self.blocks_beside(m, s, d, side)
+            {
+                found.insert(parts);
+            }
+        });
+        let mut found: Vec<PartPair> = found.into_iter().collect();
+        found.sort_unstable();
+        found
+    }
+
+    /// Every piece pair that gives `arc` at `d`: what an unimplied arc brings into the
+    /// arrangement (all of them, so the choice does not depend on the pose).
+    pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arc: PartPair) -> Vec<(u32, u32)> {
+        let mut pairs = Vec::new();
+        self.ahead_along(d, |m, s| {
+            let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
+            if parts == arc && self.blocks_beside(m, s, d, side) {
+                pairs.push((m.min(s), m.max(s)));
+            }
+        });
+        pairs
+    }
+
+    fn blocks_beside(&self, m: u32, s: u32, d: Vec3, side: Vec3) -> bool {
+        self.cone(m, s)
+            .is_some_and(|c| c.contains_beside(d, side, self.tolerance.angle()))
+    }
+
+    /// [`Cone::boundary_distance`] over the distant pairs that come near along `d`
+    /// (infinite when none does).
+    pub(super) fn boundary_distance(&self, d: Vec3) -> f64 {
+        let mut least = f64::INFINITY;
+        self.ahead_along(d, |m, s| {
+            if let Some(c) = self.cone(m, s) {
+                least = least.min(c.boundary_distance(d));
+            }
+        });
+        least
+    }
+
+    /// Calls `visit(moving, staying)` for every distant pair of pieces of different
+    /// parts where the staying piece's bounding sphere meets the moving one's swept
+    /// along `d` (sweep and prune on the circles they project to across `d`).
+    fn ahead_along(&self, d: Vec3, mut visit: impl FnMut(u32, u32)) {
+        let tol = self.tolerance.contact();
+        let (u, w) = crate::geom::basis(d);
+        let mut order: Vec<(f64, f64, f64, u32)> = self
+            .pieces
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.centre.dot(u), p.centre.dot(w), p.centre.dot(d), k as u32))
+            .collect();
+        let radius = |k: u32| self.pieces[k as usize].radius + tol;
+        order.sort_by(|x, y| (x.0 - radius(x.3)).total_cmp(&(y.0 - radius(y.3))));
+        for (k, &(ua, wa, ta, a)) in order.iter().enumerate() {
+            let ra = radius(a);
+            for &(ub, wb, tb, b) in &order[k + 1..] {
+                let rb = radius(b);
+                if ub - rb > ua + ra {
+                    break;
+                }
+                if self.pieces[a as usize].part == self.pieces[b as usize].part
+                    || (ua - ub).powi(2) + (wa - wb).powi(2) > (ra + rb).powi(2)
+                    || self.included.contains(&(a.min(b), a.max(b)))
+                {
+                    continue;
+                }
+                // Moving m meets staying s only if s reaches ahead of m's back.
+                if tb + rb > ta - ra {
+                    visit(a, b);
+                }
+                if ta + ra > tb - rb {
+                    visit(b, a);
+                }
+            }
+        }
+    }
+
+    /// How piece `a` (moving) and piece `b` lie, by parry's distance between them.
+    fn separation(&self, a: u32, b: u32) -> Separation {
+        let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
+        match (&pa.shape, &pb.shape) {
+            (Some(sa), Some(sb)) => separation(sa, sb, &self.tolerance),
+            _ => separation_by_axes(&pa.piece, &pb.piece, &self.tolerance),
+        }
+    }
+
+    /// Whether a distant pair blocks a piece of a `moving` part by one of a `staying`
+    /// part along `d`: each moving piece against the staying pieces its swept
+    /// bounding sphere meets.
+    pub(super) fn blocks(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> bool {
+        let angle = self.tolerance.angle();
+        let indices = |parts: &PartSet| -> Vec<u32> {
+            (0..self.pieces.len() as u32)
+                .filter(|&k| parts.contains(self.pieces[k as usize].part))
+                .collect()
+        };
+        let (movers, stayers) = (indices(moving), indices(staying));
+        movers.par_iter().any(|&m| {
+            let pm = &self.pieces[m as usize];
+            stayers.iter().any(|&s| {
+                let ps = &self.pieces[s as usize];
+                let offset = ps.centre - pm.centre;
+                let along = offset.dot(d);
+                let reach = pm.radius + ps.radius + self.tolerance.contact_reach();
+                along > -reach
+                    && (offset - d * along).length() < reach
+                    && !self.included.contains(&(m.min(s), m.max(s)))
+                    && self.cone(m, s).is_some_and(|c| c.contains(d, angle))
+            })
+        })
+    }
+
+    /// The cone of piece `m` moving against piece `s`, computed once.
+    fn cone(&self, m: u32, s: u32) -> Option<Arc<Cone>> {
+        let shard = self.cones.shard(m, s);
+        if let Some(c) = shard.read().expect("cone cache").get(&(m, s)) {
+            return c.clone();
+        }
+        let (pm, ps) = (&self.pieces[m as usize], &self.pieces[s as usize]);
+        let cone =
+            match blocking_cone_apart(&pm.piece, &ps.piece, &self.tolerance, self.separation(m, s))
+            {
+                Some(PairRelation::Blocks(c)) => Some(Arc::new(c)),
+                _ => None,
+            };
+        shard
+            .write()
+            .expect("cone cache")
+            .insert((m, s), cone.clone());
+        cone
+    }
+}
+
+/// Cones of distant piece pairs, computed on first use from any thread: sharded so
+/// that threads rarely share a lock, with a fast hash (lookups dominate the sweeps).
+struct ConeCache {
+    shards: Vec<RwLock<ConeMap>>,
+}
+
+type ConeMap = FastMap<(u32, u32), Option<Arc<Cone>>>;
+
+impl Default for ConeCache {
+    fn default() -> Self {
+        ConeCache {
+            shards: (0..64).map(|_| RwLock::default()).collect(),
+        }
+    }
+}
+
+impl ConeCache {
+    fn shard(&self, m: u32, s: u32) -> &RwLock<ConeMap> {
+        let k = (m.wrapping_mul(0x9E37_79B9) ^ s) as usize % self.shards.len();
+        &self.shards[k]
+    }
+}

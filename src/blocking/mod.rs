@@ -1,0 +1,287 @@
+//! The non-directional blocking graph: the directional blocking graph (DBG) of every
+//! cell (vertex, edge, face) of the arrangement of all blocking cones.
+//!
+//! Arc `i → j` of a DBG means part `i` translated along the cell's direction collides
+//! with part `j`. Blocked sets are open, so a vertex's DBG has the fewest arcs of the
+//! cells around it; an edge's DBG is taken at its midpoint, and each face's from the
+//! edge beside it by the crossing rule (facets through the edge decided by the side).
+//! Cells with equal DBGs share one [`Dbg`].
+
+mod dbg;
+mod distant;
+mod refine;
+mod walk;
+
+pub use dbg::{Cell, CellKind, Dbg, Region};
+pub use walk::walk;
+
+use crate::error::Result;
+use crate::geom::{Cone, Vec3};
+use crate::graph;
+use crate::model::{Assembly, PartId, PartSet, Tolerance};
+use crate::sphere::{Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
+use distant::Distant;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use walk::included_at;
+
+/// Two part indices.
+type PartPair = (PartId, PartId);
+
+/// Which piece pairs the arrangement is built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pairs {
+    /// Every pair of pieces of different parts: the full arrangement.
+    All,
+    /// Pairs in contact (or interfering) first; a distant pair joins only when it
+    /// blocks a cell's direction in a way the included arcs do not already imply.
+    Lazy,
+}
+
+pub struct Ndbg {
+    part_count: usize,
+    /// The assembly's pieces are approximate ([`Assembly::approximate`]).
+    approximate: bool,
+    tolerance: Tolerance,
+    /// The regions the arrangement is built from (all of them for [`Pairs::All`]).
+    regions: Vec<Region>,
+    arrangement: Arrangement,
+    index: ConeIndex,
+    cells: Vec<Cell>,
+    dbgs: Vec<Dbg>,
+    /// Unordered part pairs in contact (some pair of pieces within the tolerance).
+    contacts: Vec<(u32, u32)>,
+    /// Arrangements built until no distant pair changed a cell (1 for all pairs).
+    rounds: usize,
+    distant: Distant,
+}
+
+impl Ndbg {
+    pub fn part_count(&self) -> usize {
+        self.part_count
+    }
+
+    /// The assembly's pieces are approximate ([`Assembly::approximate`]).
+    pub fn approximate(&self) -> bool {
+        self.approximate
+    }
+
+    pub fn tolerance(&self) -> &Tolerance {
+        &self.tolerance
+    }
+
+    /// The regions the arrangement is built from (all of them for [`Pairs::All`]).
+    pub fn regions(&self) -> &[Region] {
+        &self.regions
+    }
+
+    pub fn arrangement(&self) -> &Arrangement {
+        &self.arrangement
+    }
+
+    pub fn cone_index(&self) -> &ConeIndex {
+        &self.index
+    }
+
+    /// Every cell (vertices, edges, faces), each with its DBG's index in [`Ndbg::dbgs`].
+    pub fn cells(&self) -> &[Cell] {
+        &self.cells
+    }
+
+    /// The distinct DBGs of the cells.
+    pub fn dbgs(&self) -> &[Dbg] {
+        &self.dbgs
+    }
+
+    /// Unordered part pairs in contact (some pair of pieces within the tolerance).
+    pub fn contacts(&self) -> &[(PartId, PartId)] {
+        &self.contacts
+    }
+
+    /// Arrangements built until no distant pair changed a cell (1 for all pairs).
+    pub fn rounds(&self) -> usize {
+        self.rounds
+    }
+
+    /// The NDBG with lazily added distant pairs ([`Pairs::Lazy`]).
+    pub fn build(assembly: &Assembly, tolerance: Tolerance) -> Result<Ndbg> {
+        Ndbg::build_with(assembly, tolerance, Pairs::Lazy)
+    }
+
+    /// The NDBG over the arrangement of `pairs`. Both give every cell's exact DBG at
+    /// its point, and so the same free sets: a direction anywhere in a lazy cell is
+    /// no freer than the cell's point, whose DBG implies the same reachability as the
+    /// included regions there (see the README's "Scale").
+    pub fn build_with(assembly: &Assembly, tolerance: Tolerance, pairs: Pairs) -> Result<Ndbg> {
+        let mut distant = Distant::new(assembly, tolerance);
+        let (near, contacts_only) = match pairs {
+            Pairs::All => (distant.all_pairs(), false),
+            Pairs::Lazy => (distant.near_pairs(), true),
+        };
+        let (regions, contacts) = distant.include(assembly, &near, contacts_only)?;
+        Ndbg::arrange(assembly, tolerance, distant, regions, contacts, 0)
+    }
+
+    /// Arrangements of `regions` until no distant pair gives an arc at a cell's point
+    /// that the included arcs there do not imply.
+    fn arrange(
+        assembly: &Assembly,
+        tolerance: Tolerance,
+        mut distant: Distant,
+        mut regions: Vec<Region>,
+        contacts: Vec<PartPair>,
+        mut rounds: usize,
+    ) -> Result<Ndbg> {
+        let n = assembly.parts.len() as u32;
+        loop {
+            rounds += 1;
+            let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
+            let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
+            let index = ConeIndex::build(&cones, &tolerance);
+            let space: &dyn DirectionSpace = if assembly.planar {
+                &Circle(Vec3::Z)
+            } else {
+                &Sphere
+            };
+            let arrangement = space.arrange(&cones, &unions, &tolerance);
+            let cells = walk(&arrangement, &regions, &index, &tolerance);
+            // Per cell: its DBG, the arcs distant pairs give, the piece pairs needed.
+            type Evaluated = (Cell, Dbg, Vec<PartPair>, Vec<(u32, u32)>);
+            let evaluated: Vec<Evaluated> = cells
+                .into_par_iter()
+                .map(|(c, included)| {
+                    let far = distant.blocking(c.point, c.side, |i, j| included.has(i, j));
+                    // Distant arcs the included ones already imply change no free set.
+                    let all = PartSet::full(n as usize);
+                    let mut reach: HashMap<PartId, PartSet> = HashMap::new();
+                    let needed: Vec<(u32, u32)> = far
+                        .iter()
+                        .filter(|f| {
+                            !reach
+                                .entry(f.0)
+                                .or_insert_with(|| graph::reached(included.arcs(), &all, f.0))
+                                .contains(f.1)
+                        })
+                        .flat_map(|&arc| distant.pairs_giving(c.point, c.side, arc))
+                        .collect();
+                    let dbg = included.with(far.iter().copied());
+                    (c, dbg, far, needed)
+                })
+                .collect();
+            let mut needed: Vec<(u32, u32)> =
+                evaluated.iter().flat_map(|e| e.3.iter().copied()).collect();
+            needed.sort_unstable();
+            needed.dedup();
+            if !needed.is_empty() {
+                regions.extend(distant.include(assembly, &needed, false)?.0);
+                continue;
+            }
+            let mut distinct: HashMap<Dbg, u32> = HashMap::new();
+            let mut dbgs = Vec::new();
+            let cells = evaluated
+                .into_iter()
+                .map(|(cell, g, far, _)| {
+                    let dbg = *distinct.entry(g.clone()).or_insert_with(|| {
+                        dbgs.push(g);
+                        dbgs.len() as u32 - 1
+                    });
+                    Cell {
+                        dbg,
+                        distant: far,
+                        ..cell
+                    }
+                })
+                .collect();
+            return Ok(Ndbg {
+                part_count: assembly.parts.len(),
+                approximate: assembly.approximate,
+                tolerance,
+                regions,
+                arrangement,
+                index,
+                cells,
+                dbgs,
+                contacts,
+                rounds,
+                distant,
+            });
+        }
+    }
+
+    /// Answers `query`, which also names the subassemblies its answer relies on, and
+    /// refines the NDBG for them ([`Ndbg::refine_for`]) until they need nothing more:
+    /// then the answer holds for those subassemblies as the full arrangement's would.
+    pub fn settle<T>(
+        mut self,
+        assembly: &Assembly,
+        mut query: impl FnMut(&Ndbg) -> Result<(T, Vec<PartSet>)>,
+    ) -> Result<(T, Ndbg)> {
+        loop {
+            let (answer, sets) = query(&self)?;
+            let (refined, changed) = self.refine_for(assembly, &sets)?;
+            self = refined;
+            if !changed {
+                return Ok((answer, self));
+            }
+        }
+    }
+
+    /// The exact DBG at an arbitrary direction: the included regions, then the
+    /// distant pairs whose swept bounds meet.
+    pub fn dbg_at(&self, d: Vec3) -> Dbg {
+        self.dbg_beside(d, Vec3::ZERO)
+    }
+
+    /// The exact DBG beside `d` towards `side` (facets through `d` decided by the side):
+    /// what a face cell reached from an edge at `d` has, evaluated from scratch.
+    pub fn dbg_beside(&self, d: Vec3, side: Vec3) -> Dbg {
+        let included = included_at(&self.regions, &self.index, self.tolerance.angle(), d, side);
+        let far = self.distant.blocking(d, side, |i, j| included.has(i, j));
+        included.with(far.into_iter())
+    }
+
+    /// Whether some part of `moving` is blocked by some part of `staying` along `d`,
+    /// exactly (every piece pair, included or distant).
+    pub fn blocks(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> bool {
+        let angle = self.tolerance.angle();
+        self.index.near(d).iter().any(|&k| {
+            let r = &self.regions[k as usize];
+            moving.contains(r.blocked) && staying.contains(r.blocker) && r.cone.contains(d, angle)
+        }) || self.distant.blocks(d, moving, staying)
+    }
+
+    /// How far `d` is from blocking `moving` against `staying` (positive: free with
+    /// that angular margin; the smallest margin over the relevant cones).
+    pub fn clearance(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> f64 {
+        self.regions
+            .iter()
+            .filter(|r| moving.contains(r.blocked) && staying.contains(r.blocker))
+            .map(|r| r.cone.clearance(d))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// How far `d` is from the nearest cone boundary, the arrangement's or a distant
+    /// pair's: a lower bound on the angle to it, so where it exceeds the tolerance,
+    /// `d` is off every boundary and blocking there does not hinge on the tolerance.
+    pub fn boundary_distance(&self, d: Vec3) -> f64 {
+        self.regions
+            .iter()
+            .map(|r| r.cone.boundary_distance(d))
+            .fold(self.distant.boundary_distance(d), f64::min)
+    }
+
+    pub fn counts(&self) -> CellCounts {
+        CellCounts {
+            vertices: self.arrangement.vertices.len(),
+            edges: self.arrangement.edges.len(),
+            faces: self.arrangement.face_count(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct CellCounts {
+    pub vertices: usize,
+    pub edges: usize,
+    pub faces: usize,
+}

@@ -1,0 +1,78 @@
+//! Refinement for subassemblies: the lazy arrangement holds every cell's DBG across
+//! the cell for the whole assembly; for a subassembly, arcs implied only through
+//! parts outside it bring their pairs in.
+
+use super::{Ndbg, PartPair};
+use crate::error::Result;
+use crate::graph;
+use crate::model::{Assembly, PartId, PartSet};
+use rayon::prelude::*;
+use std::collections::{BTreeSet, HashMap};
+
+impl Ndbg {
+    /// Makes every cell's DBG restricted to each of `sets` hold across the cell. The
+    /// lazy arrangement only guarantees that for the whole assembly: a distant arc
+    /// implied at a cell's point through a part outside a set may not hold elsewhere
+    /// in the cell. Such arcs bring their pairs in; says whether any did.
+    pub fn refine_for(self, assembly: &Assembly, sets: &[PartSet]) -> Result<(Ndbg, bool)> {
+        // Per cell with distant arcs, the arcs its included regions give (they hold
+        // across the cell).
+        let included: Vec<Option<Vec<PartPair>>> = self
+            .cells
+            .par_iter()
+            .map(|c| {
+                (!c.distant.is_empty()).then(|| {
+                    let arcs = self.dbgs[c.dbg as usize].arcs().iter();
+                    arcs.filter(|arc| c.distant.binary_search(arc).is_err())
+                        .copied()
+                        .collect()
+                })
+            })
+            .collect();
+        // (cell, arc) with an arc not implied within some set.
+        let open: BTreeSet<(usize, PartPair)> = sets
+            .par_iter()
+            .filter(|s| s.len() > 1)
+            .flat_map_iter(|set| {
+                let mut open = Vec::new();
+                for (k, (c, arcs)) in self.cells.iter().zip(&included).enumerate() {
+                    let Some(arcs) = arcs else { continue };
+                    // Per searched part, what it reaches through the set's parts only.
+                    let mut reached: HashMap<PartId, PartSet> = HashMap::new();
+                    let inside = |f: &&PartPair| set.contains(f.0) && set.contains(f.1);
+                    for &(a, b) in c.distant.iter().filter(inside) {
+                        let seen = reached
+                            .entry(a)
+                            .or_insert_with(|| graph::reached(arcs, set, a));
+                        if !seen.contains(b) {
+                            open.push((k, (a, b)));
+                        }
+                    }
+                }
+                open
+            })
+            .collect();
+        let needed: BTreeSet<(u32, u32)> = open
+            .into_iter()
+            .flat_map(|(k, arc)| {
+                let c = &self.cells[k];
+                self.distant.pairs_giving(c.point, c.side, arc)
+            })
+            .collect();
+        if needed.is_empty() {
+            return Ok((self, false));
+        }
+        let needed: Vec<(u32, u32)> = needed.into_iter().collect();
+        let Ndbg {
+            tolerance,
+            mut regions,
+            mut distant,
+            contacts,
+            rounds,
+            ..
+        } = self;
+        regions.extend(distant.include(assembly, &needed, false)?.0);
+        let refined = Ndbg::arrange(assembly, tolerance, distant, regions, contacts, rounds)?;
+        Ok((refined, true))
+    }
+}

@@ -1,0 +1,265 @@
+//! The command line's arguments, and the load options and assembly they give.
+
+use clap::{Args, Parser, Subcommand};
+use ndbg::io::{load, LoadOptions};
+use ndbg::model::DEFAULT_RELATIVE_TOLERANCE;
+use ndbg::sequences::Weights;
+use ndbg::{Assembly, Error, Result, Strategy};
+use parry3d_f64::glamx::{DQuat, EulerRot};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "ndbg",
+    version,
+    about = "Assembly planning with non-directional blocking graphs"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// A complete disassembly plan (read backwards: an assembly sequence).
+    Plan {
+        #[command(flatten)]
+        input: Input,
+        /// How to choose among the splits of a subassembly.
+        #[arg(long, value_enum, default_value_t = StrategyArg::Single)]
+        strategy: StrategyArg,
+    },
+    /// Every minimal subassembly that can be translated away from the rest.
+    Partitions {
+        #[command(flatten)]
+        input: Input,
+    },
+    /// Replays a plan (JSON from `ndbg plan --json`) and reports any interpenetration.
+    Validate {
+        #[command(flatten)]
+        input: Input,
+        /// The plan to replay.
+        plan: PathBuf,
+    },
+    /// The AND/OR graph of all feasible assembly sequences, with counts.
+    Andor {
+        #[command(flatten)]
+        input: Input,
+        /// Allow decompositions whose halves are not connected by contacts.
+        #[arg(long)]
+        allow_disconnected: bool,
+        /// Give up beyond this many AND/OR nodes.
+        #[arg(long, default_value_t = 100_000)]
+        max_nodes: usize,
+        /// Weights k_D,k_C of the weighted evaluation: k_D on each subassembly's
+        /// freedom (0 rigid, 1 exact fit, 2 slides, 3 loose), k_C on each task's
+        /// complexity (0 any of an open set of directions, 1 arcs, 2 single directions).
+        #[arg(long, value_name = "KD,KC", default_value = "1,1", value_parser = parse_weights)]
+        weights: Weights,
+    },
+    /// The graph of connections: part pairs in contact (within the tolerance).
+    Connections {
+        #[command(flatten)]
+        input: Input,
+    },
+    /// The convex pieces of every part (JSON), with the tolerance: what external
+    /// checkers (tools/coal_check.py) replay plans against.
+    Pieces {
+        #[command(flatten)]
+        input: Input,
+    },
+    /// The DBG at each direction of a JSON list [[x,y,z], ...], with the angular
+    /// distance of each direction to the nearest cone boundary.
+    Blocking {
+        #[command(flatten)]
+        input: Input,
+        /// A JSON file holding a list of directions.
+        directions: PathBuf,
+    },
+    /// Parts, pieces, triangles and cells of an assembly, with timings per phase and
+    /// peak memory.
+    Info {
+        #[command(flatten)]
+        input: Input,
+    },
+    /// One table over several inputs: `ndbg info` for each, in its own process (so
+    /// that peak memory is per model).
+    Bench {
+        /// Inputs (any form `ndbg plan` takes).
+        inputs: Vec<PathBuf>,
+    },
+}
+
+#[derive(Args)]
+pub struct Input {
+    /// A .urdf file, an assembly.json manifest, or a folder of .stl/.obj parts.
+    pub input: PathBuf,
+    /// Print JSON on stdout instead of a human summary.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Multiply all coordinates (e.g. 0.001 for mm to m).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// Contact tolerance relative to the model size (the diameter of the bounding
+    /// sphere about the surface centroid).
+    #[arg(long, default_value_t = DEFAULT_RELATIVE_TOLERANCE)]
+    pub tolerance: f64,
+    /// Sides of tessellated URDF cylinders and spheres.
+    #[arg(long, default_value_t = 16)]
+    pub segments: usize,
+    /// Resolve package://NAME/ to DIR (repeatable).
+    #[arg(long = "package", value_name = "NAME=DIR")]
+    pub packages: Vec<String>,
+    /// Rotate the whole assembly by Euler angles in degrees (x, then y, then z) after
+    /// loading, e.g. to check that answers do not depend on orientation.
+    #[arg(
+        long,
+        value_name = "RX,RY,RZ",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
+    pub rotate: Option<Vec<f64>>,
+    /// Build the arrangement from every piece pair instead of contacts first with
+    /// distant pairs added where they matter (same answers, slower; for checking).
+    #[arg(long)]
+    pub all_pairs: bool,
+    /// How non-convex parts without given pieces become convex pieces: `exact` (plane
+    /// splits, the part exactly) or `approx` (V-HACD hulls: every answer is then
+    /// approximate, and says so).
+    #[arg(long, value_enum, default_value_t = Decompose::Exact)]
+    pub decompose: Decompose,
+    /// Accept interference up to this depth (relative to the model size) as contact:
+    /// for modelled overlaps, such as a dowel in a hole the panel's mesh lacks. Every
+    /// answer then says so.
+    #[arg(long, value_name = "DEPTH", default_value_t = 0.0)]
+    pub interference: f64,
+    /// Where parts without given pieces get them: `auto` (a closed solid is decomposed,
+    /// anything else planned as a surface of its faces) or `faces` (every part a
+    /// surface).
+    #[arg(long, value_enum, default_value_t = Pieces::Auto)]
+    pub pieces: Pieces,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Pieces {
+    Auto,
+    Faces,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Decompose {
+    Exact,
+    Approx,
+}
+
+/// `KD,KC` as weights.
+fn parse_weights(s: &str) -> std::result::Result<Weights, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|e| format!("{s}: {e}"))?;
+    match v[..] {
+        [freedom, complexity] if v.iter().all(|x| x.is_finite() && *x >= 0.0) => Ok(Weights {
+            freedom,
+            complexity,
+        }),
+        _ => Err(format!("{s}: expected two non-negative numbers KD,KC")),
+    }
+}
+
+/// The planner's [`Strategy`], as the command line spells it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum StrategyArg {
+    /// One part at a time where possible (the smaller side moves).
+    Single,
+    /// The split whose smaller side is smallest.
+    MinMoving,
+    /// The most even split, for the least deep plan.
+    Balanced,
+}
+
+impl From<StrategyArg> for Strategy {
+    fn from(s: StrategyArg) -> Strategy {
+        match s {
+            StrategyArg::Single => Strategy::Single,
+            StrategyArg::MinMoving => Strategy::MinMoving,
+            StrategyArg::Balanced => Strategy::Balanced,
+        }
+    }
+}
+
+impl Input {
+    pub fn options(&self) -> Result<LoadOptions> {
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err(Error::Usage(format!(
+                "--tolerance must be in (0, 1), got {}",
+                self.tolerance
+            )));
+        }
+        if !(self.scale > 0.0 && self.scale.is_finite()) {
+            return Err(Error::Usage(format!(
+                "--scale must be positive and finite, got {}",
+                self.scale
+            )));
+        }
+        if !(0.0..1.0).contains(&self.interference) {
+            return Err(Error::Usage(format!(
+                "--interference must be in [0, 1), got {}",
+                self.interference
+            )));
+        }
+        if self.segments < 3 {
+            return Err(Error::Usage(format!(
+                "--segments must be at least 3, got {}",
+                self.segments
+            )));
+        }
+        let packages = self
+            .packages
+            .iter()
+            .map(|p| {
+                p.split_once('=')
+                    .map(|(n, d)| (n.to_string(), PathBuf::from(d)))
+                    .ok_or_else(|| Error::Usage(format!("--package expects NAME=DIR, got '{p}'")))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(LoadOptions {
+            scale: self.scale,
+            segments: self.segments,
+            packages,
+            relative_tolerance: self.tolerance,
+            approximate: self.decompose == Decompose::Approx,
+            faces: self.pieces == Pieces::Faces,
+            interference: self.interference,
+        })
+    }
+
+    /// The assembly as loaded, rotated if asked.
+    pub fn assembly(&self) -> Result<Assembly> {
+        let mut a = load(&self.input, &self.options()?)?;
+        if let Some(r) = &self.rotate {
+            if r.len() != 3 || r.iter().any(|x| !x.is_finite()) {
+                return Err(Error::Usage(
+                    "--rotate expects three angles RX,RY,RZ in degrees".into(),
+                ));
+            }
+            if a.planar && (r[0] != 0.0 || r[1] != 0.0) {
+                return Err(Error::Usage(
+                    "a 2D assembly turns in its plane only: --rotate 0,0,RZ".into(),
+                ));
+            }
+            let q = DQuat::from_euler(
+                EulerRot::XYZ,
+                r[0].to_radians(),
+                r[1].to_radians(),
+                r[2].to_radians(),
+            );
+            a.map_vertices(|v| q * v);
+        }
+        Ok(a)
+    }
+}

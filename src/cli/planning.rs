@@ -1,0 +1,49 @@
+//! `plan`, `partitions` and `validate`.
+
+use super::args::Input;
+use super::session::planned;
+use super::{answer, print};
+use ndbg::plan::Plan;
+use ndbg::report::{Partitions, Validation};
+use ndbg::{Error, Result, Strategy};
+use std::path::Path;
+use std::process::ExitCode;
+
+pub fn plan(input: &Input, strategy: Strategy) -> Result<ExitCode> {
+    let (plan, _) = input.load()?.settle(planned(strategy))?;
+    if input.json {
+        print::json(&plan);
+    } else {
+        print::plan(&plan);
+    }
+    Ok(answer(plan.feasible))
+}
+
+pub fn partitions(input: &Input) -> Result<ExitCode> {
+    let loaded = input.load()?;
+    let report = Partitions::of(&loaded.context());
+    if input.json {
+        print::json(&report);
+    } else {
+        print::partitions(&report);
+    }
+    Ok(answer(!report.partitions.is_empty()))
+}
+
+pub fn validate(input: &Input, plan: &Path) -> Result<ExitCode> {
+    let assembly = input.assembly()?;
+    input.announce(&assembly);
+    let text = std::fs::read_to_string(plan).map_err(|e| Error::input(plan, e.to_string()))?;
+    let parsed: Plan =
+        serde_json::from_str(&text).map_err(|e| Error::input(plan, format!("not a plan: {e}")))?;
+    let report = Validation {
+        steps: parsed.steps.len(),
+        failures: ndbg::validate::replay(&assembly, &parsed)?,
+    };
+    if input.json {
+        print::json(&report);
+    } else {
+        print::validation(&report);
+    }
+    Ok(answer(report.failures.is_empty()))
+}

@@ -1,0 +1,232 @@
+//! Human output, all of it: concise lines over the library's reports.
+
+use ndbg::blocking::CellKind;
+use ndbg::plan::Plan;
+use ndbg::report::{Info, Partitions, Validation};
+use ndbg::sequences::{AndOrGraph, Precedence, MAX_STATES};
+
+/// A report as pretty JSON on stdout.
+pub fn json(value: &impl serde::Serialize) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(value).expect("serializable")
+    );
+}
+
+/// A direction to four decimals, with no negative zeros.
+fn direction(d: [f64; 3]) -> String {
+    let c = d.map(|x| if (x * 1e4).round() == 0.0 { 0.0 } else { x });
+    format!("({:+.4}, {:+.4}, {:+.4})", c[0], c[1], c[2])
+}
+
+/// `n` and the noun, singular or plural (an `s` added, `vertex` made `vertices`).
+pub fn count(n: usize, noun: &str) -> String {
+    match (n, noun) {
+        (1, _) => format!("1 {noun}"),
+        (_, "vertex") => format!("{n} vertices"),
+        _ => format!("{n} {noun}s"),
+    }
+}
+
+/// A set of names in braces, the first few of a long one.
+fn set(names: &[String]) -> String {
+    const SHOWN: usize = 6;
+    if names.len() <= SHOWN + 1 {
+        format!("{{{}}}", names.join(", "))
+    } else {
+        format!(
+            "{{{}, … {} more}}",
+            names[..SHOWN].join(", "),
+            names.len() - SHOWN
+        )
+    }
+}
+
+fn kind(k: CellKind) -> &'static str {
+    match k {
+        CellKind::Vertex => "vertex",
+        CellKind::Edge => "edge",
+        CellKind::Face => "face",
+    }
+}
+
+pub fn plan(plan: &Plan) {
+    println!(
+        "{}: {}, {}",
+        if plan.feasible {
+            "feasible"
+        } else {
+            "infeasible"
+        },
+        count(plan.parts.len(), "part"),
+        count(plan.steps.len(), "step")
+    );
+    for (k, s) in plan.steps.iter().enumerate() {
+        let rest: Vec<String> = s
+            .from
+            .iter()
+            .filter(|p| !s.moving.contains(p))
+            .cloned()
+            .collect();
+        let from = if s.from.len() == plan.parts.len() {
+            "the whole assembly".to_string()
+        } else {
+            set(&s.from)
+        };
+        println!(
+            "  {:>3}. split {from}: move {} along {} ({}), leaving {}",
+            k + 1,
+            set(&s.moving),
+            direction(s.direction),
+            kind(s.cell),
+            set(&rest)
+        );
+    }
+    for s in &plan.stuck {
+        println!(
+            "  stuck: {}: interlocked, their blocking graph is strongly connected in every direction",
+            set(s)
+        );
+    }
+}
+
+pub fn partitions(r: &Partitions) {
+    let c = r.cells;
+    println!(
+        "{}; {} ({}, {}, {}); {}",
+        count(r.parts.len(), "part"),
+        count(c.vertices + c.edges + c.faces, "cell"),
+        count(c.vertices, "vertex"),
+        count(c.edges, "edge"),
+        count(c.faces, "face"),
+        count(r.partitions.len(), "partition")
+    );
+    for p in &r.partitions {
+        println!(
+            "  {} along {} ({})",
+            set(&p.moving),
+            direction(p.direction),
+            kind(p.cell)
+        );
+    }
+    if r.partitions.is_empty() {
+        println!("  nothing can be translated away: every subset is blocked in every direction");
+    }
+}
+
+pub fn validation(v: &Validation) {
+    if v.failures.is_empty() {
+        println!(
+            "{} replayed from the whole assembly: no interpenetration",
+            count(v.steps, "step")
+        );
+    }
+    for f in &v.failures {
+        println!("{f}");
+    }
+}
+
+pub fn connections(pairs: &[[String; 2]]) {
+    for (k, [a, b]) in pairs.iter().enumerate() {
+        println!("c{} {a} -- {b}", k + 1);
+    }
+}
+
+pub fn info(i: &Info) {
+    let c = i.cells;
+    println!(
+        "{}: {} parts, {} pieces, {} triangles, {} contacts; cells V={} E={} F={} ({} distinct DBGs); {}; load {:.3} s, NDBG {:.3} s, plan {:.3} s; peak {:.0} MiB",
+        i.name,
+        i.parts,
+        i.pieces,
+        i.triangles,
+        i.contacts,
+        c.vertices,
+        c.edges,
+        c.faces,
+        i.distinct_dbgs,
+        if i.feasible { "feasible" } else { "not fully separable" },
+        i.seconds.load,
+        i.seconds.ndbg,
+        i.seconds.plan,
+        i.peak_rss_mib
+    );
+}
+
+pub fn and_or(g: &AndOrGraph) {
+    let states = match (g.states, g.state_edges) {
+        (Some(n), Some(e)) => format!("{n} nodes, {e} edges"),
+        _ => format!("more than {MAX_STATES} nodes"),
+    };
+    println!(
+        "AND/OR graph: {} nodes, {} hyperarcs; {} assembly trees, {} sequences; state graph {states}",
+        g.nodes.len(),
+        g.hyperarcs.len(),
+        g.trees,
+        g.sequences,
+    );
+    let m = &g.measures;
+    let show = |x: Option<u32>| x.map_or("-".to_string(), |v| v.to_string());
+    println!(
+        "measures: feasible {}, linearizable {}, minimum depth {}, minimum moving parts {}, fewest direction changes {}",
+        m.feasible,
+        m.linearizable,
+        show(m.min_depth),
+        show(m.min_moving_parts),
+        show(m.min_direction_changes)
+    );
+    let describe = |tree: &[usize]| {
+        tree.iter()
+            .map(|&h| {
+                let arc = &g.hyperarcs[h];
+                let [a, b] = arc.parts.map(|p| g.nodes[p].join("+"));
+                format!("{a} | {b}")
+            })
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    if let Some(t) = &m.lightest {
+        println!("lightest tree (W1 = {:.3}): {}", t.value, describe(&t.tree));
+    }
+    if let Some(t) = &m.most_orders {
+        println!("most orders ({}): {}", t.value, describe(&t.tree));
+    }
+    precedence(g);
+}
+
+fn precedence(g: &AndOrGraph) {
+    let r = match &g.precedence {
+        Precedence::Computed(r) => r,
+        Precedence::Skipped { reason } => {
+            println!("precedence relations: not computed ({reason})");
+            return;
+        }
+    };
+    let list = |v: Vec<&String>| v.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ");
+    println!(
+        "connections: {}",
+        g.connections
+            .iter()
+            .enumerate()
+            .map(|(k, [a, b])| format!("c{} {a}–{b}", k + 1))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let exact = |e: bool| {
+        if e {
+            ""
+        } else {
+            " (not exact: the product lacks the paper's independence property)"
+        }
+    };
+    println!(
+        "precedence type 1{}: {}",
+        exact(r.type1_exact),
+        list(r.type1.iter().map(|t| &t.text).collect())
+    );
+    println!(
+        "precedence type 2{}: {}",
+        exact(r.type2_exact),
+        list(r.type2.iter().map(|t| &t.text).collect())
+    );
+}

@@ -1,0 +1,122 @@
+//! Loading an input as every command does: progress on stderr, notes, and the NDBG.
+
+use super::args::Input;
+use indicatif::{ProgressBar, ProgressStyle};
+use ndbg::blocking::{Ndbg, Pairs};
+use ndbg::plan::{self, Context, Plan};
+use ndbg::{Assembly, PartSet, Result, Strategy};
+use std::io::IsTerminal;
+use std::time::Instant;
+
+/// An assembly loaded with its NDBG, and how long each took.
+pub struct Loaded {
+    pub assembly: Assembly,
+    pub ndbg: Ndbg,
+    pub names: Vec<String>,
+    weights: Vec<f64>,
+    pub load_s: f64,
+    pub ndbg_s: f64,
+}
+
+impl Loaded {
+    pub fn context(&self) -> Context<'_> {
+        Context::new(&self.ndbg, &self.names, &self.weights)
+    }
+
+    /// `query`'s answer once the NDBG is refined for the subassemblies it names
+    /// ([`Ndbg::settle`]).
+    pub fn settle<T>(
+        mut self,
+        mut query: impl FnMut(&Context) -> Result<(T, Vec<PartSet>)>,
+    ) -> Result<(T, Loaded)> {
+        let (names, weights) = (&self.names, &self.weights);
+        let (answer, ndbg) = self
+            .ndbg
+            .settle(&self.assembly, |n| query(&Context::new(n, names, weights)))?;
+        self.ndbg = ndbg;
+        Ok((answer, self))
+    }
+}
+
+/// A plan, naming the subassemblies it found stuck (a stuck one may only look stuck
+/// in a lazy cell, so the NDBG is refined for them).
+pub fn planned(strategy: Strategy) -> impl FnMut(&Context) -> Result<(Plan, Vec<PartSet>)> {
+    move |ctx| {
+        let found = plan::disassemble(ctx, strategy);
+        Ok((found.report(ctx), found.stuck))
+    }
+}
+
+impl Input {
+    /// The notes on stderr (unless quiet), and what makes every answer below
+    /// qualified on stdout (unless JSON, which carries it in fields).
+    pub fn announce(&self, assembly: &Assembly) {
+        if !self.quiet {
+            for note in &assembly.notes {
+                eprintln!("note: {note}");
+            }
+            if assembly.tolerance.is_coarse() {
+                eprintln!(
+                    "note: --tolerance {} is coarse: interference up to {:.3e} counts as contact and parts may pass through features that small",
+                    self.tolerance,
+                    assembly.tolerance.to_user(assembly.tolerance.length())
+                );
+            }
+        }
+        if self.json {
+            return;
+        }
+        if let Some(depth) = assembly.tolerance.accepted_interference() {
+            println!(
+                "INTERFERENCE ACCEPTED: overlaps up to {depth:.1e} of the model size ({:.3e}) count as contact; the answers below hold for parts that may interpenetrate that deep",
+                assembly.tolerance.to_user(assembly.tolerance.contact())
+            );
+        }
+        if assembly.approximate {
+            println!("APPROXIMATE: some parts were decomposed by V-HACD (--decompose approx); the answers below hold for those hulls, not exactly for the parts");
+        }
+    }
+
+    fn progress(&self) -> ProgressBar {
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return ProgressBar::hidden();
+        }
+        let bar = ProgressBar::new_spinner();
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} {elapsed} {msg}").expect("valid template"),
+        );
+        bar.enable_steady_tick(std::time::Duration::from_millis(100));
+        bar
+    }
+
+    pub fn load(&self) -> Result<Loaded> {
+        let bar = self.progress();
+        bar.set_message(format!("loading {}", self.input.display()));
+        let t = Instant::now();
+        let assembly = self.assembly()?;
+        let load_s = t.elapsed().as_secs_f64();
+        bar.suspend(|| self.announce(&assembly));
+        bar.set_message(format!(
+            "blocking cones and arrangement: {} parts, {} pieces",
+            assembly.parts.len(),
+            assembly.piece_count()
+        ));
+        let t = Instant::now();
+        let pairs = if self.all_pairs {
+            Pairs::All
+        } else {
+            Pairs::Lazy
+        };
+        let ndbg = Ndbg::build_with(&assembly, assembly.tolerance, pairs)?;
+        let ndbg_s = t.elapsed().as_secs_f64();
+        bar.finish_and_clear();
+        Ok(Loaded {
+            names: assembly.part_names(),
+            weights: assembly.part_volumes(),
+            assembly,
+            ndbg,
+            load_s,
+            ndbg_s,
+        })
+    }
+}

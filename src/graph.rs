@@ -1,0 +1,134 @@
+//! Graph algorithms over blocking graphs and contact graphs restricted to a set of
+//! parts, as free functions over plain data (petgraph's style): a graph is its arcs
+//! `(from, to)` sorted, so the arcs out of a part are one contiguous run; a contact
+//! graph lists each contact both ways.
+//!
+//! In a DBG, arc `a → b` means `a` is blocked by `b`: the parts `a` reaches must move
+//! with it, so a set closed under the arcs (an ideal) can leave, and a strongly
+//! connected set cannot be split along that direction.
+
+use crate::model::{PartId, PartSet};
+
+/// The arcs out of `p`.
+pub fn out_of(arcs: &[(PartId, PartId)], p: PartId) -> &[(PartId, PartId)] {
+    let lo = arcs.partition_point(|a| a.0 < p);
+    let hi = lo + arcs[lo..].partition_point(|a| a.0 <= p);
+    &arcs[lo..hi]
+}
+
+/// The parts of `within` that `from` reaches through arcs inside `within` (itself
+/// included): what must move with `from`.
+pub fn reached(arcs: &[(PartId, PartId)], within: &PartSet, from: PartId) -> PartSet {
+    closure(arcs, within, std::iter::once(from))
+}
+
+/// The parts of `within` that any of `start` reaches through arcs inside `within`.
+pub fn closure(
+    arcs: &[(PartId, PartId)],
+    within: &PartSet,
+    start: impl IntoIterator<Item = PartId>,
+) -> PartSet {
+    let mut seen = PartSet::empty(within.capacity());
+    let mut todo: Vec<PartId> = start.into_iter().filter(|&p| seen.insert(p)).collect();
+    while let Some(x) = todo.pop() {
+        for &(_, y) in out_of(arcs, x) {
+            if within.contains(y) && seen.insert(y) {
+                todo.push(y);
+            }
+        }
+    }
+    seen
+}
+
+/// Whether no arc leaves `side` for a part of `within` outside it: `side` can move
+/// away from the rest of `within`.
+pub fn is_closed(arcs: &[(PartId, PartId)], within: &PartSet, side: &PartSet) -> bool {
+    side.iter().all(|a| {
+        out_of(arcs, a)
+            .iter()
+            .all(|&(_, b)| side.contains(b) || !within.contains(b))
+    })
+}
+
+/// The arcs reversed, sorted.
+pub fn reversed(arcs: &[(PartId, PartId)]) -> Vec<(PartId, PartId)> {
+    let mut r: Vec<(PartId, PartId)> = arcs.iter().map(|&(a, b)| (b, a)).collect();
+    r.sort_unstable();
+    r
+}
+
+/// Whether the arcs inside `within` connect every part of it to every other (one
+/// search each way from one part). A set of fewer than two parts is.
+pub fn strongly_connected(arcs: &[(PartId, PartId)], within: &PartSet) -> bool {
+    let Some(first) = within.iter().next() else {
+        return true;
+    };
+    reached(arcs, within, first).len() == within.len()
+        && reached(&reversed(arcs), within, first).len() == within.len()
+}
+
+/// Whether the contacts (each listed both ways, sorted) inside `within` connect it.
+pub fn connected(contacts: &[(PartId, PartId)], within: &PartSet) -> bool {
+    within
+        .iter()
+        .next()
+        .is_none_or(|first| reached(contacts, within, first).len() == within.len())
+}
+
+/// Unordered pairs as a graph with each pair both ways, sorted.
+pub fn both_ways(pairs: &[(PartId, PartId)]) -> Vec<(PartId, PartId)> {
+    let mut arcs: Vec<(PartId, PartId)> =
+        pairs.iter().flat_map(|&(a, b)| [(a, b), (b, a)]).collect();
+    arcs.sort_unstable();
+    arcs.dedup();
+    arcs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 0 → 1 → 2 → 0 (a cycle), 2 → 3, 4 alone.
+    fn sample() -> Vec<(PartId, PartId)> {
+        let mut arcs = vec![(0, 1), (1, 2), (2, 0), (2, 3)];
+        arcs.sort_unstable();
+        arcs
+    }
+
+    #[test]
+    fn reach_and_closure_stay_within_the_set() {
+        let arcs = sample();
+        let all = PartSet::full(5);
+        assert_eq!(reached(&arcs, &all, 0).to_vec(), vec![0, 1, 2, 3]);
+        assert_eq!(reached(&arcs, &all, 3).to_vec(), vec![3]);
+        let without_1 = PartSet::of(5, [0, 2, 3, 4]);
+        assert_eq!(reached(&arcs, &without_1, 0).to_vec(), vec![0]);
+        assert_eq!(reached(&arcs, &without_1, 2).to_vec(), vec![0, 2, 3]);
+        assert_eq!(closure(&arcs, &all, [3, 4]).to_vec(), vec![3, 4]);
+    }
+
+    #[test]
+    fn closed_sides_and_strong_connection() {
+        let arcs = sample();
+        let all = PartSet::full(5);
+        assert!(is_closed(&arcs, &all, &PartSet::of(5, [3])));
+        assert!(!is_closed(&arcs, &all, &PartSet::of(5, [0, 1, 2])));
+        assert!(is_closed(
+            &arcs,
+            &PartSet::of(5, [0, 1, 2]),
+            &PartSet::of(5, [0, 1, 2])
+        ));
+        assert!(strongly_connected(&arcs, &PartSet::of(5, [0, 1, 2])));
+        assert!(!strongly_connected(&arcs, &PartSet::of(5, [0, 1, 2, 3])));
+        assert!(!strongly_connected(&arcs, &PartSet::of(5, [0, 1])));
+        assert!(strongly_connected(&arcs, &PartSet::of(5, [4])));
+    }
+
+    #[test]
+    fn contact_connection() {
+        let contacts = both_ways(&[(0, 1), (2, 3)]);
+        assert!(connected(&contacts, &PartSet::of(4, [0, 1])));
+        assert!(!connected(&contacts, &PartSet::of(4, [0, 1, 2])));
+        assert!(connected(&contacts, &PartSet::of(4, [3])));
+    }
+}

@@ -1,0 +1,104 @@
+//! The direction a planned step takes: of the cells where the moving side is free,
+//! the widest kind (faces, then edges, then vertices), and there the witness with the
+//! widest angular margin, chosen the same way in every pose and scale.
+
+use super::Context;
+use crate::blocking::{Cell, CellKind};
+use crate::geom::Vec3;
+use crate::model::tolerance::PARALLEL;
+use crate::model::PartSet;
+
+/// Faces are robust witnesses, then edges; vertices (exact fits) only when nothing
+/// wider is free.
+fn rank(k: CellKind) -> u8 {
+    match k {
+        CellKind::Face => 0,
+        CellKind::Edge => 1,
+        CellKind::Vertex => 2,
+    }
+}
+
+/// A direction's coordinates to [`PARALLEL`]: a key that rounding cannot reorder.
+fn key(d: &Vec3) -> [i64; 3] {
+    d.to_array().map(|x| (x / PARALLEL).round() as i64)
+}
+
+impl Context<'_> {
+    /// The direction with the widest angular margin along which `moving` leaves `set`.
+    pub fn free_direction(&self, set: &PartSet, moving: &PartSet) -> Option<(Vec3, CellKind)> {
+        let stay = set.minus(moving);
+        let tolerance = self.ndbg.tolerance();
+        let tol = tolerance.angle();
+        let mut scored: Vec<(f64, Vec3, &Cell)> = self
+            .free_cells(moving, &stay)
+            .into_iter()
+            .flat_map(|c| c.witnesses(tolerance).into_iter().map(move |d| (d, c)))
+            .map(|(d, c)| (self.ndbg.clearance(d, moving, &stay), d, c))
+            .filter(|(m, _, _)| *m >= -tol)
+            .collect();
+        // The widest margin within the first kind (faces, then edges, then vertices)
+        // where the set is free at all: a face, however thin, is a region of freedom,
+        // a vertex only an exact fit. Margins count the arrangement's regions only, so
+        // the chosen direction is confirmed against every piece pair.
+        scored.sort_by(|a, b| {
+            rank(a.2.kind)
+                .cmp(&rank(b.2.kind))
+                .then(b.0.total_cmp(&a.0))
+        });
+        // A face's witness must be free with a margin (off the boundary of every cone
+        // that could block it): a point that only a vertex or an edge frees would be
+        // an exact fit reported as loose.
+        let inside = tolerance.free_margin();
+        let passes = |(m, d, c): &(f64, Vec3, &Cell)| {
+            (c.kind != CellKind::Face || *m > inside) && !self.ndbg.blocks(*d, moving, &stay)
+        };
+        let first = scored.iter().position(passes)?;
+        // Margins within the tolerance of the best tie, and ties go to the least
+        // direction (coordinates to [`PARALLEL`]), so that rounding (of a scale, say)
+        // does not pick another of two symmetric directions.
+        let (best, kind) = (scored[first].0, scored[first].2.kind);
+        let ties = scored[first + 1..]
+            .iter()
+            .take_while(|(m, _, c)| c.kind == kind && *m >= best - tol)
+            .filter(|x| passes(x));
+        std::iter::once(&scored[first])
+            .chain(ties)
+            .min_by_key(|(_, d, _)| key(d))
+            // Adding +0 turns negative zeros positive: one spelling per direction.
+            .map(|(_, d, c)| (*d + Vec3::ZERO, c.kind))
+    }
+
+    /// A sample of at most about 256 of the cells whose DBG lets `moving` leave
+    /// `stay`, widest kind and longest reach first, in a fixed order whatever the
+    /// rounding (reach to the tolerance, then the point to [`PARALLEL`]), so that the
+    /// sample is the same in every pose and scale.
+    fn free_cells(&self, moving: &PartSet, stay: &PartSet) -> Vec<&Cell> {
+        let ndbg = self.ndbg;
+        let free: Vec<bool> = ndbg
+            .dbgs()
+            .iter()
+            .map(|g| {
+                !g.arcs()
+                    .iter()
+                    .any(|&(a, b)| moving.contains(a) && stay.contains(b))
+            })
+            .collect();
+        let mut candidates: Vec<&Cell> = ndbg
+            .cells()
+            .iter()
+            .filter(|c| free[c.dbg as usize])
+            .collect();
+        let tol = ndbg.tolerance().angle();
+        candidates.sort_by_cached_key(|c| {
+            let reach = (c.reach / tol).round() as i64;
+            (
+                rank(c.kind),
+                std::cmp::Reverse(reach),
+                key(&c.point),
+                key(&c.side),
+            )
+        });
+        let stride = (candidates.len() / 256).max(1);
+        candidates.into_iter().step_by(stride).collect()
+    }
+}

@@ -1,0 +1,262 @@
+//! Planning over the NDBG: partitions of the whole assembly and full disassembly plans.
+//!
+//! A subassembly `S` splits into `M | S − M` along a cell's direction when the cell's
+//! DBG restricted to `S` has no arc from `M` to `S − M`; the smallest such `M` holding a
+//! part `p` is `p`'s closure under "blocked by". Subassemblies are planned from the same
+//! cells (the arrangement of all cones refines the arrangement of any subset).
+
+mod direction;
+
+use crate::blocking::{CellKind, Ndbg};
+use crate::geom::Vec3;
+use crate::graph;
+use crate::model::tolerance::COORDINATE_ROUNDING;
+use crate::model::{PartId, PartSet};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
+
+/// A subassembly that can be translated to infinity, with a direction to do it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Partition {
+    pub moving: Vec<String>,
+    pub direction: [f64; 3],
+    pub cell: CellKind,
+}
+
+/// One step of a disassembly: `moving` leaves `from` along `direction`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Step {
+    pub from: Vec<String>,
+    pub moving: Vec<String>,
+    pub direction: [f64; 3],
+    #[serde(default = "face")]
+    pub cell: CellKind,
+}
+
+fn face() -> CellKind {
+    CellKind::Face
+}
+
+/// A disassembly plan; read backwards it is an assembly sequence.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Plan {
+    /// Built on approximate convex pieces (`--decompose approx`).
+    #[serde(default)]
+    pub approximate: bool,
+    /// Interference accepted as contact (`--interference`, relative to the model
+    /// size), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interference: Option<f64>,
+    pub parts: Vec<String>,
+    pub feasible: bool,
+    pub steps: Vec<Step>,
+    /// Subassemblies that no translation splits.
+    pub stuck: Vec<Vec<String>>,
+}
+
+/// How the planner chooses among the splits of a subassembly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// One part at a time where possible (the smaller side moves).
+    Single,
+    /// The split whose smaller side is smallest.
+    MinMoving,
+    /// The most even split, for the least deep plan.
+    Balanced,
+}
+
+/// What the planner needs besides the NDBG: part names (for reports) and weights
+/// (which side of a split stays put).
+pub struct Context<'a> {
+    ndbg: &'a Ndbg,
+    names: &'a [String],
+    weights: &'a [f64],
+}
+
+impl<'a> Context<'a> {
+    /// `names` and `weights` (volumes: of two sides, the side holding the heaviest
+    /// part stays) per part of `ndbg`.
+    pub fn new(ndbg: &'a Ndbg, names: &'a [String], weights: &'a [f64]) -> Context<'a> {
+        assert!(names.len() == ndbg.part_count() && weights.len() == ndbg.part_count());
+        Context {
+            ndbg,
+            names,
+            weights,
+        }
+    }
+
+    pub fn ndbg(&self) -> &'a Ndbg {
+        self.ndbg
+    }
+
+    /// Every part's name, in part order.
+    pub fn names(&self) -> &'a [String] {
+        self.names
+    }
+
+    pub fn name(&self, p: PartId) -> &'a str {
+        &self.names[p as usize]
+    }
+
+    /// The names of a set's parts, in part order: what reports show.
+    pub fn names_of(&self, set: &PartSet) -> Vec<String> {
+        set.iter().map(|p| self.name(p).to_string()).collect()
+    }
+
+    fn all(&self) -> PartSet {
+        PartSet::full(self.ndbg.part_count())
+    }
+
+    /// Every distinct closure `M ⊊ S` over all cells.
+    fn splits(&self, set: &PartSet) -> BTreeSet<PartSet> {
+        let mut out = BTreeSet::new();
+        for dbg in self.ndbg.dbgs() {
+            for p in set.iter() {
+                let c = graph::reached(dbg.arcs(), set, p);
+                if c.len() < set.len() {
+                    out.insert(c);
+                }
+            }
+        }
+        out
+    }
+
+    /// The parts of `set` that can leave it alone along some cell's direction.
+    fn free_parts(&self, set: &PartSet) -> BTreeSet<PartId> {
+        set.iter()
+            .filter(|&p| {
+                self.ndbg
+                    .dbgs()
+                    .iter()
+                    .any(|g| !g.blockers_of(p).iter().any(|&(_, b)| set.contains(b)))
+            })
+            .collect()
+    }
+
+    /// The side of a split that moves: the one without the heaviest part.
+    pub fn mover(&self, set: &PartSet, side: &PartSet) -> PartSet {
+        // Weights equal within a rounding (relative, [`COORDINATE_ROUNDING`]) tie, and
+        // the lowest index wins, so that rounding (of a rotation, say) cannot flip the
+        // choice.
+        let weight = |p: PartId| self.weights[p as usize];
+        let top = set.iter().map(weight).fold(f64::NEG_INFINITY, f64::max);
+        let heaviest = set
+            .iter()
+            .find(|&p| weight(p) >= top - COORDINATE_ROUNDING * top.abs())
+            .expect("non-empty set");
+        if side.contains(heaviest) {
+            set.minus(side)
+        } else {
+            side.clone()
+        }
+    }
+}
+
+/// Every minimal subassembly that can leave the whole assembly: for each part, its
+/// inclusion-minimal closures over all cells; each split once, the side without the
+/// heaviest part moving.
+pub fn partitions(ctx: &Context) -> Vec<Partition> {
+    let all = ctx.all();
+    let splits = ctx.splits(&all);
+    let minimal: BTreeSet<PartSet> = all
+        .iter()
+        .flat_map(|p| {
+            let mine: Vec<&PartSet> = splits.iter().filter(|c| c.contains(p)).collect();
+            mine.iter()
+                .filter(|c| !mine.iter().any(|o| o.len() < c.len() && o.is_subset(c)))
+                .map(|c| ctx.mover(&all, c))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    minimal
+        .into_iter()
+        .filter_map(|moving| {
+            let (d, cell) = ctx.free_direction(&all, &moving)?;
+            Some(Partition {
+                moving: ctx.names_of(&moving),
+                direction: d.to_array(),
+                cell,
+            })
+        })
+        .collect()
+}
+
+/// A disassembly as found, parts by index: each step's subassembly, the side that
+/// moves, the direction and its cell kind; and the subassemblies left stuck.
+pub struct Disassembly {
+    pub steps: Vec<(PartSet, PartSet, Vec3, CellKind)>,
+    pub stuck: Vec<PartSet>,
+}
+
+impl Disassembly {
+    /// The plan as reported, parts by name.
+    pub fn report(&self, ctx: &Context) -> Plan {
+        let ndbg = ctx.ndbg;
+        Plan {
+            approximate: ndbg.approximate(),
+            interference: ndbg.tolerance().accepted_interference(),
+            parts: ctx.names.to_vec(),
+            feasible: self.stuck.is_empty(),
+            steps: self
+                .steps
+                .iter()
+                .map(|(from, moving, d, cell)| Step {
+                    from: ctx.names_of(from),
+                    moving: ctx.names_of(moving),
+                    direction: d.to_array(),
+                    cell: *cell,
+                })
+                .collect(),
+            stuck: self.stuck.iter().map(|s| ctx.names_of(s)).collect(),
+        }
+    }
+}
+
+/// A complete disassembly plan ([`disassemble`], reported).
+pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
+    disassemble(ctx, strategy).report(ctx)
+}
+
+/// A complete disassembly, splitting every subassembly until all are single parts or
+/// stuck.
+pub fn disassemble(ctx: &Context, strategy: Strategy) -> Disassembly {
+    let mut todo = vec![ctx.all()];
+    let mut steps = Vec::new();
+    let mut stuck = Vec::new();
+    while let Some(set) = todo.pop() {
+        if set.len() < 2 {
+            continue;
+        }
+        // One part at a time needs only the parts free alone, not every closure.
+        let singles = match strategy {
+            Strategy::Single => ctx.free_parts(&set),
+            _ => BTreeSet::new(),
+        };
+        let n = set.capacity();
+        let sides = if singles.is_empty() {
+            ctx.splits(&set)
+        } else {
+            singles.into_iter().map(|p| PartSet::of(n, [p])).collect()
+        };
+        let choice = sides
+            .into_iter()
+            .map(|c| ctx.mover(&set, &c))
+            .collect::<BTreeSet<_>>()
+            .into_iter()
+            .min_by_key(|m| match strategy {
+                Strategy::Single | Strategy::MinMoving => m.len(),
+                Strategy::Balanced => set.len() - m.len().min(set.len() - m.len()),
+            })
+            .and_then(|m| Some((ctx.free_direction(&set, &m)?, m)));
+        match choice {
+            Some(((d, cell), moving)) => {
+                let rest = set.minus(&moving);
+                steps.push((set, moving.clone(), d, cell));
+                todo.push(rest);
+                todo.push(moving);
+            }
+            None => stuck.push(set),
+        }
+    }
+    Disassembly { steps, stuck }
+}

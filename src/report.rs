@@ -1,0 +1,198 @@
+//! What the commands answer, as typed records (JSON on stdout through serde): parts by
+//! name here only; inside, the library works with part indices.
+//!
+//! Plans ([`crate::plan::Plan`]) and AND/OR graphs ([`crate::sequences::AndOrGraph`])
+//! are reports of their own; these are the rest.
+
+use crate::blocking::{CellCounts, Ndbg};
+use crate::model::{Assembly, PartId};
+use crate::plan::{self, Context, Partition};
+use crate::validate::Failure;
+use serde::Serialize;
+
+/// Part pairs by name.
+fn named_pairs(names: &[String], pairs: &[(PartId, PartId)]) -> Vec<[String; 2]> {
+    pairs
+        .iter()
+        .map(|&(a, b)| [a, b].map(|p| names[p as usize].clone()))
+        .collect()
+}
+
+/// Every minimal subassembly that can leave the whole.
+#[derive(Clone, Debug, Serialize)]
+pub struct Partitions {
+    pub parts: Vec<String>,
+    pub partitions: Vec<Partition>,
+    pub cells: CellCounts,
+    pub approximate: bool,
+    pub interference: Option<f64>,
+}
+
+impl Partitions {
+    pub fn of(ctx: &Context) -> Partitions {
+        let ndbg = ctx.ndbg();
+        Partitions {
+            parts: ctx.names().to_vec(),
+            partitions: plan::partitions(ctx),
+            cells: ndbg.counts(),
+            approximate: ndbg.approximate(),
+            interference: ndbg.tolerance().accepted_interference(),
+        }
+    }
+}
+
+/// The graph of connections: part pairs in contact.
+#[derive(Clone, Debug, Serialize)]
+pub struct Connections {
+    pub parts: Vec<String>,
+    pub connections: Vec<[String; 2]>,
+}
+
+impl Connections {
+    pub fn of(names: &[String], ndbg: &Ndbg) -> Connections {
+        Connections {
+            parts: names.to_vec(),
+            connections: named_pairs(names, ndbg.contacts()),
+        }
+    }
+}
+
+/// One part's convex pieces, each as its vertices in the user's coordinates.
+#[derive(Clone, Debug, Serialize)]
+pub struct PartPieces {
+    pub name: String,
+    pub pieces: Vec<Vec<[f64; 3]>>,
+}
+
+/// The tolerance as external checkers need it, in the user's units.
+#[derive(Clone, Debug, Serialize)]
+pub struct ToleranceReport {
+    /// Contact length (with any accepted interference).
+    pub length: f64,
+    /// Angle (radians).
+    pub angle: f64,
+    /// Relative to the model size.
+    pub relative: f64,
+}
+
+/// The convex pieces of every part with the model size and tolerance: what external
+/// checkers replay plans against.
+#[derive(Clone, Debug, Serialize)]
+pub struct Pieces {
+    pub parts: Vec<PartPieces>,
+    pub size: f64,
+    pub tolerance: ToleranceReport,
+    pub interference: Option<f64>,
+}
+
+impl Pieces {
+    pub fn of(a: &Assembly) -> Pieces {
+        let t = a.tolerance;
+        let user = |q: &crate::geom::ConvexPiece| {
+            q.vertices
+                .iter()
+                .map(|v| a.frame.to_user(*v).to_array())
+                .collect()
+        };
+        Pieces {
+            parts: a
+                .parts
+                .iter()
+                .map(|p| PartPieces {
+                    name: p.name.clone(),
+                    pieces: p.pieces.iter().map(user).collect(),
+                })
+                .collect(),
+            size: t.to_user(t.size()),
+            tolerance: ToleranceReport {
+                length: t.to_user(t.contact()),
+                angle: t.angle(),
+                relative: t.relative(),
+            },
+            interference: t.accepted_interference(),
+        }
+    }
+}
+
+/// The DBG at one direction, and how far the direction is from any cone boundary.
+#[derive(Clone, Debug, Serialize)]
+pub struct Blocking {
+    pub direction: [f64; 3],
+    pub blocked_by: Vec<[String; 2]>,
+    pub boundary_distance: f64,
+}
+
+impl Blocking {
+    pub fn at(names: &[String], ndbg: &Ndbg, d: crate::geom::Vec3) -> Blocking {
+        Blocking {
+            direction: d.to_array(),
+            blocked_by: named_pairs(names, ndbg.dbg_at(d).arcs()),
+            boundary_distance: ndbg.boundary_distance(d),
+        }
+    }
+}
+
+/// A plan's replay.
+#[derive(Clone, Debug, Serialize)]
+pub struct Validation {
+    pub steps: usize,
+    pub failures: Vec<Failure>,
+}
+
+/// Seconds per phase.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Seconds {
+    pub load: f64,
+    pub ndbg: f64,
+    pub plan: f64,
+}
+
+/// Sizes, counts and timings of one assembly's run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Info {
+    pub name: String,
+    pub approximate: bool,
+    pub parts: usize,
+    pub pieces: usize,
+    pub triangles: usize,
+    pub regions: usize,
+    pub rounds: usize,
+    pub cells: CellCounts,
+    pub distinct_dbgs: usize,
+    pub contacts: usize,
+    pub feasible: bool,
+    pub seconds: Seconds,
+    pub peak_rss_mib: f64,
+}
+
+impl Info {
+    pub fn of(a: &Assembly, ndbg: &Ndbg, feasible: bool, seconds: Seconds) -> Info {
+        Info {
+            name: a.name.clone(),
+            approximate: a.approximate,
+            parts: a.parts.len(),
+            pieces: a.piece_count(),
+            triangles: a.triangle_count(),
+            regions: ndbg.regions().len(),
+            rounds: ndbg.rounds(),
+            cells: ndbg.counts(),
+            distinct_dbgs: ndbg.dbgs().len(),
+            contacts: ndbg.contacts().len(),
+            feasible,
+            seconds,
+            peak_rss_mib: peak_rss_mib(),
+        }
+    }
+}
+
+/// The process's peak resident memory (Linux; NaN elsewhere).
+pub fn peak_rss_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+        })
+        .map_or(f64::NAN, |kb| kb / 1024.0)
+}

@@ -1,0 +1,155 @@
+//! Measures of the AND/OR graph (Wilson & Latombe; Sanderson et al.): D(n), C(h),
+//! the best trees by depth, moving parts, weight and orders, and the fewest changes
+//! of direction.
+
+use super::enumerate::Restricted;
+use super::{binomial, Arc, ChosenTree, Measures, Weights};
+use crate::graph;
+use crate::model::PartSet;
+use std::collections::HashMap;
+
+/// D(n): the relative degrees of freedom of a node's loosest way apart, from the
+/// widest cell kind (by DBG) in which its DBG is not strongly connected: 0 when
+/// nothing can leave, 1 along isolated directions (vertex cells: exact fits), 2 along
+/// arcs (edge cells), 3 over open sets (faces: free to move in a cone).
+pub(super) fn loosest(set: &PartSet, graphs: &[Restricted], widest: &[u32]) -> u32 {
+    graphs
+        .iter()
+        .filter(|r| !graph::strongly_connected(&r.arcs, set))
+        .flat_map(|r| r.dbgs.iter().map(|&g| widest[g as usize] + 1))
+        .max()
+        .unwrap_or(0)
+}
+
+/// The hyperarc each node's best value came from (`usize::MAX` for none).
+fn choices<T: Copy>(best: &[Option<(T, usize)>]) -> Vec<usize> {
+    best.iter().map(|b| b.map_or(usize::MAX, |x| x.1)).collect()
+}
+
+/// The hyperarcs of a tree from node `root` down, following `choice` (a hyperarc
+/// index per node, `usize::MAX` for single parts).
+fn tree_of(choice: &[usize], arcs: &[Arc], root: usize) -> Vec<usize> {
+    let mut tree = Vec::new();
+    let mut todo = vec![root];
+    while let Some(i) = todo.pop() {
+        if choice[i] != usize::MAX {
+            tree.push(choice[i]);
+            todo.extend(arcs[choice[i]].1);
+        }
+    }
+    tree
+}
+
+/// Best trees bottom-up: `order` lists nodes by size, so children come first.
+pub(super) fn measures(
+    nodes: &[PartSet],
+    arcs: &[Arc],
+    order: &[usize],
+    freedom: &[u32],
+    complexity: &[u32],
+    weights: Weights,
+) -> Measures {
+    let n = nodes.len();
+    let mut depth: Vec<Option<(u32, usize)>> = vec![None; n];
+    let mut moving: Vec<Option<u32>> = vec![None; n];
+    let mut linear = vec![false; n];
+    let mut cost: Vec<Option<(f64, usize)>> = vec![None; n];
+    let mut orders: Vec<Option<(u128, usize)>> = vec![None; n];
+    for &i in order {
+        if nodes[i].len() == 1 {
+            depth[i] = Some((0, usize::MAX));
+            moving[i] = Some(0);
+            linear[i] = true;
+            cost[i] = Some((0.0, usize::MAX));
+            orders[i] = Some((1, usize::MAX));
+            continue;
+        }
+        for (k, (_, [a, b], _)) in arcs.iter().enumerate().filter(|x| x.1 .0 == i) {
+            if let (Some((da, _)), Some((db, _))) = (depth[*a], depth[*b]) {
+                let d = 1 + da.max(db);
+                if depth[i].is_none_or(|(best, _)| d < best) {
+                    depth[i] = Some((d, k));
+                }
+            }
+            if let (Some(ma), Some(mb)) = (moving[*a], moving[*b]) {
+                let m = ma + mb + nodes[*a].len().min(nodes[*b].len()) as u32;
+                moving[i] = Some(moving[i].map_or(m, |x| x.min(m)));
+            }
+            let single = nodes[*a].len() == 1 || nodes[*b].len() == 1;
+            linear[i] |= single && linear[*a] && linear[*b];
+            if let (Some((ca, _)), Some((cb, _))) = (cost[*a], cost[*b]) {
+                let c = weights.freedom * f64::from(freedom[i])
+                    + weights.complexity * f64::from(complexity[k])
+                    + ca
+                    + cb;
+                if cost[i].is_none_or(|(best, _)| c < best) {
+                    cost[i] = Some((c, k));
+                }
+            }
+            if let (Some((oa, _)), Some((ob, _))) = (orders[*a], orders[*b]) {
+                let (ta, tb) = (nodes[*a].len() as u128 - 1, nodes[*b].len() as u128 - 1);
+                let o = oa * ob * binomial(ta + tb, ta);
+                if orders[i].is_none_or(|(best, _)| o > best) {
+                    orders[i] = Some((o, k));
+                }
+            }
+        }
+    }
+    let tree = |choice: Vec<usize>| tree_of(&choice, arcs, 0);
+    Measures {
+        feasible: depth[0].is_some(),
+        linearizable: linear[0],
+        min_depth: depth[0].map(|d| d.0),
+        min_moving_parts: moving[0],
+        min_direction_changes: direction_changes(nodes, arcs, order),
+        shallowest_tree: tree(choices(&depth)),
+        lightest: cost[0].map(|(value, _)| ChosenTree {
+            value,
+            tree: tree(choices(&cost)),
+        }),
+        most_orders: orders[0].map(|(value, _)| ChosenTree {
+            value,
+            tree: tree(choices(&orders)),
+        }),
+    }
+}
+
+/// The fewest changes of direction over the linear sequences (one part leaving at a
+/// time): two steps share a direction when some cell lets both parts leave, i.e. they
+/// leave in one DBG. `best[i][g]` is the fewest changes to take node `i` apart when
+/// its first part leaves in DBG `g`.
+fn direction_changes(nodes: &[PartSet], arcs: &[Arc], order: &[usize]) -> Option<u32> {
+    let mut best: Vec<HashMap<u32, u32>> = vec![HashMap::new(); nodes.len()];
+    // Per finished node, its fewest changes whatever DBG it starts in.
+    let mut least: Vec<Option<u32>> = vec![None; nodes.len()];
+    for &i in order.iter().filter(|&&i| nodes[i].len() > 1) {
+        for (_, [a, b], split) in arcs.iter().filter(|x| x.0 == i) {
+            // The half that is one part leaves; the other is taken apart next.
+            for (single, rest, leaves) in [(*a, *b, &split.leaves[0]), (*b, *a, &split.leaves[1])] {
+                if nodes[single].len() != 1 {
+                    continue;
+                }
+                // The fewest changes to take `rest` apart after a step in DBG `g`:
+                // starting in `g` costs nothing more, any other start one change.
+                let after = |g: u32| -> Option<u32> {
+                    if nodes[rest].len() == 1 {
+                        return Some(0);
+                    }
+                    let same = best[rest].get(&g).copied();
+                    let other = least[rest].map(|c| c + 1);
+                    same.into_iter().chain(other).min()
+                };
+                let found: Vec<(u32, u32)> = leaves
+                    .iter()
+                    .filter_map(|&g| Some((g, after(g)?)))
+                    .collect();
+                for (g, c) in found {
+                    let e = best[i].entry(g).or_insert(c);
+                    *e = (*e).min(c);
+                }
+            }
+        }
+        least[i] = best[i].values().min().copied();
+    }
+    least[0]
+}

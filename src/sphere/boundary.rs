@@ -1,0 +1,262 @@
+//! Where each distinct circle bounds a union of cones: closed sets of angles on a
+//! circle, and the union boundary built from them.
+
+use super::predicates::distinct_circles;
+use crate::geom::{basis, Cone, Vec3};
+use crate::model::Tolerance;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+/// The union boundaries on each distinct circle of the cones' facets.
+pub(super) struct Boundaries {
+    pub(super) circles: Vec<Vec3>,
+    /// Per circle, a box holding its facets' arcs.
+    pub(super) bounds: Vec<[Vec3; 2]>,
+    /// Per circle, the frame its angles are measured in.
+    pub(super) frames: Vec<(Vec3, Vec3)>,
+    /// Per circle, where it bounds the union of some cone with a facet on it.
+    pub(super) arcs: Vec<Arcs>,
+}
+
+impl Boundaries {
+    pub(super) fn of(cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Boundaries {
+        let angle_tol = tol.angle();
+        let (circles, members, bounds) = distinct_circles(cones, angle_tol);
+        let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
+        let mut by_union: HashMap<u32, Vec<u32>> = HashMap::new();
+        for (k, &g) in union.iter().enumerate() {
+            by_union.entry(g).or_default().push(k as u32);
+        }
+        let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
+        let arcs: Vec<Arcs> = (0..circles.len())
+            .into_par_iter()
+            .map(|c| {
+                union_boundary(
+                    cones,
+                    union,
+                    &by_union,
+                    &regions,
+                    &members[c],
+                    frames[c],
+                    tol,
+                )
+            })
+            .collect();
+        Boundaries {
+            circles,
+            bounds,
+            frames,
+            arcs,
+        }
+    }
+
+    pub(super) fn on_arc(&self, c: usize, p: Vec3) -> bool {
+        let (u, w) = self.frames[c];
+        self.arcs[c].contains(p.dot(w).atan2(p.dot(u)))
+    }
+}
+
+/// A closed subset of a circle, as sorted disjoint angle intervals within [−π, π].
+#[derive(Clone, Debug, Default)]
+pub(super) struct Arcs(Vec<(f64, f64)>);
+
+impl Arcs {
+    fn full() -> Arcs {
+        Arcs(vec![(-PI, PI)])
+    }
+
+    /// The closure of the angles θ with `a cos θ + b sin θ > level`, where |level| is
+    /// small: one interval around the direction (a, b), or everything or nothing.
+    fn where_above(a: f64, b: f64, level: f64) -> Arcs {
+        let r = a.hypot(b);
+        if r <= level.abs() {
+            return if level < 0.0 {
+                Arcs::full()
+            } else {
+                Arcs::default()
+            };
+        }
+        let (phi, alpha) = (b.atan2(a), (level / r).clamp(-1.0, 1.0).acos());
+        Arcs::wrapped(phi - alpha, phi + alpha)
+    }
+
+    /// The interval [lo, hi] (length at most 2π) folded into [−π, π].
+    fn wrapped(lo: f64, hi: f64) -> Arcs {
+        if hi - lo >= 2.0 * PI {
+            return Arcs::full();
+        }
+        let shift = (lo + PI).div_euclid(2.0 * PI) * 2.0 * PI;
+        let (lo, hi) = (lo - shift, hi - shift);
+        if hi <= PI {
+            Arcs(vec![(lo, hi)])
+        } else {
+            Arcs(vec![(-PI, hi - 2.0 * PI), (lo, PI)])
+        }
+    }
+
+    fn intersect(&self, other: &Arcs) -> Arcs {
+        let mut out = Vec::new();
+        for &(a0, a1) in &self.0 {
+            for &(b0, b1) in &other.0 {
+                let (lo, hi) = (a0.max(b0), a1.min(b1));
+                if lo <= hi {
+                    out.push((lo, hi));
+                }
+            }
+        }
+        out.sort_by(|x, y| x.0.total_cmp(&y.0));
+        Arcs(out)
+    }
+
+    /// Removes the open set `other` (given by its closure's intervals, ends excluded).
+    fn remove_open(&self, other: &Arcs) -> Arcs {
+        let mut pieces = self.0.clone();
+        for &(o0, o1) in &other.0 {
+            // ±π are one point: an end there is where the interval wraps, not an end.
+            let o0 = if o0 <= -PI { f64::NEG_INFINITY } else { o0 };
+            let o1 = if o1 >= PI { f64::INFINITY } else { o1 };
+            pieces = pieces
+                .into_iter()
+                .flat_map(|(a0, a1)| {
+                    if o1 <= a0 || o0 >= a1 {
+                        return vec![(a0, a1)];
+                    }
+                    // The ends o0, o1 are not in the open set: they stay.
+                    [(a0, o0), (o1, a1)]
+                        .into_iter()
+                        .filter(|(lo, hi)| lo <= hi)
+                        .collect()
+                })
+                .collect();
+        }
+        Arcs(pieces)
+    }
+
+    fn union(mut self, other: Arcs) -> Arcs {
+        self.0.extend(other.0);
+        self.0.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for (lo, hi) in self.0 {
+            match out.last_mut() {
+                Some(last) if lo <= last.1 => last.1 = last.1.max(hi),
+                _ => out.push((lo, hi)),
+            }
+        }
+        Arcs(out)
+    }
+
+    /// The ends of the intervals longer than `min_len`, one interval that wraps
+    /// around ±π counted once; a whole circle's one end is angle 0.
+    pub(super) fn ends(&self, min_len: f64) -> Vec<f64> {
+        let mut spans = self.0.clone();
+        if spans.len() > 1 && spans[0].0 <= -PI && spans[spans.len() - 1].1 >= PI {
+            let first = spans.remove(0);
+            let last = spans.last_mut().expect("more than one interval");
+            last.1 = first.1 + 2.0 * PI;
+        }
+        spans
+            .iter()
+            .filter(|(lo, hi)| hi - lo > min_len)
+            .flat_map(|&(lo, hi)| {
+                if hi - lo >= 2.0 * PI {
+                    vec![0.0]
+                } else {
+                    vec![lo, hi]
+                }
+            })
+            .collect()
+    }
+
+    fn contains(&self, theta: f64) -> bool {
+        let k = self.0.partition_point(|x| x.0 <= theta);
+        (k > 0 && theta <= self.0[k - 1].1)
+            || (theta >= PI && self.0.first().is_some_and(|x| x.0 <= -PI))
+    }
+}
+
+/// The part of the circle with frame (`u`, `w`) on the boundary of the union of some cone
+/// with a facet on it: in that cone's closure, and in no other cone of its union.
+fn union_boundary(
+    cones: &[&Cone],
+    union: &[u32],
+    by_union: &HashMap<u32, Vec<u32>>,
+    regions: &[[Vec3; 2]],
+    members: &[u32],
+    (u, w): (Vec3, Vec3),
+    tol: &Tolerance,
+) -> Arcs {
+    let angle_tol = tol.angle();
+    let on_circle = |cone: &Cone, level: f64| {
+        cone.normals().iter().fold(Arcs::full(), |acc, m| {
+            acc.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level))
+        })
+    };
+    // Interiors on this circle, shared by the members of one union.
+    let mut interiors: HashMap<u32, Arcs> = HashMap::new();
+    let mut total = Arcs::default();
+    for &k in members {
+        let mut arc = on_circle(cones[k as usize], -angle_tol);
+        if arc.0.is_empty() {
+            continue;
+        }
+        let [lo, hi] = regions[k as usize];
+        let margin = Vec3::splat(tol.box_margin());
+        // Mates whose region box meets this one's and reaches the circle's plane.
+        let normal = u.cross(w);
+        let mates = by_union[&union[k as usize]].iter().filter(|&&o| {
+            let [a, b] = regions[o as usize];
+            let (a, b) = (a - margin, b + margin);
+            let centre = (a + b) / 2.0;
+            let reach = ((b - a) / 2.0).dot(normal.abs());
+            o != k && a.cmple(hi).all() && lo.cmple(b).all() && normal.dot(centre).abs() <= reach
+        });
+        for &o in mates {
+            let inside = interiors
+                .entry(o)
+                .or_insert_with(|| on_circle(cones[o as usize], angle_tol));
+            arc = arc.remove_open(inside);
+        }
+        total = total.union(arc);
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_interval_across_pi_wraps_into_two() {
+        let a = Arcs::wrapped(3.0, 3.5);
+        assert_eq!(a.0.len(), 2);
+        assert!(a.contains(3.2) && a.contains(PI) && a.contains(-PI));
+        assert!(a.contains(3.5 - 2.0 * PI) && !a.contains(0.0) && !a.contains(2.9));
+        // Its two pieces are one interval: two ends, not four.
+        assert_eq!(a.ends(0.0).len(), 2);
+        assert!(Arcs::wrapped(-1.0, 2.0 * PI).ends(0.0) == vec![0.0]);
+    }
+
+    #[test]
+    fn removing_an_open_set_keeps_its_ends() {
+        let a = Arcs::wrapped(-1.0, 1.0).remove_open(&Arcs::wrapped(-0.5, 0.5));
+        assert!(a.contains(-0.5) && a.contains(0.5) && !a.contains(0.0));
+        // An open set across ±π takes the wrap point with it, but not its own ends.
+        let b = Arcs::full().remove_open(&Arcs::wrapped(3.0, 3.5));
+        assert!(!b.contains(PI) && !b.contains(-PI) && b.contains(3.0) && b.contains(0.0));
+        assert!(b.contains(3.5 - 2.0 * PI));
+    }
+
+    #[test]
+    fn half_planes_on_a_circle() {
+        // cos θ > 0: the closed half circle about θ = 0; a level beyond the radius
+        // gives all or nothing.
+        let a = Arcs::where_above(1.0, 0.0, 0.0);
+        assert!(a.contains(0.0) && a.contains(PI / 2.0) && !a.contains(PI));
+        assert!(Arcs::where_above(0.0, 0.0, -1e-9).contains(PI));
+        assert!(Arcs::where_above(0.0, 0.0, 1e-9).0.is_empty());
+        let both = Arcs::wrapped(-0.2, 0.2).union(Arcs::wrapped(0.1, 0.4));
+        assert_eq!(both.0, vec![(-0.2, 0.4)]);
+        assert_eq!(both.intersect(&Arcs::wrapped(0.3, 1.0)).0, vec![(0.3, 0.4)]);
+    }
+}

@@ -1,0 +1,132 @@
+//! The arrangement on the sphere S²: crossings of union boundaries on distinct
+//! circles, and the boundary arcs between them.
+
+use super::boundary::Boundaries;
+use super::predicates::merge_vertices;
+use super::{count_components, Arrangement, DirectionSpace, Edge, Sphere, Vertex};
+use crate::geom::{Cone, Vec3};
+use crate::model::Tolerance;
+use rayon::prelude::*;
+
+impl DirectionSpace for Sphere {
+    /// Vertices where union boundaries on two circles meet; edges the boundary arcs
+    /// between consecutive vertices on a circle, in order along it.
+    fn arrange(&self, cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Arrangement {
+        let b = Boundaries::of(cones, union, tol);
+        let mut vertices = merge_vertices(&crossings(&b, tol), tol.angle());
+        let mut on_circle: Vec<Vec<u32>> = vec![Vec::new(); b.circles.len()];
+        for (i, v) in vertices.iter().enumerate() {
+            for &c in &v.circles {
+                on_circle[c as usize].push(i as u32);
+            }
+        }
+        let mut edges = Vec::new();
+        for (c, on) in on_circle.iter().enumerate() {
+            edges.extend(edges_along(&b, c, on, &mut vertices, tol));
+        }
+        let components = count_components(vertices.len(), &edges);
+        Arrangement {
+            circles: b.circles,
+            vertices,
+            edges,
+            components,
+            one_dimensional: false,
+        }
+    }
+}
+
+/// Every point where the boundary arcs of two circles meet, with the two circles.
+/// Arcs meet only where their boxes overlap: circles are paired by sweep and prune.
+fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
+    let angle_tol = tol.angle();
+    let circles = &b.circles;
+    let margin = Vec3::splat(tol.box_margin());
+    let boxes: Vec<[Vec3; 2]> = b
+        .bounds
+        .iter()
+        .map(|[lo, hi]| [*lo - margin, *hi + margin])
+        .collect();
+    let mut by_x: Vec<usize> = (0..circles.len()).collect();
+    by_x.sort_by(|&a, &b| boxes[a][0].x.total_cmp(&boxes[b][0].x));
+    let inside = |c: usize, p: &Vec3| p.cmpge(boxes[c][0]).all() && p.cmple(boxes[c][1]).all();
+    let meet = |a: usize, c: usize| {
+        let x = circles[a].cross(circles[c]);
+        let len = x.length();
+        let points = if len > angle_tol {
+            vec![x / len, -x / len]
+        } else {
+            Vec::new()
+        };
+        points
+            .into_iter()
+            .filter(|p| inside(a, p) && inside(c, p) && b.on_arc(a, *p) && b.on_arc(c, *p))
+            .map(|p| (p, a.min(c) as u32, a.max(c) as u32))
+            .collect::<Vec<_>>()
+    };
+    let (boxes, by_x, meet) = (&boxes, &by_x, &meet);
+    (0..by_x.len())
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let a = by_x[i];
+            by_x[i + 1..]
+                .iter()
+                .take_while(move |&&c| boxes[c][0].x <= boxes[a][1].x)
+                .filter(move |&&c| {
+                    let ([la, ha], [lc, hc]) = (boxes[a], boxes[c]);
+                    la.y <= hc.y && lc.y <= ha.y && la.z <= hc.z && lc.z <= ha.z
+                })
+                .flat_map(move |&c| meet(a, c))
+        })
+        .collect()
+}
+
+/// The edges on circle `c` between consecutive vertices `on` it, where a boundary arc
+/// covers the midpoint. A circle no other boundary meets gets vertices of its own:
+/// a half-space's boundary (the whole circle, given one vertex), or arcs whose ends
+/// no crossing marks (they end within the tolerance of another circle), whose ends
+/// become vertices of this circle alone. (Slivers a few tolerances wide, where a
+/// cone's closure meets the interior of another of its union, are no arcs.)
+fn edges_along(
+    b: &Boundaries,
+    c: usize,
+    on: &[u32],
+    vertices: &mut Vec<Vertex>,
+    tol: &Tolerance,
+) -> Vec<Edge> {
+    let (u, w) = b.frames[c];
+    let at = |a: f64| u * a.cos() + w * a.sin();
+    let angle_of = |d: Vec3| d.dot(w).atan2(d.dot(u));
+    let mut around: Vec<(f64, u32)> = on
+        .iter()
+        .map(|&i| (angle_of(vertices[i as usize].direction), i))
+        .collect();
+    if around.is_empty() {
+        for a in b.arcs[c].ends(tol.sliver()) {
+            let d = at(a);
+            vertices.push(Vertex {
+                direction: d,
+                circles: vec![c as u32],
+            });
+            around.push((angle_of(d), vertices.len() as u32 - 1));
+        }
+    }
+    around.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut edges = Vec::new();
+    for k in 0..around.len() {
+        let (a0, v0) = around[k];
+        let (mut a1, v1) = around[(k + 1) % around.len()];
+        if k + 1 == around.len() {
+            a1 += std::f64::consts::TAU;
+        }
+        let mid = at((a0 + a1) / 2.0);
+        if b.on_arc(c, mid) {
+            edges.push(Edge {
+                circle: c as u32,
+                ends: [v0, v1],
+                midpoint: mid,
+                length: a1 - a0,
+            });
+        }
+    }
+    edges
+}
