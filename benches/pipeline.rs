@@ -136,7 +136,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 n.cells()
                     .iter()
-                    .map(|c| n.dbg_at(c.point).arcs().len())
+                    .map(|c| n.dbg_at(c.site().point).arcs().len())
                     .sum::<usize>()
             })
         });

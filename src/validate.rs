@@ -58,36 +58,14 @@ impl std::fmt::Display for Failure {
 /// at the end every part must be alone or in a listed stuck set. Returns the failures
 /// (empty when the plan is clean).
 pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
-    let mut failures = Vec::new();
-    let invalid = |step: Option<usize>, reason: String| Failure::Invalid { step, reason };
     let index: HashMap<&str, usize> = assembly
         .parts
         .iter()
         .enumerate()
         .map(|(k, p)| (p.name.as_str(), k))
         .collect();
-    let listed: BTreeSet<&str> = plan.parts.iter().map(|s| s.as_str()).collect();
-    let ours: BTreeSet<&str> = index.keys().copied().collect();
-    if listed != ours || listed.len() != plan.parts.len() {
-        let names = |set: Vec<&&str>| {
-            let list: Vec<&str> = set.into_iter().copied().collect();
-            if list.is_empty() {
-                "none".to_string()
-            } else {
-                list.join(", ")
-            }
-        };
-        let missing = names(ours.difference(&listed).collect());
-        let foreign = names(listed.difference(&ours).collect());
-        failures.push(invalid(
-            None,
-            format!(
-                "its parts are not the assembly's (missing: {missing}; unknown: {foreign}; {} listed for {} parts)",
-                plan.parts.len(),
-                ours.len()
-            ),
-        ));
-        return Ok(failures);
+    if let Some(failure) = foreign_parts(plan, &index) {
+        return Ok(vec![failure]);
     }
     let set_of = |names: &[String]| -> std::result::Result<BTreeSet<usize>, String> {
         let mut set = BTreeSet::new();
@@ -101,81 +79,16 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
         }
         Ok(set)
     };
-    let reach = assembly.tolerance.sweep_length();
-    let mut current: Vec<BTreeSet<usize>> = vec![(0..assembly.parts.len()).collect()];
-    let mut checks = Vec::new();
-    for (k, step) in plan.steps.iter().enumerate() {
-        let number = k + 1;
-        let sets = set_of(&step.from).and_then(|f| Ok((f, set_of(&step.moving)?)));
-        let (from, moving) = match sets {
-            Ok(sets) => sets,
-            Err(reason) => {
-                failures.push(invalid(Some(number), reason));
-                continue;
-            }
-        };
-        let Some(at) = current.iter().position(|c| *c == from) else {
-            failures.push(invalid(
-                Some(number),
-                "'from' is not a current subassembly (not the whole assembly or a side of an earlier split)".into(),
-            ));
-            continue;
-        };
-        if moving.is_empty() || moving.len() >= from.len() || !moving.is_subset(&from) {
-            failures.push(invalid(
-                Some(number),
-                "'moving' must be a non-empty proper subset of 'from'".into(),
-            ));
-            continue;
-        }
-        let Some(d) = unit_direction(step.direction) else {
-            failures.push(invalid(
-                Some(number),
-                format!(
-                    "direction [{}, {}, {}] is not a finite non-zero vector",
-                    step.direction[0], step.direction[1], step.direction[2]
-                ),
-            ));
-            continue;
-        };
-        let staying: BTreeSet<usize> = from.difference(&moving).copied().collect();
-        for &m in &moving {
-            for &s in &staying {
-                checks.push((number, m, s, d * reach));
-            }
-        }
-        current.swap_remove(at);
-        current.push(moving);
-        current.push(staying);
-    }
-    let stuck = plan
+    let mut failures = Vec::new();
+    let (checks, left) = motions(assembly, plan, &set_of, &mut failures);
+    match plan
         .stuck
         .iter()
         .map(|s| set_of(s))
-        .collect::<std::result::Result<Vec<_>, _>>();
-    match stuck {
+        .collect::<std::result::Result<Vec<_>, _>>()
+    {
         Err(reason) => failures.push(invalid(None, format!("'stuck' {reason}"))),
-        Ok(stuck) => {
-            for c in current.iter().filter(|c| c.len() > 1) {
-                if !stuck.contains(c) {
-                    let names: Vec<&str> =
-                        c.iter().map(|&p| assembly.parts[p].name.as_str()).collect();
-                    failures.push(invalid(
-                        None,
-                        format!(
-                            "it leaves {{{}}} together, which is neither split nor listed as stuck",
-                            names.join(", ")
-                        ),
-                    ));
-                }
-            }
-            if stuck.iter().any(|s| !current.contains(s)) {
-                failures.push(invalid(
-                    None,
-                    "a 'stuck' set is not a subassembly the plan leaves".into(),
-                ));
-            }
-        }
+        Ok(stuck) => failures.extend(unexplained(assembly, &left, &stuck)),
     }
     let tolerance = assembly.tolerance;
     let collisions: Vec<Option<Failure>> = checks
@@ -192,6 +105,128 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
         .collect();
     failures.extend(collisions.into_iter().flatten());
     Ok(failures)
+}
+
+fn invalid(step: Option<usize>, reason: String) -> Failure {
+    Failure::Invalid { step, reason }
+}
+
+/// A failure if the plan's parts are not the assembly's.
+fn foreign_parts(plan: &Plan, index: &HashMap<&str, usize>) -> Option<Failure> {
+    let listed: BTreeSet<&str> = plan.parts.iter().map(|s| s.as_str()).collect();
+    let ours: BTreeSet<&str> = index.keys().copied().collect();
+    if listed == ours && listed.len() == plan.parts.len() {
+        return None;
+    }
+    let names = |set: Vec<&&str>| {
+        let list: Vec<&str> = set.into_iter().copied().collect();
+        if list.is_empty() {
+            "none".to_string()
+        } else {
+            list.join(", ")
+        }
+    };
+    let missing = names(ours.difference(&listed).collect());
+    let foreign = names(listed.difference(&ours).collect());
+    Some(invalid(
+        None,
+        format!(
+            "its parts are not the assembly's (missing: {missing}; unknown: {foreign}; {} listed for {} parts)",
+            plan.parts.len(),
+            ours.len()
+        ),
+    ))
+}
+
+/// A sweep to check: step (from 1), moving part, staying part, translation.
+type Sweep = (usize, usize, usize, Vec3);
+
+/// Part names as a set of indices, or what is wrong with them.
+type SetOf<'a> = dyn Fn(&[String]) -> std::result::Result<BTreeSet<usize>, String> + 'a;
+
+/// The sweeps to check and the subassemblies the valid steps leave; what is wrong
+/// with a step goes to `failures`.
+fn motions(
+    assembly: &Assembly,
+    plan: &Plan,
+    set_of: &SetOf,
+    failures: &mut Vec<Failure>,
+) -> (Vec<Sweep>, Vec<BTreeSet<usize>>) {
+    let reach = assembly.tolerance.sweep_length();
+    let mut current: Vec<BTreeSet<usize>> = vec![(0..assembly.parts.len()).collect()];
+    let mut checks = Vec::new();
+    for (k, step) in plan.steps.iter().enumerate() {
+        let number = Some(k + 1);
+        let sets = set_of(&step.from).and_then(|f| Ok((f, set_of(&step.moving)?)));
+        let (from, moving) = match sets {
+            Ok(sets) => sets,
+            Err(reason) => {
+                failures.push(invalid(number, reason));
+                continue;
+            }
+        };
+        let Some(at) = current.iter().position(|c| *c == from) else {
+            failures.push(invalid(
+                number,
+                "'from' is not a current subassembly (not the whole assembly or a side of an earlier split)".into(),
+            ));
+            continue;
+        };
+        if moving.is_empty() || moving.len() >= from.len() || !moving.is_subset(&from) {
+            failures.push(invalid(
+                number,
+                "'moving' must be a non-empty proper subset of 'from'".into(),
+            ));
+            continue;
+        }
+        let Some(d) = unit_direction(step.direction) else {
+            let [x, y, z] = step.direction;
+            failures.push(invalid(
+                number,
+                format!("direction [{x}, {y}, {z}] is not a finite non-zero vector"),
+            ));
+            continue;
+        };
+        let staying: BTreeSet<usize> = from.difference(&moving).copied().collect();
+        for &m in &moving {
+            for &s in &staying {
+                checks.push((k + 1, m, s, d * reach));
+            }
+        }
+        current.swap_remove(at);
+        current.push(moving);
+        current.push(staying);
+    }
+    (checks, current)
+}
+
+/// Failures for subassemblies the plan leaves together without listing them stuck,
+/// and for stuck sets it never leaves.
+fn unexplained(
+    assembly: &Assembly,
+    left: &[BTreeSet<usize>],
+    stuck: &[BTreeSet<usize>],
+) -> Vec<Failure> {
+    let mut failures = Vec::new();
+    for c in left.iter().filter(|c| c.len() > 1) {
+        if !stuck.contains(c) {
+            let names: Vec<&str> = c.iter().map(|&p| assembly.parts[p].name.as_str()).collect();
+            failures.push(invalid(
+                None,
+                format!(
+                    "it leaves {{{}}} together, which is neither split nor listed as stuck",
+                    names.join(", ")
+                ),
+            ));
+        }
+    }
+    if stuck.iter().any(|s| !left.contains(s)) {
+        failures.push(invalid(
+            None,
+            "a 'stuck' set is not a subassembly the plan leaves".into(),
+        ));
+    }
+    failures
 }
 
 /// `d` as a unit vector, if it is finite and not zero (scaled first, so that huge

@@ -12,7 +12,7 @@ pub struct Region {
     pub cone: Cone,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CellKind {
     Vertex,
@@ -20,41 +20,54 @@ pub enum CellKind {
     Face,
 }
 
-/// A cell of the arrangement: a vertex, an edge (at its midpoint), or the face on side
-/// `side` of an edge.
+/// Where a cell is sampled: a vertex's or an edge's point, or a point of an edge
+/// bounding a face with the side of the edge the face lies on.
+#[derive(Clone, Copy, Debug)]
+pub struct Site {
+    pub point: Vec3,
+    /// For a face: the unit normal of the edge's circle pointing into the face (zero
+    /// otherwise, and for the one face of an arrangement without edges).
+    pub side: Vec3,
+    /// For a face: the length of the edge (bounds how far to step into the face).
+    pub reach: f64,
+}
+
+impl Site {
+    /// Directions inside the cell to try, best-placed first: beside a face's edge,
+    /// points at decreasing distances from it, but never closer than the tolerance's
+    /// face step (nearer, a direction is as good as on the edge); elsewhere the point.
+    pub fn witnesses(&self, tol: &Tolerance) -> Vec<Vec3> {
+        if self.side == Vec3::ZERO || self.reach <= 0.0 {
+            return vec![self.point];
+        }
+        let closest = tol.face_step();
+        let mut step = (self.reach / 2.0).min(0.5);
+        let mut out = Vec::new();
+        while step >= closest {
+            out.push((self.point + self.side * step.tan()).normalize());
+            step /= 4.0;
+        }
+        out
+    }
+}
+
+/// A cell of the arrangement: a vertex, an edge, or a face (one boundary cycle of
+/// it, sampled beside each of its edges).
 #[derive(Clone, Debug)]
 pub struct Cell {
     pub kind: CellKind,
-    pub point: Vec3,
-    /// For a face: the unit normal of the edge's circle pointing into the face.
-    pub side: Vec3,
-    /// For a face: the length of the edge it was reached from (bounds how far to step).
-    pub reach: f64,
+    /// Where the cell is sampled; its DBG is evaluated at the first.
+    pub sites: Vec<Site>,
     pub dbg: u32,
     /// The arcs of the DBG that distant pairs outside the arrangement give at the
-    /// point: they need not hold across the cell.
+    /// first site: they need not hold across the cell.
     pub distant: Vec<(u32, u32)>,
 }
 
 impl Cell {
-    /// Directions inside the cell to try, best-placed first: a face offers points at
-    /// decreasing distances from its edge, but never closer than 16 angle tolerances
-    /// (nearer, a direction is as good as on the edge); vertices and edges their point,
-    /// and so does the one face of an arrangement without edges (the whole sphere).
-    pub fn witnesses(&self, tol: &Tolerance) -> Vec<Vec3> {
-        match self.kind {
-            CellKind::Face if self.reach > 0.0 => {
-                let closest = tol.face_step();
-                let mut step = (self.reach / 2.0).min(0.5);
-                let mut out = Vec::new();
-                while step >= closest {
-                    out.push((self.point + self.side * step.tan()).normalize());
-                    step /= 4.0;
-                }
-                out
-            }
-            _ => vec![self.point],
-        }
+    /// The site the DBG was evaluated at.
+    pub fn site(&self) -> &Site {
+        &self.sites[0]
     }
 }
 

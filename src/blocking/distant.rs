@@ -106,40 +106,9 @@ impl Distant {
         pairs: &[(u32, u32)],
         contacts_only: bool,
     ) -> Result<(Vec<Region>, Vec<PartPair>)> {
-        let tol = self.tolerance.contact();
         let mut found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
             .par_iter()
-            .map(|&(a, b)| {
-                let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
-                let name = |p: &PieceRef| &assembly.parts[p.part as usize].name;
-                let separation = self.separation(a, b);
-                let touching = matches!(separation, Separation::Near);
-                if contacts_only && !touching {
-                    return Ok(None);
-                }
-                match blocking_cone_apart(&pa.piece, &pb.piece, &self.tolerance, separation) {
-                    Some(PairRelation::Blocks(cone)) => {
-                        Ok(Some(((pa.part, pb.part), cone, touching)))
-                    }
-                    Some(PairRelation::Overlap { depth }) => {
-                        let t = &self.tolerance;
-                        let shallow = depth <= t.suggestable_overlap()
-                            && depth <= 0.1 * pa.radius.min(pb.radius);
-                        Err(Error::Overlap {
-                            a: name(pa).clone(),
-                            b: name(pb).clone(),
-                            depth: t.to_user(depth),
-                            tolerance: t.to_user(tol),
-                            suggested: shallow.then(|| t.accepting(depth)),
-                            interference: t.accepting(depth),
-                        })
-                    }
-                    None => Err(Error::part(
-                        name(pa),
-                        format!("degenerate piece pair with part '{}'", name(pb)),
-                    )),
-                }
-            })
+            .map(|&(a, b)| self.relation(assembly, a, b, contacts_only))
             .collect();
         // Of several overlaps, the deepest: the tolerance it suggests accepts them all.
         let deepest = found
@@ -189,6 +158,46 @@ impl Distant {
         let mut contacts: Vec<PartPair> = contacts.into_iter().collect();
         contacts.sort_unstable();
         Ok((regions, contacts))
+    }
+
+    /// How pieces `a` (moving) and `b` lie: the cone `a` is blocked in and whether
+    /// they touch (`None` for a pair apart when only contacts are asked for), or the
+    /// overlap error.
+    fn relation(
+        &self,
+        assembly: &Assembly,
+        a: u32,
+        b: u32,
+        contacts_only: bool,
+    ) -> Result<Option<(PartPair, Cone, bool)>> {
+        let tol = self.tolerance.contact();
+        let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
+        let name = |p: &PieceRef| &assembly.parts[p.part as usize].name;
+        let separation = self.separation(a, b);
+        let touching = matches!(separation, Separation::Near);
+        if contacts_only && !touching {
+            return Ok(None);
+        }
+        match blocking_cone_apart(&pa.piece, &pb.piece, &self.tolerance, separation) {
+            Some(PairRelation::Blocks(cone)) => Ok(Some(((pa.part, pb.part), cone, touching))),
+            Some(PairRelation::Overlap { depth }) => {
+                let t = &self.tolerance;
+                let shallow =
+                    depth <= t.suggestable_overlap() && depth <= 0.1 * pa.radius.min(pb.radius);
+                Err(Error::Overlap {
+                    a: name(pa).clone(),
+                    b: name(pb).clone(),
+                    depth: t.to_user(depth),
+                    tolerance: t.to_user(tol),
+                    suggested: shallow.then(|| t.accepting(depth)),
+                    interference: t.accepting(depth),
+                })
+            }
+            None => Err(Error::part(
+                name(pa),
+                format!("degenerate piece pair with part '{}'", name(pb)),
+            )),
+        }
     }
 
     /// The arcs `(moving part, staying part)` that pairs outside the arrangement give

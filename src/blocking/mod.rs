@@ -12,8 +12,8 @@ mod distant;
 mod refine;
 mod walk;
 
-pub use dbg::{Cell, CellKind, Dbg, Region};
-pub use walk::walk;
+pub use dbg::{Cell, CellKind, Dbg, Region, Site};
+pub use walk::{walk, Sampled};
 
 use crate::error::Result;
 use crate::geom::{Cone, Vec3};
@@ -27,6 +27,75 @@ use walk::included_at;
 
 /// Two part indices.
 type PartPair = (PartId, PartId);
+
+/// A site with its exact DBG (the included regions' and the distant pairs'), the arcs
+/// the distant pairs give, and the piece pairs the arrangement needs for them.
+struct Evaluated {
+    sampled: Sampled,
+    dbg: Dbg,
+    far: Vec<PartPair>,
+    needed: Vec<PartPair>,
+}
+
+impl Evaluated {
+    fn of(sampled: Sampled, distant: &Distant, n: usize) -> Evaluated {
+        let (p, side) = (sampled.site.point, sampled.site.side);
+        let included = &sampled.dbg;
+        let far = distant.blocking(p, side, |i, j| included.has(i, j));
+        // Distant arcs the included ones already imply change no free set.
+        let all = PartSet::full(n);
+        let mut reach: HashMap<PartId, PartSet> = HashMap::new();
+        let needed: Vec<PartPair> = far
+            .iter()
+            .filter(|f| {
+                !reach
+                    .entry(f.0)
+                    .or_insert_with(|| graph::reached(included.arcs(), &all, f.0))
+                    .contains(f.1)
+            })
+            .flat_map(|&arc| distant.pairs_giving(p, side, arc))
+            .collect();
+        let dbg = included.clone().with(far.iter().copied());
+        Evaluated {
+            sampled,
+            dbg,
+            far,
+            needed,
+        }
+    }
+}
+
+/// The cells of the evaluated sites: a cell's sites with equal DBGs and distant arcs
+/// are one cell (a face's boundary edges usually all; where rounding or a distant pair
+/// makes them differ, each kind of site its own cell), numbered in the order of their
+/// first sites, with the distinct DBGs in the order they first appear.
+fn cells_of(evaluated: Vec<Evaluated>) -> (Vec<Cell>, Vec<Dbg>) {
+    let mut distinct: HashMap<Dbg, u32> = HashMap::new();
+    let mut dbgs = Vec::new();
+    let mut cells: Vec<Cell> = Vec::new();
+    let mut grouped: HashMap<(CellKind, u32, u32, Vec<PartPair>), usize> = HashMap::new();
+    for e in evaluated {
+        let next = dbgs.len() as u32;
+        let dbg = *distinct.entry(e.dbg).or_insert_with_key(|g| {
+            dbgs.push(g.clone());
+            next
+        });
+        let key = (e.sampled.kind, e.sampled.cell, dbg, e.far);
+        match grouped.get(&key) {
+            Some(&k) => cells[k].sites.push(e.sampled.site),
+            None => {
+                cells.push(Cell {
+                    kind: e.sampled.kind,
+                    sites: vec![e.sampled.site],
+                    dbg,
+                    distant: key.3.clone(),
+                });
+                grouped.insert(key, cells.len() - 1);
+            }
+        }
+    }
+    (cells, dbgs)
+}
 
 /// Which piece pairs the arrangement is built from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -144,54 +213,22 @@ impl Ndbg {
                 &Sphere
             };
             let arrangement = space.arrange(&cones, &unions, &tolerance);
-            let cells = walk(&arrangement, &regions, &index, &tolerance);
-            // Per cell: its DBG, the arcs distant pairs give, the piece pairs needed.
-            type Evaluated = (Cell, Dbg, Vec<PartPair>, Vec<(u32, u32)>);
-            let evaluated: Vec<Evaluated> = cells
+            let sampled = walk(&arrangement, &regions, &index, &tolerance);
+            let evaluated: Vec<Evaluated> = sampled
                 .into_par_iter()
-                .map(|(c, included)| {
-                    let far = distant.blocking(c.point, c.side, |i, j| included.has(i, j));
-                    // Distant arcs the included ones already imply change no free set.
-                    let all = PartSet::full(n as usize);
-                    let mut reach: HashMap<PartId, PartSet> = HashMap::new();
-                    let needed: Vec<(u32, u32)> = far
-                        .iter()
-                        .filter(|f| {
-                            !reach
-                                .entry(f.0)
-                                .or_insert_with(|| graph::reached(included.arcs(), &all, f.0))
-                                .contains(f.1)
-                        })
-                        .flat_map(|&arc| distant.pairs_giving(c.point, c.side, arc))
-                        .collect();
-                    let dbg = included.with(far.iter().copied());
-                    (c, dbg, far, needed)
-                })
+                .map(|s| Evaluated::of(s, &distant, n as usize))
                 .collect();
-            let mut needed: Vec<(u32, u32)> =
-                evaluated.iter().flat_map(|e| e.3.iter().copied()).collect();
+            let mut needed: Vec<PartPair> = evaluated
+                .iter()
+                .flat_map(|e| e.needed.iter().copied())
+                .collect();
             needed.sort_unstable();
             needed.dedup();
             if !needed.is_empty() {
                 regions.extend(distant.include(assembly, &needed, false)?.0);
                 continue;
             }
-            let mut distinct: HashMap<Dbg, u32> = HashMap::new();
-            let mut dbgs = Vec::new();
-            let cells = evaluated
-                .into_iter()
-                .map(|(cell, g, far, _)| {
-                    let dbg = *distinct.entry(g.clone()).or_insert_with(|| {
-                        dbgs.push(g);
-                        dbgs.len() as u32 - 1
-                    });
-                    Cell {
-                        dbg,
-                        distant: far,
-                        ..cell
-                    }
-                })
-                .collect();
+            let (cells, dbgs) = cells_of(evaluated);
             return Ok(Ndbg {
                 part_count: assembly.parts.len(),
                 approximate: assembly.approximate,

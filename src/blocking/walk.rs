@@ -1,7 +1,8 @@
-//! The crossing-rule walk: every cell of an arrangement with the DBG of the included
-//! regions there, each re-deciding only the arcs whose boundary passes through it.
+//! The crossing-rule walk: every site of every cell of an arrangement with the DBG of
+//! the included regions there, each re-deciding only the arcs whose boundary passes
+//! through it.
 
-use super::{Cell, CellKind, Dbg, PartPair, Region};
+use super::{CellKind, Dbg, PartPair, Region, Site};
 use crate::geom::{FastMap, Vec3};
 use crate::model::Tolerance;
 use crate::sphere::{Arrangement, ConeIndex};
@@ -26,48 +27,37 @@ pub(super) fn included_at(
     )
 }
 
-/// Every cell of an arrangement (vertices, edges, then the two faces beside each
-/// edge), with the DBG of the included regions there, found by the crossing rule: a
-/// DBG changes between neighbouring cells only in the arcs whose union has a
-/// boundary through the point where they meet (a facet within the tolerance of it,
-/// found through the cone index), so only those are re-decided.
-/// - Along a circle, an edge's DBG is the one of the edge before it with the arcs
-///   through the vertex between them re-decided (any other union boundary crossing
-///   the circle there would be a vertex); each run of consecutive edges starts from
-///   one full evaluation.
-/// - A vertex re-decides the arcs through it from an edge at it; a vertex that is no
-///   crossing (put on a circle nothing crosses) is evaluated from scratch.
-/// - A face beside an edge adds to the edge's DBG the arcs through its midpoint whose
-///   union opens towards the face.
-///
-/// The cells' `dbg` and `distant` are left for the caller.
-pub fn walk(
-    arrangement: &Arrangement,
-    regions: &[Region],
-    index: &ConeIndex,
-    tol: &Tolerance,
-) -> Vec<(Cell, Dbg)> {
-    let (angle, near) = (tol.angle(), tol.near_boundary());
-    let mut by_arc: FastMap<PartPair, Vec<u32>> = FastMap::default();
-    for (k, r) in regions.iter().enumerate() {
-        by_arc
-            .entry((r.blocked, r.blocker))
-            .or_default()
-            .push(k as u32);
+/// The crossing rule's queries over the included regions: a DBG changes between
+/// neighbouring cells only in the arcs whose union has a boundary through the point
+/// where they meet (a facet within the tolerance of it, found through the cone
+/// index), so only those are re-decided.
+struct Crossing<'a> {
+    regions: &'a [Region],
+    index: &'a ConeIndex,
+    by_arc: FastMap<PartPair, Vec<u32>>,
+    angle: f64,
+    near: f64,
+}
+
+impl Crossing<'_> {
+    /// Whether the union of `arc` holds beside `p` towards `side` (at `p` for zero).
+    fn blocks(&self, arc: &PartPair, p: Vec3, side: Vec3) -> bool {
+        self.by_arc[arc].iter().any(|&k| {
+            self.regions[k as usize]
+                .cone
+                .contains_beside(p, side, self.angle)
+        })
     }
-    // Whether the union of `arc` holds beside `p` towards `side` (at `p` for zero).
-    let blocks = |arc: &PartPair, p: Vec3, side: Vec3| {
-        by_arc[arc]
-            .iter()
-            .any(|&k| regions[k as usize].cone.contains_beside(p, side, angle))
-    };
-    // The arcs with a boundary through `p`: a facet within a few tolerances (vertices
-    // are merged crossings up to a tolerance apart) of a cone whose closure holds `p`.
-    let through = |p: Vec3| {
-        let mut arcs: Vec<PartPair> = index
+
+    /// The arcs with a boundary through `p`: a facet within a few tolerances (vertices
+    /// are merged crossings up to a tolerance apart) of a cone whose closure holds `p`.
+    fn through(&self, p: Vec3) -> Vec<PartPair> {
+        let near = self.near;
+        let mut arcs: Vec<PartPair> = self
+            .index
             .near(p)
             .iter()
-            .map(|&k| &regions[k as usize])
+            .map(|&k| &self.regions[k as usize])
             .filter(|r| {
                 r.cone.normals().iter().any(|m| m.dot(p).abs() <= near) && r.cone.touches(p, near)
             })
@@ -76,101 +66,197 @@ pub fn walk(
         arcs.sort_unstable();
         arcs.dedup();
         arcs
-    };
-    // `dbg` with the arcs of `arcs` re-decided beside `p` towards `side`.
-    let redecide = |dbg: &Dbg, arcs: &[PartPair], p: Vec3, side: Vec3| {
-        dbg.redecided(arcs, |arc| blocks(arc, p, side))
-    };
-    let edges = &arrangement.edges;
-    let vertices = &arrangement.vertices;
-    // Edges come grouped by circle, in order along it: walk each circle on its own.
-    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
-    for k in 0..edges.len() {
-        match runs.last_mut() {
-            Some(r) if edges[k - 1].circle == edges[k].circle => r.end = k + 1,
-            _ => runs.push(k..k + 1),
-        }
     }
-    let edge_dbgs: Vec<Dbg> = runs
-        .into_par_iter()
-        .flat_map_iter(|run| {
-            let mut out: Vec<Dbg> = Vec::with_capacity(run.len());
-            for k in run.clone() {
-                let e = &edges[k];
-                let dbg = match out.last() {
-                    Some(last) if edges[k - 1].ends[1] == e.ends[0] => {
-                        let v = vertices[e.ends[0] as usize].direction;
-                        redecide(last, &through(v), e.midpoint, Vec3::ZERO)
-                    }
-                    _ => included_at(regions, index, angle, e.midpoint, Vec3::ZERO),
-                };
-                out.push(dbg);
+
+    /// `dbg` with the arcs through `at` re-decided beside `p` towards `side`.
+    fn redecide(&self, dbg: &Dbg, at: Vec3, p: Vec3, side: Vec3) -> Dbg {
+        dbg.redecided(&self.through(at), |arc| self.blocks(arc, p, side))
+    }
+
+    /// The DBG from scratch at `p`.
+    fn at(&self, p: Vec3) -> Dbg {
+        included_at(self.regions, self.index, self.angle, p, Vec3::ZERO)
+    }
+
+    /// Along a circle, an edge's DBG is the one of the edge before it with the arcs
+    /// through the vertex between them re-decided (any other union boundary crossing
+    /// the circle there would be a vertex); each run of consecutive edges starts from
+    /// one full evaluation.
+    fn edges(&self, arrangement: &Arrangement) -> Vec<Dbg> {
+        let (edges, vertices) = (&arrangement.edges, &arrangement.vertices);
+        // Edges come grouped by circle, in order along it: walk each circle on its own.
+        let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+        for k in 0..edges.len() {
+            match runs.last_mut() {
+                Some(r) if edges[k - 1].circle == edges[k].circle => r.end = k + 1,
+                _ => runs.push(k..k + 1),
             }
-            out
-        })
-        .collect();
-    let mut at_vertex: Vec<Option<usize>> = vec![None; vertices.len()];
-    for (k, e) in edges.iter().enumerate() {
-        for v in e.ends {
-            at_vertex[v as usize].get_or_insert(k);
         }
-    }
-    let cell = |kind, point, side, reach| Cell {
-        kind,
-        point,
-        side,
-        reach,
-        dbg: 0,
-        distant: Vec::new(),
-    };
-    let mut cells: Vec<(Cell, Dbg)> = vertices
-        .par_iter()
-        .zip(at_vertex)
-        .map(|(vertex, edge)| {
-            let p = vertex.direction;
-            let dbg = match edge {
-                Some(k) if vertex.circles.len() > 1 => {
-                    redecide(&edge_dbgs[k], &through(p), p, Vec3::ZERO)
+        runs.into_par_iter()
+            .flat_map_iter(|run| {
+                let mut out: Vec<Dbg> = Vec::with_capacity(run.len());
+                for k in run {
+                    let e = &edges[k];
+                    let dbg = match out.last() {
+                        Some(last) if edges[k - 1].ends[1] == e.ends[0] => {
+                            let v = vertices[e.ends[0] as usize].direction;
+                            self.redecide(last, v, e.midpoint, Vec3::ZERO)
+                        }
+                        _ => self.at(e.midpoint),
+                    };
+                    out.push(dbg);
                 }
-                _ => included_at(regions, index, angle, p, Vec3::ZERO),
-            };
-            (cell(CellKind::Vertex, p, Vec3::ZERO, 0.0), dbg)
-        })
-        .collect();
-    // Directions in the plane only: vertices and arcs are all the cells.
-    let mut faces: Vec<(Cell, Dbg)> = Vec::new();
-    if !arrangement.one_dimensional {
-        faces = edges
+                out
+            })
+            .collect()
+    }
+
+    /// A vertex re-decides the arcs through it from an edge at it; a vertex that is no
+    /// crossing (put on a circle nothing crosses) is evaluated from scratch.
+    fn vertices(&self, arrangement: &Arrangement, edge_dbgs: &[Dbg]) -> Vec<Dbg> {
+        let mut at_vertex: Vec<Option<usize>> = vec![None; arrangement.vertices.len()];
+        for (k, e) in arrangement.edges.iter().enumerate() {
+            for v in e.ends {
+                at_vertex[v as usize].get_or_insert(k);
+            }
+        }
+        arrangement
+            .vertices
             .par_iter()
-            .zip(&edge_dbgs)
-            .flat_map_iter(|(e, dbg)| {
-                let n = arrangement.circles[e.circle as usize];
-                let crossed = through(e.midpoint);
-                [n, -n].map(|side| {
-                    let opening = crossed
-                        .iter()
-                        .filter(|arc| !dbg.has(arc.0, arc.1) && blocks(arc, e.midpoint, side));
-                    (
-                        cell(CellKind::Face, e.midpoint, side, e.length),
-                        dbg.clone().with(opening.copied()),
-                    )
+            .zip(at_vertex)
+            .map(|(vertex, edge)| {
+                let p = vertex.direction;
+                match edge {
+                    Some(k) if vertex.circles.len() > 1 => {
+                        self.redecide(&edge_dbgs[k], p, p, Vec3::ZERO)
+                    }
+                    _ => self.at(p),
+                }
+            })
+            .collect()
+    }
+
+    /// The sites of the faces, beside each edge on each side (edges by index, `+n`
+    /// before `−n`), each with its face's number and DBG: the edge's DBG with the arcs
+    /// through its midpoint whose union opens towards the face.
+    fn faces(&self, arrangement: &Arrangement, edge_dbgs: &[Dbg]) -> Vec<Sampled> {
+        let mut face_of = vec![0u32; 2 * arrangement.edges.len()];
+        for (f, cycle) in arrangement.faces.iter().enumerate() {
+            for &(e, plus) in cycle {
+                face_of[2 * e as usize + usize::from(!plus)] = f as u32;
+            }
+        }
+        let mut faces: Vec<Sampled> = arrangement
+            .edges
+            .par_iter()
+            .zip(edge_dbgs)
+            .enumerate()
+            .flat_map_iter(|(k, (edge, dbg))| {
+                let n = arrangement.circles[edge.circle as usize];
+                let crossed = self.through(edge.midpoint);
+                let face_of = &face_of;
+                [(n, 2 * k), (-n, 2 * k + 1)].map(move |(side, h)| {
+                    let opening = crossed.iter().filter(|arc| {
+                        !dbg.has(arc.0, arc.1) && self.blocks(arc, edge.midpoint, side)
+                    });
+                    let site = Site {
+                        point: edge.midpoint,
+                        side,
+                        reach: edge.length,
+                    };
+                    Sampled {
+                        kind: CellKind::Face,
+                        cell: face_of[h],
+                        site,
+                        dbg: dbg.clone().with(opening.copied()),
+                    }
                 })
             })
             .collect();
-        if edges.is_empty() {
-            let p = point_off(regions);
-            let dbg = included_at(regions, index, angle, p, Vec3::ZERO);
-            faces.push((cell(CellKind::Face, p, Vec3::ZERO, 0.0), dbg));
+        if arrangement.edges.is_empty() {
+            let p = point_off(self.regions);
+            faces.push(Sampled {
+                kind: CellKind::Face,
+                cell: 0,
+                site: Site {
+                    point: p,
+                    side: Vec3::ZERO,
+                    reach: 0.0,
+                },
+                dbg: self.at(p),
+            });
         }
+        faces
     }
-    cells.extend(
-        edges
+}
+
+/// A site of a cell with the DBG of the included regions there: `cell` numbers the
+/// cell among those of its kind (a face's number is its boundary cycle's).
+pub struct Sampled {
+    pub kind: CellKind,
+    pub cell: u32,
+    pub site: Site,
+    pub dbg: Dbg,
+}
+
+/// Every site of every cell of an arrangement (vertices, edges, then the faces beside
+/// each edge), with the DBG of the included regions there, by the crossing rule
+/// ([`Crossing`]).
+pub fn walk(
+    arrangement: &Arrangement,
+    regions: &[Region],
+    index: &ConeIndex,
+    tol: &Tolerance,
+) -> Vec<Sampled> {
+    let mut by_arc: FastMap<PartPair, Vec<u32>> = FastMap::default();
+    for (k, r) in regions.iter().enumerate() {
+        by_arc
+            .entry((r.blocked, r.blocker))
+            .or_default()
+            .push(k as u32);
+    }
+    let crossing = Crossing {
+        regions,
+        index,
+        by_arc,
+        angle: tol.angle(),
+        near: tol.near_boundary(),
+    };
+    let edge_dbgs = crossing.edges(arrangement);
+    let at = |kind, cell: usize, point, reach, dbg| Sampled {
+        kind,
+        cell: cell as u32,
+        site: Site {
+            point,
+            side: Vec3::ZERO,
+            reach,
+        },
+        dbg,
+    };
+    let vertices = crossing.vertices(arrangement, &edge_dbgs);
+    let mut sampled: Vec<Sampled> = arrangement
+        .vertices
+        .iter()
+        .zip(vertices)
+        .enumerate()
+        .map(|(k, (v, dbg))| at(CellKind::Vertex, k, v.direction, 0.0, dbg))
+        .collect();
+    // Directions in the plane only: vertices and arcs are all the cells.
+    let faces = if arrangement.one_dimensional {
+        Vec::new()
+    } else {
+        crossing.faces(arrangement, &edge_dbgs)
+    };
+    sampled.extend(
+        arrangement
+            .edges
             .iter()
             .zip(edge_dbgs)
-            .map(|(e, d)| (cell(CellKind::Edge, e.midpoint, Vec3::ZERO, e.length), d)),
+            .enumerate()
+            .map(|(k, (e, dbg))| at(CellKind::Edge, k, e.midpoint, e.length, dbg)),
     );
-    cells.extend(faces);
-    cells
+    sampled.extend(faces);
+    sampled
 }
 
 /// A direction inside the one face of an arrangement without edges (the sphere less

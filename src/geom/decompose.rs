@@ -58,23 +58,7 @@ pub fn exact_convex_decomposition(
 ) -> Result<Vec<ConvexPiece>, String> {
     let length_tol = tolerance.length();
     let eps = tolerance.clipping();
-    let faces: Vec<Face> = mesh
-        .triangles
-        .iter()
-        .filter_map(|t| {
-            let points = t.map(|i| mesh.vertices[i as usize]).to_vec();
-            let n = (points[1] - points[0])
-                .cross(points[2] - points[0])
-                .try_normalize()?;
-            Some(Face {
-                plane: Plane {
-                    n,
-                    d: n.dot(points[0]),
-                },
-                points,
-            })
-        })
-        .collect();
+    let faces = faces_of(mesh);
     let (lo, hi) = super::convex::bounds(&mesh.vertices);
     let margin = Vec3::splat((hi - lo).length() * 0.01 + length_tol);
     let mut nodes: Vec<Node> = Vec::new();
@@ -134,6 +118,26 @@ pub fn exact_convex_decomposition(
         ));
     }
     Ok(pieces)
+}
+
+/// The mesh's triangles with their planes (degenerate ones dropped).
+fn faces_of(mesh: &TriMesh) -> Vec<Face> {
+    mesh.triangles
+        .iter()
+        .filter_map(|t| {
+            let points = t.map(|i| mesh.vertices[i as usize]).to_vec();
+            let n = (points[1] - points[0])
+                .cross(points[2] - points[0])
+                .try_normalize()?;
+            Some(Face {
+                plane: Plane {
+                    n,
+                    d: n.dot(points[0]),
+                },
+                points,
+            })
+        })
+        .collect()
 }
 
 /// The faces whose plane has some vertex of the cell's faces in front of it by more

@@ -69,6 +69,16 @@ pub struct RawPart {
 }
 
 impl RawPart {
+    /// Every coordinate multiplied by `s` (`--scale`).
+    fn scale(&mut self, s: f64) {
+        if s != 1.0 {
+            self.mesh.map_vertices(|v| v * s);
+            for p in &mut self.pieces {
+                p.map_vertices(|v| v * s);
+            }
+        }
+    }
+
     /// A part read from one mesh file: its OBJ groups, if several, are its pieces.
     fn from_groups(name: String, source: PathBuf, groups: Vec<MeshGroup>) -> RawPart {
         let mut mesh = TriMesh::default();
@@ -198,34 +208,10 @@ pub fn build_assembly(
     if raw.is_empty() {
         return Err(Error::Usage(format!("assembly '{name}' has no parts")));
     }
-    let mut names = std::collections::HashSet::new();
     for part in &mut raw {
-        if !names.insert(part.name.clone()) {
-            return Err(Error::part(
-                &part.name,
-                format!("duplicate part name (from {})", part.source.display()),
-            ));
-        }
-        if part.mesh.triangles.is_empty() {
-            return Err(Error::part(
-                &part.name,
-                format!("empty part (no triangles in {})", part.source.display()),
-            ));
-        }
-        let s = options.scale;
-        if s != 1.0 {
-            part.mesh.map_vertices(|v| v * s);
-            for p in &mut part.pieces {
-                p.map_vertices(|v| v * s);
-            }
-        }
-        if let Some(i) = part.mesh.non_finite_vertex() {
-            return Err(Error::part(
-                &part.name,
-                format!("vertex {i} is not finite in {}", part.source.display()),
-            ));
-        }
+        part.scale(options.scale);
     }
+    check_parts(&raw)?;
     // Model units: the size and centre from the meshes as given, once.
     let (centre, size) = crate::model::tolerance::model_size(raw.iter().map(|p| &p.mesh))
         .expect("every part has triangles");
@@ -273,6 +259,25 @@ pub fn build_assembly(
     })
 }
 
+/// Distinct names, triangles, finite coordinates: what every part needs before its
+/// geometry is looked at.
+fn check_parts(raw: &[RawPart]) -> Result<()> {
+    let mut names = std::collections::HashSet::new();
+    for part in raw {
+        let problem = if !names.insert(part.name.clone()) {
+            format!("duplicate part name (from {})", part.source.display())
+        } else if part.mesh.triangles.is_empty() {
+            format!("empty part (no triangles in {})", part.source.display())
+        } else if let Some(i) = part.mesh.non_finite_vertex() {
+            format!("vertex {i} is not finite in {}", part.source.display())
+        } else {
+            continue;
+        };
+        return Err(Error::part(&part.name, problem));
+    }
+    Ok(())
+}
+
 /// The part with its convex pieces, whether they are approximate, and notes on what
 /// was repaired or chosen.
 fn build_part(
@@ -281,47 +286,13 @@ fn build_part(
     options: &LoadOptions,
 ) -> Result<(Part, bool, Vec<String>)> {
     let mut notes = Vec::new();
-    let about = |raw: &RawPart, what: &str| {
-        format!("part '{}': {what} ({})", raw.name, raw.source.display())
-    };
-    if !raw.pieces.is_empty() {
-        let mut given = Vec::new();
-        for (k, m) in raw.pieces.iter().enumerate() {
-            match convex_piece(&raw.name, k, m, tolerance)? {
-                Ok(piece) => given.push(piece),
-                Err(defect) => {
-                    let why = format!(
-                        "convex piece {} is not convex: a face lies {:.3e} inside its hull, more than the tolerance {:.3e}",
-                        k + 1,
-                        tolerance.to_user(defect),
-                        tolerance.to_user(tolerance.convexity_slack())
-                    );
-                    if !raw.pieces_from_groups {
-                        return Err(Error::part(
-                            &raw.name,
-                            format!("{why} ({})", raw.source.display()),
-                        ));
-                    }
-                    // OBJ groups are a guess at pieces (an exporter's objects): the
-                    // part is its mesh instead.
-                    notes.push(about(
-                        &raw,
-                        &format!(
-                            "{why}, so its OBJ groups are taken as one mesh, not as convex pieces"
-                        ),
-                    ));
-                    break;
-                }
-            }
-        }
-        if given.len() == raw.pieces.len() {
-            let part = Part {
-                name: raw.name,
-                mesh: raw.mesh,
-                pieces: given,
-            };
-            return Ok((part, false, notes));
-        }
+    if let Some(given) = given_pieces(&raw, tolerance, &mut notes)? {
+        let part = Part {
+            name: raw.name,
+            mesh: raw.mesh,
+            pieces: given,
+        };
+        return Ok((part, false, notes));
     }
     let (mesh, repairs) = raw.mesh.repaired(tolerance.weld());
     notes.extend(repairs.iter().map(|r| about(&raw, r)));
@@ -366,6 +337,49 @@ fn build_part(
         pieces,
     };
     Ok((part, approximated, notes))
+}
+
+/// The part's given convex pieces, if it has them and each is convex. Pieces from OBJ
+/// groups are a guess (an exporter's objects): when one is not convex, the part is
+/// its mesh instead, with a note; given pieces that are not convex are an error.
+fn given_pieces(
+    raw: &RawPart,
+    tolerance: &Tolerance,
+    notes: &mut Vec<String>,
+) -> Result<Option<Vec<ConvexPiece>>> {
+    let mut given = Vec::new();
+    for (k, m) in raw.pieces.iter().enumerate() {
+        let defect = match convex_piece(&raw.name, k, m, tolerance)? {
+            Ok(piece) => {
+                given.push(piece);
+                continue;
+            }
+            Err(defect) => defect,
+        };
+        let why = format!(
+            "convex piece {} is not convex: a face lies {:.3e} inside its hull, more than the tolerance {:.3e}",
+            k + 1,
+            tolerance.to_user(defect),
+            tolerance.to_user(tolerance.convexity_slack())
+        );
+        if !raw.pieces_from_groups {
+            return Err(Error::part(
+                &raw.name,
+                format!("{why} ({})", raw.source.display()),
+            ));
+        }
+        notes.push(about(
+            raw,
+            &format!("{why}, so its OBJ groups are taken as one mesh, not as convex pieces"),
+        ));
+        return Ok(None);
+    }
+    Ok((!given.is_empty()).then_some(given))
+}
+
+/// A note on a part, naming it and its file.
+fn about(raw: &RawPart, what: &str) -> String {
+    format!("part '{}': {what} ({})", raw.name, raw.source.display())
 }
 
 /// The hull of a mesh that should be convex, or the convexity defect when it is not.

@@ -5,7 +5,7 @@ use super::{primitives, read_mesh_file, LoadOptions, RawPart};
 use crate::error::{Error, Result};
 use crate::geom::TriMesh;
 use parry3d_f64::glamx::{DAffine3, DQuat, DVec3, EulerRot};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use urdf_rs::{Geometry, JointType, Pose};
 
@@ -16,56 +16,8 @@ pub fn read_urdf(
     let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
     let robot = urdf_rs::read_from_string(&text)
         .map_err(|e| Error::input(path, format!("malformed URDF: {e}")))?;
-    let mut notes = Vec::new();
-    let link_names: std::collections::HashSet<&str> =
-        robot.links.iter().map(|l| l.name.as_str()).collect();
-    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
-    let mut has_parent = std::collections::HashSet::new();
-    for j in &robot.joints {
-        for end in [&j.parent.link, &j.child.link] {
-            if !link_names.contains(end.as_str()) {
-                return Err(Error::input(
-                    path,
-                    format!("joint '{}' refers to unknown link '{end}'", j.name),
-                ));
-            }
-        }
-        if j.joint_type != JointType::Fixed {
-            let kind = format!("{:?}", j.joint_type).to_lowercase();
-            let (lo, hi) = (j.limit.lower, j.limit.upper);
-            let outside = matches!(j.joint_type, JointType::Revolute | JointType::Prismatic)
-                && lo <= hi
-                && (lo > 0.0 || hi < 0.0);
-            notes.push(if outside {
-                format!(
-                    "joint '{}' ({kind}) taken at its zero position, which is outside its limits [{lo}, {hi}]",
-                    j.name
-                )
-            } else {
-                format!("joint '{}' ({kind}) taken at its zero position", j.name)
-            });
-        }
-        children.entry(j.parent.link.as_str()).or_default().push(j);
-        has_parent.insert(j.child.link.as_str());
-    }
-    let mut pose_of: HashMap<&str, DAffine3> = HashMap::new();
-    let mut stack: Vec<(&str, DAffine3)> = robot
-        .links
-        .iter()
-        .filter(|l| !has_parent.contains(l.name.as_str()))
-        .map(|l| (l.name.as_str(), DAffine3::IDENTITY))
-        .collect();
-    while let Some((link, pose)) = stack.pop() {
-        if pose_of.insert(link, pose).is_some() {
-            return Err(Error::input(
-                path,
-                format!("link '{link}' is reached twice: the joints do not form a tree"),
-            ));
-        }
-        for j in children.get(link).into_iter().flatten() {
-            stack.push((j.child.link.as_str(), pose * affine(&j.origin)));
-        }
-    }
+    let notes = robot.joints.iter().filter_map(joint_note).collect();
+    let pose_of = link_poses(path, &robot)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut parts = Vec::new();
     for link in &robot.links {
@@ -114,6 +66,65 @@ pub fn read_urdf(
         });
     }
     Ok((robot.name.clone(), parts, notes))
+}
+
+/// What taking a moving joint at zero means, said (nothing for a fixed joint).
+fn joint_note(j: &urdf_rs::Joint) -> Option<String> {
+    if j.joint_type == JointType::Fixed {
+        return None;
+    }
+    let kind = format!("{:?}", j.joint_type).to_lowercase();
+    let (lo, hi) = (j.limit.lower, j.limit.upper);
+    let outside = matches!(j.joint_type, JointType::Revolute | JointType::Prismatic)
+        && lo <= hi
+        && (lo > 0.0 || hi < 0.0);
+    Some(if outside {
+        format!(
+            "joint '{}' ({kind}) taken at its zero position, which is outside its limits [{lo}, {hi}]",
+            j.name
+        )
+    } else {
+        format!("joint '{}' ({kind}) taken at its zero position", j.name)
+    })
+}
+
+/// Each link's pose down the joint tree from the roots, every joint at zero; joints
+/// must name known links and form a tree.
+fn link_poses<'a>(path: &Path, robot: &'a urdf_rs::Robot) -> Result<HashMap<&'a str, DAffine3>> {
+    let link_names: HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    let mut has_parent = HashSet::new();
+    for j in &robot.joints {
+        for end in [&j.parent.link, &j.child.link] {
+            if !link_names.contains(end.as_str()) {
+                return Err(Error::input(
+                    path,
+                    format!("joint '{}' refers to unknown link '{end}'", j.name),
+                ));
+            }
+        }
+        children.entry(j.parent.link.as_str()).or_default().push(j);
+        has_parent.insert(j.child.link.as_str());
+    }
+    let mut pose_of: HashMap<&str, DAffine3> = HashMap::new();
+    let mut stack: Vec<(&str, DAffine3)> = robot
+        .links
+        .iter()
+        .filter(|l| !has_parent.contains(l.name.as_str()))
+        .map(|l| (l.name.as_str(), DAffine3::IDENTITY))
+        .collect();
+    while let Some((link, pose)) = stack.pop() {
+        if pose_of.insert(link, pose).is_some() {
+            return Err(Error::input(
+                path,
+                format!("link '{link}' is reached twice: the joints do not form a tree"),
+            ));
+        }
+        for j in children.get(link).into_iter().flatten() {
+            stack.push((j.child.link.as_str(), pose * affine(&j.origin)));
+        }
+    }
+    Ok(pose_of)
 }
 
 fn affine(pose: &Pose) -> DAffine3 {

@@ -3,7 +3,7 @@
 //! widest angular margin, chosen the same way in every pose and scale.
 
 use super::Context;
-use crate::blocking::{Cell, CellKind};
+use crate::blocking::{CellKind, Site};
 use crate::geom::Vec3;
 use crate::model::tolerance::PARALLEL;
 use crate::model::PartSet;
@@ -29,50 +29,46 @@ impl Context<'_> {
         let stay = set.minus(moving);
         let tolerance = self.ndbg.tolerance();
         let tol = tolerance.angle();
-        let mut scored: Vec<(f64, Vec3, &Cell)> = self
-            .free_cells(moving, &stay)
+        let mut scored: Vec<(f64, Vec3, CellKind)> = self
+            .free_sites(moving, &stay)
             .into_iter()
-            .flat_map(|c| c.witnesses(tolerance).into_iter().map(move |d| (d, c)))
-            .map(|(d, c)| (self.ndbg.clearance(d, moving, &stay), d, c))
+            .flat_map(|(k, s)| s.witnesses(tolerance).into_iter().map(move |d| (d, k)))
+            .map(|(d, k)| (self.ndbg.clearance(d, moving, &stay), d, k))
             .filter(|(m, _, _)| *m >= -tol)
             .collect();
         // The widest margin within the first kind (faces, then edges, then vertices)
         // where the set is free at all: a face, however thin, is a region of freedom,
         // a vertex only an exact fit. Margins count the arrangement's regions only, so
         // the chosen direction is confirmed against every piece pair.
-        scored.sort_by(|a, b| {
-            rank(a.2.kind)
-                .cmp(&rank(b.2.kind))
-                .then(b.0.total_cmp(&a.0))
-        });
+        scored.sort_by(|a, b| rank(a.2).cmp(&rank(b.2)).then(b.0.total_cmp(&a.0)));
         // A face's witness must be free with a margin (off the boundary of every cone
         // that could block it): a point that only a vertex or an edge frees would be
         // an exact fit reported as loose.
         let inside = tolerance.free_margin();
-        let passes = |(m, d, c): &(f64, Vec3, &Cell)| {
-            (c.kind != CellKind::Face || *m > inside) && !self.ndbg.blocks(*d, moving, &stay)
+        let passes = |(m, d, k): &(f64, Vec3, CellKind)| {
+            (*k != CellKind::Face || *m > inside) && !self.ndbg.blocks(*d, moving, &stay)
         };
         let first = scored.iter().position(passes)?;
         // Margins within the tolerance of the best tie, and ties go to the least
         // direction (coordinates to [`PARALLEL`]), so that rounding (of a scale, say)
         // does not pick another of two symmetric directions.
-        let (best, kind) = (scored[first].0, scored[first].2.kind);
+        let (best, kind) = (scored[first].0, scored[first].2);
         let ties = scored[first + 1..]
             .iter()
-            .take_while(|(m, _, c)| c.kind == kind && *m >= best - tol)
+            .take_while(|(m, _, k)| *k == kind && *m >= best - tol)
             .filter(|x| passes(x));
         std::iter::once(&scored[first])
             .chain(ties)
             .min_by_key(|(_, d, _)| key(d))
             // Adding +0 turns negative zeros positive: one spelling per direction.
-            .map(|(_, d, c)| (*d + Vec3::ZERO, c.kind))
+            .map(|(_, d, k)| (*d + Vec3::ZERO, *k))
     }
 
-    /// A sample of at most about 256 of the cells whose DBG lets `moving` leave
-    /// `stay`, widest kind and longest reach first, in a fixed order whatever the
-    /// rounding (reach to the tolerance, then the point to [`PARALLEL`]), so that the
-    /// sample is the same in every pose and scale.
-    fn free_cells(&self, moving: &PartSet, stay: &PartSet) -> Vec<&Cell> {
+    /// A sample of at most about 256 of the sites of the cells whose DBG lets
+    /// `moving` leave `stay`, widest kind and longest reach first, in a fixed order
+    /// whatever the rounding (reach to the tolerance, then the point to
+    /// [`PARALLEL`]), so that the sample is the same in every pose and scale.
+    fn free_sites(&self, moving: &PartSet, stay: &PartSet) -> Vec<(CellKind, &Site)> {
         let ndbg = self.ndbg;
         let free: Vec<bool> = ndbg
             .dbgs()
@@ -83,19 +79,20 @@ impl Context<'_> {
                     .any(|&(a, b)| moving.contains(a) && stay.contains(b))
             })
             .collect();
-        let mut candidates: Vec<&Cell> = ndbg
+        let mut candidates: Vec<(CellKind, &Site)> = ndbg
             .cells()
             .iter()
             .filter(|c| free[c.dbg as usize])
+            .flat_map(|c| c.sites.iter().map(|s| (c.kind, s)))
             .collect();
         let tol = ndbg.tolerance().angle();
-        candidates.sort_by_cached_key(|c| {
-            let reach = (c.reach / tol).round() as i64;
+        candidates.sort_by_cached_key(|(kind, s)| {
+            let reach = (s.reach / tol).round() as i64;
             (
-                rank(c.kind),
+                rank(*kind),
                 std::cmp::Reverse(reach),
-                key(&c.point),
-                key(&c.side),
+                key(&s.point),
+                key(&s.side),
             )
         });
         let stride = (candidates.len() / 256).max(1);

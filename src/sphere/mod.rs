@@ -3,8 +3,9 @@
 //! Each cone facet lies on a great circle (its unit normal); facets of different cones
 //! on the same circle (within the angle tolerance) share it. A vertex is a point where
 //! arcs of two circles meet, an edge the part of a circle between consecutive vertices
-//! that some cone's facet covers. Faces are counted with Euler's formula on the
-//! sphere, V − E + F = 1 + C, and reached from the edges beside them.
+//! that some cone's facet covers. Faces are records: the boundary cycles of the
+//! half-edges ([`topology`]), counted against Euler's formula on the sphere,
+//! V − E + F = 1 + C.
 //!
 //! The arrangement knows nothing about parts: it sees cones and which of them form one
 //! union, as CGAL's arrangements see curves.
@@ -14,8 +15,10 @@ mod index;
 mod predicates;
 mod s1;
 mod s2;
+pub mod topology;
 
 pub use index::ConeIndex;
+pub use topology::HalfEdge;
 
 use crate::geom::{Cone, Vec3};
 use crate::model::Tolerance;
@@ -46,6 +49,8 @@ pub struct Arrangement {
     pub edges: Vec<Edge>,
     /// Connected components of the graph of vertices and edges.
     pub components: usize,
+    /// The faces' boundary cycles ([`topology::face_cycles`]; none on S¹).
+    pub faces: Vec<Vec<HalfEdge>>,
     /// Restricted to one great circle (S¹): cells are vertices and arcs only, and the
     /// edges lie on that circle rather than on a facet circle ([`DIRECTION_CIRCLE`]).
     pub one_dimensional: bool,

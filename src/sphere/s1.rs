@@ -67,6 +67,7 @@ impl DirectionSpace for Circle {
             vertices,
             edges,
             components: 1,
+            faces: Vec::new(),
             one_dimensional: true,
         }
     }

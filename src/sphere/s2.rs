@@ -3,6 +3,7 @@
 
 use super::boundary::Boundaries;
 use super::predicates::merge_vertices;
+use super::topology::face_cycles;
 use super::{count_components, Arrangement, DirectionSpace, Edge, Sphere, Vertex};
 use crate::geom::{Cone, Vec3};
 use crate::model::Tolerance;
@@ -25,13 +26,16 @@ impl DirectionSpace for Sphere {
             edges.extend(edges_along(&b, c, on, &mut vertices, tol));
         }
         let components = count_components(vertices.len(), &edges);
-        Arrangement {
+        let mut arrangement = Arrangement {
             circles: b.circles,
             vertices,
             edges,
             components,
+            faces: Vec::new(),
             one_dimensional: false,
-        }
+        };
+        arrangement.faces = face_cycles(&arrangement);
+        arrangement
     }
 }
 
