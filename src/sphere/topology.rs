@@ -32,7 +32,7 @@ pub fn face_cycles(arrangement: &Arrangement) -> Vec<Vec<HalfEdge>> {
         let e = &edges[h / 2];
         let n = arrangement.circles[e.circle as usize];
         let p = vertex(&arrangement.vertices, origin(h));
-        if h % 2 == 0 {
+        if h.is_multiple_of(2) {
             n.cross(p)
         } else {
             -n.cross(p)
