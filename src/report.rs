@@ -5,7 +5,7 @@
 //! are reports of their own; these are the rest.
 
 use crate::blocking::{CellCounts, Ndbg};
-use crate::model::{Assembly, PartId};
+use crate::model::{Assembly, PartId, PartSet};
 use crate::plan::{self, Context, Partition};
 use crate::validate::Failure;
 use serde::Serialize;
@@ -29,11 +29,23 @@ pub struct Partitions {
 }
 
 impl Partitions {
-    pub fn of(ctx: &Context) -> Partitions {
+    /// The partitions of `ctx`'s NDBG; with `global`, the context of the translation
+    /// NDBG, each says whether it also leaves along a translation to infinity.
+    pub fn of(ctx: &Context, global: Option<&Context>) -> Partitions {
         let ndbg = ctx.ndbg();
+        let all = PartSet::full(ndbg.part_count());
+        let partitions = plan::minimal_free(ctx)
+            .into_iter()
+            .map(|(moving, d, cell)| Partition {
+                moving: ctx.names_of(&moving),
+                direction: d.to_array(),
+                cell,
+                globally_free: global.map(|g| g.free_direction(&all, &moving).is_some()),
+            })
+            .collect();
         Partitions {
             parts: ctx.names().to_vec(),
-            partitions: plan::partitions(ctx),
+            partitions,
             cells: ndbg.counts(),
             approximate: ndbg.approximate(),
             interference: ndbg.tolerance().accepted_interference(),
@@ -89,7 +101,7 @@ impl Pieces {
     pub fn of(a: &Assembly) -> Pieces {
         let t = a.tolerance;
         let user = |q: &crate::geom::ConvexPiece| {
-            q.vertices
+            q.vertices()
                 .iter()
                 .map(|v| a.frame.to_user(*v).to_array())
                 .collect()

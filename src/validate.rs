@@ -257,23 +257,23 @@ pub fn part_sweep_depth(assembly: &Assembly, moving: usize, staying: usize, d: V
 /// facets are `a`'s and those spanned by an edge of `a` and `d`, its edges `a`'s
 /// and `d`, which is all the separating-axis test needs.
 fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
-    let vertices: Vec<Vec3> = a.vertices.iter().flat_map(|v| [*v, *v + d]).collect();
+    let vertices: Vec<Vec3> = a.vertices().iter().flat_map(|v| [*v, *v + d]).collect();
     let (sl, sh) = crate::geom::convex::bounds(&vertices);
     let (bl, bh) = b.bounds();
     if (bl - sh).max(sl - bh).max_element() > 0.0 {
         return 0.0;
     }
     let along = d.normalize();
-    let mut normals = a.normals.clone();
+    let mut normals = a.normals().to_vec();
     // The sweep's side facets, spanned by an edge and `d`, face either way.
     normals.extend(
-        a.edges
+        a.edges()
             .iter()
             .map(|e| e.cross(along))
             .filter(|n| n.length() > PARALLEL)
             .flat_map(|n| [n.normalize(), -n.normalize()]),
     );
-    let mut edges = a.edges.clone();
+    let mut edges = a.edges().to_vec();
     edges.push(along);
     let swept = Polytope {
         vertices: &vertices,

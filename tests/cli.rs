@@ -177,3 +177,28 @@ fn approximate_decomposition_is_explicit_and_announced() {
     let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(plan["approximate"], false);
 }
+
+/// `partitions --motion local` marks what only local motion frees: on the pen some
+/// part leaves locally that no translation to infinity frees, and others both.
+#[test]
+fn local_partitions_mark_what_translation_does_not_free() {
+    let (code, out, err) = ndbg(&[
+        "partitions",
+        "urdf/pen.urdf",
+        "--motion",
+        "local",
+        "--json",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let parts = v["partitions"].as_array().unwrap();
+    assert!(parts.iter().all(|p| p["globally_free"].is_boolean()));
+    let free = |b: bool| parts.iter().filter(|p| p["globally_free"] == b).count();
+    assert!(free(true) > 0 && free(false) > 0, "{parts:?}");
+    // Translation partitions carry no such mark.
+    let (_, out, _) = ndbg(&["partitions", "urdf/pen.urdf", "--json", "--quiet"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let parts = v["partitions"].as_array().unwrap();
+    assert!(!parts.is_empty() && parts.iter().all(|p| p.get("globally_free").is_none()));
+}

@@ -149,7 +149,9 @@ fn bad_input_gives_clear_errors() {
     // The five faces left, each a square (its two triangles in one plane).
     let pieces = &a.parts[0].pieces;
     assert!(
-        pieces.iter().all(|p| p.is_flat() && p.vertices.len() == 4),
+        pieces
+            .iter()
+            .all(|p| p.is_flat() && p.vertices().len() == 4),
         "{pieces:?}"
     );
     assert_eq!(pieces.len(), 5);

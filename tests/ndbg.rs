@@ -289,8 +289,20 @@ fn lazy_arrangement_gives_the_full_answers() {
     }
     for (name, a) in models {
         let tol = a.tolerance;
-        let lazy = Ndbg::build_with(&a, tol, Pairs::Lazy).unwrap();
-        let full = Ndbg::build_with(&a, tol, Pairs::All).unwrap();
+        let lazy = Ndbg::build_with(
+            &a,
+            tol,
+            Pairs::Lazy,
+            std::sync::Arc::new(ndbg::blocking::Translation),
+        )
+        .unwrap();
+        let full = Ndbg::build_with(
+            &a,
+            tol,
+            Pairs::All,
+            std::sync::Arc::new(ndbg::blocking::Translation),
+        )
+        .unwrap();
         assert_eq!(
             moving_sets(&parts_of(&a, &lazy)),
             moving_sets(&parts_of(&a, &full)),
@@ -361,4 +373,39 @@ fn face_records_satisfy_eulers_formula() {
         }
     }
     assert!(merged > 0);
+}
+
+/// The infinitesimal NDBG (contacts alone, [`ndbg::blocking::Local`]) frees whatever a
+/// translation to infinity frees: every partition's subassembly leaves along its
+/// direction there too, and local motion gives at least as many partitions.
+#[test]
+fn local_motion_frees_every_partition_of_translation() {
+    let mut checked = 0;
+    for (name, a) in bundled().into_iter().chain(small_sgal()) {
+        let global = build(&a);
+        let local = Ndbg::build_with(
+            &a,
+            a.tolerance,
+            Pairs::Lazy,
+            std::sync::Arc::new(ndbg::blocking::Local),
+        )
+        .unwrap();
+        assert!(local.regions().len() <= global.regions().len(), "{name}");
+        let names = a.part_names();
+        let index = |n: &String| names.iter().position(|x| x == n).unwrap() as u32;
+        for p in parts_of(&a, &global) {
+            let moving: Vec<u32> = p.moving.iter().map(index).collect();
+            let dbg = local.dbg_at(Vec3::from(p.direction));
+            assert!(
+                !dbg.arcs()
+                    .iter()
+                    .any(|(x, y)| moving.contains(x) && !moving.contains(y)),
+                "{name}: {:?} is blocked locally along {:?}",
+                p.moving,
+                p.direction
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 10, "{checked}");
 }

@@ -1,11 +1,10 @@
 //! The broad phase for piece pairs outside the arrangement: bounding spheres swept
 //! along a direction, each pair's cone computed once when first met.
 
-use super::{PartPair, Region};
+use super::{Motion, PartPair, Region};
 use crate::error::{Error, Result};
 use crate::geom::{
-    blocking_cone_apart, separation, separation_by_axes, Cone, FastMap, FastSet, PairRelation,
-    Separation, Vec3,
+    separation, separation_by_axes, Cone, FastMap, FastSet, PairRelation, Separation, Vec3,
 };
 use crate::model::{Assembly, PartSet, Tolerance};
 use rayon::prelude::*;
@@ -29,10 +28,15 @@ pub(super) struct Distant {
     included: FastSet<(u32, u32)>,
     cones: ConeCache,
     tolerance: Tolerance,
+    motion: Arc<dyn Motion>,
 }
 
 impl Distant {
-    pub(super) fn new(assembly: &Assembly, tolerance: Tolerance) -> Distant {
+    pub(super) fn new(
+        assembly: &Assembly,
+        tolerance: Tolerance,
+        motion: Arc<dyn Motion>,
+    ) -> Distant {
         let pieces = assembly
             .parts
             .iter()
@@ -56,6 +60,7 @@ impl Distant {
             included: FastSet::default(),
             cones: Default::default(),
             tolerance,
+            motion,
         }
     }
 
@@ -178,8 +183,12 @@ impl Distant {
         if contacts_only && !touching {
             return Ok(None);
         }
-        match blocking_cone_apart(&pa.piece, &pb.piece, &self.tolerance, separation) {
+        match self
+            .motion
+            .relation(&pa.piece, &pb.piece, &self.tolerance, separation)
+        {
             Some(PairRelation::Blocks(cone)) => Ok(Some(((pa.part, pb.part), cone, touching))),
+            Some(PairRelation::Free) => Ok(None),
             Some(PairRelation::Overlap { depth }) => {
                 let t = &self.tolerance;
                 let shallow =
@@ -258,6 +267,9 @@ impl Distant {
     /// parts where the staying piece's bounding sphere meets the moving one's swept
     /// along `d` (sweep and prune on the circles they project to across `d`).
     fn ahead_along(&self, d: Vec3, mut visit: impl FnMut(u32, u32)) {
+        if !self.motion.reaches_apart() {
+            return;
+        }
         let tol = self.tolerance.contact();
         let (u, w) = crate::geom::basis(d);
         let mut order: Vec<(f64, f64, f64, u32)> = self
@@ -305,6 +317,9 @@ impl Distant {
     /// part along `d`: each moving piece against the staying pieces its swept
     /// bounding sphere meets.
     pub(super) fn blocks(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> bool {
+        if !self.motion.reaches_apart() {
+            return false;
+        }
         let angle = self.tolerance.angle();
         let indices = |parts: &PartSet| -> Vec<u32> {
             (0..self.pieces.len() as u32)
@@ -335,7 +350,9 @@ impl Distant {
         }
         let (pm, ps) = (&self.pieces[m as usize], &self.pieces[s as usize]);
         let cone =
-            match blocking_cone_apart(&pm.piece, &ps.piece, &self.tolerance, self.separation(m, s))
+            match self
+                .motion
+                .relation(&pm.piece, &ps.piece, &self.tolerance, self.separation(m, s))
             {
                 Some(PairRelation::Blocks(c)) => Some(Arc::new(c)),
                 _ => None,

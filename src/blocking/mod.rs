@@ -9,10 +9,12 @@
 
 mod dbg;
 mod distant;
+mod motion;
 mod refine;
 mod walk;
 
 pub use dbg::{Cell, CellKind, Dbg, Region, Site};
+pub use motion::{Local, Motion, Translation};
 pub use walk::{walk, Sampled};
 
 use crate::error::Result;
@@ -23,6 +25,7 @@ use crate::sphere::{Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
 use distant::Distant;
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::sync::Arc;
 use walk::included_at;
 
 /// Two part indices.
@@ -174,15 +177,21 @@ impl Ndbg {
 
     /// The NDBG with lazily added distant pairs ([`Pairs::Lazy`]).
     pub fn build(assembly: &Assembly, tolerance: Tolerance) -> Result<Ndbg> {
-        Ndbg::build_with(assembly, tolerance, Pairs::Lazy)
+        Ndbg::build_with(assembly, tolerance, Pairs::Lazy, Arc::new(Translation))
     }
 
     /// The NDBG over the arrangement of `pairs`. Both give every cell's exact DBG at
     /// its point, and so the same free sets: a direction anywhere in a lazy cell is
     /// no freer than the cell's point, whose DBG implies the same reachability as the
     /// included regions there (see the README's "Scale").
-    pub fn build_with(assembly: &Assembly, tolerance: Tolerance, pairs: Pairs) -> Result<Ndbg> {
-        let mut distant = Distant::new(assembly, tolerance);
+    /// The NDBG for `motion` ([`Translation`] for [`Ndbg::build`]).
+    pub fn build_with(
+        assembly: &Assembly,
+        tolerance: Tolerance,
+        pairs: Pairs,
+        motion: Arc<dyn Motion>,
+    ) -> Result<Ndbg> {
+        let mut distant = Distant::new(assembly, tolerance, motion);
         let (near, contacts_only) = match pairs {
             Pairs::All => (distant.all_pairs(), false),
             Pairs::Lazy => (distant.near_pairs(), true),

@@ -1,12 +1,14 @@
 //! The command line's arguments, and the load options and assembly they give.
 
 use clap::{Args, Parser, Subcommand};
+use ndbg::blocking::{Local, Motion, Translation};
 use ndbg::io::{load, LoadOptions};
 use ndbg::model::DEFAULT_RELATIVE_TOLERANCE;
 use ndbg::sequences::Weights;
 use ndbg::{Assembly, Error, Result, Strategy};
 use parry3d_f64::glamx::{DQuat, EulerRot};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 #[derive(Parser)]
 #[command(
@@ -33,6 +35,11 @@ pub enum Command {
     Partitions {
         #[command(flatten)]
         input: Input,
+        /// The motion parts leave by: `translation` (to infinity) or `local` (an
+        /// infinitesimal translation, from the contacts alone: the partitions it gives
+        /// that no translation to infinity frees are marked).
+        #[arg(long, value_enum, default_value_t = MotionArg::Translation)]
+        motion: MotionArg,
     },
     /// Replays a plan (JSON from `ndbg plan --json`) and reports any interpenetration.
     Validate {
@@ -168,6 +175,22 @@ fn parse_weights(s: &str) -> std::result::Result<Weights, String> {
             complexity,
         }),
         _ => Err(format!("{s}: expected two non-negative numbers KD,KC")),
+    }
+}
+
+/// The motion an NDBG is built for ([`ndbg::blocking::Motion`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MotionArg {
+    Translation,
+    Local,
+}
+
+impl MotionArg {
+    pub fn motion(self) -> Arc<dyn Motion> {
+        match self {
+            MotionArg::Translation => Arc::new(Translation),
+            MotionArg::Local => Arc::new(Local),
+        }
     }
 }
 

@@ -18,7 +18,7 @@ use std::process::ExitCode;
 pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Plan { input, strategy } => planning::plan(&input, strategy.into()),
-        Command::Partitions { input } => planning::partitions(&input),
+        Command::Partitions { input, motion } => planning::partitions(&input, motion),
         Command::Validate { input, plan } => planning::validate(&input, &plan),
         Command::Andor {
             input,

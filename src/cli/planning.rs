@@ -1,9 +1,10 @@
 //! `plan`, `partitions` and `validate`.
 
-use super::args::Input;
+use super::args::{Input, MotionArg};
 use super::session::planned;
 use super::{answer, print};
-use ndbg::plan::Plan;
+use ndbg::blocking::Ndbg;
+use ndbg::plan::{Context, Plan};
 use ndbg::report::{Partitions, Validation};
 use ndbg::{Error, Result, Strategy};
 use std::path::Path;
@@ -19,9 +20,16 @@ pub fn plan(input: &Input, strategy: Strategy) -> Result<ExitCode> {
     Ok(answer(plan.feasible))
 }
 
-pub fn partitions(input: &Input) -> Result<ExitCode> {
-    let loaded = input.load()?;
-    let report = Partitions::of(&loaded.context());
+pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
+    let loaded = input.load_for(motion.motion())?;
+    let global = match motion {
+        MotionArg::Local => Some(Ndbg::build(&loaded.assembly, loaded.assembly.tolerance)?),
+        MotionArg::Translation => None,
+    };
+    let global = global
+        .as_ref()
+        .map(|g| Context::new(g, &loaded.names, loaded.weights()));
+    let report = Partitions::of(&loaded.context(), global.as_ref());
     if input.json {
         print::json(&report);
     } else {

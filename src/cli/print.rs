@@ -102,8 +102,12 @@ pub fn partitions(r: &Partitions) {
         count(r.partitions.len(), "partition")
     );
     for p in &r.partitions {
+        let only = match p.globally_free {
+            Some(false) => "; locally only: no translation to infinity frees it",
+            _ => "",
+        };
         println!(
-            "  {} along {} ({})",
+            "  {} along {} ({}{only})",
             set(&p.moving),
             direction(p.direction),
             kind(p.cell)

@@ -2,10 +2,11 @@
 
 use super::args::Input;
 use indicatif::{ProgressBar, ProgressStyle};
-use ndbg::blocking::{Ndbg, Pairs};
+use ndbg::blocking::{Motion, Ndbg, Pairs, Translation};
 use ndbg::plan::{self, Context, Plan};
 use ndbg::{Assembly, PartSet, Result, Strategy};
 use std::io::IsTerminal;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// An assembly loaded with its NDBG, and how long each took.
@@ -19,6 +20,10 @@ pub struct Loaded {
 }
 
 impl Loaded {
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
     pub fn context(&self) -> Context<'_> {
         Context::new(&self.ndbg, &self.names, &self.weights)
     }
@@ -89,7 +94,13 @@ impl Input {
         bar
     }
 
+    /// The input loaded with its NDBG for translations to infinity.
     pub fn load(&self) -> Result<Loaded> {
+        self.load_for(Arc::new(Translation))
+    }
+
+    /// The input loaded with its NDBG for `motion`.
+    pub fn load_for(&self, motion: Arc<dyn Motion>) -> Result<Loaded> {
         let bar = self.progress();
         bar.set_message(format!("loading {}", self.input.display()));
         let t = Instant::now();
@@ -107,7 +118,7 @@ impl Input {
         } else {
             Pairs::Lazy
         };
-        let ndbg = Ndbg::build_with(&assembly, assembly.tolerance, pairs)?;
+        let ndbg = Ndbg::build_with(&assembly, assembly.tolerance, pairs, motion)?;
         let ndbg_s = t.elapsed().as_secs_f64();
         bar.finish_and_clear();
         Ok(Loaded {

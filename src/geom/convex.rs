@@ -8,10 +8,10 @@ use parry3d_f64::transformation::try_convex_hull;
 /// facet normals and edge directions (up to sign) that separating-axis tests need.
 #[derive(Clone, Debug)]
 pub struct ConvexPiece {
-    pub vertices: Vec<Vec3>,
-    pub triangles: Vec<[u32; 3]>,
-    pub normals: Vec<Vec3>,
-    pub edges: Vec<Vec3>,
+    vertices: Vec<Vec3>,
+    triangles: Vec<[u32; 3]>,
+    normals: Vec<Vec3>,
+    edges: Vec<Vec3>,
     /// Per vertex, the vertices it shares a hull triangle with: support queries climb
     /// them instead of scanning every vertex. Built on the first query (loading never
     /// needs them).
@@ -55,6 +55,26 @@ impl Neighbours {
 }
 
 impl ConvexPiece {
+    /// The hull's vertices.
+    pub fn vertices(&self) -> &[Vec3] {
+        &self.vertices
+    }
+
+    /// The hull's triangles (outward, counter-clockwise).
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// The facets' outward unit normals, one per distinct plane.
+    pub fn normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// The edge directions, one per direction up to sign.
+    pub fn edges(&self) -> &[Vec3] {
+        &self.edges
+    }
+
     /// The convex hull of `points`, or `None` when they span no volume.
     pub fn hull(points: &[Vec3]) -> Option<ConvexPiece> {
         let (vertices, triangles) = convex_hull(points)?;

@@ -1,22 +1,23 @@
 //! Geometry of record: triangle meshes, convex pieces (given, decomposed, or a
 //! surface's faces), and the blocking cone of a pair of pieces.
 //!
-//! [`cone::blocking_cone`] is the one geometric query the blocking graphs are built
+//! [`pair::blocking_cone`] is the one geometric query the blocking graphs are built
 //! from; the tolerance it decides with is [`crate::model::Tolerance`].
 
 pub mod cone;
 pub mod convex;
 pub mod decompose;
 pub mod mesh;
+pub mod pair;
 pub mod sat;
 pub mod surface;
 
-pub use cone::{
-    blocking_cone, blocking_cone_apart, separation, separation_by_axes, Cone, PairRelation,
-    Separation,
-};
+pub use cone::Cone;
 pub use convex::ConvexPiece;
 pub use mesh::TriMesh;
+pub use pair::{
+    blocking_cone, blocking_cone_apart, separation, separation_by_axes, PairRelation, Separation,
+};
 
 /// Vectors and points (f64), the type parry uses.
 pub type Vec3 = parry3d_f64::math::Vector;

@@ -21,6 +21,10 @@ pub struct Partition {
     pub moving: Vec<String>,
     pub direction: [f64; 3],
     pub cell: CellKind,
+    /// For a partition of local motion: whether a translation to infinity frees the
+    /// same subassembly too (if not, a planner must look further).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub globally_free: Option<bool>,
 }
 
 /// One step of a disassembly: `moving` leaves `from` along `direction`.
@@ -152,10 +156,23 @@ impl<'a> Context<'a> {
     }
 }
 
-/// Every minimal subassembly that can leave the whole assembly: for each part, its
-/// inclusion-minimal closures over all cells; each split once, the side without the
-/// heaviest part moving.
+/// Every minimal subassembly that can leave the whole assembly, as reported.
 pub fn partitions(ctx: &Context) -> Vec<Partition> {
+    minimal_free(ctx)
+        .into_iter()
+        .map(|(moving, d, cell)| Partition {
+            moving: ctx.names_of(&moving),
+            direction: d.to_array(),
+            cell,
+            globally_free: None,
+        })
+        .collect()
+}
+
+/// Every minimal subassembly that can leave the whole assembly, with a direction and
+/// its cell's kind: for each part, its inclusion-minimal closures over all cells; each
+/// split once, the side without the heaviest part moving.
+pub fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
     let all = ctx.all();
     let splits = ctx.splits(&all);
     let minimal: BTreeSet<PartSet> = all
@@ -172,11 +189,7 @@ pub fn partitions(ctx: &Context) -> Vec<Partition> {
         .into_iter()
         .filter_map(|moving| {
             let (d, cell) = ctx.free_direction(&all, &moving)?;
-            Some(Partition {
-                moving: ctx.names_of(&moving),
-                direction: d.to_array(),
-                cell,
-            })
+            Some((moving, d, cell))
         })
         .collect()
 }

@@ -19,31 +19,9 @@ pub const MAX_PIECES: usize = 20_000;
 /// Splitting planes tried per cell, spread over the faces that are not yet convex.
 const CANDIDATES: usize = 16;
 
-/// An oriented plane `n·x = d`, `n` the outward unit normal of the face on it.
-#[derive(Clone, Copy)]
-struct Plane {
-    n: Vec3,
-    d: f64,
-}
+mod cell;
 
-impl Plane {
-    fn height(&self, p: Vec3) -> f64 {
-        self.n.dot(p) - self.d
-    }
-}
-
-/// A convex polygon of the mesh surface, counter-clockwise about its plane's normal.
-#[derive(Clone)]
-struct Face {
-    plane: Plane,
-    points: Vec<Vec3>,
-}
-
-/// A convex cell as its boundary polygons, each on a plane with outward normal.
-#[derive(Clone)]
-struct Cell {
-    faces: Vec<Face>,
-}
+use cell::{cell_box, clip, clip_polygon, leaf_piece, Face, Plane};
 
 enum Node {
     Leaf(Option<ConvexPiece>),
@@ -204,141 +182,6 @@ fn split_face(f: &Face, plane: Plane, eps: f64) -> (Option<Face>, Option<Face>) 
     (part(false), part(true))
 }
 
-/// The part of a convex polygon behind `plane` (in front, if `front`), with points
-/// within `eps` of it kept on both sides; `None` when less than a triangle is left.
-/// Also whether some point is strictly on the kept side, and which points are on
-/// the plane.
-fn clip_polygon(
-    points: &[Vec3],
-    plane: Plane,
-    eps: f64,
-    front: bool,
-) -> Option<(Vec<Vec3>, bool, Vec<bool>)> {
-    let sign = if front { -1.0 } else { 1.0 };
-    let h: Vec<f64> = points.iter().map(|&p| sign * plane.height(p)).collect();
-    let (mut out, mut on) = (Vec::with_capacity(points.len() + 1), Vec::new());
-    for i in 0..points.len() {
-        let j = (i + 1) % points.len();
-        if h[i] <= eps {
-            out.push(points[i]);
-            on.push(h[i] >= -eps);
-        }
-        // A strict crossing between a point kept and one dropped.
-        if (h[i] < -eps && h[j] > eps) || (h[i] > eps && h[j] < -eps) {
-            let t = h[i] / (h[i] - h[j]);
-            out.push(points[i] + (points[j] - points[i]) * t);
-            on.push(true);
-        }
-    }
-    let strict = h.iter().any(|&x| x < -eps);
-    (out.len() >= 3).then_some((out, strict, on))
-}
-
-/// The part of a convex cell behind `plane` (in front, if `front`), closed by a cap
-/// on the plane; `None` when nothing of the cell is on that side by more than `eps`.
-/// The cap's outline is chained from the kept faces' edges on the plane, so that it
-/// closes the cell even where a kept face is within `eps` of the plane.
-fn clip(cell: &Cell, plane: Plane, eps: f64, front: bool) -> Option<Cell> {
-    let sign = if front { -1.0 } else { 1.0 };
-    let mut faces = Vec::with_capacity(cell.faces.len() + 1);
-    let mut outline: Vec<(Vec3, Vec3)> = Vec::new();
-    for f in &cell.faces {
-        let Some((points, strict, on)) = clip_polygon(&f.points, plane, eps, front) else {
-            continue;
-        };
-        // A face lying on the plane is replaced by the cap.
-        if !strict {
-            continue;
-        }
-        for i in 0..points.len() {
-            let j = (i + 1) % points.len();
-            if on[i] && on[j] && (points[i] - points[j]).length() > eps {
-                outline.push((points[j], points[i]));
-            }
-        }
-        faces.push(Face {
-            plane: f.plane,
-            points,
-        });
-    }
-    if faces.is_empty() {
-        return None;
-    }
-    if let Some(points) = chain(outline, eps) {
-        faces.push(Face {
-            plane: Plane {
-                n: plane.n * sign,
-                d: plane.d * sign,
-            },
-            points,
-        });
-    }
-    Some(Cell { faces })
-}
-
-/// The closed loop through directed segments that meet end to start (within `eps`),
-/// or `None` when they close no polygon.
-fn chain(segments: Vec<(Vec3, Vec3)>, eps: f64) -> Option<Vec<Vec3>> {
-    // A segment and its reverse (an edge of two kept faces that meet on the plane)
-    // are inside the cap, not on its outline.
-    let same = |p: Vec3, q: Vec3| (p - q).length() <= eps;
-    let mut segments: Vec<(Vec3, Vec3)> = segments
-        .iter()
-        .filter(|s| !segments.iter().any(|t| same(s.0, t.1) && same(s.1, t.0)))
-        .copied()
-        .collect();
-    let (start, mut at) = segments.pop()?;
-    let mut points = vec![start];
-    while (at - start).length() > eps {
-        let k = segments.iter().position(|s| (s.0 - at).length() <= eps)?;
-        points.push(at);
-        at = segments.swap_remove(k).1;
-    }
-    (points.len() >= 3).then_some(points)
-}
-
-fn cell_box(lo: Vec3, hi: Vec3) -> Cell {
-    let corner = |i: usize| {
-        Vec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    };
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let faces = quads.iter().map(|q| {
-        let points = q.map(corner).to_vec();
-        let n = (points[1] - points[0])
-            .cross(points[2] - points[0])
-            .normalize();
-        Face {
-            plane: Plane {
-                n,
-                d: n.dot(points[0]),
-            },
-            points,
-        }
-    });
-    Cell {
-        faces: faces.collect(),
-    }
-}
-
-/// The convex piece a cell is, or `None` when it is a sliver thinner than the
-/// tolerance (mean thickness 2·volume/area): dropping it moves no surface further.
-fn leaf_piece(cell: &Cell, eps: f64, length_tol: f64) -> Option<ConvexPiece> {
-    let faces = cell.faces.iter().map(|f| (f.plane.n, f.points.as_slice()));
-    ConvexPiece::from_faces(faces, eps)
-        .filter(|p| 2.0 * p.volume() > length_tol * p.as_mesh().area())
-}
-
 /// The pieces of the partition, children before parents, with sibling pieces merged
 /// where their union is convex within the tolerance.
 fn merged(nodes: Vec<Node>, slack: f64) -> Vec<ConvexPiece> {
@@ -370,12 +213,12 @@ fn merged(nodes: Vec<Node>, slack: f64) -> Vec<ConvexPiece> {
 /// at its centroid and edge midpoints, the deepest points of a bridging notch. Depth
 /// outside a piece is the largest excess over its facet planes.
 fn union_if_convex(a: &ConvexPiece, b: &ConvexPiece, slack: f64) -> Option<ConvexPiece> {
-    let points = [a.vertices.as_slice(), b.vertices.as_slice()].concat();
+    let points = [a.vertices(), b.vertices()].concat();
     let hull = ConvexPiece::hull(&points)?;
     let planes = |p: &ConvexPiece| -> Vec<(Vec3, f64)> {
-        p.normals
+        p.normals()
             .iter()
-            .map(|&n| (n, n.dot(p.vertices[p.support(n, 0) as usize])))
+            .map(|&n| (n, n.dot(p.vertices()[p.support(n, 0) as usize])))
             .collect()
     };
     let (pa, pb) = (planes(a), planes(b));
@@ -386,8 +229,8 @@ fn union_if_convex(a: &ConvexPiece, b: &ConvexPiece, slack: f64) -> Option<Conve
             .fold(f64::NEG_INFINITY, f64::max)
     };
     let of_a = |v: Vec3| excess(&pa, v) <= slack;
-    let convex = hull.triangles.iter().all(|t| {
-        let [p, q, r] = t.map(|i| hull.vertices[i as usize]);
+    let convex = hull.triangles().iter().all(|t| {
+        let [p, q, r] = t.map(|i| hull.vertices()[i as usize]);
         if [p, q, r].iter().all(|&v| of_a(v)) || [p, q, r].iter().all(|&v| !of_a(v)) {
             return true;
         }
@@ -424,6 +267,7 @@ pub fn approximate_convex_decomposition(mesh: &TriMesh) -> Result<Vec<ConvexPiec
 
 #[cfg(test)]
 mod tests {
+    use super::cell::Cell;
     use super::*;
 
     /// The volume of a cell from its faces (fans), which is only right if it is closed.

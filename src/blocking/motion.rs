@@ -1,0 +1,70 @@
+//! The motion an NDBG is built for: what a piece pair blocks under it, and whether
+//! pieces apart can block at all. The seam for motion types and kinds of blocking
+//! region: every layer above (the arrangement, the DBGs, the planners) takes whatever
+//! cones a motion gives, since each region kind so far is a convex cone of directions
+//! or a union of them (Wilson & Latombe §4–§5).
+
+use crate::geom::{blocking_cone_apart, ConvexPiece, PairRelation, Separation};
+use crate::model::Tolerance;
+
+/// A kind of motion of one subassembly relative to the rest.
+pub trait Motion: Send + Sync {
+    /// What piece `moving` so moved meets of piece `staying`, the pieces lying as
+    /// `separation` says; `None` only for degenerate input.
+    fn relation(
+        &self,
+        moving: &ConvexPiece,
+        staying: &ConvexPiece,
+        tol: &Tolerance,
+        separation: Separation,
+    ) -> Option<PairRelation>;
+
+    /// Whether pieces apart (beyond the tolerance) can block each other: if not, the
+    /// NDBG needs the contacts only.
+    fn reaches_apart(&self) -> bool;
+}
+
+/// A translation to infinity along a direction: the piece is blocked along the cone
+/// over the pair's Minkowski difference.
+pub struct Translation;
+
+impl Motion for Translation {
+    fn relation(
+        &self,
+        moving: &ConvexPiece,
+        staying: &ConvexPiece,
+        tol: &Tolerance,
+        separation: Separation,
+    ) -> Option<PairRelation> {
+        blocking_cone_apart(moving, staying, tol, separation)
+    }
+
+    fn reaches_apart(&self) -> bool {
+        true
+    }
+}
+
+/// An infinitesimal translation (the local freedom of §4): a contact blocks the
+/// tangent cone of the Minkowski difference at the origin, pieces apart nothing. Its
+/// NDBG is built from the contacts alone; whatever a translation to infinity frees,
+/// it frees too.
+pub struct Local;
+
+impl Motion for Local {
+    fn relation(
+        &self,
+        moving: &ConvexPiece,
+        staying: &ConvexPiece,
+        tol: &Tolerance,
+        separation: Separation,
+    ) -> Option<PairRelation> {
+        match separation {
+            Separation::Apart(_) => Some(PairRelation::Free),
+            Separation::Near => blocking_cone_apart(moving, staying, tol, separation),
+        }
+    }
+
+    fn reaches_apart(&self) -> bool {
+        false
+    }
+}

@@ -1,0 +1,466 @@
+//! The blocking cone of a pair of convex pieces: what one translation to infinity
+//! of one piece meets of the other.
+//!
+//! Piece `a` translated along `d` to infinity meets the interior of piece `b` iff the ray
+//! `t·d, t > 0` meets the interior of the Minkowski difference `M = b ⊖ a`, the hull of
+//! the vertex differences. Those directions form the open cone over `M`.
+//! When the origin is on `M` (contact), the cone is `M`'s tangent cone there: the facets
+//! of `M` through the origin give a half-space (face contact), a wedge (edge contact) or
+//! a pointed cone (vertex contact). With a gap, the cone's facets come from the 2D hull
+//! of `M` projected along a separating direction, found from support queries.
+//!
+//! The one tolerance rule: facets of `M` passing within the length tolerance of the
+//! origin count as through it, so pieces that are apart or interfere (a CAD overlap) by
+//! at most the tolerance are in contact.
+
+use super::sat::axis_supports;
+use super::{Cone, ConvexPiece, Vec3};
+use crate::model::tolerance::{PARALLEL, UNIT_ROUNDING};
+use crate::model::Tolerance;
+
+/// What a pair of pieces is to each other.
+#[derive(Clone, Debug)]
+pub enum PairRelation {
+    /// The directions in which the moving piece is blocked.
+    Blocks(Cone),
+    /// The pieces interpenetrate by more than the tolerance.
+    Overlap { depth: f64 },
+    /// The moving piece is blocked in no direction (a motion that pieces apart do not
+    /// hinder: [`crate::blocking::Local`]).
+    Free,
+}
+
+/// How two pieces lie, as a distance query tells: apart by more than the tolerance
+/// (with a unit direction from the moving piece towards the staying one along which
+/// they separate), or within it.
+#[derive(Clone, Copy, Debug)]
+pub enum Separation {
+    Apart(Vec3),
+    Near,
+}
+
+/// Edge-direction products beyond which a distance query first pays off.
+const FULL_SAT_AXES: usize = 256;
+
+/// The relation of `moving` to `staying` under the contact tolerance.
+/// Returns `None` only for degenerate (flat) input.
+pub fn blocking_cone(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    tol: &Tolerance,
+) -> Option<PairRelation> {
+    if moving.edges().len() * staying.edges().len() <= FULL_SAT_AXES {
+        return separating_axes(moving, staying, moving.edges(), staying.edges(), tol);
+    }
+    let separation = separation(&moving.parry()?, &staying.parry()?, tol);
+    blocking_cone_apart(moving, staying, tol, separation)
+}
+
+/// [`blocking_cone`] for pieces whose [`Separation`] is known. Apart, the cone is the
+/// one over the vertex differences; near, only edges within reach of the other piece
+/// can carry a facet of M through the origin (or the axis of least interference).
+pub fn blocking_cone_apart(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    tol: &Tolerance,
+    separation: Separation,
+) -> Option<PairRelation> {
+    let length_tol = tol.contact();
+    match separation {
+        // The distance query's direction must separate M from the origin by more than
+        // the tolerance; where its own rounding leaves it short, the separating axes
+        // decide (they find any gap exactly).
+        Separation::Apart(s) if separates(moving, staying, s, length_tol) => {
+            Some(PairRelation::Blocks(pointed_cone(moving, staying, s)))
+        }
+        Separation::Apart(_) => {
+            separating_axes(moving, staying, moving.edges(), staying.edges(), tol)
+        }
+        Separation::Near if moving.edges().len() * staying.edges().len() <= FULL_SAT_AXES => {
+            separating_axes(moving, staying, moving.edges(), staying.edges(), tol)
+        }
+        Separation::Near => {
+            let reach = tol.contact_reach();
+            separating_axes(
+                moving,
+                staying,
+                &near_edges(moving, staying, reach),
+                &near_edges(staying, moving, reach),
+                tol,
+            )
+        }
+    }
+}
+
+/// The separation of two parry shapes (at the identity), `a` moving towards `b`.
+pub fn separation(
+    a: &parry3d_f64::shape::ConvexPolyhedron,
+    b: &parry3d_f64::shape::ConvexPolyhedron,
+    tol: &Tolerance,
+) -> Separation {
+    let length_tol = tol.contact();
+    use parry3d_f64::{math::Pose, query};
+    match query::closest_points(&Pose::IDENTITY, a, &Pose::IDENTITY, b, f64::MAX) {
+        Ok(query::ClosestPoints::WithinMargin(pa, pb)) if (pb - pa).length() > length_tol => {
+            Separation::Apart((pb - pa).normalize())
+        }
+        _ => Separation::Near,
+    }
+}
+
+/// The separation of two pieces by the separating-axis test over every axis (for
+/// flat pieces, which parry's distance queries do not take, and small ones).
+pub fn separation_by_axes(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    tol: &Tolerance,
+) -> Separation {
+    let axes = axis_supports(moving.polytope(), staying.polytope(), tol.angle());
+    match axes.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+        Some(&(n, h)) if h < -tol.contact() => Separation::Apart(-n),
+        _ => Separation::Near,
+    }
+}
+
+/// Whether every point of M = staying ⊖ moving lies beyond `length_tol` along `s`.
+fn separates(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3, length_tol: f64) -> bool {
+    let (a, b) = (moving.support(s, 0), staying.support(-s, 0));
+    s.dot(staying.vertices()[b as usize] - moving.vertices()[a as usize]) > length_tol
+}
+
+/// The directions of the edges of `piece` that may come within `reach` of `other`:
+/// some point of the edge is within `reach` of each of `other`'s facet planes (the
+/// edge's nearer end, for each plane). Necessary for touching, also for two edges
+/// crossing in an X whose ends are all far from the other piece.
+fn near_edges(piece: &ConvexPiece, other: &ConvexPiece, reach: f64) -> Vec<Vec3> {
+    let planes: Vec<(Vec3, f64)> = other
+        .normals()
+        .iter()
+        .map(|n| {
+            let h = other
+                .vertices()
+                .iter()
+                .map(|v| n.dot(*v))
+                .fold(f64::NEG_INFINITY, f64::max);
+            (*n, h)
+        })
+        .collect();
+    let mut edges = super::convex::DirectionSet::new(true);
+    for t in piece.triangles() {
+        for k in 0..3 {
+            let (a, b) = (
+                piece.vertices()[t[k] as usize],
+                piece.vertices()[t[(k + 1) % 3] as usize],
+            );
+            if planes
+                .iter()
+                .all(|(n, h)| n.dot(a).min(n.dot(b)) - h <= reach)
+            {
+                edges.insert((b - a).normalize_or_zero());
+            }
+        }
+    }
+    edges.items
+}
+
+/// The separating-axis test over both pieces' facet normals and the cross products
+/// of the given edge directions.
+fn separating_axes(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    moving_edges: &[Vec3],
+    staying_edges: &[Vec3],
+    tol: &Tolerance,
+) -> Option<PairRelation> {
+    let length_tol = tol.contact();
+    let facets = axis_supports(
+        moving.polytope().with_edges(moving_edges),
+        staying.polytope().with_edges(staying_edges),
+        tol.angle(),
+    );
+    let (nearest, outside) = facets.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
+    if outside >= -length_tol {
+        // The origin is on M (within the tolerance) or inside it, by `outside`.
+        if outside > length_tol {
+            return Some(PairRelation::Overlap { depth: outside });
+        }
+        // Contact planes within the angle of each other are one plane (the rule for
+        // directions): noisy tessellations of one face give one facet.
+        let normals = dedup(
+            facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0),
+            tol.angle(),
+        );
+        return Some(PairRelation::Blocks(Cone::from_normals(normals)));
+    }
+    // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
+    Some(PairRelation::Blocks(pointed_cone(
+        moving, staying, -nearest,
+    )))
+}
+
+/// The cone over M = staying ⊖ moving, all of it strictly on the positive side of
+/// `s`. Centrally projected onto the plane s·x = 1, M becomes a convex polygon whose
+/// edges span the cone's facets with the origin. Its vertices are found from M's
+/// support function alone (a vertex of each piece per direction), never from all
+/// Va·Vb vertex differences: starting from the extremes along the frame's axes, each
+/// edge asks for the farthest point beyond it, and splits if one lies outside (exact
+/// orientation predicates, beyond rounding), as quickhull does in 2D.
+fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
+    let (u, w) = crate::geom::basis(s);
+    // Support queries start where the last one ended: neighbouring edges ask nearby
+    // directions.
+    let mut from = (0, 0);
+    let mut extreme = |d: (f64, f64)| {
+        let x = projected_support(moving, staying, s, u * d.0 + w * d.1, &mut from);
+        let y = x / s.dot(x);
+        (
+            robust::Coord {
+                x: y.dot(u),
+                y: y.dot(w),
+            },
+            x,
+        )
+    };
+    let mut hull: Vec<(robust::Coord<f64>, Vec3)> =
+        [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
+            .map(&mut extreme)
+            .to_vec();
+    hull.dedup_by(|a, b| a.1 == b.1);
+    if hull.len() > 1 && hull[0].1 == hull[hull.len() - 1].1 {
+        hull.pop();
+    }
+    // Counter-clockwise: an edge p → q is final when nothing lies to its right.
+    let mut k = 0;
+    while hull.len() > 1 && k < hull.len() {
+        let (p, q) = (hull[k].0, hull[(k + 1) % hull.len()].0);
+        let r = extreme((q.y - p.y, p.x - q.x));
+        // Beyond the edge by more than rounding: points on its line (ties of the
+        // support, which may lie past the edge's ends) are no new vertices.
+        let (dx, dy) = (q.x - p.x, q.y - p.y);
+        let scale = [p, q, r.0]
+            .iter()
+            .map(|c| c.x.abs().max(c.y.abs()))
+            .fold(0.0, f64::max);
+        if robust::orient2d(p, q, r.0) < -UNIT_ROUNDING * dx.hypot(dy) * scale {
+            hull.insert(k + 1, r);
+        } else {
+            k += 1;
+        }
+    }
+    let centre = hull.iter().map(|h| h.1.normalize()).sum::<Vec3>();
+    let mut normals = Vec::new();
+    let mut arc_bounds = Vec::new();
+    for k in 0..hull.len() {
+        let (a, b) = (hull[k].1, hull[(k + 1) % hull.len()].1);
+        let m = a.cross(b);
+        let len = m.length();
+        if len <= UNIT_ROUNDING * a.length() * b.length() {
+            continue;
+        }
+        let m = if m.dot(centre) < 0.0 {
+            -m / len
+        } else {
+            m / len
+        };
+        let (p, q) = (a.normalize(), b.normalize());
+        // The arc bulges from its chord by at most the sagitta, below |p − q|²/2.
+        let bulge = Vec3::splat((p - q).length_squared() / 2.0 + PARALLEL);
+        normals.push(m);
+        arc_bounds.push([p.min(q) - bulge, p.max(q) + bulge]);
+    }
+    Cone::with_arcs(normals, arc_bounds)
+}
+
+/// The point x of M = staying ⊖ moving (a vertex difference) maximising g·x / s·x,
+/// where s·x > 0 on M: the farthest point of M's central projection along g. By
+/// Dinkelbach's iteration, each step a support query of M, that is of each piece.
+fn projected_support(
+    moving: &ConvexPiece,
+    staying: &ConvexPiece,
+    s: Vec3,
+    g: Vec3,
+    from: &mut (u32, u32),
+) -> Vec3 {
+    let mut support = |n: Vec3| {
+        *from = (moving.support(-n, from.0), staying.support(n, from.1));
+        staying.vertices()[from.1 as usize] - moving.vertices()[from.0 as usize]
+    };
+    let mut x = support(g);
+    let mut t = g.dot(x) / s.dot(x);
+    // Each step strictly increases the ratio over M's finitely many vertices (s·x > 0
+    // on M, checked by the caller), so the loop ends; the count is a guard only.
+    let vertex_pairs = moving.vertices().len() * staying.vertices().len();
+    for _ in 0..vertex_pairs {
+        let y = support(g - s * t);
+        let ty = g.dot(y) / s.dot(y);
+        if ty <= t {
+            return x;
+        }
+        (x, t) = (y, ty);
+    }
+    x
+}
+
+/// The normals, one of each group within `angle` of each other.
+fn dedup(normals: impl Iterator<Item = Vec3>, angle: f64) -> Vec<Vec3> {
+    let mut out: Vec<Vec3> = Vec::new();
+    for m in normals {
+        if !out
+            .iter()
+            .any(|o| (*o - m).length() <= angle.max(UNIT_ROUNDING))
+        {
+            out.push(m);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A xorshift generator of numbers in [−0.5, 0.5).
+    fn uniform(mut s: u64) -> impl FnMut() -> f64 {
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 1_000_000) as f64 / 1e6 - 0.5
+        }
+    }
+
+    fn random_piece(rnd: &mut impl FnMut() -> f64, centre: Vec3) -> ConvexPiece {
+        let points: Vec<Vec3> = (0..40)
+            .map(|_| centre + Vec3::new(rnd(), rnd(), rnd()))
+            .collect();
+        ConvexPiece::hull(&points).unwrap()
+    }
+
+    /// Apart pieces: every vertex difference lies in the closure of the cone found
+    /// from support queries, and every extreme ray of the cone is a vertex difference
+    /// on its boundary (so the cone is the cone over M, no more, no less).
+    #[test]
+    fn the_cone_of_apart_pieces_is_the_cone_over_all_differences() {
+        let mut rnd = uniform(11);
+        // Random hulls, and boxes with sides and offsets in thirds (ties everywhere,
+        // coordinates that round, collinear points).
+        let cube = |c: Vec3, size: Vec3| {
+            let corners: Vec<Vec3> = (0..8)
+                .map(|k| {
+                    let corner = Vec3::new((k & 1) as f64, (k >> 1 & 1) as f64, (k >> 2) as f64);
+                    (c + corner * size) / 3.0
+                })
+                .collect();
+            ConvexPiece::hull(&corners).unwrap()
+        };
+        for k in 0..600 {
+            let (a, b) = if k % 2 == 0 {
+                let a = random_piece(&mut rnd, Vec3::ZERO);
+                let dir = Vec3::new(rnd(), rnd(), rnd()).normalize();
+                let far = 1.1 + 2.0 * rnd().abs();
+                (a, random_piece(&mut rnd, dir * far))
+            } else {
+                let mut third = || Vec3::new(rnd(), rnd(), rnd());
+                let (sa, sb) = (
+                    (third() * 6.0).round().abs() + 1.0,
+                    (third() * 6.0).round().abs() + 1.0,
+                );
+                (cube(Vec3::ZERO, sa), cube((third() * 24.0).round(), sb))
+            };
+            let Some(PairRelation::Blocks(cone)) =
+                blocking_cone(&a, &b, &Tolerance::new(1e-9, 1.0, 1.0))
+            else {
+                continue;
+            };
+            let differences: Vec<Vec3> = b
+                .vertices()
+                .iter()
+                .flat_map(|y| {
+                    a.vertices()
+                        .iter()
+                        .map(move |x| (*y - *x).normalize_or_zero())
+                })
+                .filter(|d| *d != Vec3::ZERO)
+                .collect();
+            for d in &differences {
+                assert!(cone.touches(*d, 1e-9), "a difference outside the cone");
+            }
+            // Each facet holds at least two differences (its extreme rays).
+            for m in cone.normals() {
+                let on = differences
+                    .iter()
+                    .filter(|d| m.dot(**d).abs() < 1e-9)
+                    .count();
+                assert!(on >= 2, "a facet through {on} differences");
+            }
+        }
+    }
+
+    /// Touching pieces with many edges: the cone from the edges near the contact is
+    /// the cone from all edge pairs.
+    #[test]
+    fn near_edges_give_the_full_contact_cone() {
+        let mut rnd = uniform(7);
+        let tol = 1e-9;
+        let mut tested = 0;
+        for _ in 0..200 {
+            let a = random_piece(&mut rnd, Vec3::ZERO);
+            let dir = Vec3::new(rnd(), rnd(), rnd()).normalize();
+            let mut b = random_piece(&mut rnd, dir * 1.5);
+            // Slide b back along the separating axis until the pieces touch.
+            let Some(PairRelation::Blocks(_)) =
+                separating_axes(&a, &b, a.edges(), b.edges(), &Tolerance::new(tol, 1.0, 1.0))
+            else {
+                continue;
+            };
+            let gap = |b: &ConvexPiece| {
+                axis_supports(a.polytope(), b.polytope(), 0.0)
+                    .into_iter()
+                    .map(|(n, h)| (h, n))
+                    .min_by(|x, y| x.0.total_cmp(&y.0))
+                    .unwrap()
+            };
+            // Each step closes the widest gap the axes show (vertex contacts may need
+            // several, the axes bound the distance from below).
+            let mut touching = false;
+            for _ in 0..50 {
+                let (h, n) = gap(&b);
+                if h >= -1e-12 {
+                    touching = h <= 1e-12;
+                    break;
+                }
+                b = b.moved(|v| v + n * -h);
+            }
+            if !touching {
+                continue;
+            }
+            tested += 1;
+            let full = separating_axes(
+                &a,
+                &b,
+                a.edges(),
+                b.edges(),
+                &Tolerance::new(1e-7, 1.0, 1.0),
+            );
+            let near =
+                blocking_cone_apart(&a, &b, &Tolerance::new(1e-7, 1.0, 1.0), Separation::Near);
+            let (Some(PairRelation::Blocks(full)), Some(PairRelation::Blocks(near))) = (full, near)
+            else {
+                panic!("touching pieces must block");
+            };
+            for _ in 0..200 {
+                let d = Vec3::new(rnd(), rnd(), rnd()).normalize();
+                if full
+                    .normals()
+                    .iter()
+                    .chain(near.normals())
+                    .any(|m| m.dot(d).abs() < 1e-6)
+                {
+                    continue;
+                }
+                assert_eq!(full.contains(d, 0.0), near.contains(d, 0.0), "{d:?}");
+            }
+        }
+        assert!(tested > 100, "only {tested} touching pairs");
+    }
+}
