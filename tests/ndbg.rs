@@ -311,10 +311,10 @@ fn lazy_arrangement_gives_the_full_answers() {
         assert!(lazy.regions().len() <= full.regions().len(), "{name}");
         for c in lazy.cells() {
             assert_eq!(
-                lazy.dbgs()[c.dbg as usize],
+                lazy.dbgs()[c.dbg() as usize],
                 full.dbg_beside(c.site().point, c.site().side),
                 "{name}: the DBG at a {:?} point",
-                c.kind
+                c.kind()
             );
         }
     }
@@ -333,40 +333,40 @@ fn face_records_satisfy_eulers_formula() {
         }
         let n = build(&a);
         let arr = n.arrangement();
-        let mut on_edge = vec![false; arr.vertices.len()];
-        for e in &arr.edges {
+        let mut on_edge = vec![false; arr.vertices().len()];
+        for e in arr.edges() {
             for v in e.ends {
                 on_edge[v as usize] = true;
             }
         }
         let isolated = on_edge.iter().filter(|x| !**x).count();
-        let with_edges = arr.components - isolated;
-        if !arr.edges.is_empty() {
+        let with_edges = arr.components() - isolated;
+        if !arr.edges().is_empty() {
             assert_eq!(
-                arr.faces.len() + 1,
+                arr.faces().len() + 1,
                 arr.face_count() + with_edges,
                 "{name}: cycles against Euler's formula"
             );
         }
-        let mut half_edges: Vec<(u32, bool)> = arr.faces.iter().flatten().copied().collect();
+        let mut half_edges: Vec<(u32, bool)> = arr.faces().iter().flatten().copied().collect();
         half_edges.sort_unstable();
-        let expected: Vec<(u32, bool)> = (0..arr.edges.len() as u32)
+        let expected: Vec<(u32, bool)> = (0..arr.edges().len() as u32)
             .flat_map(|e| [(e, false), (e, true)])
             .collect();
         assert_eq!(half_edges, expected, "{name}: every half-edge on one cycle");
         let face_cells = n
             .cells()
             .iter()
-            .filter(|c| c.kind == CellKind::Face)
+            .filter(|c| c.kind() == CellKind::Face)
             .count();
-        assert!(face_cells >= arr.faces.len().min(1), "{name}");
-        merged += 2 * arr.edges.len() - face_cells.min(2 * arr.edges.len());
+        assert!(face_cells >= arr.faces().len().min(1), "{name}");
+        merged += 2 * arr.edges().len() - face_cells.min(2 * arr.edges().len());
         // Every site of a face cell has the cell's DBG.
-        for c in n.cells().iter().filter(|c| c.kind == CellKind::Face) {
-            for s in &c.sites {
+        for c in n.cells().iter().filter(|c| c.kind() == CellKind::Face) {
+            for s in c.sites() {
                 assert_eq!(
                     n.dbg_beside(s.point, s.side),
-                    n.dbgs()[c.dbg as usize],
+                    n.dbgs()[c.dbg() as usize],
                     "{name}"
                 );
             }

@@ -55,16 +55,50 @@ impl Site {
 /// it, sampled beside each of its edges).
 #[derive(Clone, Debug)]
 pub struct Cell {
-    pub kind: CellKind,
-    /// Where the cell is sampled; its DBG is evaluated at the first.
-    pub sites: Vec<Site>,
-    pub dbg: u32,
+    kind: CellKind,
+    /// Where the cell is sampled, never empty; its DBG is evaluated at the first.
+    sites: Vec<Site>,
+    dbg: u32,
     /// The arcs of the DBG that distant pairs outside the arrangement give at the
     /// first site: they need not hold across the cell.
-    pub distant: Vec<(u32, u32)>,
+    distant: Vec<(u32, u32)>,
 }
 
 impl Cell {
+    pub(crate) fn new(kind: CellKind, site: Site, dbg: u32, distant: Vec<(u32, u32)>) -> Cell {
+        Cell {
+            kind,
+            sites: vec![site],
+            dbg,
+            distant,
+        }
+    }
+
+    /// Another site of the cell, where its DBG and distant arcs are the same.
+    pub(crate) fn add_site(&mut self, site: Site) {
+        self.sites.push(site);
+    }
+
+    pub fn kind(&self) -> CellKind {
+        self.kind
+    }
+
+    /// Where the cell is sampled: one site for a vertex or an edge, one beside each
+    /// edge of its boundary for a face.
+    pub fn sites(&self) -> &[Site] {
+        &self.sites
+    }
+
+    /// The index of the cell's DBG in [`super::Ndbg::dbgs`].
+    pub fn dbg(&self) -> u32 {
+        self.dbg
+    }
+
+    /// The arcs of the DBG that distant pairs give at the first site.
+    pub fn distant(&self) -> &[(u32, u32)] {
+        &self.distant
+    }
+
     /// The site the DBG was evaluated at.
     pub fn site(&self) -> &Site {
         &self.sites[0]

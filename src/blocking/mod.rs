@@ -85,14 +85,14 @@ fn cells_of(evaluated: Vec<Evaluated>) -> (Vec<Cell>, Vec<Dbg>) {
         });
         let key = (e.sampled.kind, e.sampled.cell, dbg, e.far);
         match grouped.get(&key) {
-            Some(&k) => cells[k].sites.push(e.sampled.site),
+            Some(&k) => cells[k].add_site(e.sampled.site),
             None => {
-                cells.push(Cell {
-                    kind: e.sampled.kind,
-                    sites: vec![e.sampled.site],
+                cells.push(Cell::new(
+                    e.sampled.kind,
+                    e.sampled.site,
                     dbg,
-                    distant: key.3.clone(),
-                });
+                    key.3.clone(),
+                ));
                 grouped.insert(key, cells.len() - 1);
             }
         }
@@ -318,8 +318,8 @@ impl Ndbg {
 
     pub fn counts(&self) -> CellCounts {
         CellCounts {
-            vertices: self.arrangement.vertices.len(),
-            edges: self.arrangement.edges.len(),
+            vertices: self.arrangement.vertices().len(),
+            edges: self.arrangement.edges().len(),
             faces: self.arrangement.face_count(),
         }
     }

@@ -21,9 +21,9 @@ impl Ndbg {
             .cells
             .par_iter()
             .map(|c| {
-                (!c.distant.is_empty()).then(|| {
-                    let arcs = self.dbgs[c.dbg as usize].arcs().iter();
-                    arcs.filter(|arc| c.distant.binary_search(arc).is_err())
+                (!c.distant().is_empty()).then(|| {
+                    let arcs = self.dbgs[c.dbg() as usize].arcs().iter();
+                    arcs.filter(|arc| c.distant().binary_search(arc).is_err())
                         .copied()
                         .collect()
                 })
@@ -40,7 +40,7 @@ impl Ndbg {
                     // Per searched part, what it reaches through the set's parts only.
                     let mut reached: HashMap<PartId, PartSet> = HashMap::new();
                     let inside = |f: &&PartPair| set.contains(f.0) && set.contains(f.1);
-                    for &(a, b) in c.distant.iter().filter(inside) {
+                    for &(a, b) in c.distant().iter().filter(inside) {
                         let seen = reached
                             .entry(a)
                             .or_insert_with(|| graph::reached(arcs, set, a));

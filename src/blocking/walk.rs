@@ -83,7 +83,7 @@ impl Crossing<'_> {
     /// the circle there would be a vertex); each run of consecutive edges starts from
     /// one full evaluation.
     fn edges(&self, arrangement: &Arrangement) -> Vec<Dbg> {
-        let (edges, vertices) = (&arrangement.edges, &arrangement.vertices);
+        let (edges, vertices) = (&arrangement.edges(), &arrangement.vertices());
         // Edges come grouped by circle, in order along it: walk each circle on its own.
         let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
         for k in 0..edges.len() {
@@ -114,14 +114,14 @@ impl Crossing<'_> {
     /// A vertex re-decides the arcs through it from an edge at it; a vertex that is no
     /// crossing (put on a circle nothing crosses) is evaluated from scratch.
     fn vertices(&self, arrangement: &Arrangement, edge_dbgs: &[Dbg]) -> Vec<Dbg> {
-        let mut at_vertex: Vec<Option<usize>> = vec![None; arrangement.vertices.len()];
-        for (k, e) in arrangement.edges.iter().enumerate() {
+        let mut at_vertex: Vec<Option<usize>> = vec![None; arrangement.vertices().len()];
+        for (k, e) in arrangement.edges().iter().enumerate() {
             for v in e.ends {
                 at_vertex[v as usize].get_or_insert(k);
             }
         }
         arrangement
-            .vertices
+            .vertices()
             .par_iter()
             .zip(at_vertex)
             .map(|(vertex, edge)| {
@@ -140,19 +140,19 @@ impl Crossing<'_> {
     /// before `−n`), each with its face's number and DBG: the edge's DBG with the arcs
     /// through its midpoint whose union opens towards the face.
     fn faces(&self, arrangement: &Arrangement, edge_dbgs: &[Dbg]) -> Vec<Sampled> {
-        let mut face_of = vec![0u32; 2 * arrangement.edges.len()];
-        for (f, cycle) in arrangement.faces.iter().enumerate() {
+        let mut face_of = vec![0u32; 2 * arrangement.edges().len()];
+        for (f, cycle) in arrangement.faces().iter().enumerate() {
             for &(e, plus) in cycle {
                 face_of[2 * e as usize + usize::from(!plus)] = f as u32;
             }
         }
         let mut faces: Vec<Sampled> = arrangement
-            .edges
+            .edges()
             .par_iter()
             .zip(edge_dbgs)
             .enumerate()
             .flat_map_iter(|(k, (edge, dbg))| {
-                let n = arrangement.circles[edge.circle as usize];
+                let n = arrangement.circles()[edge.circle as usize];
                 let crossed = self.through(edge.midpoint);
                 let face_of = &face_of;
                 [(n, 2 * k), (-n, 2 * k + 1)].map(move |(side, h)| {
@@ -173,7 +173,7 @@ impl Crossing<'_> {
                 })
             })
             .collect();
-        if arrangement.edges.is_empty() {
+        if arrangement.edges().is_empty() {
             let p = point_off(self.regions);
             faces.push(Sampled {
                 kind: CellKind::Face,
@@ -235,21 +235,21 @@ pub fn walk(
     };
     let vertices = crossing.vertices(arrangement, &edge_dbgs);
     let mut sampled: Vec<Sampled> = arrangement
-        .vertices
+        .vertices()
         .iter()
         .zip(vertices)
         .enumerate()
         .map(|(k, (v, dbg))| at(CellKind::Vertex, k, v.direction, 0.0, dbg))
         .collect();
     // Directions in the plane only: vertices and arcs are all the cells.
-    let faces = if arrangement.one_dimensional {
+    let faces = if arrangement.is_one_dimensional() {
         Vec::new()
     } else {
         crossing.faces(arrangement, &edge_dbgs)
     };
     sampled.extend(
         arrangement
-            .edges
+            .edges()
             .iter()
             .zip(edge_dbgs)
             .enumerate()

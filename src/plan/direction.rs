@@ -82,8 +82,8 @@ impl Context<'_> {
         let mut candidates: Vec<(CellKind, &Site)> = ndbg
             .cells()
             .iter()
-            .filter(|c| free[c.dbg as usize])
-            .flat_map(|c| c.sites.iter().map(|s| (c.kind, s)))
+            .filter(|c| free[c.dbg() as usize])
+            .flat_map(|c| c.sites().iter().map(|s| (c.kind(), s)))
             .collect();
         let tol = ndbg.tolerance().angle();
         candidates.sort_by_cached_key(|(kind, s)| {

@@ -97,8 +97,8 @@ impl Grown {
         let mut arcs: Vec<Arc> = Vec::new();
         let mut widest = vec![0u32; ndbg.dbgs().len()];
         for c in ndbg.cells() {
-            let w = &mut widest[c.dbg as usize];
-            *w = (*w).max(c.kind as u32);
+            let w = &mut widest[c.dbg() as usize];
+            *w = (*w).max(c.kind() as u32);
         }
         let mut freedom = Vec::new();
         let mut k = 0;

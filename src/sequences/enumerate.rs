@@ -33,7 +33,7 @@ pub(super) struct Restricted {
 pub(super) fn restricted(ndbg: &Ndbg, set: &PartSet) -> Vec<Restricted> {
     let mut witness: Vec<Option<Vec3>> = vec![None; ndbg.dbgs().len()];
     for c in ndbg.cells() {
-        witness[c.dbg as usize].get_or_insert(c.site().point);
+        witness[c.dbg() as usize].get_or_insert(c.site().point);
     }
     let mut out: Vec<Restricted> = Vec::new();
     let mut seen: HashMap<Vec<(PartId, PartId)>, usize> = HashMap::new();

@@ -41,19 +41,16 @@ pub struct Edge {
     pub length: f64,
 }
 
+/// The arrangement of cone boundaries in a direction space: built by
+/// [`DirectionSpace::arrange`] only, so that vertices, edges and faces agree.
 #[derive(Clone, Debug, Default)]
 pub struct Arrangement {
-    /// Unit normals of the distinct great circles of the cones' facets.
-    pub circles: Vec<Vec3>,
-    pub vertices: Vec<Vertex>,
-    pub edges: Vec<Edge>,
-    /// Connected components of the graph of vertices and edges.
-    pub components: usize,
-    /// The faces' boundary cycles ([`topology::face_cycles`]; none on S¹).
-    pub faces: Vec<Vec<HalfEdge>>,
-    /// Restricted to one great circle (S¹): cells are vertices and arcs only, and the
-    /// edges lie on that circle rather than on a facet circle ([`DIRECTION_CIRCLE`]).
-    pub one_dimensional: bool,
+    circles: Vec<Vec3>,
+    vertices: Vec<Vertex>,
+    edges: Vec<Edge>,
+    components: usize,
+    faces: Vec<Vec<HalfEdge>>,
+    one_dimensional: bool,
 }
 
 /// The circle of the edges of a one-dimensional arrangement: the direction circle.
@@ -77,6 +74,36 @@ pub struct Sphere;
 pub struct Circle(pub Vec3);
 
 impl Arrangement {
+    /// Unit normals of the distinct great circles of the cones' facets.
+    pub fn circles(&self) -> &[Vec3] {
+        &self.circles
+    }
+
+    pub fn vertices(&self) -> &[Vertex] {
+        &self.vertices
+    }
+
+    /// Grouped by circle, in order along it.
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
+    /// Connected components of the graph of vertices and edges.
+    pub fn components(&self) -> usize {
+        self.components
+    }
+
+    /// The faces' boundary cycles ([`topology::face_cycles`]; none on S¹).
+    pub fn faces(&self) -> &[Vec<HalfEdge>] {
+        &self.faces
+    }
+
+    /// Restricted to one great circle (S¹): cells are vertices and arcs only, and the
+    /// edges lie on that circle rather than on a facet circle ([`DIRECTION_CIRCLE`]).
+    pub fn is_one_dimensional(&self) -> bool {
+        self.one_dimensional
+    }
+
     /// Faces, from Euler's formula on the sphere.
     pub fn face_count(&self) -> usize {
         if self.one_dimensional {
