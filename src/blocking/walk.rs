@@ -139,7 +139,11 @@ impl Crossing<'_> {
     /// The sites of the faces, beside each edge on each side (edges by index, `+n`
     /// before `−n`), each with its face's number and DBG: the edge's DBG with the arcs
     /// through its midpoint whose union opens towards the face.
+    /// Without faces (directions on S¹), there are none.
     fn faces(&self, arrangement: &Arrangement, edge_dbgs: &[Dbg]) -> Vec<Sampled> {
+        if arrangement.faces().is_empty() {
+            return Vec::new();
+        }
         let mut face_of = vec![0u32; 2 * arrangement.edges().len()];
         for (f, cycle) in arrangement.faces().iter().enumerate() {
             for &(e, plus) in cycle {
@@ -173,7 +177,8 @@ impl Crossing<'_> {
                 })
             })
             .collect();
-        if arrangement.edges().is_empty() {
+        // A face without a boundary: the sphere less its isolated vertices.
+        if arrangement.faces().iter().any(|f| f.is_empty()) {
             let p = point_off(self.regions);
             faces.push(Sampled {
                 kind: CellKind::Face,
@@ -241,12 +246,7 @@ pub fn walk(
         .enumerate()
         .map(|(k, (v, dbg))| at(CellKind::Vertex, k, v.direction, 0.0, dbg))
         .collect();
-    // Directions in the plane only: vertices and arcs are all the cells.
-    let faces = if arrangement.is_one_dimensional() {
-        Vec::new()
-    } else {
-        crossing.faces(arrangement, &edge_dbgs)
-    };
+    let faces = crossing.faces(arrangement, &edge_dbgs);
     sampled.extend(
         arrangement
             .edges()

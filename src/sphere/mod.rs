@@ -50,7 +50,6 @@ pub struct Arrangement {
     edges: Vec<Edge>,
     components: usize,
     faces: Vec<Vec<HalfEdge>>,
-    one_dimensional: bool,
 }
 
 /// The circle of the edges of a one-dimensional arrangement: the direction circle.
@@ -93,20 +92,15 @@ impl Arrangement {
         self.components
     }
 
-    /// The faces' boundary cycles ([`topology::face_cycles`]; none on S¹).
+    /// The faces' boundary cycles ([`topology::face_cycles`]): none on S¹, where cells
+    /// are vertices and arcs only; one without a boundary on a sphere without edges.
     pub fn faces(&self) -> &[Vec<HalfEdge>] {
         &self.faces
     }
 
-    /// Restricted to one great circle (S¹): cells are vertices and arcs only, and the
-    /// edges lie on that circle rather than on a facet circle ([`DIRECTION_CIRCLE`]).
-    pub fn is_one_dimensional(&self) -> bool {
-        self.one_dimensional
-    }
-
-    /// Faces, from Euler's formula on the sphere.
+    /// Faces, from Euler's formula on the sphere (none on S¹).
     pub fn face_count(&self) -> usize {
-        if self.one_dimensional {
+        if self.faces.is_empty() {
             0
         } else if self.vertices.is_empty() {
             1

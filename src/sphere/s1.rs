@@ -68,7 +68,6 @@ impl DirectionSpace for Circle {
             edges,
             components: 1,
             faces: Vec::new(),
-            one_dimensional: true,
         }
     }
 }

@@ -32,7 +32,6 @@ impl DirectionSpace for Sphere {
             edges,
             components,
             faces: Vec::new(),
-            one_dimensional: false,
         };
         arrangement.faces = face_cycles(&arrangement);
         arrangement

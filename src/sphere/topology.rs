@@ -22,7 +22,8 @@ use crate::geom::{basis, Vec3};
 pub type HalfEdge = (u32, bool);
 
 /// The boundary cycles of the faces of an arrangement on S², each listed from its
-/// least half-edge (edges by index, `+n` before `−n`), ordered by it.
+/// least half-edge (edges by index, `+n` before `−n`), ordered by it; without edges,
+/// the one face (the sphere less any isolated vertices) has an empty boundary.
 pub fn face_cycles(arrangement: &Arrangement) -> Vec<Vec<HalfEdge>> {
     let edges = &arrangement.edges;
     let m = edges.len();
@@ -60,6 +61,9 @@ pub fn face_cycles(arrangement: &Arrangement) -> Vec<Vec<HalfEdge>> {
         let list = &around[origin(twin)];
         list[(position[twin] + list.len() - 1) % list.len()].1
     };
+    if m == 0 {
+        return vec![Vec::new()];
+    }
     let mut seen = vec![false; 2 * m];
     let mut cycles = Vec::new();
     for start in 0..2 * m {
