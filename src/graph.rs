@@ -84,6 +84,48 @@ pub fn both_ways(pairs: &[(PartId, PartId)]) -> Vec<(PartId, PartId)> {
     arcs
 }
 
+/// A graph as bit rows, dense: row `p` holds the parts `p` has arcs to, so a search
+/// within a set is a few word operations per part reached. For the many reachability
+/// questions asked of one small graph (the refinement asks one per subassembly).
+pub struct Rows {
+    n: usize,
+    words: usize,
+    bits: Vec<usize>,
+}
+
+impl Rows {
+    /// The rows of `arcs` over parts `0..n`.
+    pub fn of(n: usize, arcs: &[(PartId, PartId)]) -> Rows {
+        let words = n.div_ceil(usize::BITS as usize);
+        let mut bits = vec![0usize; n * words];
+        for &(a, b) in arcs {
+            let b = b as usize;
+            bits[a as usize * words + b / usize::BITS as usize] |= 1 << (b % usize::BITS as usize);
+        }
+        Rows { n, words, bits }
+    }
+
+    /// [`reached`] by word operations.
+    pub fn reached(&self, within: &PartSet, from: PartId) -> PartSet {
+        let (w, bits) = (self.words, usize::BITS as usize);
+        let mask = within.blocks();
+        let mut seen = vec![0usize; w];
+        seen[from as usize / bits] |= 1 << (from as usize % bits);
+        let mut todo = vec![from as usize];
+        while let Some(x) = todo.pop() {
+            for (i, row) in self.bits[x * w..(x + 1) * w].iter().enumerate() {
+                let mut new = row & mask[i] & !seen[i];
+                seen[i] |= new;
+                while new != 0 {
+                    todo.push(i * bits + new.trailing_zeros() as usize);
+                    new &= new - 1;
+                }
+            }
+        }
+        PartSet::from_blocks(self.n, seen)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -105,6 +147,14 @@ mod tests {
         assert_eq!(reached(&arcs, &without_1, 0).to_vec(), vec![0]);
         assert_eq!(reached(&arcs, &without_1, 2).to_vec(), vec![0, 2, 3]);
         assert_eq!(closure(&arcs, &all, [3, 4]).to_vec(), vec![3, 4]);
+        // Bit rows give the same, across block boundaries too.
+        let far: Vec<(PartId, PartId)> = vec![(0, 70), (5, 0), (70, 129), (129, 3)];
+        let (rows, big) = (Rows::of(130, &far), PartSet::full(130));
+        for p in [0, 3, 5, 70, 129] {
+            assert_eq!(rows.reached(&big, p), reached(&far, &big, p));
+        }
+        let no_70 = big.minus(&PartSet::of(130, [70]));
+        assert_eq!(rows.reached(&no_70, 5).to_vec(), vec![0, 5]);
     }
 
     #[test]

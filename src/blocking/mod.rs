@@ -18,13 +18,12 @@ pub use motion::{Local, Motion, Translation};
 pub use walk::{walk, Sampled};
 
 use crate::error::Result;
-use crate::geom::{Cone, Vec3};
+use crate::geom::{Cone, FastMap, Vec3};
 use crate::graph;
 use crate::model::{Assembly, PartId, PartSet, Tolerance};
 use crate::sphere::{Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
 use distant::Distant;
 use rayon::prelude::*;
-use std::collections::HashMap;
 use std::sync::Arc;
 use walk::included_at;
 
@@ -47,7 +46,7 @@ impl Evaluated {
         let far = distant.blocking(p, side, |i, j| included.has(i, j));
         // Distant arcs the included ones already imply change no free set.
         let all = PartSet::full(n);
-        let mut reach: HashMap<PartId, PartSet> = HashMap::new();
+        let mut reach: FastMap<PartId, PartSet> = FastMap::default();
         let needed: Vec<PartPair> = far
             .iter()
             .filter(|f| {
@@ -73,10 +72,10 @@ impl Evaluated {
 /// makes them differ, each kind of site its own cell), numbered in the order of their
 /// first sites, with the distinct DBGs in the order they first appear.
 fn cells_of(evaluated: Vec<Evaluated>) -> (Vec<Cell>, Vec<Dbg>) {
-    let mut distinct: HashMap<Dbg, u32> = HashMap::new();
+    let mut distinct: FastMap<Dbg, u32> = FastMap::default();
     let mut dbgs = Vec::new();
     let mut cells: Vec<Cell> = Vec::new();
-    let mut grouped: HashMap<(CellKind, u32, u32, Vec<PartPair>), usize> = HashMap::new();
+    let mut grouped: FastMap<(CellKind, u32, u32, Vec<PartPair>), usize> = FastMap::default();
     for e in evaluated {
         let next = dbgs.len() as u32;
         let dbg = *distinct.entry(e.dbg).or_insert_with_key(|g| {
@@ -117,6 +116,8 @@ pub struct Ndbg {
     tolerance: Tolerance,
     /// The regions the arrangement is built from (all of them for [`Pairs::All`]).
     regions: Vec<Region>,
+    /// Per part, the regions in which it is the blocked one.
+    by_blocked: Vec<Vec<u32>>,
     arrangement: Arrangement,
     index: ConeIndex,
     cells: Vec<Cell>,
@@ -238,11 +239,16 @@ impl Ndbg {
                 continue;
             }
             let (cells, dbgs) = cells_of(evaluated);
+            let mut by_blocked = vec![Vec::new(); n as usize];
+            for (k, r) in regions.iter().enumerate() {
+                by_blocked[r.blocked as usize].push(k as u32);
+            }
             return Ok(Ndbg {
                 part_count: assembly.parts.len(),
                 approximate: assembly.approximate,
                 tolerance,
                 regions,
+                by_blocked,
                 arrangement,
                 index,
                 cells,
@@ -299,9 +305,11 @@ impl Ndbg {
     /// How far `d` is from blocking `moving` against `staying` (positive: free with
     /// that angular margin; the smallest margin over the relevant cones).
     pub fn clearance(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> f64 {
-        self.regions
+        moving
             .iter()
-            .filter(|r| moving.contains(r.blocked) && staying.contains(r.blocker))
+            .flat_map(|p| &self.by_blocked[p as usize])
+            .map(|&k| &self.regions[k as usize])
+            .filter(|r| staying.contains(r.blocker))
             .map(|r| r.cone.clearance(d))
             .fold(f64::INFINITY, f64::min)
     }

@@ -4,10 +4,11 @@
 
 use super::{Ndbg, PartPair};
 use crate::error::Result;
-use crate::graph;
+use crate::geom::FastMap;
+use crate::graph::Rows;
 use crate::model::{Assembly, PartId, PartSet};
 use rayon::prelude::*;
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
 
 impl Ndbg {
     /// Makes every cell's DBG restricted to each of `sets` hold across the cell. The
@@ -17,15 +18,18 @@ impl Ndbg {
     pub fn refine_for(self, assembly: &Assembly, sets: &[PartSet]) -> Result<(Ndbg, bool)> {
         // Per cell with distant arcs, the arcs its included regions give (they hold
         // across the cell).
-        let included: Vec<Option<Vec<PartPair>>> = self
+        let n = self.part_count;
+        let included: Vec<Option<Rows>> = self
             .cells
             .par_iter()
             .map(|c| {
                 (!c.distant().is_empty()).then(|| {
                     let arcs = self.dbgs[c.dbg() as usize].arcs().iter();
-                    arcs.filter(|arc| c.distant().binary_search(arc).is_err())
+                    let arcs: Vec<PartPair> = arcs
+                        .filter(|arc| c.distant().binary_search(arc).is_err())
                         .copied()
-                        .collect()
+                        .collect();
+                    Rows::of(n, &arcs)
                 })
             })
             .collect();
@@ -36,14 +40,12 @@ impl Ndbg {
             .flat_map_iter(|set| {
                 let mut open = Vec::new();
                 for (k, (c, arcs)) in self.cells.iter().zip(&included).enumerate() {
-                    let Some(arcs) = arcs else { continue };
+                    let Some(rows) = arcs else { continue };
                     // Per searched part, what it reaches through the set's parts only.
-                    let mut reached: HashMap<PartId, PartSet> = HashMap::new();
+                    let mut reached: FastMap<PartId, PartSet> = FastMap::default();
                     let inside = |f: &&PartPair| set.contains(f.0) && set.contains(f.1);
                     for &(a, b) in c.distant().iter().filter(inside) {
-                        let seen = reached
-                            .entry(a)
-                            .or_insert_with(|| graph::reached(arcs, set, a));
+                        let seen = reached.entry(a).or_insert_with(|| rows.reached(set, a));
                         if !seen.contains(b) {
                             open.push((k, (a, b)));
                         }

@@ -34,6 +34,16 @@ impl PartSet {
         s
     }
 
+    /// The set from its bit blocks (as [`PartSet::blocks`] gives them).
+    pub fn from_blocks(n: usize, blocks: Vec<usize>) -> PartSet {
+        PartSet(FixedBitSet::with_capacity_and_blocks(n, blocks))
+    }
+
+    /// The membership bits, `usize::BITS` parts a block.
+    pub fn blocks(&self) -> &[usize] {
+        self.0.as_slice()
+    }
+
     /// How many parts the assembly has (not how many are in the set).
     pub fn capacity(&self) -> usize {
         self.0.len()
@@ -46,6 +56,13 @@ impl PartSet {
     /// Adds `p`; says whether it was new.
     pub fn insert(&mut self, p: PartId) -> bool {
         !self.0.put(p as usize)
+    }
+
+    /// Takes `p` out; says whether it was in.
+    pub fn remove(&mut self, p: PartId) -> bool {
+        let was = self.contains(p);
+        self.0.set(p as usize, false);
+        was
     }
 
     pub fn len(&self) -> usize {

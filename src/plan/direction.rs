@@ -70,13 +70,19 @@ impl Context<'_> {
     /// [`PARALLEL`]), so that the sample is the same in every pose and scale.
     fn free_sites(&self, moving: &PartSet, stay: &PartSet) -> Vec<(CellKind, &Site)> {
         let ndbg = self.ndbg;
+        // A DBG frees `moving` when no arc leaves it for `stay`: the arcs out of a
+        // few moving parts, or all arcs for many.
+        let few = moving.len() * 16 < stay.len();
         let free: Vec<bool> = ndbg
             .dbgs()
             .iter()
             .map(|g| {
-                !g.arcs()
-                    .iter()
-                    .any(|&(a, b)| moving.contains(a) && stay.contains(b))
+                let blocked = |&(a, b): &(u32, u32)| moving.contains(a) && stay.contains(b);
+                !if few {
+                    moving.iter().any(|a| g.blockers_of(a).iter().any(blocked))
+                } else {
+                    g.arcs().iter().any(blocked)
+                }
             })
             .collect();
         let mut candidates: Vec<(CellKind, &Site)> = ndbg

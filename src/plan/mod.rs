@@ -6,12 +6,16 @@
 //! cells (the arrangement of all cones refines the arrangement of any subset).
 
 mod direction;
+mod lone;
+
+use lone::LoneFreedom;
 
 use crate::blocking::{CellKind, Ndbg};
 use crate::geom::Vec3;
 use crate::graph;
 use crate::model::tolerance::COORDINATE_ROUNDING;
 use crate::model::{PartId, PartSet};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 
@@ -125,34 +129,25 @@ impl<'a> Context<'a> {
         out
     }
 
-    /// The parts of `set` that can leave it alone along some cell's direction.
-    fn free_parts(&self, set: &PartSet) -> BTreeSet<PartId> {
-        set.iter()
-            .filter(|&p| {
-                self.ndbg
-                    .dbgs()
-                    .iter()
-                    .any(|g| !g.blockers_of(p).iter().any(|&(_, b)| set.contains(b)))
-            })
-            .collect()
-    }
-
-    /// The side of a split that moves: the one without the heaviest part.
-    pub fn mover(&self, set: &PartSet, side: &PartSet) -> PartSet {
-        // Weights equal within a rounding (relative, [`COORDINATE_ROUNDING`]) tie, and
-        // the lowest index wins, so that rounding (of a rotation, say) cannot flip the
-        // choice.
+    /// The part of `set` that stays put: the heaviest. Weights equal within a
+    /// rounding (relative, [`COORDINATE_ROUNDING`]) tie, and the lowest index wins, so
+    /// that rounding (of a rotation, say) cannot flip the choice.
+    fn heaviest(&self, set: &PartSet) -> PartId {
         let weight = |p: PartId| self.weights[p as usize];
         let top = set.iter().map(weight).fold(f64::NEG_INFINITY, f64::max);
-        let heaviest = set
-            .iter()
+        set.iter()
             .find(|&p| weight(p) >= top - COORDINATE_ROUNDING * top.abs())
-            .expect("non-empty set");
-        if side.contains(heaviest) {
-            set.minus(side)
-        } else {
-            side.clone()
-        }
+            .expect("non-empty set")
+    }
+}
+
+/// The side of a split of `set` that moves: the one without the part that stays,
+/// `heaviest` ([`Context::heaviest`]).
+fn mover(set: &PartSet, side: &PartSet, heaviest: PartId) -> PartSet {
+    if side.contains(heaviest) {
+        set.minus(side)
+    } else {
+        side.clone()
     }
 }
 
@@ -171,22 +166,33 @@ pub fn partitions(ctx: &Context) -> Vec<Partition> {
 
 /// Every minimal subassembly that can leave the whole assembly, with a direction and
 /// its cell's kind: for each part, its inclusion-minimal closures over all cells; each
-/// split once, the side without the heaviest part moving.
+/// split once, the side without the heaviest part moving. A closure holding part `p`
+/// holds `p`'s closure in the same DBG, so `p`'s own closures (one per DBG) are the
+/// candidates.
 pub fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
     let all = ctx.all();
-    let splits = ctx.splits(&all);
-    let minimal: BTreeSet<PartSet> = all
-        .iter()
-        .flat_map(|p| {
-            let mine: Vec<&PartSet> = splits.iter().filter(|c| c.contains(p)).collect();
+    let stays = ctx.heaviest(&all);
+    let minimal: Vec<PartSet> = all
+        .to_vec()
+        .into_par_iter()
+        .flat_map_iter(|p| {
+            let mine: BTreeSet<PartSet> = ctx
+                .ndbg
+                .dbgs()
+                .iter()
+                .map(|dbg| graph::reached(dbg.arcs(), &all, p))
+                .filter(|c| c.len() < all.len())
+                .collect();
             mine.iter()
                 .filter(|c| !mine.iter().any(|o| o.len() < c.len() && o.is_subset(c)))
-                .map(|c| ctx.mover(&all, c))
+                .map(|c| mover(&all, c, stays))
                 .collect::<Vec<_>>()
         })
+        .collect::<BTreeSet<PartSet>>()
+        .into_iter()
         .collect();
     minimal
-        .into_iter()
+        .into_par_iter()
         .filter_map(|moving| {
             let (d, cell) = ctx.free_direction(&all, &moving)?;
             Some((moving, d, cell))
@@ -234,16 +240,17 @@ pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
 /// stuck.
 pub fn disassemble(ctx: &Context, strategy: Strategy) -> Disassembly {
     let mut todo = vec![ctx.all()];
+    // One part at a time needs only the parts free alone, not every closure.
+    let mut lone = (strategy == Strategy::Single).then(|| LoneFreedom::new(ctx.ndbg));
     let mut steps = Vec::new();
     let mut stuck = Vec::new();
     while let Some(set) = todo.pop() {
         if set.len() < 2 {
             continue;
         }
-        // One part at a time needs only the parts free alone, not every closure.
-        let singles = match strategy {
-            Strategy::Single => ctx.free_parts(&set),
-            _ => BTreeSet::new(),
+        let singles = match &mut lone {
+            Some(lone) => lone.free_of(&set),
+            None => BTreeSet::new(),
         };
         let n = set.capacity();
         let sides = if singles.is_empty() {
@@ -251,9 +258,10 @@ pub fn disassemble(ctx: &Context, strategy: Strategy) -> Disassembly {
         } else {
             singles.into_iter().map(|p| PartSet::of(n, [p])).collect()
         };
+        let stays = ctx.heaviest(&set);
         let choice = sides
             .into_iter()
-            .map(|c| ctx.mover(&set, &c))
+            .map(|c| mover(&set, &c, stays))
             .collect::<BTreeSet<_>>()
             .into_iter()
             .min_by_key(|m| match strategy {

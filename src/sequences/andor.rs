@@ -7,6 +7,7 @@ use super::precedence::{self, Precedence};
 use super::states::state_graph;
 use super::{binomial, AndOrGraph, Arc, Hyperarc, Weights};
 use crate::error::{Error, Result};
+use crate::geom::FastMap;
 use crate::graph;
 use crate::model::{PartId, PartSet};
 use crate::plan::Context;
@@ -92,7 +93,8 @@ impl Grown {
         let ndbg = ctx.ndbg();
         let contacts = graph::both_ways(ndbg.contacts());
         let all = PartSet::full(ndbg.part_count());
-        let mut index: HashMap<PartSet, usize> = HashMap::from([(all.clone(), 0)]);
+        let mut index: FastMap<PartSet, usize> = FastMap::default();
+        index.insert(all.clone(), 0);
         let mut nodes = vec![all];
         let mut arcs: Vec<Arc> = Vec::new();
         let mut widest = vec![0u32; ndbg.dbgs().len()];

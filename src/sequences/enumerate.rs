@@ -4,7 +4,7 @@
 use super::Split;
 use crate::blocking::Ndbg;
 use crate::error::{Error, Result};
-use crate::geom::Vec3;
+use crate::geom::{FastMap, Vec3};
 use crate::graph;
 use crate::model::{PartId, PartSet};
 use fixedbitset::FixedBitSet;
@@ -36,7 +36,7 @@ pub(super) fn restricted(ndbg: &Ndbg, set: &PartSet) -> Vec<Restricted> {
         witness[c.dbg() as usize].get_or_insert(c.site().point);
     }
     let mut out: Vec<Restricted> = Vec::new();
-    let mut seen: HashMap<Vec<(PartId, PartId)>, usize> = HashMap::new();
+    let mut seen: FastMap<Vec<(PartId, PartId)>, usize> = FastMap::default();
     for (g, (dbg, w)) in ndbg.dbgs().iter().zip(witness).enumerate() {
         let Some(witness) = w else { continue };
         let arcs: Vec<(PartId, PartId)> = set

@@ -3,13 +3,20 @@
 use crate::geom::{Cone, Vec3};
 use crate::model::tolerance::PARALLEL;
 use crate::model::Tolerance;
-use rayon::prelude::*;
+use std::sync::OnceLock;
 
 /// A cube-map grid over the sphere listing, per grid cell, the cones that may meet it:
-/// point queries then test a few cones instead of all of them.
+/// point queries then test a few cones instead of all of them. A cell's list is made
+/// on its first query (queries often touch few cells: a plan on a grid of cubes asks
+/// about a thousand of 13,824), from the cones' facet normals kept in one flat list.
 pub struct ConeIndex {
     resolution: usize,
-    cells: Vec<Vec<u32>>,
+    /// Per cell, its cap: the centre and the sine bound a cone must reach to meet it.
+    caps: Vec<(Vec3, f64)>,
+    /// The cones' facet normals, cone `k`'s at `normals[offsets[k]..offsets[k + 1]]`.
+    normals: Vec<Vec3>,
+    offsets: Vec<u32>,
+    cells: Vec<OnceLock<Vec<u32>>>,
 }
 
 const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
@@ -49,28 +56,35 @@ impl ConeIndex {
                 (centre, (radius + PARALLEL).sin() + tol.box_margin())
             })
             .collect();
-        let per_cone: Vec<Vec<u32>> = cones
-            .par_iter()
-            .map(|cone| {
-                caps.iter()
-                    .enumerate()
-                    .filter(|(_, (c, s))| cone.normals().iter().all(|m| m.dot(*c) > -s))
-                    .map(|(i, _)| i as u32)
-                    .collect()
-            })
-            .collect();
-        let mut cells = vec![Vec::new(); caps.len()];
-        for (k, list) in per_cone.iter().enumerate() {
-            for &i in list {
-                cells[i as usize].push(k as u32);
-            }
+        let mut offsets = vec![0u32];
+        let mut normals = Vec::new();
+        for cone in cones {
+            normals.extend_from_slice(cone.normals());
+            offsets.push(normals.len() as u32);
         }
-        ConeIndex { resolution, cells }
+        ConeIndex {
+            resolution,
+            cells: (0..caps.len()).map(|_| OnceLock::new()).collect(),
+            caps,
+            normals,
+            offsets,
+        }
     }
 
-    /// The cones that may contain or touch `d` (a superset).
+    /// The cones that may contain or touch `d` (a superset), ascending.
     pub fn near(&self, d: Vec3) -> &[u32] {
-        &self.cells[self.cell_of(d)]
+        let i = self.cell_of(d);
+        self.cells[i].get_or_init(|| {
+            let (c, s) = self.caps[i];
+            (0..self.offsets.len() - 1)
+                .filter(|&k| {
+                    let facets =
+                        &self.normals[self.offsets[k] as usize..self.offsets[k + 1] as usize];
+                    facets.iter().all(|m| m.dot(c) > -s)
+                })
+                .map(|k| k as u32)
+                .collect()
+        })
     }
 
     /// The grid cell holding direction `d`.
