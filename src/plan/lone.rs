@@ -3,7 +3,6 @@
 //! at every step.
 
 use crate::blocking::{Dbg, Ndbg};
-use crate::graph;
 use crate::model::{PartId, PartSet};
 use std::collections::BTreeSet;
 
@@ -11,8 +10,8 @@ use std::collections::BTreeSet;
 /// is free alone where some DBG has none.
 pub(super) struct LoneFreedom<'a> {
     dbgs: &'a [Dbg],
-    /// Per DBG, its arcs reversed: the parts each part blocks.
-    reversed: Vec<Vec<(PartId, PartId)>>,
+    /// Per part, the (DBG, part) pairs it blocks; made on the first part taken away.
+    blocks: Vec<Vec<(u32, PartId)>>,
     set: PartSet,
     /// `blockers[g * n + p]`: the parts of the set blocking `p` in DBG `g`.
     blockers: Vec<u32>,
@@ -25,11 +24,7 @@ impl<'a> LoneFreedom<'a> {
         let n = ndbg.part_count();
         LoneFreedom {
             dbgs: ndbg.dbgs(),
-            reversed: ndbg
-                .dbgs()
-                .iter()
-                .map(|g| graph::reversed(g.arcs()))
-                .collect(),
+            blocks: Vec::new(),
             set: PartSet::empty(n),
             blockers: vec![0; ndbg.dbgs().len() * n],
             free_in: vec![0; n],
@@ -73,15 +68,21 @@ impl<'a> LoneFreedom<'a> {
     /// Part `q` leaves the set: the parts it blocked lose a blocker.
     fn take(&mut self, q: PartId) {
         let n = self.set.capacity();
+        if self.blocks.is_empty() {
+            self.blocks = vec![Vec::new(); n];
+            for (g, dbg) in self.dbgs.iter().enumerate() {
+                for &(p, b) in dbg.arcs() {
+                    self.blocks[b as usize].push((g as u32, p));
+                }
+            }
+        }
         self.set.remove(q);
-        for (g, arcs) in self.reversed.iter().enumerate() {
-            for &(_, p) in graph::out_of(arcs, q) {
-                if self.set.contains(p) {
-                    let k = g * n + p as usize;
-                    self.blockers[k] -= 1;
-                    if self.blockers[k] == 0 {
-                        self.free_in[p as usize] += 1;
-                    }
+        for &(g, p) in &self.blocks[q as usize] {
+            if self.set.contains(p) {
+                let k = g as usize * n + p as usize;
+                self.blockers[k] -= 1;
+                if self.blockers[k] == 0 {
+                    self.free_in[p as usize] += 1;
                 }
             }
         }
