@@ -29,6 +29,7 @@ pub(super) struct Distant {
     cones: ConeCache,
     tolerance: Tolerance,
     motion: Arc<dyn Motion>,
+    part_count: usize,
 }
 
 impl Distant {
@@ -61,6 +62,7 @@ impl Distant {
             cones: Default::default(),
             tolerance,
             motion,
+            part_count: assembly.parts.len(),
         }
     }
 
@@ -218,17 +220,25 @@ impl Distant {
         side: Vec3,
         skip: impl Fn(u32, u32) -> bool,
     ) -> Vec<PartPair> {
-        let mut found: FastSet<PartPair> = FastSet::default();
+        // Part pairs decided (known, or found blocking), one bit each: most piece
+        // pairs met belong to one.
+        let n = self.part_count;
+        let mut decided = fixedbitset::FixedBitSet::with_capacity(n * n);
+        let mut found: Vec<PartPair> = Vec::new();
         self.ahead_along(d, |m, s| {
             let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
-            if !skip(parts.0, parts.1)
-                && !found.contains(&parts)
-                && self.blocks_beside(m, s, d, side)
-            {
-                found.insert(parts);
+            let k = parts.0 as usize * n + parts.1 as usize;
+            if decided.contains(k) {
+                return;
+            }
+            let known = skip(parts.0, parts.1);
+            if known || self.blocks_beside(m, s, d, side) {
+                decided.insert(k);
+                if !known {
+                    found.push(parts);
+                }
             }
         });
-        let mut found: Vec<PartPair> = found.into_iter().collect();
         found.sort_unstable();
         found
     }
