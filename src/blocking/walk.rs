@@ -205,8 +205,9 @@ pub struct Sampled {
 }
 
 /// Every site of every cell of an arrangement (vertices, edges, then the faces beside
-/// each edge), with the DBG of the included regions there, by the crossing rule
-/// ([`Crossing`]).
+/// each edge), with the DBG of the included regions there, by the crossing rule: a
+/// DBG changes between neighbouring cells only in the arcs whose union has a boundary
+/// through the point where they meet, so only those are re-decided.
 pub fn walk(
     arrangement: &Arrangement,
     regions: &[Region],

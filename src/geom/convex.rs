@@ -292,7 +292,7 @@ pub fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
 /// smaller of the hull's reach beyond it on either side. A face of a convex mesh lies
 /// on the hull's boundary, so one side has no reach and the defect is ~0, whatever the
 /// winding; a notch or a cavity is as deep as its face is from the hull. Compare with
-/// [`super::Tolerance::convexity_slack`].
+/// [`crate::Tolerance::convexity_slack`].
 pub fn convexity_defect(mesh: &TriMesh, hull: &ConvexPiece) -> f64 {
     let mut from = (0, 0);
     let mut defect = 0.0f64;

@@ -34,8 +34,24 @@ impl DirectionSpace for Sphere {
             faces: Vec::new(),
         };
         arrangement.faces = face_cycles(&arrangement);
+        debug_assert!(
+            euler_holds(&arrangement),
+            "face cycles against Euler's formula"
+        );
         arrangement
     }
+}
+
+/// Whether the face cycles number F + C − 1 over the C components with edges
+/// ([`super::topology`]).
+fn euler_holds(a: &Arrangement) -> bool {
+    let mut on_edge = vec![false; a.vertices.len()];
+    for e in &a.edges {
+        on_edge[e.ends[0] as usize] = true;
+        on_edge[e.ends[1] as usize] = true;
+    }
+    let with_edges = a.components - on_edge.iter().filter(|x| !**x).count();
+    a.edges.is_empty() || a.faces.len() + 1 == a.face_count() + with_edges
 }
 
 /// Every point where the boundary arcs of two circles meet, with the two circles.
