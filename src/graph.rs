@@ -4,8 +4,7 @@
 //! graph lists each contact both ways.
 //!
 //! In a DBG, arc `a → b` means `a` is blocked by `b`: the parts `a` reaches must move
-//! with it, so a set closed under the arcs (an ideal) can leave, and a strongly
-//! connected set cannot be split along that direction.
+//! with it, and a strongly connected set cannot be split along that direction.
 
 use crate::model::{PartId, PartSet};
 
@@ -19,17 +18,8 @@ pub fn out_of(arcs: &[(PartId, PartId)], p: PartId) -> &[(PartId, PartId)] {
 /// The parts of `within` that `from` reaches through arcs inside `within` (itself
 /// included): what must move with `from`.
 pub fn reached(arcs: &[(PartId, PartId)], within: &PartSet, from: PartId) -> PartSet {
-    closure(arcs, within, std::iter::once(from))
-}
-
-/// The parts of `within` that any of `start` reaches through arcs inside `within`.
-pub fn closure(
-    arcs: &[(PartId, PartId)],
-    within: &PartSet,
-    start: impl IntoIterator<Item = PartId>,
-) -> PartSet {
-    let mut seen = PartSet::empty(within.capacity());
-    let mut todo: Vec<PartId> = start.into_iter().filter(|&p| seen.insert(p)).collect();
+    let mut seen = PartSet::of(within.capacity(), [from]);
+    let mut todo = vec![from];
     while let Some(x) = todo.pop() {
         for &(_, y) in out_of(arcs, x) {
             if within.contains(y) && seen.insert(y) {
@@ -40,18 +30,8 @@ pub fn closure(
     seen
 }
 
-/// Whether no arc leaves `side` for a part of `within` outside it: `side` can move
-/// away from the rest of `within`.
-pub fn is_closed(arcs: &[(PartId, PartId)], within: &PartSet, side: &PartSet) -> bool {
-    side.iter().all(|a| {
-        out_of(arcs, a)
-            .iter()
-            .all(|&(_, b)| side.contains(b) || !within.contains(b))
-    })
-}
-
 /// The arcs reversed, sorted.
-pub fn reversed(arcs: &[(PartId, PartId)]) -> Vec<(PartId, PartId)> {
+fn reversed(arcs: &[(PartId, PartId)]) -> Vec<(PartId, PartId)> {
     let mut r: Vec<(PartId, PartId)> = arcs.iter().map(|&(a, b)| (b, a)).collect();
     r.sort_unstable();
     r
@@ -146,7 +126,6 @@ mod tests {
         let without_1 = PartSet::of(5, [0, 2, 3, 4]);
         assert_eq!(reached(&arcs, &without_1, 0).to_vec(), vec![0]);
         assert_eq!(reached(&arcs, &without_1, 2).to_vec(), vec![0, 2, 3]);
-        assert_eq!(closure(&arcs, &all, [3, 4]).to_vec(), vec![3, 4]);
         // Bit rows give the same, across block boundaries too.
         let far: Vec<(PartId, PartId)> = vec![(0, 70), (5, 0), (70, 129), (129, 3)];
         let (rows, big) = (Rows::of(130, &far), PartSet::full(130));
@@ -158,16 +137,8 @@ mod tests {
     }
 
     #[test]
-    fn closed_sides_and_strong_connection() {
+    fn strong_connection() {
         let arcs = sample();
-        let all = PartSet::full(5);
-        assert!(is_closed(&arcs, &all, &PartSet::of(5, [3])));
-        assert!(!is_closed(&arcs, &all, &PartSet::of(5, [0, 1, 2])));
-        assert!(is_closed(
-            &arcs,
-            &PartSet::of(5, [0, 1, 2]),
-            &PartSet::of(5, [0, 1, 2])
-        ));
         assert!(strongly_connected(&arcs, &PartSet::of(5, [0, 1, 2])));
         assert!(!strongly_connected(&arcs, &PartSet::of(5, [0, 1, 2, 3])));
         assert!(!strongly_connected(&arcs, &PartSet::of(5, [0, 1])));

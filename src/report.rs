@@ -5,7 +5,7 @@
 //! are reports of their own; these are the rest.
 
 use crate::blocking::{CellCounts, Ndbg};
-use crate::model::{Assembly, PartId, PartSet};
+use crate::model::{Assembly, PartId};
 use crate::plan::{self, Context, Partition};
 use crate::validate::Failure;
 use serde::Serialize;
@@ -33,19 +33,9 @@ impl Partitions {
     /// NDBG, each says whether it also leaves along a translation to infinity.
     pub fn of(ctx: &Context, global: Option<&Context>) -> Partitions {
         let ndbg = ctx.ndbg();
-        let all = PartSet::full(ndbg.part_count());
-        let partitions = plan::minimal_free(ctx)
-            .into_iter()
-            .map(|(moving, d, cell)| Partition {
-                moving: ctx.names_of(&moving),
-                direction: d.to_array(),
-                cell,
-                globally_free: global.map(|g| g.free_direction(&all, &moving).is_some()),
-            })
-            .collect();
         Partitions {
+            partitions: plan::partitions_against(ctx, global),
             parts: ctx.names().to_vec(),
-            partitions,
             cells: ndbg.counts(),
             approximate: ndbg.approximate(),
             interference: ndbg.tolerance().accepted_interference(),

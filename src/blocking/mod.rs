@@ -40,19 +40,18 @@ struct Evaluated {
 }
 
 impl Evaluated {
-    fn of(sampled: Sampled, distant: &Distant, n: usize) -> Evaluated {
+    fn of(sampled: Sampled, distant: &Distant, all: &PartSet) -> Evaluated {
         let (p, side) = (sampled.site.point, sampled.site.side);
         let included = &sampled.dbg;
         let far = distant.blocking(p, side, |i, j| included.has(i, j));
         // Distant arcs the included ones already imply change no free set.
-        let all = PartSet::full(n);
         let mut reach: FastMap<PartId, PartSet> = FastMap::default();
         let needed: Vec<PartPair> = far
             .iter()
             .filter(|f| {
                 !reach
                     .entry(f.0)
-                    .or_insert_with(|| graph::reached(included.arcs(), &all, f.0))
+                    .or_insert_with(|| graph::reached(included.arcs(), all, f.0))
                     .contains(f.1)
             })
             .flat_map(|&arc| distant.pairs_giving(p, side, arc))
@@ -224,9 +223,10 @@ impl Ndbg {
             };
             let arrangement = space.arrange(&cones, &unions, &tolerance);
             let sampled = walk(&arrangement, &regions, &index, &tolerance);
+            let all = PartSet::full(n as usize);
             let evaluated: Vec<Evaluated> = sampled
                 .into_par_iter()
-                .map(|s| Evaluated::of(s, &distant, n as usize))
+                .map(|s| Evaluated::of(s, &distant, &all))
                 .collect();
             let mut needed: Vec<PartPair> = evaluated
                 .iter()

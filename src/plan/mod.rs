@@ -153,13 +153,20 @@ fn mover(set: &PartSet, side: &PartSet, heaviest: PartId) -> PartSet {
 
 /// Every minimal subassembly that can leave the whole assembly, as reported.
 pub fn partitions(ctx: &Context) -> Vec<Partition> {
+    partitions_against(ctx, None)
+}
+
+/// [`partitions`]; with `global`, the context of the translation NDBG, each says
+/// whether it also leaves along a translation to infinity.
+pub fn partitions_against(ctx: &Context, global: Option<&Context>) -> Vec<Partition> {
+    let all = ctx.all();
     minimal_free(ctx)
         .into_iter()
         .map(|(moving, d, cell)| Partition {
             moving: ctx.names_of(&moving),
             direction: d.to_array(),
             cell,
-            globally_free: None,
+            globally_free: global.map(|g| g.free_direction(&all, &moving).is_some()),
         })
         .collect()
 }
@@ -169,7 +176,7 @@ pub fn partitions(ctx: &Context) -> Vec<Partition> {
 /// split once, the side without the heaviest part moving. A closure holding part `p`
 /// holds `p`'s closure in the same DBG, so `p`'s own closures (one per DBG) are the
 /// candidates.
-pub fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
+fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
     let all = ctx.all();
     let stays = ctx.heaviest(&all);
     let minimal: Vec<PartSet> = all
