@@ -1,5 +1,6 @@
 //! One error type for the whole pipeline: every variant names the file or part it is about.
 
+use crate::model::{show_length, Units};
 use std::path::PathBuf;
 
 /// Anything that can go wrong between reading input and printing a plan.
@@ -9,22 +10,33 @@ pub enum Error {
     Input { path: PathBuf, message: String },
     #[error("part '{part}': {message}")]
     Part { part: String, message: String },
-    #[error("{}", overlap_message(a, b, *depth, *tolerance, *suggested, *interference))]
+    #[error("{}", overlap_message(overlaps, *tolerance, *units, *suggested, *interference))]
     Overlap {
-        a: String,
-        b: String,
-        /// How deep they interpenetrate (user units).
-        depth: f64,
+        /// Every part pair found interpenetrating, with its deepest overlap, deepest
+        /// first.
+        overlaps: Vec<Overlap>,
         /// The contact tolerance (user units).
         tolerance: f64,
-        /// The relative tolerance that would accept this depth, where the depth is
-        /// small enough to be CAD interference.
+        /// The user's unit, when known.
+        units: Option<Units>,
+        /// The relative tolerance that accepts every overlap, where each is slight
+        /// enough to be CAD interference.
         suggested: Option<f64>,
-        /// The relative `--interference` that would accept it as contact.
+        /// The relative `--interference` that accepts every overlap as contact.
         interference: f64,
     },
     #[error("{0}")]
     Usage(String),
+    /// `--time-limit` ran out: no answer, and which phase was running on what.
+    #[error(
+        "no answer within the time limit of {seconds} s (stopped in phase '{phase}': {detail})"
+    )]
+    TimeLimit {
+        seconds: f64,
+        /// `loading`, `blocking` or `answering`.
+        phase: String,
+        detail: String,
+    },
 }
 
 impl Error {
@@ -41,21 +53,67 @@ impl Error {
             message: message.into(),
         }
     }
+
+    /// What kind of problem it is, for machine output: `input` (a file),
+    /// `part` (a part's geometry), `overlap` (parts interpenetrate), `usage` or
+    /// `time_limit`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::Input { .. } => "input",
+            Error::Part { .. } => "part",
+            Error::Overlap { .. } => "overlap",
+            Error::Usage(_) => "usage",
+            Error::TimeLimit { .. } => "time_limit",
+        }
+    }
+}
+
+/// Two parts interpenetrating, and how deep (user units).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Overlap {
+    pub parts: [String; 2],
+    pub depth: f64,
 }
 
 fn overlap_message(
-    a: &str,
-    b: &str,
-    depth: f64,
+    overlaps: &[Overlap],
     tolerance: f64,
+    units: Option<Units>,
     suggested: Option<f64>,
     interference: f64,
 ) -> String {
-    let head =
-        format!("parts '{a}' and '{b}' interpenetrate by {depth:.3e} (tolerance {tolerance:.3e})");
+    let pair = |o: &Overlap, verb: &str| {
+        let [a, b] = &o.parts;
+        format!("'{a}' and '{b}' {verb}by {}", show_length(o.depth, units))
+    };
+    let mut head = format!(
+        "parts {} (tolerance {})",
+        pair(&overlaps[0], "interpenetrate "),
+        show_length(tolerance, units)
+    );
+    if overlaps.len() > 1 {
+        const SHOWN: usize = 4;
+        let others: Vec<String> = overlaps[1..]
+            .iter()
+            .take(SHOWN)
+            .map(|o| pair(o, ""))
+            .collect();
+        let more = overlaps.len() - 1 - others.len();
+        head += &format!(
+            ", and {} more part pair{} ({}{})",
+            overlaps.len() - 1,
+            if overlaps.len() == 2 { "" } else { "s" },
+            others.join(", "),
+            if more > 0 {
+                format!(", {more} more")
+            } else {
+                String::new()
+            }
+        );
+    }
     match suggested {
-        Some(s) => format!("{head}; if that is CAD interference, --tolerance {s:.0e} counts it as contact"),
-        None => format!("{head}: too deep for slight interference, the parts overlap; if the overlap is modelled (a hole the mesh lacks), --interference {interference:.0e} accepts it as contact"),
+        Some(s) => format!("{head}; if that is CAD interference, --tolerance {s:.0e} counts every one as contact"),
+        None => format!("{head}: too deep for slight interference, the parts overlap; if the overlap is modelled (a hole the mesh lacks), --interference {interference:.0e} accepts every one as contact"),
     }
 }
 

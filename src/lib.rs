@@ -25,5 +25,5 @@ pub mod validate;
 pub use blocking::Ndbg;
 pub use error::{Error, Result};
 pub use io::{load, LoadOptions};
-pub use model::{Assembly, PartId, PartSet, Tolerance};
+pub use model::{Assembly, Intake, PartId, PartSet, Tolerance};
 pub use plan::{Plan, Strategy};

@@ -21,11 +21,12 @@ fn main() -> ExitCode {
             return ExitCode::from(u8::from(e.use_stderr()));
         }
     };
+    let json = cli.command.input().is_some_and(|i| i.json);
     match cli::run(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
+            cli::print_error(&e, json);
+            ExitCode::from(cli::exit_code(&e))
         }
     }
 }

@@ -5,7 +5,7 @@
 //! are reports of their own; these are the rest.
 
 use crate::blocking::{CellCounts, Ndbg};
-use crate::model::{Assembly, PartId};
+use crate::model::{Assembly, Intake, PartId, Units};
 use crate::plan::{self, Context, Partition};
 use crate::validate::Failure;
 use serde::Serialize;
@@ -75,6 +75,8 @@ pub struct ToleranceReport {
     pub angle: f64,
     /// Relative to the model size.
     pub relative: f64,
+    /// The unit of `length` (and of the size and coordinates), when known.
+    pub units: Option<Units>,
 }
 
 /// The convex pieces of every part with the model size and tolerance: what external
@@ -110,6 +112,7 @@ impl Pieces {
                 length: t.to_user(t.contact()),
                 angle: t.angle(),
                 relative: t.relative(),
+                units: t.units(),
             },
             interference: t.accepted_interference(),
         }
@@ -147,6 +150,18 @@ pub struct Seconds {
     pub load: f64,
     pub ndbg: f64,
     pub plan: f64,
+    /// Replaying the plan against the pieces ([`crate::validate::replay`]).
+    pub replay: f64,
+}
+
+/// What the intake made of one part.
+#[derive(Clone, Debug, Serialize)]
+pub struct PartIntake {
+    pub name: String,
+    pub intake: Intake,
+    pub repairs: usize,
+    pub triangles: usize,
+    pub pieces: usize,
 }
 
 /// Sizes, counts and timings of one assembly's run.
@@ -163,15 +178,21 @@ pub struct Info {
     pub distinct_dbgs: usize,
     pub contacts: usize,
     pub feasible: bool,
+    /// The plan replayed without interpenetration.
+    pub replayed: bool,
+    pub interference: Option<f64>,
+    /// The unit of the user's coordinates, when known.
+    pub units: Option<Units>,
+    pub intake: Vec<PartIntake>,
     pub seconds: Seconds,
     pub peak_rss_mib: f64,
 }
 
 impl Info {
-    pub fn of(a: &Assembly, ndbg: &Ndbg, feasible: bool, seconds: Seconds) -> Info {
+    pub fn of(a: &Assembly, ndbg: &Ndbg, feasible: bool, replayed: bool, seconds: Seconds) -> Info {
         Info {
             name: a.name.clone(),
-            approximate: a.approximate,
+            approximate: a.approximate(),
             parts: a.parts.len(),
             pieces: a.piece_count(),
             triangles: a.triangle_count(),
@@ -181,6 +202,20 @@ impl Info {
             distinct_dbgs: ndbg.dbgs().len(),
             contacts: ndbg.contacts().len(),
             feasible,
+            replayed,
+            interference: a.tolerance.accepted_interference(),
+            units: a.tolerance.units(),
+            intake: a
+                .parts
+                .iter()
+                .map(|p| PartIntake {
+                    name: p.name.clone(),
+                    intake: p.intake,
+                    repairs: p.repairs,
+                    triangles: p.mesh.triangles.len(),
+                    pieces: p.pieces.len(),
+                })
+                .collect(),
             seconds,
             peak_rss_mib: peak_rss_mib(),
         }

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::geom::sat::{penetration_depth, Polytope};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
-use crate::model::Assembly;
+use crate::model::{show_length, Assembly, Units};
 use crate::plan::Plan;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -26,6 +26,7 @@ pub enum Failure {
         moving: String,
         staying: String,
         depth: f64,
+        units: Option<Units>,
     },
     /// The plan does not describe a disassembly of this assembly (`step` absent for
     /// the plan as a whole).
@@ -40,9 +41,11 @@ impl std::fmt::Display for Failure {
                 moving,
                 staying,
                 depth,
+                units,
             } => write!(
                 f,
-                "step {step}: '{moving}' penetrates '{staying}' by {depth:.3e}"
+                "step {step}: '{moving}' penetrates '{staying}' by {}",
+                show_length(*depth, *units)
             ),
             Failure::Invalid {
                 step: Some(step),
@@ -100,6 +103,7 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
                 moving: assembly.parts[m].name.clone(),
                 staying: assembly.parts[s].name.clone(),
                 depth: tolerance.to_user(depth),
+                units: tolerance.units(),
             })
         })
         .collect();

@@ -154,7 +154,7 @@ fn approximate_decomposition_is_explicit_and_announced() {
         ..Default::default()
     };
     let a = ndbg::io::load(&dir, &options).unwrap();
-    assert!(a.approximate && a.notes.iter().any(|n| n.contains("'el'")));
+    assert!(a.approximate() && a.notes.iter().any(|n| n.contains("'el'")));
     let part = a.parts.iter().find(|p| p.name == "el").unwrap();
     let pieces = &part.pieces;
     let covered: f64 = pieces.iter().map(|p| p.volume()).sum();
@@ -201,4 +201,73 @@ fn local_partitions_mark_what_translation_does_not_free() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let parts = v["partitions"].as_array().unwrap();
     assert!(!parts.is_empty() && parts.iter().all(|p| p.get("globally_free").is_none()));
+}
+
+#[test]
+fn bench_takes_a_dataset_one_assembly_per_subfolder() {
+    let d = std::env::temp_dir().join(format!("ndbg-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    // A good assembly (its manifest), a broken one, and one the time limit stops.
+    let peg = d.join("peg");
+    std::fs::create_dir_all(&peg).unwrap();
+    for f in std::fs::read_dir(repo("meshes/peg_in_hole")).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, peg.join(f.file_name().unwrap())).unwrap();
+    }
+    let broken = d.join("broken");
+    std::fs::create_dir_all(&broken).unwrap();
+    std::fs::write(broken.join("a.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 3\n").unwrap();
+    let dir = d.to_str().unwrap();
+    let (code, out, err) = ndbg(&["bench", dir, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let s = &v["summary"];
+    assert_eq!(s["assemblies"], 2);
+    assert_eq!(s["intake_passed"], 1);
+    assert_eq!(s["outcomes"], serde_json::json!({"planned": 1, "error": 1}));
+    assert_eq!(s["replayed"], 1);
+    let runs = v["assemblies"].as_array().unwrap();
+    assert_eq!(runs[0]["name"], "broken");
+    assert!(
+        runs[0]["message"].as_str().unwrap().contains("a.obj"),
+        "{}",
+        runs[0]
+    );
+    assert!(runs[1]["input"]
+        .as_str()
+        .unwrap()
+        .ends_with("assembly.json"));
+    let intake = runs[1]["info"]["intake"].as_array().unwrap();
+    assert_eq!(intake.len(), 2);
+    assert!(intake.iter().all(|p| p["intake"].is_string()));
+    // Human output: a line per assembly and the summary.
+    let (_, out, _) = ndbg(&["bench", dir]);
+    assert!(
+        out.contains("2 assemblies: 1 through intake (50 %)"),
+        "{out}"
+    );
+    // Options after `--` reach every run.
+    let peg = peg.join("assembly.json");
+    let (code, out, _) = ndbg(&[
+        "bench",
+        peg.to_str().unwrap(),
+        "--json",
+        "--",
+        "--tolerance",
+        "2",
+    ]);
+    assert_eq!(code, 1, "every run failed");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let message = v["assemblies"][0]["message"].as_str().unwrap();
+    assert!(
+        message.contains("--tolerance must be in (0, 1)"),
+        "{message}"
+    );
+    // A run past the time limit is a timeout.
+    let gearbox = repo("urdf/gearbox.urdf");
+    let g = gearbox.to_str().unwrap();
+    let (_, out, err) = ndbg(&["bench", g, "--json", "--time-limit", "0.001"]);
+    let v: serde_json::Value = serde_json::from_str(&out).expect(&err);
+    assert_eq!(v["assemblies"][0]["outcome"], "timeout", "{out}");
+    let _ = std::fs::remove_dir_all(&d);
 }

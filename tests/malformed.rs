@@ -325,3 +325,88 @@ fn a_closed_pipe_is_no_panic() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn overlaps_are_listed_per_part_pair_in_the_users_units() {
+    // a and b coincide; c overlaps each of them by a quarter of a cube.
+    let d = dir("overlaps");
+    std::fs::write(d.join("a.obj"), cube_at(0)).unwrap();
+    std::fs::write(d.join("b.obj"), cube_at(0)).unwrap();
+    let c = obj(&{
+        let mut m = voxel_mesh(&[[1, 0, 0]]);
+        m.map_vertices(|v| v - ndbg::geom::Vec3::X * 0.25);
+        m
+    });
+    std::fs::write(d.join("c.obj"), c).unwrap();
+    let parts = r#"[{"name": "a", "mesh": "a.obj"}, {"name": "b", "mesh": "b.obj"}, {"name": "c", "mesh": "c.obj"}]"#;
+    let path = d.join("assembly.json");
+    std::fs::write(&path, format!(r#"{{"units": "mm", "parts": {parts}}}"#)).unwrap();
+    let p = path.to_str().unwrap();
+    let (code, out, err) = ndbg(&["plan", p, "--json", "--quiet"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("mm") && err.contains("2 more part pairs"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).expect("a JSON error");
+    let e = &v["error"];
+    assert_eq!(e["kind"], "overlap");
+    let overlaps = e["overlaps"].as_array().unwrap();
+    let pairs: Vec<&serde_json::Value> = overlaps.iter().map(|o| &o["parts"]).collect();
+    assert_eq!(
+        pairs,
+        [
+            &serde_json::json!(["a", "b"]),
+            &serde_json::json!(["a", "c"]),
+            &serde_json::json!(["b", "c"])
+        ]
+    );
+    let depth = |k: usize| overlaps[k]["depth"].as_f64().unwrap();
+    assert!(
+        (depth(0) - 1.0).abs() < 1e-9 && (depth(1) - 0.25).abs() < 1e-9,
+        "{e}"
+    );
+    // What the error says accepts them all does.
+    let accept = e["accepted_by"]["interference"]
+        .as_f64()
+        .unwrap()
+        .to_string();
+    let (code, _, err) = ndbg(&["plan", p, "--quiet", "--interference", &accept]);
+    assert!(code == 0 || code == 2, "--interference {accept}: {err}");
+    // --units overrides the manifest's; an unknown unit is an error naming the file.
+    let (_, _, err) = ndbg(&["plan", p, "--quiet", "--units", "in"]);
+    assert!(err.contains(" in ") && !err.contains("mm"), "{err}");
+    std::fs::write(
+        &path,
+        format!(r#"{{"units": "furlong", "parts": {parts}}}"#),
+    )
+    .unwrap();
+    refused(
+        &path,
+        &[],
+        &["assembly.json", "\"units\"", "furlong", "mm, cm, m, in"],
+    );
+}
+
+#[test]
+fn a_time_limit_stops_with_the_phase_it_stopped_in() {
+    let gearbox = repo("urdf/gearbox.urdf");
+    let g = gearbox.to_str().unwrap();
+    let (code, out, err) = ndbg(&["plan", g, "--json", "--quiet", "--time-limit", "0.001"]);
+    assert_eq!(code, 3, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("a JSON error");
+    assert_eq!(v["error"]["kind"], "time_limit");
+    let phase = v["error"]["phase"].as_str().unwrap();
+    assert!(
+        ["loading", "blocking", "answering"].contains(&phase),
+        "{phase}"
+    );
+    assert!(
+        err.contains("time limit of 0.001 s") && err.contains(phase),
+        "{err}"
+    );
+    for bad in ["0", "-1", "nan"] {
+        let (code, _, err) = ndbg(&["plan", g, "--time-limit", bad]);
+        assert_eq!(code, 1, "--time-limit {bad}: {err}");
+    }
+}

@@ -14,7 +14,10 @@ model size); such answers are re-decided by an exact separating-axis test, which
 decides every pair with a flat piece (a face of a part planned as a surface), for
 which coal has no convex hull.
 
-Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT]
+With --original, a folder input's plan is also replayed against its mesh files' own
+triangles as trimesh reads them (no welding, no repair, one flat piece per triangle).
+
+Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT] [--original]
 Prints one line per model and orientation, then 'N passed, M failed'.
 """
 
@@ -94,10 +97,27 @@ def sat_depth(a, b, sweep=None):
     return max(0.0, float(overlap.min()))
 
 
+def original_parts(folder):
+    """The parts of a folder input as its mesh files hold them, read by trimesh (not
+    by ndbg): one flat piece per triangle, so a replay tests the original surfaces."""
+    parts = []
+    for f in sorted(os.listdir(folder)):
+        if os.path.splitext(f)[1].lower() not in (".stl", ".obj"):
+            continue
+        mesh = trimesh.load(os.path.join(folder, f), force="mesh", process=False, skip_materials=True)
+        triangles = np.asarray(mesh.vertices, dtype=float)[np.asarray(mesh.faces)]
+        parts.append({"name": os.path.splitext(f)[0], "pieces": list(triangles)})
+    return parts
+
+
 class Model:
-    def __init__(self, data):
-        self.names = [p["name"] for p in data["parts"]]
-        self.pieces = [[np.asarray(q, dtype=float) for q in p["pieces"]] for p in data["parts"]]
+    def __init__(self, data, parts=None):
+        """The pieces ndbg reports, or `parts` (name and pieces each) instead."""
+        parts = data["parts"] if parts is None else parts
+        self.names = [p["name"] for p in parts]
+        self.pieces = [[np.asarray(q, dtype=float) for q in p["pieces"]] for p in parts]
+        self.lo = [np.array([q.min(0) for q in part]).reshape(-1, 3) for part in self.pieces]
+        self.hi = [np.array([q.max(0) for q in part]).reshape(-1, 3) for part in self.pieces]
         self.size = data["size"]
         self.tol = data["tolerance"]["length"]
         # Flat pieces (faces of a surface) have no hull for coal: separating axes.
@@ -113,9 +133,9 @@ class Model:
             swept = np.vstack([a, a + d])
             lo, hi = swept.min(0), swept.max(0)
             sweep_hull = None
-            for b, hb in zip(self.pieces[staying], self.hulls[staying]):
-                if np.any(b.min(0) > hi) or np.any(b.max(0) < lo):
-                    continue
+            near = ~(np.any(self.lo[staying] > hi, axis=1) | np.any(self.hi[staying] < lo, axis=1))
+            for k in np.flatnonzero(near):
+                b, hb = self.pieces[staying][k], self.hulls[staying][k]
                 if ha is None or hb is None:
                     worst = max(worst, sat_depth(a, b, d))
                     continue
@@ -130,19 +150,8 @@ class Model:
         return worst
 
 
-def fibonacci(k):
-    i = np.arange(k) + 0.5
-    phi = np.arccos(1 - 2 * i / k)
-    theta = math.pi * (1 + 5**0.5) * i
-    dirs = np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], axis=1)
-    axes = np.vstack([np.eye(3), -np.eye(3)])
-    return np.vstack([dirs, axes])
-
-
-def check(binary, path, rotate, k, options):
-    extra = (["--rotate", ",".join(map(str, rotate))] if rotate else []) + options
-    model = Model(ndbg(binary, ["pieces", path, *extra]))
-    plan = ndbg(binary, ["plan", path, "--json", *extra])
+def replay(model, plan):
+    """Every step of the plan swept against what stays: the failures."""
     index = {n: i for i, n in enumerate(model.names)}
     reach = 3.0 * model.size
     failures = []
@@ -155,9 +164,34 @@ def check(binary, path, rotate, k, options):
             for st in staying:
                 depth = model.depth(m, d, st)
                 if depth > model.tol:
-                    failures.append(f"step {s}: {model.names[m]} penetrates {model.names[st]} by {depth:.3e}")
+                    failures.append(f"step {s + 1}: {model.names[m]} penetrates {model.names[st]} by {depth:.3e}")
+    return failures
+
+
+def fibonacci(k):
+    i = np.arange(k) + 0.5
+    phi = np.arccos(1 - 2 * i / k)
+    theta = math.pi * (1 + 5**0.5) * i
+    dirs = np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], axis=1)
+    axes = np.vstack([np.eye(3), -np.eye(3)])
+    return np.vstack([dirs, axes])
+
+
+def check(binary, path, rotate, k, options, original):
+    extra = (["--rotate", ",".join(map(str, rotate))] if rotate else []) + options
+    model = Model(ndbg(binary, ["pieces", path, *extra]))
+    plan = ndbg(binary, ["plan", path, "--json", *extra])
+    failures = []
+    if original:
+        # The same plan against the files' own triangles (as given: no welding or
+        # repair), at the tolerance and accepted interference ndbg reports.
+        raw = Model(ndbg(binary, ["pieces", path, *extra]), original_parts(path))
+        failures += [f"original meshes: {f}" for f in replay(raw, plan)]
+    failures += replay(model, plan)
     if k == 0:
         return plan, 0, 0, failures
+    index = {n: i for i, n in enumerate(model.names)}
+    reach = 3.0 * model.size
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         json.dump(fibonacci(k).tolist(), f)
     try:
@@ -192,6 +226,7 @@ def main():
     ap.add_argument("--rotations", type=int, default=2, help="random rotations per input besides the original")
     ap.add_argument("--directions", type=int, default=48, help="sampled directions for the agreement check; 0: replay only")
     ap.add_argument("--ndbg-option", action="append", default=[], help="passed to every ndbg command, e.g. --ndbg-option=--tolerance=3e-6")
+    ap.add_argument("--original", action="store_true", help="folder inputs: also replay against the mesh files' own triangles, read by trimesh")
     args = ap.parse_args()
     rng = np.random.default_rng(7)
     passed = failed = 0
@@ -200,7 +235,8 @@ def main():
         for rot in orientations:
             label = f"{path}" + (f" rotated {rot}" if rot else "")
             try:
-                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions, args.ndbg_option)
+                original = args.original and rot is None and os.path.isdir(path)
+                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions, args.ndbg_option, original)
             except Exception as e:  # a crash of ndbg or coal is a failure of this model
                 plan, compared, agreed, failures = None, 0, 0, [f"error: {e}"]
             if failures:

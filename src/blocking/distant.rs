@@ -2,7 +2,7 @@
 //! along a direction, each pair's cone computed once when first met.
 
 use super::{Motion, PartPair, Region};
-use crate::error::{Error, Result};
+use crate::error::{Error, Overlap, Result};
 use crate::geom::{
     separation, separation_by_axes, Cone, FastMap, FastSet, PairRelation, Separation, Vec3,
 };
@@ -10,6 +10,18 @@ use crate::model::{Assembly, PartSet, Tolerance};
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, RwLock};
+
+/// How two pieces lie, as far as the arrangement needs to know.
+enum Found {
+    /// Apart, or free of each other along every direction.
+    Apart,
+    /// The moving piece's part is blocked by the other's in the cone; whether the
+    /// pieces touch.
+    Blocks(PartPair, Cone, bool),
+    /// Interpenetrating this deep (model units); whether that is slight enough to
+    /// suggest a tolerance for.
+    Overlap(PartPair, f64, bool),
+}
 
 /// A piece, for pairs: its part, bounding sphere and parry shape.
 struct PieceRef {
@@ -113,26 +125,33 @@ impl Distant {
         pairs: &[(u32, u32)],
         contacts_only: bool,
     ) -> Result<(Vec<Region>, Vec<PartPair>)> {
-        let mut found: Vec<Result<Option<(PartPair, Cone, bool)>>> = pairs
+        let found = pairs
             .par_iter()
-            .map(|&(a, b)| self.relation(assembly, a, b, contacts_only))
-            .collect();
-        // Of several overlaps, the deepest: the tolerance it suggests accepts them all.
-        let deepest = found
+            .map(|&(a, b)| self.relation(a, b, contacts_only))
+            .collect::<Vec<_>>()
+            .into_iter()
+            .collect::<std::result::Result<Vec<_>, _>>()
+            .map_err(|(a, b)| {
+                let name = |p: u32| &assembly.parts[self.pieces[p as usize].part as usize].name;
+                Error::part(
+                    name(a),
+                    format!("degenerate piece pair with part '{}'", name(b)),
+                )
+            })?;
+        let overlaps: Vec<(PartPair, f64, bool)> = found
             .iter()
-            .enumerate()
-            .filter_map(|(k, f)| match f {
-                Err(Error::Overlap { depth, .. }) => Some((k, *depth)),
+            .filter_map(|f| match *f {
+                Found::Overlap(parts, depth, shallow) => Some((parts, depth, shallow)),
                 _ => None,
             })
-            .max_by(|a, b| a.1.total_cmp(&b.1));
-        if let Some((k, _)) = deepest {
-            return Err(found.swap_remove(k).expect_err("an overlap"));
+            .collect();
+        if !overlaps.is_empty() {
+            return Err(self.overlap_error(assembly, &overlaps));
         }
         let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
         let mut contacts = HashSet::new();
         for (&pair, f) in pairs.iter().zip(found) {
-            let Some(((i, j), cone, touching)) = f? else {
+            let Found::Blocks((i, j), cone, touching) = f else {
                 continue;
             };
             if touching {
@@ -167,47 +186,61 @@ impl Distant {
         Ok((regions, contacts))
     }
 
-    /// How pieces `a` (moving) and `b` lie: the cone `a` is blocked in and whether
-    /// they touch (`None` for a pair apart when only contacts are asked for), or the
-    /// overlap error.
+    /// How pieces `a` (moving) and `b` lie (`Apart` for a pair apart when only
+    /// contacts are asked for); the pair itself if it is degenerate.
     fn relation(
         &self,
-        assembly: &Assembly,
         a: u32,
         b: u32,
         contacts_only: bool,
-    ) -> Result<Option<(PartPair, Cone, bool)>> {
-        let tol = self.tolerance.contact();
+    ) -> std::result::Result<Found, (u32, u32)> {
         let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
-        let name = |p: &PieceRef| &assembly.parts[p.part as usize].name;
         let separation = self.separation(a, b);
         let touching = matches!(separation, Separation::Near);
         if contacts_only && !touching {
-            return Ok(None);
+            return Ok(Found::Apart);
         }
-        match self
-            .motion
-            .relation(&pa.piece, &pb.piece, &self.tolerance, separation)
-        {
-            Some(PairRelation::Blocks(cone)) => Ok(Some(((pa.part, pb.part), cone, touching))),
-            Some(PairRelation::Free) => Ok(None),
+        let t = &self.tolerance;
+        match self.motion.relation(&pa.piece, &pb.piece, t, separation) {
+            Some(PairRelation::Blocks(cone)) => {
+                Ok(Found::Blocks((pa.part, pb.part), cone, touching))
+            }
+            Some(PairRelation::Free) => Ok(Found::Apart),
             Some(PairRelation::Overlap { depth }) => {
-                let t = &self.tolerance;
                 let shallow =
                     depth <= t.suggestable_overlap() && depth <= 0.1 * pa.radius.min(pb.radius);
-                Err(Error::Overlap {
-                    a: name(pa).clone(),
-                    b: name(pb).clone(),
-                    depth: t.to_user(depth),
-                    tolerance: t.to_user(tol),
-                    suggested: shallow.then(|| t.accepting(depth)),
-                    interference: t.accepting(depth),
-                })
+                Ok(Found::Overlap((pa.part, pb.part), depth, shallow))
             }
-            None => Err(Error::part(
-                name(pa),
-                format!("degenerate piece pair with part '{}'", name(pb)),
-            )),
+            None => Err((a, b)),
+        }
+    }
+
+    /// The error for interpenetrating pieces: every part pair once with its deepest
+    /// overlap, deepest first, and what accepts them all — a tolerance where every
+    /// overlap is slight interference, else the interference to accept.
+    fn overlap_error(&self, assembly: &Assembly, overlaps: &[(PartPair, f64, bool)]) -> Error {
+        let t = &self.tolerance;
+        let mut deepest: HashMap<PartPair, f64> = HashMap::new();
+        for &((i, j), depth, _) in overlaps {
+            let d = deepest.entry((i.min(j), i.max(j))).or_insert(0.0);
+            *d = d.max(depth);
+        }
+        let mut pairs: Vec<(PartPair, f64)> = deepest.into_iter().collect();
+        pairs.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        let depth = pairs[0].1;
+        let name = |p: u32| assembly.parts[p as usize].name.clone();
+        Error::Overlap {
+            overlaps: pairs
+                .iter()
+                .map(|&((i, j), d)| Overlap {
+                    parts: [name(i), name(j)],
+                    depth: t.to_user(d),
+                })
+                .collect(),
+            tolerance: t.to_user(t.contact()),
+            units: t.units(),
+            suggested: overlaps.iter().all(|o| o.2).then(|| t.accepting(depth)),
+            interference: t.accepting(depth),
         }
     }
 

@@ -245,7 +245,7 @@ impl Ndbg {
             }
             return Ok(Ndbg {
                 part_count: assembly.parts.len(),
-                approximate: assembly.approximate,
+                approximate: assembly.approximate(),
                 tolerance,
                 regions,
                 by_blocked,

@@ -3,7 +3,7 @@
 use clap::{Args, Parser, Subcommand};
 use ndbg::blocking::{Local, Motion, Translation};
 use ndbg::io::{load, LoadOptions};
-use ndbg::model::DEFAULT_RELATIVE_TOLERANCE;
+use ndbg::model::{Units, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::sequences::Weights;
 use ndbg::{Assembly, Error, Result, Strategy};
 use parry3d_f64::glamx::{DQuat, EulerRot};
@@ -89,12 +89,44 @@ pub enum Command {
         #[command(flatten)]
         input: Input,
     },
-    /// One table over several inputs: `ndbg info` for each, in its own process (so
-    /// that peak memory is per model).
-    Bench {
-        /// Inputs (any form `ndbg plan` takes).
-        inputs: Vec<PathBuf>,
-    },
+    /// One line per assembly and a summary: what the intake made of each part, the
+    /// outcome, the replay and the timings (`ndbg info` for each, in its own process,
+    /// so that memory is per model and a time limit stops it).
+    Bench(Bench),
+}
+
+impl Command {
+    /// The input of a command that reads one.
+    pub fn input(&self) -> Option<&Input> {
+        match self {
+            Command::Plan { input, .. }
+            | Command::Partitions { input, .. }
+            | Command::Validate { input, .. }
+            | Command::Andor { input, .. }
+            | Command::Connections { input }
+            | Command::Pieces { input }
+            | Command::Blocking { input, .. }
+            | Command::Info { input } => Some(input),
+            Command::Bench(_) => None,
+        }
+    }
+}
+
+#[derive(Args)]
+pub struct Bench {
+    /// Inputs (any form `ndbg plan` takes), or folders of them: a folder holding no
+    /// .stl/.obj file stands for the assemblies in it (its sub-folders, .urdf and
+    /// .json files), e.g. a dataset with one assembly per sub-folder.
+    pub inputs: Vec<PathBuf>,
+    /// Seconds each assembly may take (its run then stops and counts as no answer).
+    #[arg(long, default_value_t = 60.0)]
+    pub time_limit: f64,
+    /// One JSON object: every assembly's record and the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Options for every run, after `--` (e.g. `-- --interference 3e-2`).
+    #[arg(last = true)]
+    pub options: Vec<String>,
 }
 
 #[derive(Args)]
@@ -148,6 +180,15 @@ pub struct Input {
     /// surface).
     #[arg(long, value_enum, default_value_t = Pieces::Auto)]
     pub pieces: Pieces,
+    /// The unit of the coordinates (after --scale), for lengths in messages and
+    /// JSON: mm, cm, m or in. Default: what the input declares (a manifest's
+    /// "units"; a URDF's metres), else none.
+    #[arg(long, value_parser = clap::value_parser!(Units))]
+    pub units: Option<Units>,
+    /// Stop with no answer (exit 3) after this many seconds, naming the phase then
+    /// running.
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -215,7 +256,22 @@ impl From<StrategyArg> for Strategy {
     }
 }
 
+/// A time limit in seconds, checked to be positive and finite.
+pub fn checked_time_limit(seconds: f64) -> Result<f64> {
+    if seconds > 0.0 && seconds.is_finite() {
+        Ok(seconds)
+    } else {
+        Err(Error::Usage(format!(
+            "--time-limit must be positive and finite, got {seconds}"
+        )))
+    }
+}
+
 impl Input {
+    pub fn time_limit(&self) -> Result<Option<f64>> {
+        self.time_limit.map(checked_time_limit).transpose()
+    }
+
     pub fn options(&self) -> Result<LoadOptions> {
         if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
             return Err(Error::Usage(format!(
@@ -258,6 +314,7 @@ impl Input {
             approximate: self.decompose == Decompose::Approx,
             faces: self.pieces == Pieces::Faces,
             interference: self.interference,
+            units: self.units,
         })
     }
 

@@ -3,6 +3,7 @@
 //! human output). Machine output is the library's reports as JSON.
 
 pub mod args;
+mod bench;
 mod inspect;
 mod planning;
 mod print;
@@ -10,12 +11,18 @@ mod sequences;
 mod session;
 
 use args::{Cli, Command};
-use ndbg::Result;
+use ndbg::{Error, Result};
 use std::process::ExitCode;
 
 /// Exit codes: 0 success/feasible, 1 error (bad input or usage), 2 a negative
-/// answer: infeasible plan, nothing separates, or validation failed.
+/// answer: infeasible plan, nothing separates, or validation failed; 3 no answer
+/// within `--time-limit`.
 pub fn run(cli: Cli) -> Result<ExitCode> {
+    if let Some(input) = cli.command.input() {
+        if let Some(seconds) = input.time_limit()? {
+            session::stop_after(seconds, input.json);
+        }
+    }
     match cli.command {
         Command::Plan { input, strategy } => planning::plan(&input, strategy.into()),
         Command::Partitions { input, motion } => planning::partitions(&input, motion),
@@ -30,7 +37,41 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Pieces { input } => inspect::pieces(&input),
         Command::Blocking { input, directions } => inspect::blocking(&input, &directions),
         Command::Info { input } => inspect::info(&input),
-        Command::Bench { inputs } => inspect::bench(&inputs),
+        Command::Bench(options) => bench::bench(&options),
+    }
+}
+
+/// An error on stderr, and with `--json` also on stdout as
+/// `{"error": {"kind": ..., "message": ...}}`: a time limit adds its `phase`, an
+/// overlap every part pair with its depth and what accepts them all.
+pub fn print_error(e: &Error, json: bool) {
+    eprintln!("error: {e}");
+    if !json {
+        return;
+    }
+    let mut error = serde_json::json!({"kind": e.kind(), "message": e.to_string()});
+    match e {
+        Error::TimeLimit { phase, .. } => error["phase"] = phase.as_str().into(),
+        Error::Overlap {
+            overlaps,
+            suggested,
+            interference,
+            ..
+        } => {
+            error["overlaps"] = serde_json::json!(overlaps);
+            error["accepted_by"] =
+                serde_json::json!({"tolerance": suggested, "interference": interference});
+        }
+        _ => {}
+    }
+    print::json(&serde_json::json!({ "error": error }));
+}
+
+/// 1 for an error, 3 when the time limit stopped the command.
+pub fn exit_code(e: &Error) -> u8 {
+    match e {
+        Error::TimeLimit { .. } => 3,
+        _ => 1,
     }
 }
 

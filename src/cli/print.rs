@@ -1,5 +1,6 @@
 //! Human output, all of it: concise lines over the library's reports.
 
+use super::bench::{Outcome, Summary};
 use ndbg::blocking::CellKind;
 use ndbg::plan::Plan;
 use ndbg::report::{Info, Partitions, Validation};
@@ -19,11 +20,13 @@ fn direction(d: [f64; 3]) -> String {
     format!("({:+.4}, {:+.4}, {:+.4})", c[0], c[1], c[2])
 }
 
-/// `n` and the noun, singular or plural (an `s` added, `vertex` made `vertices`).
+/// `n` and the noun, singular or plural (an `s` added, `vertex` made `vertices`,
+/// `assembly` made `assemblies`).
 pub fn count(n: usize, noun: &str) -> String {
     match (n, noun) {
         (1, _) => format!("1 {noun}"),
         (_, "vertex") => format!("{n} vertices"),
+        (_, "assembly") => format!("{n} assemblies"),
         _ => format!("{n} {noun}s"),
     }
 }
@@ -138,10 +141,21 @@ pub fn connections(pairs: &[[String; 2]]) {
 
 pub fn info(i: &Info) {
     let c = i.cells;
+    let mut modes = std::collections::BTreeMap::new();
+    for p in &i.intake {
+        *modes.entry(p.intake.name()).or_insert(0) += 1;
+    }
+    let modes = modes
+        .iter()
+        .map(|(m, n)| format!("{n} {m}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let repairs: usize = i.intake.iter().map(|p| p.repairs).sum();
     println!(
-        "{}: {} parts, {} pieces, {} triangles, {} contacts; cells V={} E={} F={} ({} distinct DBGs); {}; load {:.3} s, NDBG {:.3} s, plan {:.3} s; peak {:.0} MiB",
+        "{}: {} parts ({modes}; {}), {} pieces, {} triangles, {} contacts; cells V={} E={} F={} ({} distinct DBGs); {}, {}; load {:.3} s, NDBG {:.3} s, plan {:.3} s, replay {:.3} s; peak {:.0} MiB",
         i.name,
         i.parts,
+        count(repairs, "repair"),
         i.pieces,
         i.triangles,
         i.contacts,
@@ -150,9 +164,11 @@ pub fn info(i: &Info) {
         c.faces,
         i.distinct_dbgs,
         if i.feasible { "feasible" } else { "not fully separable" },
+        if i.replayed { "the plan replays clean" } else { "THE PLAN DOES NOT REPLAY" },
         i.seconds.load,
         i.seconds.ndbg,
         i.seconds.plan,
+        i.seconds.replay,
         i.peak_rss_mib
     );
 }
@@ -232,5 +248,33 @@ fn precedence(g: &AndOrGraph) {
         "precedence type 2{}: {}",
         exact(r.type2_exact),
         list(r.type2.iter().map(|t| &t.text).collect())
+    );
+}
+
+pub fn bench_summary(s: &Summary) {
+    let share = |n: usize| 100.0 * n as f64 / s.assemblies.max(1) as f64;
+    let outcomes = s
+        .outcomes
+        .iter()
+        .map(|(o, n)| format!("{n} {}", o.name()))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let planned = s.outcomes.get(&Outcome::Planned).copied().unwrap_or(0)
+        + s.outcomes.get(&Outcome::Stuck).copied().unwrap_or(0);
+    let intake = s
+        .intake
+        .iter()
+        .map(|(m, n)| format!("{n} {m}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    println!(
+        "{}: {} through intake ({:.0} %); {outcomes}; {} of {} plans replay clean; median {:.2} s; parts: {intake}; {}",
+        count(s.assemblies, "assembly"),
+        s.intake_passed,
+        share(s.intake_passed),
+        s.replayed,
+        planned,
+        s.median_seconds,
+        count(s.repairs as usize, "repair")
     );
 }

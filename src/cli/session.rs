@@ -4,10 +4,36 @@ use super::args::Input;
 use indicatif::{ProgressBar, ProgressStyle};
 use ndbg::blocking::{Motion, Ndbg, Pairs, Translation};
 use ndbg::plan::{self, Context, Plan};
-use ndbg::{Assembly, PartSet, Result, Strategy};
+use ndbg::{Assembly, Error, PartSet, Result, Strategy};
 use std::io::IsTerminal;
-use std::sync::Arc;
-use std::time::Instant;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// The phase running now and what it works on, for the time limit's message.
+static PHASE: Mutex<(&str, String)> = Mutex::new(("starting", String::new()));
+
+/// Enters a phase (`loading`, `blocking`, `answering`): shown by the progress bar,
+/// and named if the time limit stops it.
+fn enter(bar: &ProgressBar, phase: &'static str, detail: String) {
+    bar.set_message(detail.clone());
+    *PHASE.lock().unwrap_or_else(|e| e.into_inner()) = (phase, detail);
+}
+
+/// Ends the process after `seconds` with [`Error::TimeLimit`] naming the phase then
+/// running (exit 3): a bound on every phase without checks inside the geometry.
+pub fn stop_after(seconds: f64, json: bool) {
+    std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_secs_f64(seconds));
+        let (phase, detail) = PHASE.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        let e = Error::TimeLimit {
+            seconds,
+            phase: phase.to_string(),
+            detail,
+        };
+        super::print_error(&e, json);
+        std::process::exit(super::exit_code(&e).into());
+    });
+}
 
 /// An assembly loaded with its NDBG, and how long each took.
 pub struct Loaded {
@@ -62,9 +88,9 @@ impl Input {
             }
             if assembly.tolerance.is_coarse() {
                 eprintln!(
-                    "note: --tolerance {} is coarse: interference up to {:.3e} counts as contact and parts may pass through features that small",
+                    "note: --tolerance {} is coarse: interference up to {} counts as contact and parts may pass through features that small",
                     self.tolerance,
-                    assembly.tolerance.to_user(assembly.tolerance.length())
+                    assembly.tolerance.show(assembly.tolerance.length())
                 );
             }
         }
@@ -73,11 +99,11 @@ impl Input {
         }
         if let Some(depth) = assembly.tolerance.accepted_interference() {
             println!(
-                "INTERFERENCE ACCEPTED: overlaps up to {depth:.1e} of the model size ({:.3e}) count as contact; the answers below hold for parts that may interpenetrate that deep",
-                assembly.tolerance.to_user(assembly.tolerance.contact())
+                "INTERFERENCE ACCEPTED: overlaps up to {depth:.1e} of the model size ({}) count as contact; the answers below hold for parts that may interpenetrate that deep",
+                assembly.tolerance.show(assembly.tolerance.contact())
             );
         }
-        if assembly.approximate {
+        if assembly.approximate() {
             println!("APPROXIMATE: some parts were decomposed by V-HACD (--decompose approx); the answers below hold for those hulls, not exactly for the parts");
         }
     }
@@ -102,16 +128,18 @@ impl Input {
     /// The input loaded with its NDBG for `motion`.
     pub fn load_for(&self, motion: Arc<dyn Motion>) -> Result<Loaded> {
         let bar = self.progress();
-        bar.set_message(format!("loading {}", self.input.display()));
+        enter(&bar, "loading", format!("loading {}", self.input.display()));
         let t = Instant::now();
         let assembly = self.assembly()?;
         let load_s = t.elapsed().as_secs_f64();
         bar.suspend(|| self.announce(&assembly));
-        bar.set_message(format!(
-            "blocking cones and arrangement: {} parts, {} pieces",
+        let detail = format!(
+            "blocking cones and arrangement: {} parts, {} pieces, {} triangles",
             assembly.parts.len(),
-            assembly.piece_count()
-        ));
+            assembly.piece_count(),
+            assembly.triangle_count()
+        );
+        enter(&bar, "blocking", detail);
         let t = Instant::now();
         let pairs = if self.all_pairs {
             Pairs::All
@@ -121,6 +149,15 @@ impl Input {
         let ndbg = Ndbg::build_with(&assembly, assembly.tolerance, pairs, motion)?;
         let ndbg_s = t.elapsed().as_secs_f64();
         bar.finish_and_clear();
+        let c = ndbg.counts();
+        let detail = format!(
+            "answering over {} cells ({} vertices, {} edges, {} faces)",
+            c.vertices + c.edges + c.faces,
+            c.vertices,
+            c.edges,
+            c.faces
+        );
+        enter(&bar, "answering", detail);
         Ok(Loaded {
             names: assembly.part_names(),
             weights: assembly.part_volumes(),

@@ -1,6 +1,7 @@
 //! Triangle meshes as loaded: vertices, triangles, and the checks a solid must pass.
 
 use super::{FastMap, FastSet, Vec3};
+use crate::model::Tolerance;
 
 /// A triangle mesh; triangles are counter-clockwise seen from outside.
 #[derive(Clone, Debug, Default)]
@@ -107,7 +108,8 @@ impl TriMesh {
     /// repeat another dropped, and each connected sheet oriented consistently (closed
     /// shells outward), with a note for each kind of change. What a real export needs
     /// before it can be checked for closedness.
-    pub fn repaired(&self, weld: f64) -> (TriMesh, Vec<String>) {
+    pub fn repaired(&self, tolerance: &Tolerance) -> (TriMesh, Vec<String>) {
+        let weld = tolerance.weld();
         let mut notes = Vec::new();
         // Weld on a grid of `weld` cells: the first vertex within reach wins.
         let exact = self.welded();
@@ -138,7 +140,8 @@ impl TriMesh {
             .collect();
         if merged > 0 {
             notes.push(format!(
-                "welded {merged} vertices within {weld:.1e} of another"
+                "welded {merged} vertices within {} of another",
+                tolerance.show(weld)
             ));
         }
         let mut seen: FastSet<[u32; 3]> = FastSet::default();

@@ -9,9 +9,10 @@
 //! ```
 //! The quaternion is `[x, y, z, w]`; the pose maps the mesh into the assembled pose.
 
-use super::{read_mesh_file, RawPart};
+use super::{read_mesh_file, RawPart, Source};
 use crate::error::{Error, Result};
 use crate::geom::{TriMesh, Vec3};
+use crate::model::Units;
 use parry3d_f64::glamx::{DAffine3, DQuat};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -21,13 +22,15 @@ use std::path::Path;
 struct Manifest {
     name: Option<String>,
     parts: Vec<ManifestPart>,
+    /// The length unit of the coordinates (`mm`, `cm`, `m`, `in`).
+    units: Option<String>,
     /// Keys the reader does not know: provenance is welcome (and noted), a near-miss
     /// of a known key is a typo and an error.
     #[serde(flatten)]
     other: BTreeMap<String, serde_json::Value>,
 }
 
-const MANIFEST_KEYS: [&str; 2] = ["name", "parts"];
+const MANIFEST_KEYS: [&str; 3] = ["name", "parts", "units"];
 
 #[derive(Deserialize)]
 struct ManifestPart {
@@ -100,11 +103,17 @@ fn identity() -> [f64; 4] {
     [0.0, 0.0, 0.0, 1.0]
 }
 
-pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)> {
+pub(super) fn read_manifest(path: &Path) -> Result<Source> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
     let manifest: Manifest = serde_json::from_str(&text)
         .map_err(|e| Error::input(path, format!("malformed manifest: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new("."));
+    let units = manifest
+        .units
+        .as_deref()
+        .map(str::parse::<Units>)
+        .transpose()
+        .map_err(|e| Error::input(path, format!("\"units\": {e}")))?;
     let mut ignored = unknown_keys(path, "manifest", &manifest.other, &MANIFEST_KEYS)?;
     for (k, p) in manifest.parts.iter().enumerate() {
         let at = format!("part {} ('{}')", k + 1, p.name);
@@ -175,5 +184,10 @@ pub fn read_manifest(path: &Path) -> Result<(String, Vec<RawPart>, Vec<String>)>
         })
         .collect::<Result<Vec<_>>>()?;
     let name = manifest.name.unwrap_or_else(|| super::mesh_file::stem(dir));
-    Ok((name, parts, notes))
+    Ok(Source {
+        name,
+        parts,
+        notes,
+        units,
+    })
 }

@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
 use crate::geom::surface::surface_pieces;
 use crate::geom::{convex::convexity_defect, ConvexPiece, TriMesh};
-use crate::model::{Assembly, Frame, Part, Tolerance, DEFAULT_RELATIVE_TOLERANCE};
+use crate::model::{Assembly, Frame, Intake, Part, Tolerance, Units, DEFAULT_RELATIVE_TOLERANCE};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -39,6 +39,9 @@ pub struct LoadOptions {
     /// Interference accepted as contact, relative to the model size (0: none beyond
     /// the tolerance).
     pub interference: f64,
+    /// The unit of the coordinates (after `scale`), overriding what the input
+    /// declares.
+    pub units: Option<Units>,
 }
 
 impl Default for LoadOptions {
@@ -51,6 +54,7 @@ impl Default for LoadOptions {
             approximate: false,
             faces: false,
             interference: 0.0,
+            units: None,
         }
     }
 }
@@ -100,11 +104,25 @@ impl RawPart {
     }
 }
 
+/// What a reader found: the assembly's name and parts, notes on what it chose, and
+/// the unit the input declares its coordinates in.
+struct Source {
+    name: String,
+    parts: Vec<RawPart>,
+    notes: Vec<String>,
+    units: Option<Units>,
+}
+
 /// Loads an assembly from a URDF file, a folder of mesh files, or a manifest.
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
-    let (name, raw, notes) = if path.is_dir() {
+    let source = if path.is_dir() {
         let (parts, notes) = read_folder(path)?;
-        (mesh_file::stem(path), parts, notes)
+        Source {
+            name: mesh_file::stem(path),
+            parts,
+            notes,
+            units: None,
+        }
     } else if !path.exists() {
         return Err(Error::input(path, "no such file or folder"));
     } else {
@@ -128,7 +146,15 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
             }
         }
     };
-    build_assembly(name, raw, notes, options)
+    // What the input declares, unless the user names the unit or scales the
+    // coordinates out of it.
+    let options = LoadOptions {
+        units: options
+            .units
+            .or(source.units.filter(|_| options.scale == 1.0)),
+        ..options.clone()
+    };
+    build_assembly(source.name, source.parts, source.notes, &options)
 }
 
 /// The parts of a folder, one per `.stl`/`.obj` file, and a note naming what else
@@ -228,18 +254,17 @@ pub fn build_assembly(
         }
     }
     let tolerance = Tolerance::new(options.relative_tolerance, size * frame.unit, frame.unit)
-        .with_interference(options.interference);
+        .with_interference(options.interference)
+        .in_units(options.units);
     let built = raw
         .into_par_iter()
         .map(|p| build_part(p, &tolerance, options))
         .collect::<Result<Vec<_>>>()?;
     let mut notes = notes;
     let mut parts = Vec::new();
-    let mut approximate = false;
-    for (part, approximated, part_notes) in built {
-        approximate |= approximated;
+    for (part, part_notes) in built {
         notes.extend(part_notes);
-        if approximated {
+        if part.intake == Intake::Approximate {
             notes.push(format!(
                 "part '{}' is not convex and was decomposed approximately (V-HACD, {} hulls): answers are approximate",
                 part.name,
@@ -253,7 +278,6 @@ pub fn build_assembly(
         parts,
         notes,
         planar: false,
-        approximate,
         tolerance,
         frame,
     })
@@ -278,23 +302,24 @@ fn check_parts(raw: &[RawPart]) -> Result<()> {
     Ok(())
 }
 
-/// The part with its convex pieces, whether they are approximate, and notes on what
-/// was repaired or chosen.
+/// The part with its convex pieces, and notes on what was repaired or chosen.
 fn build_part(
     mut raw: RawPart,
     tolerance: &Tolerance,
     options: &LoadOptions,
-) -> Result<(Part, bool, Vec<String>)> {
+) -> Result<(Part, Vec<String>)> {
     let mut notes = Vec::new();
     if let Some(given) = given_pieces(&raw, tolerance, &mut notes)? {
         let part = Part {
             name: raw.name,
             mesh: raw.mesh,
             pieces: given,
+            intake: Intake::Given,
+            repairs: 0,
         };
-        return Ok((part, false, notes));
+        return Ok((part, notes));
     }
-    let (mesh, repairs) = raw.mesh.repaired(tolerance.weld());
+    let (mesh, repairs) = raw.mesh.repaired(tolerance);
     notes.extend(repairs.iter().map(|r| about(&raw, r)));
     raw.mesh = mesh;
     let solid = if options.faces {
@@ -304,23 +329,23 @@ fn build_part(
             .check_closed_manifold()
             .map_err(|m| format!("no closed solid ({m})"))
     };
-    let mut approximated = false;
     let pieces = match solid {
         Err(why) => Err(why),
         Ok(()) => match convex_piece(&raw.name, 0, &raw.mesh, tolerance)? {
-            Ok(piece) => Ok(vec![piece]),
+            Ok(piece) => Ok((vec![piece], Intake::Convex)),
             Err(_) if options.approximate => {
-                approximated = true;
-                Ok(approximate_convex_decomposition(&raw.mesh).map_err(|why| {
+                let hulls = approximate_convex_decomposition(&raw.mesh).map_err(|why| {
                     Error::part(&raw.name, format!("{why} ({})", raw.source.display()))
-                })?)
+                })?;
+                Ok((hulls, Intake::Approximate))
             }
             Err(_) => exact_convex_decomposition(&raw.mesh, tolerance)
+                .map(|pieces| (pieces, Intake::Decomposed))
                 .map_err(|why| format!("not convex, and exact decomposition failed: {why}")),
         },
     };
-    let pieces = match pieces {
-        Ok(pieces) => pieces,
+    let (pieces, intake) = match pieces {
+        Ok(found) => found,
         Err(why) => {
             notes.push(about(
                 &raw,
@@ -328,15 +353,17 @@ fn build_part(
                     "{why}: planned as a surface, each face a piece (other parts may not cross it)"
                 ),
             ));
-            surface_pieces(&raw.mesh, tolerance)
+            (surface_pieces(&raw.mesh, tolerance), Intake::Surface)
         }
     };
     let part = Part {
         name: raw.name,
         mesh: raw.mesh,
         pieces,
+        intake,
+        repairs: repairs.len(),
     };
-    Ok((part, approximated, notes))
+    Ok((part, notes))
 }
 
 /// The part's given convex pieces, if it has them and each is convex. Pieces from OBJ
@@ -357,10 +384,10 @@ fn given_pieces(
             Err(defect) => defect,
         };
         let why = format!(
-            "convex piece {} is not convex: a face lies {:.3e} inside its hull, more than the tolerance {:.3e}",
+            "convex piece {} is not convex: a face lies {} inside its hull, more than the tolerance {}",
             k + 1,
-            tolerance.to_user(defect),
-            tolerance.to_user(tolerance.convexity_slack())
+            tolerance.show(defect),
+            tolerance.show(tolerance.convexity_slack())
         );
         if !raw.pieces_from_groups {
             return Err(Error::part(

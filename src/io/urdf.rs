@@ -1,18 +1,16 @@
 //! URDF: every link with collision geometry (or visual, when it has none) is a part.
 //! Link poses follow the joint tree from the root with every joint at zero.
 
-use super::{primitives, read_mesh_file, LoadOptions, RawPart};
+use super::{primitives, read_mesh_file, LoadOptions, RawPart, Source};
 use crate::error::{Error, Result};
 use crate::geom::TriMesh;
+use crate::model::Units;
 use parry3d_f64::glamx::{DAffine3, DQuat, DVec3, EulerRot};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use urdf_rs::{Geometry, JointType, Pose};
 
-pub fn read_urdf(
-    path: &Path,
-    options: &LoadOptions,
-) -> Result<(String, Vec<RawPart>, Vec<String>)> {
+pub(super) fn read_urdf(path: &Path, options: &LoadOptions) -> Result<Source> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
     let robot = urdf_rs::read_from_string(&text)
         .map_err(|e| Error::input(path, format!("malformed URDF: {e}")))?;
@@ -65,7 +63,13 @@ pub fn read_urdf(
             pieces_from_groups: false,
         });
     }
-    Ok((robot.name.clone(), parts, notes))
+    Ok(Source {
+        name: robot.name.clone(),
+        parts,
+        notes,
+        // URDF lengths are metres.
+        units: Some(Units::M),
+    })
 }
 
 /// What taking a moving joint at zero means, said (nothing for a fixed joint).

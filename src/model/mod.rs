@@ -5,7 +5,7 @@ mod parts;
 pub mod tolerance;
 
 pub use parts::{PartId, PartSet};
-pub use tolerance::{Frame, Tolerance, DEFAULT_RELATIVE_TOLERANCE};
+pub use tolerance::{show_length, Frame, Tolerance, Units, DEFAULT_RELATIVE_TOLERANCE};
 
 use crate::geom::{ConvexPiece, TriMesh, Vec3};
 
@@ -15,6 +15,40 @@ pub struct Part {
     pub name: String,
     pub mesh: TriMesh,
     pub pieces: Vec<ConvexPiece>,
+    /// How the intake got the pieces.
+    pub intake: Intake,
+    /// How many kinds of repair the intake made to the mesh (each one a note).
+    pub repairs: usize,
+}
+
+/// How a part got its convex pieces: what the intake made of its mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Intake {
+    /// Pieces came with it (OBJ groups, URDF collision elements, manifest pieces,
+    /// polygons of a 2D assembly).
+    Given,
+    /// A closed solid, convex within the tolerance: one piece.
+    Convex,
+    /// A closed solid decomposed exactly.
+    Decomposed,
+    /// Decomposed by V-HACD (`--decompose approx`): its answers are approximate.
+    Approximate,
+    /// No closed solid, or one whose exact decomposition failed, or `--pieces faces`:
+    /// its faces are its pieces.
+    Surface,
+}
+
+impl Intake {
+    pub fn name(self) -> &'static str {
+        match self {
+            Intake::Given => "given",
+            Intake::Convex => "convex",
+            Intake::Decomposed => "decomposed",
+            Intake::Approximate => "approximate",
+            Intake::Surface => "surface",
+        }
+    }
 }
 
 /// An assembled product: parts in their assembled pose.
@@ -27,9 +61,6 @@ pub struct Assembly {
     /// A 2D assembly (polygons as prisms): motions stay in the xy-plane, directions
     /// on the circle S¹.
     pub planar: bool,
-    /// Some part's pieces come from the approximate decomposition: every answer is
-    /// approximate.
-    pub approximate: bool,
     /// The contact tolerance, fixed at loading from the pose-invariant model size.
     pub tolerance: Tolerance,
     /// Model coordinates (every vertex here) from the user's.
@@ -37,6 +68,12 @@ pub struct Assembly {
 }
 
 impl Assembly {
+    /// Some part's pieces come from the approximate decomposition: every answer is
+    /// approximate.
+    pub fn approximate(&self) -> bool {
+        self.parts.iter().any(|p| p.intake == Intake::Approximate)
+    }
+
     /// Axis-aligned bounds of every piece, in the user's coordinates.
     pub fn bounds(&self) -> (Vec3, Vec3) {
         let (lo, hi) = self

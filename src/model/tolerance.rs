@@ -38,6 +38,53 @@ pub const COORDINATE_ROUNDING: f64 = 1e-10;
 /// two are parallel for every test built on the product (separating axes).
 pub const PARALLEL: f64 = 1e-9;
 
+/// The length unit of the user's coordinates (after `--scale`), when known: from
+/// `--units`, a manifest's `units`, or a URDF (metres). Only what lengths are
+/// shown in: geometry never depends on it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Units {
+    Mm,
+    Cm,
+    M,
+    In,
+}
+
+impl Units {
+    pub const NAMES: &'static str = "mm, cm, m, in";
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Units::Mm => "mm",
+            Units::Cm => "cm",
+            Units::M => "m",
+            Units::In => "in",
+        }
+    }
+}
+
+impl std::str::FromStr for Units {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Units, String> {
+        match s {
+            "mm" => Ok(Units::Mm),
+            "cm" => Ok(Units::Cm),
+            "m" => Ok(Units::M),
+            "in" => Ok(Units::In),
+            _ => Err(format!("unknown units '{s}' (known: {})", Units::NAMES)),
+        }
+    }
+}
+
+/// A length in the user's units, with the unit when known: `3.050e-5 mm`.
+pub fn show_length(length: f64, units: Option<Units>) -> String {
+    match units {
+        Some(u) => format!("{length:.3e} {}", u.name()),
+        None => format!("{length:.3e}"),
+    }
+}
+
 /// The contact tolerance of one model, in model units.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerance {
@@ -47,6 +94,8 @@ pub struct Tolerance {
     unit: f64,
     /// Interference the user accepts as contact (model units; 0 when none).
     interference: f64,
+    /// What the user's unit is called, when known.
+    units: Option<Units>,
 }
 
 impl Tolerance {
@@ -58,6 +107,30 @@ impl Tolerance {
             size,
             unit,
             interference: 0.0,
+            units: None,
+        }
+    }
+
+    /// The same tolerance, showing lengths in `units`.
+    pub fn in_units(self, units: Option<Units>) -> Tolerance {
+        Tolerance { units, ..self }
+    }
+
+    pub fn units(&self) -> Option<Units> {
+        self.units
+    }
+
+    /// A model length as the user reads it: in the user's units, with the unit.
+    pub fn show(&self, length: f64) -> String {
+        show_length(self.to_user(length), self.units)
+    }
+
+    /// A model volume as the user reads it.
+    pub fn show_volume(&self, volume: f64) -> String {
+        let v = self.to_user_volume(volume);
+        match self.units {
+            Some(u) => format!("{v:.6e} {}³", u.name()),
+            None => format!("{v:.6e}"),
         }
     }
 

@@ -4,6 +4,8 @@
 use super::predicates::distinct_circles;
 use crate::geom::{basis, Cone, Vec3};
 use crate::model::Tolerance;
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -24,24 +26,11 @@ impl Boundaries {
         let angle_tol = tol.angle();
         let (circles, members, bounds) = distinct_circles(cones, angle_tol);
         let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
-        let mut by_union: HashMap<u32, Vec<u32>> = HashMap::new();
-        for (k, &g) in union.iter().enumerate() {
-            by_union.entry(g).or_default().push(k as u32);
-        }
         let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
+        let unions = Unions::of(union, &regions, tol);
         let arcs: Vec<Arcs> = (0..circles.len())
             .into_par_iter()
-            .map(|c| {
-                union_boundary(
-                    cones,
-                    union,
-                    &by_union,
-                    &regions,
-                    &members[c],
-                    frames[c],
-                    tol,
-                )
-            })
+            .map(|c| union_boundary(cones, &unions, &regions, &members[c], frames[c], tol))
             .collect();
         Boundaries {
             circles,
@@ -175,12 +164,55 @@ impl Arcs {
     }
 }
 
+/// The cones of each union, indexed by their region boxes (grown by the box margin),
+/// so that a cone's mates are found by the boxes they meet, not by a scan: deep
+/// overlaps accepted as contact give thousands of cones to one part pair.
+struct Unions<'a> {
+    union: &'a [u32],
+    /// Per union, the tree over its cones' boxes, and the cones by leaf.
+    trees: HashMap<u32, (Bvh, Vec<u32>)>,
+}
+
+impl<'a> Unions<'a> {
+    fn of(union: &'a [u32], regions: &[[Vec3; 2]], tol: &Tolerance) -> Unions<'a> {
+        let mut members: HashMap<u32, Vec<u32>> = HashMap::new();
+        for (k, &g) in union.iter().enumerate() {
+            members.entry(g).or_default().push(k as u32);
+        }
+        let margin = Vec3::splat(tol.box_margin());
+        let trees = members
+            .into_iter()
+            .map(|(g, ks)| {
+                // Leaves numbered from 0: parry's small trees assume it.
+                let boxes: Vec<Aabb> = ks
+                    .iter()
+                    .map(|&k| {
+                        let [lo, hi] = regions[k as usize];
+                        Aabb::new(lo - margin, hi + margin)
+                    })
+                    .collect();
+                (g, (Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes), ks))
+            })
+            .collect();
+        Unions { union, trees }
+    }
+
+    /// The other cones of `k`'s union whose boxes meet `k`'s.
+    fn mates(&self, k: u32, region: [Vec3; 2]) -> Vec<u32> {
+        let query = Aabb::new(region[0], region[1]);
+        let (tree, cones) = &self.trees[&self.union[k as usize]];
+        tree.intersect_aabb(&query)
+            .map(|leaf| cones[leaf as usize])
+            .filter(|&o| o != k)
+            .collect()
+    }
+}
+
 /// The part of the circle with frame (`u`, `w`) on the boundary of the union of some cone
 /// with a facet on it: in that cone's closure, and in no other cone of its union.
 fn union_boundary(
     cones: &[&Cone],
-    union: &[u32],
-    by_union: &HashMap<u32, Vec<u32>>,
+    unions: &Unions,
     regions: &[[Vec3; 2]],
     members: &[u32],
     (u, w): (Vec3, Vec3),
@@ -195,23 +227,21 @@ fn union_boundary(
     // Interiors on this circle, shared by the members of one union.
     let mut interiors: HashMap<u32, Arcs> = HashMap::new();
     let mut total = Arcs::default();
+    let normal = u.cross(w);
+    let margin = Vec3::splat(tol.box_margin());
     for &k in members {
         let mut arc = on_circle(cones[k as usize], -angle_tol);
-        if arc.0.is_empty() {
-            continue;
-        }
-        let [lo, hi] = regions[k as usize];
-        let margin = Vec3::splat(tol.box_margin());
         // Mates whose region box meets this one's and reaches the circle's plane.
-        let normal = u.cross(w);
-        let mates = by_union[&union[k as usize]].iter().filter(|&&o| {
+        for o in unions.mates(k, regions[k as usize]) {
+            if arc.0.is_empty() {
+                break;
+            }
             let [a, b] = regions[o as usize];
             let (a, b) = (a - margin, b + margin);
-            let centre = (a + b) / 2.0;
             let reach = ((b - a) / 2.0).dot(normal.abs());
-            o != k && a.cmple(hi).all() && lo.cmple(b).all() && normal.dot(centre).abs() <= reach
-        });
-        for &o in mates {
+            if normal.dot((a + b) / 2.0).abs() > reach {
+                continue;
+            }
             let inside = interiors
                 .entry(o)
                 .or_insert_with(|| on_circle(cones[o as usize], angle_tol));

@@ -89,10 +89,10 @@ pub fn exact_convex_decomposition(
     let shell = length_tol * mesh.area();
     if (total - volume).abs() > shell {
         return Err(format!(
-            "pieces hold volume {:.6e} but the mesh {:.6e} (shell of the tolerance: {:.3e}): the mesh is not a consistent solid",
-            tolerance.to_user_volume(total),
-            tolerance.to_user_volume(volume),
-            tolerance.to_user_volume(shell)
+            "pieces hold volume {} but the mesh {} (shell of the tolerance: {}): the mesh is not a consistent solid",
+            tolerance.show_volume(total),
+            tolerance.show_volume(volume),
+            tolerance.show_volume(shell)
         ));
     }
     Ok(pieces)
