@@ -44,7 +44,8 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
             let mut m = mesh.clone();
             m.map_vertices(|v: Vec3| q * v);
             let pieces = exact_convex_decomposition(&m, &ndbg::Tolerance::new(1e-9, 1.0, 1.0))
-                .unwrap_or_else(|e| panic!("{name} rotation {seed}: {e}"));
+                .unwrap_or_else(|e| panic!("{name} rotation {seed}: {e}"))
+                .pieces;
             assert!(
                 pieces.len() >= 2,
                 "{name}: a non-convex part needs two pieces at least"
@@ -100,4 +101,39 @@ fn a_ring_without_pieces_loads_as_exact_convex_pieces() {
     let total: f64 = pieces.iter().map(|p| p.volume()).sum();
     let total = a.tolerance.to_user_volume(total);
     assert!((total - 8.0).abs() < 8e-9, "{total}");
+}
+
+#[test]
+fn crossing_shells_decompose_as_the_union_of_their_solids() {
+    // Two L blocks joined by a modeller without a union: one mesh of two closed
+    // shells that cross. Their signed volumes add up to more than the solid holds,
+    // so one partition of both cannot match it; each shell is a solid of its own.
+    let l = [[0, 0, 0], [1, 0, 0], [0, 1, 0]];
+    let mut mesh = voxel_mesh(&l);
+    let mut other = voxel_mesh(&l);
+    other.map_vertices(|v| v + Vec3::new(0.5, 0.5, 0.25));
+    mesh.append(&other);
+    let tolerance = ndbg::Tolerance::new(1e-9, 1.0, 1.0);
+    assert_eq!(mesh.solids().len(), 2);
+    let d = exact_convex_decomposition(&mesh, &tolerance).expect("each solid is exact");
+    let total: f64 = d.pieces.iter().map(|p| p.volume()).sum();
+    assert!((total - 6.0).abs() < 1e-9, "{total}");
+    // Every piece lies in one of the two blocks.
+    for p in &d.pieces {
+        let inside = |m: &ndbg::geom::TriMesh| m.winding_number(p.centroid()) > 0.5;
+        assert!(
+            inside(&voxel_mesh(&l)) || inside(&other),
+            "{:?}",
+            p.centroid()
+        );
+    }
+    // A block with a cavity stays one solid: its shells nest.
+    let mut hollow = ndbg::io::primitives::cuboid([4.0, 4.0, 4.0]);
+    let mut cavity = ndbg::io::primitives::cuboid([2.0, 2.0, 2.0]);
+    cavity.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    hollow.append(&cavity);
+    assert_eq!(hollow.solids().len(), 1);
+    let d = exact_convex_decomposition(&hollow, &tolerance).expect("a hollow block is exact");
+    let total: f64 = d.pieces.iter().map(|p| p.volume()).sum();
+    assert!((total - 56.0).abs() < 1e-9, "{total}");
 }

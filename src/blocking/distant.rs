@@ -290,8 +290,9 @@ impl Distant {
     }
 
     fn blocks_beside(&self, m: u32, s: u32, d: Vec3, side: Vec3) -> bool {
-        self.cone(m, s)
-            .is_some_and(|c| c.contains_beside(d, side, self.tolerance.angle()))
+        self.with_cone(m, s, |c| {
+            c.is_some_and(|c| c.contains_beside(d, side, self.tolerance.angle()))
+        })
     }
 
     /// [`Cone::boundary_distance`] over the distant pairs that come near along `d`
@@ -299,8 +300,8 @@ impl Distant {
     pub(super) fn boundary_distance(&self, d: Vec3) -> f64 {
         let mut least = f64::INFINITY;
         self.ahead_along(d, |m, s| {
-            if let Some(c) = self.cone(m, s) {
-                least = least.min(c.boundary_distance(d));
+            if let Some(b) = self.with_cone(m, s, |c| c.map(|c| c.boundary_distance(d))) {
+                least = least.min(b);
             }
         });
         least
@@ -380,16 +381,19 @@ impl Distant {
                 along > -reach
                     && (offset - d * along).length() < reach
                     && !self.included.contains(&(m.min(s), m.max(s)))
-                    && self.cone(m, s).is_some_and(|c| c.contains(d, angle))
+                    && self.with_cone(m, s, |c| c.is_some_and(|c| c.contains(d, angle)))
             })
         })
     }
 
-    /// The cone of piece `m` moving against piece `s`, computed once.
-    fn cone(&self, m: u32, s: u32) -> Option<Arc<Cone>> {
+    /// `f` of the cone of piece `m` moving against piece `s` (`None` when it does
+    /// not block), the cone computed once. `f` runs under the cache's read lock:
+    /// no reference count is taken, as sweeps look cones up by the million from
+    /// both threads.
+    fn with_cone<R>(&self, m: u32, s: u32, f: impl FnOnce(Option<&Cone>) -> R) -> R {
         let shard = self.cones.shard(m, s);
         if let Some(c) = shard.read().expect("cone cache").get(&(m, s)) {
-            return c.clone();
+            return f(c.as_ref());
         }
         let (pm, ps) = (&self.pieces[m as usize], &self.pieces[s as usize]);
         let cone =
@@ -397,14 +401,12 @@ impl Distant {
                 .motion
                 .relation(&pm.piece, &ps.piece, &self.tolerance, self.separation(m, s))
             {
-                Some(PairRelation::Blocks(c)) => Some(Arc::new(c)),
+                Some(PairRelation::Blocks(c)) => Some(c),
                 _ => None,
             };
-        shard
-            .write()
-            .expect("cone cache")
-            .insert((m, s), cone.clone());
-        cone
+        let answer = f(cone.as_ref());
+        shard.write().expect("cone cache").insert((m, s), cone);
+        answer
     }
 }
 
@@ -414,7 +416,7 @@ struct ConeCache {
     shards: Vec<RwLock<ConeMap>>,
 }
 
-type ConeMap = FastMap<(u32, u32), Option<Arc<Cone>>>;
+type ConeMap = FastMap<(u32, u32), Option<Cone>>;
 
 impl Default for ConeCache {
     fn default() -> Self {

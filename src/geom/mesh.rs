@@ -3,6 +3,36 @@
 use super::{FastMap, FastSet, Vec3};
 use crate::model::Tolerance;
 
+/// For each closed shell, the other shells it lies inside: all of a spread of its
+/// vertices inside (a shell that crosses another is in it only in part, and is not
+/// counted as inside it).
+fn containers(shells: &[TriMesh]) -> Vec<Vec<usize>> {
+    const SAMPLES: usize = 16;
+    shells
+        .iter()
+        .enumerate()
+        .map(|(i, shell)| {
+            let mut used: Vec<u32> = shell.triangles.iter().flatten().copied().collect();
+            used.sort_unstable();
+            used.dedup();
+            let step = used.len().div_ceil(SAMPLES).max(1);
+            let samples: Vec<Vec3> = used
+                .iter()
+                .step_by(step)
+                .map(|&v| shell.vertices[v as usize])
+                .collect();
+            (0..shells.len())
+                .filter(|&j| {
+                    j != i
+                        && samples
+                            .iter()
+                            .all(|&p| shells[j].winding_number(p).abs() > 0.5)
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// A triangle mesh; triangles are counter-clockwise seen from outside.
 #[derive(Clone, Debug, Default)]
 pub struct TriMesh {
@@ -244,21 +274,10 @@ impl TriMesh {
         }
         // A closed shell inside an odd number of others bounds a cavity and faces into
         // it (negative volume); any other faces outward.
-        let shell_mesh = |m: &[usize]| TriMesh {
-            vertices: self.vertices.clone(),
-            triangles: m.iter().map(|&k| self.triangles[k]).collect(),
-        };
-        let meshes: Vec<TriMesh> = shells.iter().map(|m| shell_mesh(m)).collect();
+        let meshes: Vec<TriMesh> = shells.iter().map(|m| self.subset(m)).collect();
         let mut outward = 0;
-        for (i, members) in shells.iter().enumerate() {
-            let p = self.vertices[self.triangles[members[0]][0] as usize];
-            let depth = meshes
-                .iter()
-                .enumerate()
-                .filter(|(j, o)| *j != i && o.winding_number(p).abs() > 0.5)
-                .count();
-            let volume = meshes[i].volume();
-            if (volume < 0.0) == (depth % 2 == 0) {
+        for ((members, mesh), within) in shells.iter().zip(&meshes).zip(containers(&meshes)) {
+            if (mesh.volume() < 0.0) == (within.len() % 2 == 0) {
                 outward += 1;
                 for &k in members {
                     self.triangles[k].swap(1, 2);
@@ -266,6 +285,75 @@ impl TriMesh {
             }
         }
         (flipped, outward)
+    }
+
+    /// The mesh of some of the triangles (all vertices kept).
+    fn subset(&self, triangles: &[usize]) -> TriMesh {
+        TriMesh {
+            vertices: self.vertices.clone(),
+            triangles: triangles.iter().map(|&k| self.triangles[k]).collect(),
+        }
+    }
+
+    /// The solids of a closed mesh: each shell that bounds material from outside (inside
+    /// an even number of others) with the cavities directly inside it. Shells that
+    /// cross one another (objects joined by a modeller without a boolean union) are
+    /// solids of their own, whose union is the part: each one decomposes exactly,
+    /// where the whole, whose signed volume counts their overlap twice, does not.
+    pub fn solids(&self) -> Vec<TriMesh> {
+        let shells: Vec<TriMesh> = self.sheets().iter().map(|m| self.subset(m)).collect();
+        let within = containers(&shells);
+        let outer: Vec<usize> = (0..shells.len())
+            .filter(|&i| within[i].len() % 2 == 0)
+            .collect();
+        outer
+            .iter()
+            .map(|&o| {
+                let mut solid = shells[o].clone();
+                for (c, w) in within.iter().enumerate() {
+                    // A cavity directly inside: one level deeper, and in this shell.
+                    if w.len() == within[o].len() + 1 && w.contains(&o) {
+                        solid.triangles.extend_from_slice(&shells[c].triangles);
+                    }
+                }
+                solid
+            })
+            .collect()
+    }
+
+    /// The triangles of each sheet: triangles joined by edges they share.
+    fn sheets(&self) -> Vec<Vec<usize>> {
+        let mut by_edge: FastMap<(u32, u32), Vec<usize>> = FastMap::default();
+        for (k, t) in self.triangles.iter().enumerate() {
+            for e in 0..3 {
+                let (a, b) = (t[e], t[(e + 1) % 3]);
+                by_edge.entry((a.min(b), a.max(b))).or_default().push(k);
+            }
+        }
+        let mut seen = vec![false; self.triangles.len()];
+        let mut sheets = Vec::new();
+        for start in 0..self.triangles.len() {
+            if seen[start] {
+                continue;
+            }
+            seen[start] = true;
+            let (mut stack, mut members) = (vec![start], Vec::new());
+            while let Some(k) = stack.pop() {
+                members.push(k);
+                let t = self.triangles[k];
+                for e in 0..3 {
+                    let (a, b) = (t[e], t[(e + 1) % 3]);
+                    for &o in &by_edge[&(a.min(b), a.max(b))] {
+                        if !seen[o] {
+                            seen[o] = true;
+                            stack.push(o);
+                        }
+                    }
+                }
+            }
+            sheets.push(members);
+        }
+        sheets
     }
 
     /// Appends another mesh (indices shifted).

@@ -340,7 +340,15 @@ fn build_part(
                 Ok((hulls, Intake::Approximate))
             }
             Err(_) => exact_convex_decomposition(&raw.mesh, tolerance)
-                .map(|pieces| (pieces, Intake::Decomposed))
+                .map(|d| {
+                    if d.self_crossing {
+                        notes.push(about(
+                            &raw,
+                            "the mesh crosses itself (objects joined without a union): its solid is taken as where it winds once or more, the union of what its shells enclose",
+                        ));
+                    }
+                    (d.pieces, Intake::Decomposed)
+                })
                 .map_err(|why| format!("not convex, and exact decomposition failed: {why}")),
         },
     };

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 /// The union boundaries on each distinct circle of the cones' facets.
 pub(super) struct Boundaries {
     pub(super) circles: Vec<Vec3>,
-    /// Per circle, a box holding its facets' arcs.
+    /// Per circle, a box holding its boundary arcs (empty, lo > hi, for none).
     pub(super) bounds: Vec<[Vec3; 2]>,
     /// Per circle, the frame its angles are measured in.
     pub(super) frames: Vec<(Vec3, Vec3)>,
@@ -24,13 +24,18 @@ pub(super) struct Boundaries {
 impl Boundaries {
     pub(super) fn of(cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Boundaries {
         let angle_tol = tol.angle();
-        let (circles, members, bounds) = distinct_circles(cones, angle_tol);
+        let (circles, members) = distinct_circles(cones, angle_tol);
         let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
         let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
         let unions = Unions::of(union, &regions, tol);
         let arcs: Vec<Arcs> = (0..circles.len())
             .into_par_iter()
             .map(|c| union_boundary(cones, &unions, &regions, &members[c], frames[c], tol))
+            .collect();
+        let bounds = arcs
+            .iter()
+            .zip(&frames)
+            .map(|(a, &frame)| a.bounds(frame))
             .collect();
         Boundaries {
             circles,
@@ -157,6 +162,33 @@ impl Arcs {
             .collect()
     }
 
+    /// A box holding the arcs on the circle with frame (`u`, `w`): the ends of each
+    /// interval and the extremes of each coordinate within it (empty, lo > hi, for
+    /// no arcs).
+    fn bounds(&self, (u, w): (Vec3, Vec3)) -> [Vec3; 2] {
+        let at = |a: f64| u * a.cos() + w * a.sin();
+        let mut lo = Vec3::splat(f64::INFINITY);
+        let mut hi = Vec3::splat(f64::NEG_INFINITY);
+        for &(a0, a1) in &self.0 {
+            let mut grow = |p: Vec3| {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            };
+            grow(at(a0));
+            grow(at(a1));
+            // Coordinate i is |(u_i, w_i)| cos(θ − φ_i): extreme at φ_i and φ_i + π.
+            for i in 0..3 {
+                let phi = w[i].atan2(u[i]);
+                for extreme in [phi, phi + PI, phi - PI, phi - 2.0 * PI] {
+                    if (a0..=a1).contains(&extreme) {
+                        grow(at(extreme));
+                    }
+                }
+            }
+        }
+        [lo, hi]
+    }
+
     fn contains(&self, theta: f64) -> bool {
         let k = self.0.partition_point(|x| x.0 <= theta);
         (k > 0 && theta <= self.0[k - 1].1)
@@ -197,9 +229,9 @@ impl<'a> Unions<'a> {
         Unions { union, trees }
     }
 
-    /// The other cones of `k`'s union whose boxes meet `k`'s.
-    fn mates(&self, k: u32, region: [Vec3; 2]) -> Vec<u32> {
-        let query = Aabb::new(region[0], region[1]);
+    /// The other cones of `k`'s union whose boxes meet `near` (a box about `k`'s arcs).
+    fn mates(&self, k: u32, near: [Vec3; 2]) -> Vec<u32> {
+        let query = Aabb::new(near[0], near[1]);
         let (tree, cones) = &self.trees[&self.union[k as usize]];
         tree.intersect_aabb(&query)
             .map(|leaf| cones[leaf as usize])
@@ -231,8 +263,11 @@ fn union_boundary(
     let margin = Vec3::splat(tol.box_margin());
     for &k in members {
         let mut arc = on_circle(cones[k as usize], -angle_tol);
-        // Mates whose region box meets this one's and reaches the circle's plane.
-        for o in unions.mates(k, regions[k as usize]) {
+        if arc.0.is_empty() {
+            continue;
+        }
+        // Mates whose region box meets this one's arcs and reaches the circle's plane.
+        for o in unions.mates(k, arc.bounds((u, w))) {
             if arc.0.is_empty() {
                 break;
             }

@@ -8,9 +8,9 @@ use crate::geom::{Cone, Vec3};
 use crate::model::tolerance::UNIT_ROUNDING;
 use std::collections::HashMap;
 
-/// Distinct great circles of the cones' facets: their unit normals, the cones with a
-/// facet on each, and a box holding those facets' arcs.
-type Circles = (Vec<Vec3>, Vec<Vec<u32>>, Vec<[Vec3; 2]>);
+/// Distinct great circles of the cones' facets: their unit normals, and the cones
+/// with a facet on each.
+type Circles = (Vec<Vec3>, Vec<Vec<u32>>);
 
 /// Groups cone facets into distinct great circles (within `angle_tol`).
 pub(super) fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
@@ -18,9 +18,8 @@ pub(super) fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
     let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
     let mut circles: Vec<Vec3> = Vec::new();
     let mut members: Vec<Vec<u32>> = Vec::new();
-    let mut bounds: Vec<[Vec3; 2]> = Vec::new();
     for (k, cone) in cones.iter().enumerate() {
-        for (m, arc) in cone.facets() {
+        for (m, _) in cone.facets() {
             let n = canonical_sign(m);
             let key = (n / cell).floor().as_i64vec3().to_array();
             // Near a tie of components the canonical sign may flip: look on both sides.
@@ -36,20 +35,17 @@ pub(super) fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
             let c = found.unwrap_or_else(|| {
                 circles.push(n);
                 members.push(Vec::new());
-                bounds.push([Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)]);
                 let c = circles.len() as u32 - 1;
                 grid.entry(key).or_default().push(c);
                 c
             });
-            let b = &mut bounds[c as usize];
-            *b = [b[0].min(arc[0]), b[1].max(arc[1])];
             let list = &mut members[c as usize];
             if list.last() != Some(&(k as u32)) {
                 list.push(k as u32);
             }
         }
     }
-    (circles, members, bounds)
+    (circles, members)
 }
 
 /// Merges intersection points closer than `angle_tol` into vertices.
@@ -135,7 +131,7 @@ mod tests {
         let far = (n + Vec3::new(0.8, 0.3, 0.0).normalize() * 3.0 * tol).normalize();
         let cone = |m: Vec3| Cone::from_normals(vec![m]);
         let (a, b, c) = (cone(n), cone(-near), cone(far));
-        let (circles, members, _) = distinct_circles(&[&a, &b, &c], tol);
+        let (circles, members) = distinct_circles(&[&a, &b, &c], tol);
         assert_eq!(circles.len(), 2);
         assert_eq!(members, vec![vec![0, 1], vec![2]]);
     }
@@ -149,7 +145,7 @@ mod tests {
         let tilted = Vec3::new(1.0 - 1e-9, -1.0, 0.0).normalize();
         let cone = |m: Vec3| Cone::from_normals(vec![m]);
         let (a, b) = (cone(n), cone(tilted));
-        let (circles, _, _) = distinct_circles(&[&a, &b], 1e-6);
+        let (circles, _) = distinct_circles(&[&a, &b], 1e-6);
         assert_eq!(circles.len(), 1);
     }
 }

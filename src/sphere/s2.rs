@@ -54,8 +54,10 @@ fn euler_holds(a: &Arrangement) -> bool {
     a.edges.is_empty() || a.faces.len() + 1 == a.face_count() + with_edges
 }
 
-/// Every point where the boundary arcs of two circles meet, with the two circles.
-/// Arcs meet only where their boxes overlap: circles are paired by sweep and prune.
+/// Every point where the boundary arcs of two circles meet, with the two circles, in
+/// the order of the circles (merging takes the first of near points as the vertex: it
+/// must not depend on how the boxes lie). Arcs meet only where their boxes overlap:
+/// circles are paired by sweep and prune.
 fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
     let angle_tol = tol.angle();
     let circles = &b.circles;
@@ -83,7 +85,7 @@ fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
             .collect::<Vec<_>>()
     };
     let (boxes, by_x, meet) = (&boxes, &by_x, &meet);
-    (0..by_x.len())
+    let mut found = (0..by_x.len())
         .into_par_iter()
         .flat_map_iter(|i| {
             let a = by_x[i];
@@ -96,7 +98,13 @@ fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
                 })
                 .flat_map(move |&c| meet(a, c))
         })
-        .collect()
+        .collect::<Vec<_>>();
+    found.sort_by(|x, y| {
+        (x.1, x.2)
+            .cmp(&(y.1, y.2))
+            .then_with(|| x.0.to_array().partial_cmp(&y.0.to_array()).expect("finite"))
+    });
+    found
 }
 
 /// The edges on circle `c` between consecutive vertices `on` it, where a boundary arc

@@ -28,12 +28,35 @@ enum Node {
     Split(usize, usize),
 }
 
-/// Decomposes `mesh` (closed, outward triangles) into convex pieces. Fails with a
-/// reason when the pieces do not add up.
+/// Decomposes `mesh` (closed, outward triangles) into convex pieces, each of its
+/// solids ([`TriMesh::solids`]) on its own. Fails with a reason when the pieces of a
+/// solid do not add up.
 pub fn exact_convex_decomposition(
     mesh: &TriMesh,
     tolerance: &Tolerance,
-) -> Result<Vec<ConvexPiece>, String> {
+) -> Result<Decomposed, String> {
+    let solids = mesh.solids();
+    if solids.len() == 1 {
+        return decompose_solid(mesh, tolerance);
+    }
+    let mut all = Decomposed {
+        pieces: Vec::new(),
+        self_crossing: false,
+    };
+    for (k, solid) in solids.iter().enumerate() {
+        let found = decompose_solid(solid, tolerance)
+            .map_err(|why| format!("solid {} of {}: {why}", k + 1, solids.len()))?;
+        all.pieces.extend(found.pieces);
+        all.self_crossing |= found.self_crossing;
+        if all.pieces.len() > MAX_PIECES {
+            return Err(format!("more than {MAX_PIECES} convex cells needed"));
+        }
+    }
+    Ok(all)
+}
+
+/// The exact decomposition of one solid: a shell and the cavities in it.
+fn decompose_solid(mesh: &TriMesh, tolerance: &Tolerance) -> Result<Decomposed, String> {
     let length_tol = tolerance.length();
     let eps = tolerance.clipping();
     let faces = faces_of(mesh);
@@ -43,15 +66,21 @@ pub fn exact_convex_decomposition(
     // (node index, cell, faces inside it)
     let mut todo = vec![(0usize, cell_box(lo - margin, hi + margin), faces)];
     nodes.push(Node::Leaf(None));
+    // Every leaf cell's volume and centre, with its winding number where known: what
+    // the pieces must add up to when the mesh crosses itself.
+    let mut leaves: Vec<(f64, Vec3, Option<f64>)> = Vec::new();
     while let Some((at, cell, faces)) = todo.pop() {
         if nodes.len() > 2 * MAX_PIECES {
             return Err(format!("more than {MAX_PIECES} convex cells needed"));
         }
         if faces.is_empty() {
             // No surface crosses the cell: it is all inside or all outside.
-            let piece = leaf_piece(&cell, eps, length_tol);
-            let inside = |p: &ConvexPiece| mesh.winding_number(p.centroid()) > 0.5;
-            nodes[at] = Node::Leaf(piece.filter(inside));
+            let piece = leaf_piece(&cell, eps, length_tol).filter(|p| {
+                let w = mesh.winding_number(p.centroid());
+                leaves.push((p.volume(), p.centroid(), Some(w)));
+                w > 0.5
+            });
+            nodes[at] = Node::Leaf(piece);
             continue;
         }
         let concave = not_supporting(&faces, length_tol);
@@ -61,6 +90,9 @@ pub fn exact_convex_decomposition(
                 .iter()
                 .try_fold(cell, |c, f| clip(&c, f.plane, eps, false))
                 .and_then(|c| leaf_piece(&c, eps, length_tol));
+            if let Some(p) = &piece {
+                leaves.push((p.volume(), p.centroid(), None));
+            }
             nodes[at] = Node::Leaf(piece);
             continue;
         }
@@ -87,15 +119,39 @@ pub fn exact_convex_decomposition(
     let volume = mesh.volume();
     // Exact within the tolerance: no more volume than a shell of that thickness.
     let shell = length_tol * mesh.area();
-    if (total - volume).abs() > shell {
-        return Err(format!(
-            "pieces hold volume {} but the mesh {} (shell of the tolerance: {}): the mesh is not a consistent solid",
-            tolerance.show_volume(total),
-            tolerance.show_volume(volume),
-            tolerance.show_volume(shell)
-        ));
+    if (total - volume).abs() <= shell {
+        return Ok(Decomposed {
+            pieces,
+            self_crossing: false,
+        });
     }
-    Ok(pieces)
+    // A mesh that crosses itself (shells of joined objects welded into one) counts
+    // the volume where it winds twice twice: its solid is where it winds once or
+    // more, and the cells, each of one winding number, must add up to its volume
+    // weighted by their windings.
+    let weighted: f64 = leaves
+        .iter()
+        .map(|&(v, centre, w)| v * w.unwrap_or_else(|| mesh.winding_number(centre)).round())
+        .sum();
+    if (weighted - volume).abs() <= shell && total <= volume + shell {
+        return Ok(Decomposed {
+            pieces,
+            self_crossing: true,
+        });
+    }
+    Err(format!(
+        "pieces hold volume {} but the mesh {} (shell of the tolerance: {}): the mesh is not a consistent solid",
+        tolerance.show_volume(total),
+        tolerance.show_volume(volume),
+        tolerance.show_volume(shell)
+    ))
+}
+
+/// An exact decomposition, and whether the mesh crosses itself (its solid is where
+/// it winds once or more, the union of what its shells enclose).
+pub struct Decomposed {
+    pub pieces: Vec<ConvexPiece>,
+    pub self_crossing: bool,
 }
 
 /// The mesh's triangles with their planes (degenerate ones dropped).
