@@ -277,7 +277,7 @@ impl TriMesh {
         let meshes: Vec<TriMesh> = shells.iter().map(|m| self.subset(m)).collect();
         let mut outward = 0;
         for ((members, mesh), within) in shells.iter().zip(&meshes).zip(containers(&meshes)) {
-            if (mesh.volume() < 0.0) == (within.len() % 2 == 0) {
+            if (mesh.volume() < 0.0) == within.len().is_multiple_of(2) {
                 outward += 1;
                 for &k in members {
                     self.triangles[k].swap(1, 2);
@@ -304,7 +304,7 @@ impl TriMesh {
         let shells: Vec<TriMesh> = self.sheets().iter().map(|m| self.subset(m)).collect();
         let within = containers(&shells);
         let outer: Vec<usize> = (0..shells.len())
-            .filter(|&i| within[i].len() % 2 == 0)
+            .filter(|&i| within[i].len().is_multiple_of(2))
             .collect();
         outer
             .iter()
