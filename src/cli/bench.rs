@@ -291,11 +291,7 @@ fn line(r: &Record) -> String {
     let t = &v["seconds"];
     let seconds = |k: &str| t[k].as_f64().unwrap_or(f64::NAN);
     let (modes, repairs) = intake_of(v);
-    let modes = modes
-        .iter()
-        .map(|(m, n)| format!("{n} {m}"))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let modes = print::tally(modes);
     format!(
         "{name:<28} {:>5} {:>6} {:>7} {:>6} {:<22} {:>4} {:<8} {:<6} {:>7.3} {:>7.3} {:>7.3} {:>7.0}",
         number("parts"),

@@ -31,6 +31,15 @@ pub fn count(n: usize, noun: &str) -> String {
     }
 }
 
+/// Counts by kind, as `3 surface, 1 convex`.
+pub fn tally<K: std::fmt::Display>(counts: impl IntoIterator<Item = (K, usize)>) -> String {
+    counts
+        .into_iter()
+        .map(|(k, n)| format!("{n} {k}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// A set of names in braces, the first few of a long one.
 fn set(names: &[String]) -> String {
     const SHOWN: usize = 6;
@@ -145,11 +154,7 @@ pub fn info(i: &Info) {
     for p in &i.intake {
         *modes.entry(p.intake.name()).or_insert(0) += 1;
     }
-    let modes = modes
-        .iter()
-        .map(|(m, n)| format!("{n} {m}"))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let modes = tally(modes);
     let repairs: usize = i.intake.iter().map(|p| p.repairs).sum();
     println!(
         "{}: {} parts ({modes}; {}), {} pieces, {} triangles, {} contacts; cells V={} E={} F={} ({} distinct DBGs); {}, {}; load {:.3} s, NDBG {:.3} s, plan {:.3} s, replay {:.3} s; peak {:.0} MiB",
@@ -253,20 +258,10 @@ fn precedence(g: &AndOrGraph) {
 
 pub fn bench_summary(s: &Summary) {
     let share = |n: usize| 100.0 * n as f64 / s.assemblies.max(1) as f64;
-    let outcomes = s
-        .outcomes
-        .iter()
-        .map(|(o, n)| format!("{n} {}", o.name()))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let outcomes = tally(s.outcomes.iter().map(|(o, n)| (o.name(), *n)));
     let planned = s.outcomes.get(&Outcome::Planned).copied().unwrap_or(0)
         + s.outcomes.get(&Outcome::Stuck).copied().unwrap_or(0);
-    let intake = s
-        .intake
-        .iter()
-        .map(|(m, n)| format!("{n} {m}"))
-        .collect::<Vec<_>>()
-        .join(", ");
+    let intake = tally(s.intake.iter().map(|(m, n)| (m, *n)));
     println!(
         "{}: {} through intake ({:.0} %); {outcomes}; {} of {} plans replay clean; median {:.2} s; parts: {intake}; {}",
         count(s.assemblies, "assembly"),
