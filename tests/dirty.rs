@@ -208,3 +208,66 @@ fn a_missing_face_plans_as_a_surface_that_replays_clean() {
     turned.sort_by(|x, y| x.0.cmp(&y.0));
     assert_eq!(turned, reference);
 }
+
+/// The peg exported as two boxes that cross (objects joined without a union): one
+/// mesh of two closed shells. Each is a solid of its own, and the product keeps its
+/// clean partitions; the ring as four crossing bars (no corner shared, which would
+/// make the mesh non-manifold) does too.
+#[test]
+fn crossing_shells_of_one_part_give_the_clean_partitions() {
+    let root = std::env::temp_dir().join(format!("ndbg-dirty-shells-{}", std::process::id()));
+    let parts = product();
+    let clean = root.join("clean");
+    write(&clean, &parts, |_, v| v, |t| t.to_vec());
+    let (reference, _) = partitions_of(&clean, 1e-6);
+    let q = rotation(77);
+    let bars = |boxes: &[([f64; 3], [f64; 3])]| {
+        let mut m = TriMesh::default();
+        for &(lo, hi) in boxes {
+            let (lo, hi) = (Vec3::from(lo), Vec3::from(hi));
+            let mut b = ndbg::io::primitives::cuboid((hi - lo).to_array());
+            b.map_vertices(|v| q * (v + (lo + hi) / 2.0));
+            m.append(&b);
+        }
+        m
+    };
+    let mut crossed = parts.clone();
+    crossed[2].1 = bars(&[
+        ([1.0, 1.0, 0.0], [2.0, 2.0, 1.5]),
+        ([1.0, 1.0, 0.5], [2.0, 2.0, 2.0]),
+    ]);
+    crossed[1].1 = bars(&[
+        ([0.0, 0.0, 0.0], [3.0, 1.0, 1.0]),
+        ([0.0, 2.0, 0.0], [3.0, 3.0, 1.0]),
+        ([0.0, 0.5, 0.0], [1.0, 2.5, 1.0]),
+        ([2.0, 0.5, 0.0], [3.0, 2.5, 1.0]),
+    ]);
+    let dir = root.join("crossed");
+    write(&dir, &crossed, |_, v| v, |t| t.to_vec());
+    let (found, notes) = partitions_of(&dir, 1e-6);
+    assert!(
+        !notes.iter().any(|n| n.contains("surface")),
+        "every shell is a solid: {notes:?}"
+    );
+    // The same splits (which side is named moving follows the part volumes, and the
+    // crossing bars' pieces overlap, so the ring weighs more than it holds).
+    let splits = |p: &[(Vec<String>, CellKind)]| {
+        let all = ["base", "peg", "ring"];
+        let mut s: Vec<_> = p
+            .iter()
+            .map(|(m, k)| {
+                let rest: Vec<String> = all
+                    .iter()
+                    .filter(|n| !m.iter().any(|x| x == *n))
+                    .map(|n| n.to_string())
+                    .collect();
+                (m.clone().min(rest.clone()), m.clone().max(rest), *k)
+            })
+            .collect();
+        s.sort_by(|a, b| (&a.0, &a.1).cmp(&(&b.0, &b.1)));
+        s
+    };
+    assert_eq!(splits(&found), splits(&reference));
+    let a = load_path(&dir);
+    assert!(a.parts.iter().all(|p| p.intake != ndbg::Intake::Surface));
+}
