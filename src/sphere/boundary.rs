@@ -313,6 +313,29 @@ mod tests {
     }
 
     #[test]
+    fn arc_boxes_hold_their_arcs_tightly() {
+        let frame = (Vec3::X, Vec3::Y);
+        let a = Arcs::wrapped(-0.3, 2.0);
+        let [lo, hi] = a.bounds(frame);
+        for k in 0..=100 {
+            let t = -0.3 + 2.3 * k as f64 / 100.0;
+            let p = Vec3::new(t.cos(), t.sin(), 0.0);
+            assert!(
+                p.cmpge(lo - 1e-12).all() && p.cmple(hi + 1e-12).all(),
+                "{t}"
+            );
+        }
+        // The arc passes θ = 0 and π/2, the extremes of x and y, and ends at 2.0.
+        assert!((hi.x - 1.0).abs() < 1e-12 && (hi.y - 1.0).abs() < 1e-12);
+        assert!((lo.x - 2f64.cos()).abs() < 1e-12 && (lo.y - (-0.3f64).sin()).abs() < 1e-12);
+        // Across ±π: the box of both pieces, through θ = π.
+        let [lo, _] = Arcs::wrapped(3.0, 3.5).bounds(frame);
+        assert!((lo.x + 1.0).abs() < 1e-12);
+        let [lo, hi] = Arcs::default().bounds(frame);
+        assert!(lo.x > hi.x, "no arcs, an empty box");
+    }
+
+    #[test]
     fn half_planes_on_a_circle() {
         // cos θ > 0: the closed half circle about θ = 0; a level beyond the radius
         // gives all or nothing.
