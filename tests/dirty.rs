@@ -141,6 +141,13 @@ fn repaired_exports_give_the_clean_partitions() {
             }),
             "repeated triangles",
         ),
+        (
+            "missing",
+            // A triangle missing from every part: a flat convex gap, filled.
+            Box::new(|_, v| v),
+            Box::new(|t: &[[u32; 3]]| t[1..].to_vec()),
+            "closed 1 small holes",
+        ),
     ];
     for (name, coordinate, triangles, note) in variants {
         let dir = root.join(name);
@@ -178,13 +185,14 @@ fn noise_below_the_tolerance_is_absorbed() {
     assert_eq!(answer, reference, "{notes:?}");
 }
 
-/// With a face of the ring missing, the ring is an open surface: planned so, and the
-/// plan replays with no part crossing another.
+/// With an eighth of the ring's triangles missing, too much to be a gap, the ring is
+/// an open surface: planned so, and the plan replays with no part crossing another.
 #[test]
-fn a_missing_face_plans_as_a_surface_that_replays_clean() {
+fn a_large_hole_plans_as_a_surface_that_replays_clean() {
     let dir = std::env::temp_dir().join(format!("ndbg-dirty-open-{}", std::process::id()));
     let mut parts = product();
-    parts[1].1.triangles.remove(0);
+    let cut = parts[1].1.triangles.len() / 8;
+    parts[1].1.triangles.drain(..cut);
     write(&dir, &parts, |_, v| v, |t| t.to_vec());
     let d = dir.to_str().unwrap();
     let (code, out, err) = ndbg(&["plan", d, "--json"]);

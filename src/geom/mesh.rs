@@ -3,6 +3,11 @@
 use super::{FastMap, FastSet, Vec3};
 use crate::model::Tolerance;
 
+/// A hole is small (filled) when its area is at most this fraction of the surface's:
+/// a missing triangle of a small part is filled, the open top of a box (a sixth of
+/// its surface) is not.
+pub const SMALL_HOLE: usize = 10;
+
 /// For each closed shell, the other shells it lies inside: all of a spread of its
 /// vertices inside (a shell that crosses another is in it only in part, and is not
 /// counted as inside it).
@@ -201,7 +206,17 @@ impl TriMesh {
             vertices,
             triangles,
         };
-        let (flipped, outward) = mesh.orient();
+        let (mut flipped, mut outward) = mesh.orient();
+        let (holes, added) = mesh.close_small_holes(weld);
+        if holes > 0 {
+            notes.push(format!(
+                "closed {holes} small holes (each a flat convex gap of at most 1/{SMALL_HOLE} of the area) with {added} triangles"
+            ));
+            // Shells the holes left open are closed now: turn them as shells.
+            let (f, o) = mesh.orient();
+            flipped += f;
+            outward += o;
+        }
         if flipped > 0 {
             notes.push(format!(
                 "turned {flipped} triangles to agree with their neighbours"
@@ -213,6 +228,75 @@ impl TriMesh {
             ));
         }
         (mesh, notes)
+    }
+
+    /// Fills each hole (a loop of edges used by one triangle) that is a missing flat
+    /// convex face: its corners within `flat` of one plane, turning one way, and its
+    /// area under 1/[`SMALL_HOLE`] of the surface, so that an open tray is never
+    /// lidded. Returns the holes closed and the triangles added.
+    fn close_small_holes(&mut self, flat: f64) -> (usize, usize) {
+        let mut used: FastSet<(u32, u32)> = FastSet::default();
+        for t in &self.triangles {
+            for e in 0..3 {
+                used.insert((t[e], t[(e + 1) % 3]));
+            }
+        }
+        // A hole runs the boundary edges backwards: b → a for an edge a → b.
+        let mut next: FastMap<u32, Vec<u32>> = FastMap::default();
+        for &(a, b) in &used {
+            if !used.contains(&(b, a)) {
+                next.entry(b).or_default().push(a);
+            }
+        }
+        let limit = self.area() / SMALL_HOLE as f64;
+        let mut starts: Vec<u32> = next.keys().copied().collect();
+        starts.sort_unstable();
+        let mut seen: FastSet<u32> = FastSet::default();
+        let (mut holes, mut added) = (0, 0);
+        for start in starts {
+            if seen.contains(&start) {
+                continue;
+            }
+            // Follow the loop while every corner has one way on.
+            let mut ring = vec![start];
+            let closed = loop {
+                let Some([to]) = next.get(ring.last().expect("a corner")).map(|v| &v[..]) else {
+                    break false;
+                };
+                if *to == start {
+                    break true;
+                }
+                if ring.contains(to) || ring.len() > next.len() {
+                    break false;
+                }
+                ring.push(*to);
+            };
+            seen.extend(ring.iter().copied());
+            if !closed || ring.len() < 3 {
+                continue;
+            }
+            let p: Vec<Vec3> = ring.iter().map(|&i| self.vertices[i as usize]).collect();
+            // Newell's normal: its length is twice the area of a flat loop.
+            let newell = (0..p.len()).fold(Vec3::ZERO, |n, k| n + p[k].cross(p[(k + 1) % p.len()]));
+            let Some(normal) = newell.try_normalize() else {
+                continue;
+            };
+            let centre = p.iter().copied().sum::<Vec3>() / p.len() as f64;
+            let flat_loop = p.iter().all(|&v| (v - centre).dot(normal).abs() <= flat);
+            let convex = (0..p.len()).all(|k| {
+                let (a, b, c) = (p[k], p[(k + 1) % p.len()], p[(k + 2) % p.len()]);
+                (b - a).cross(c - b).dot(normal) >= -flat * (c - a).length()
+            });
+            if !(flat_loop && convex && newell.length() / 2.0 <= limit) {
+                continue;
+            }
+            for k in 1..ring.len() - 1 {
+                self.triangles.push([ring[0], ring[k], ring[k + 1]]);
+            }
+            holes += 1;
+            added += ring.len() - 2;
+        }
+        (holes, added)
     }
 
     /// Orients each sheet (triangles joined by edges two of them share) like its first
