@@ -3,6 +3,7 @@
 
 use super::args::{checked_time_limit, Bench};
 use super::print;
+use ndbg::io::{extension, folder_entries, is_mesh_file};
 use ndbg::{Error, Result};
 use serde::Serialize;
 use serde_json::Value;
@@ -140,10 +141,10 @@ pub fn bench(b: &Bench) -> Result<ExitCode> {
 /// one — and each .urdf and .json file), in name order.
 fn assemblies(input: &Path) -> Result<Vec<(String, PathBuf)>> {
     let itself = vec![(input.display().to_string(), input.to_path_buf())];
-    if !input.is_dir() || holds_meshes(input)? {
+    if !input.is_dir() || folder_entries(input)?.iter().any(|p| is_mesh_file(p)) {
         return Ok(itself);
     }
-    let mut found: Vec<(String, PathBuf)> = entries(input)?
+    let found: Vec<(String, PathBuf)> = folder_entries(input)?
         .into_iter()
         .filter_map(|p| {
             let name = p.file_name()?.to_string_lossy().into_owned();
@@ -155,28 +156,8 @@ fn assemblies(input: &Path) -> Result<Vec<(String, PathBuf)>> {
             }
         })
         .collect();
-    found.sort();
     // A folder with nothing to read is one input, whose run says so.
     Ok(if found.is_empty() { itself } else { found })
-}
-
-fn entries(dir: &Path) -> Result<Vec<PathBuf>> {
-    Ok(std::fs::read_dir(dir)
-        .map_err(|e| Error::input(dir, e.to_string()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .collect())
-}
-
-fn extension(p: &Path) -> Option<String> {
-    p.extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-}
-
-fn holds_meshes(dir: &Path) -> Result<bool> {
-    Ok(entries(dir)?
-        .iter()
-        .any(|p| p.is_file() && matches!(extension(p).as_deref(), Some("stl" | "obj"))))
 }
 
 /// `ndbg info --json` on one input in a process of its own, stopped by its own

@@ -126,7 +126,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
     } else if !path.exists() {
         return Err(Error::input(path, "no such file or folder"));
     } else {
-        match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+        match extension(path).as_deref() {
             Some("urdf") => urdf::read_urdf(path, options)?,
             Some("json") => {
                 let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
@@ -157,22 +157,34 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
     build_assembly(source.name, source.parts, source.notes, &options)
 }
 
-/// The parts of a folder, one per `.stl`/`.obj` file, and a note naming what else
-/// is there (subfolders, other formats), which is not read.
-fn read_folder(dir: &Path) -> Result<(Vec<RawPart>, Vec<String>)> {
+/// A path's extension, lower-case.
+pub fn extension(p: &Path) -> Option<String> {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+}
+
+/// A file a folder input reads as a part: `.stl` or `.obj`.
+pub fn is_mesh_file(p: &Path) -> bool {
+    p.is_file() && matches!(extension(p).as_deref(), Some("stl" | "obj"))
+}
+
+/// What a folder holds, in name order.
+pub fn folder_entries(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| Error::input(dir, e.to_string()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .collect();
     entries.sort();
-    let extension = |p: &Path| {
-        p.extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase())
-    };
-    let is_mesh =
-        |p: &PathBuf| p.is_file() && matches!(extension(p).as_deref(), Some("stl" | "obj"));
-    let (files, others): (Vec<PathBuf>, Vec<PathBuf>) = entries.into_iter().partition(is_mesh);
+    Ok(entries)
+}
+
+/// The parts of a folder, one per `.stl`/`.obj` file, and a note naming what else
+/// is there (subfolders, other formats), which is not read.
+fn read_folder(dir: &Path) -> Result<(Vec<RawPart>, Vec<String>)> {
+    let (files, others): (Vec<PathBuf>, Vec<PathBuf>) = folder_entries(dir)?
+        .into_iter()
+        .partition(|p| is_mesh_file(p));
     let mut notes = Vec::new();
     // Companions of the meshes (materials, a manifest, licences) are no parts.
     let skipped: Vec<String> = others
