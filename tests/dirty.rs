@@ -165,6 +165,124 @@ fn repaired_exports_give_the_clean_partitions() {
     }
 }
 
+/// Each third triangle split at a point of its first edge moved `gap` towards its
+/// third corner: its neighbour across that edge is left whole, a T-junction (`gap`
+/// 0) or a crack between differently tessellated patches.
+fn t_junctions(m: &TriMesh, gap: f64) -> TriMesh {
+    let mut out = TriMesh {
+        vertices: m.vertices.clone(),
+        triangles: Vec::new(),
+    };
+    for (k, &[a, b, c]) in m.triangles.iter().enumerate() {
+        if k % 3 != 0 {
+            out.triangles.push([a, b, c]);
+            continue;
+        }
+        let [p, q, r] = [a, b, c].map(|i| m.vertices[i as usize]);
+        let middle = (p + q) / 2.0;
+        out.vertices.push(middle + (r - middle).normalize() * gap);
+        let x = (out.vertices.len() - 1) as u32;
+        out.triangles.extend([[a, x, c], [x, b, c]]);
+    }
+    out
+}
+
+/// Patches tessellated apart: T-junctions, and cracks of a quarter of the weld,
+/// are split edge to edge, and the product keeps its clean partitions.
+#[test]
+fn t_junctions_and_cracks_are_joined() {
+    let root = std::env::temp_dir().join(format!("ndbg-dirty-t-{}", std::process::id()));
+    let parts = product();
+    write(&root.join("clean"), &parts, |_, v| v, |t| t.to_vec());
+    let (reference, _) = partitions_of(&root.join("clean"), 1e-6);
+    let size = 4.3;
+    for (name, gap) in [("t-junctions", 0.0), ("cracks", 0.25e-6 * size)] {
+        let dir = root.join(name);
+        let split: Vec<_> = parts
+            .iter()
+            .map(|(n, m)| (*n, t_junctions(m, gap)))
+            .collect();
+        write(&dir, &split, |_, v| v, |t| t.to_vec());
+        let (answer, notes) = partitions_of(&dir, 1e-6);
+        assert_eq!(answer, reference, "{name}: {notes:?}");
+        assert!(
+            notes.iter().any(|n| n.contains("at T-junctions"))
+                && !notes.iter().any(|n| n.contains("surface")),
+            "{name}: {notes:?}"
+        );
+    }
+}
+
+/// The peg made wider by 1e-4 of the model size, so that it interferes with the
+/// ring as a real assembled pose does: refused with the depth and the interference
+/// that accepts it, and under that the clean partitions.
+#[test]
+fn slight_interference_is_reported_and_accepted() {
+    let root = std::env::temp_dir().join(format!("ndbg-dirty-fit-{}", std::process::id()));
+    let mut parts = product();
+    let clean = root.join("clean");
+    write(&clean, &parts, |_, v| v, |t| t.to_vec());
+    let (reference, _) = partitions_of(&clean, 1e-6);
+    let size = 4.3;
+    let grow = 1e-4 * size;
+    let q = rotation(77);
+    parts[2].1.map_vertices(|v| {
+        let u = q.inverse() * v;
+        let axis = Vec3::new(1.5, 1.5, u.z);
+        q * (axis + (u - axis) * (1.0 + grow))
+    });
+    let dir = root.join("interfering");
+    write(&dir, &parts, |_, v| v, |t| t.to_vec());
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = ndbg(&["partitions", d, "--json", "--quiet"]);
+    assert_eq!(code, 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("a JSON error");
+    let e = &v["error"];
+    assert_eq!(e["kind"], "overlap", "{e}");
+    let overlaps = e["overlaps"].as_array().unwrap();
+    assert_eq!(overlaps.len(), 1, "{e}");
+    assert_eq!(
+        overlaps[0]["parts"],
+        serde_json::json!(["peg", "ring"]),
+        "{e}"
+    );
+    // Each side of the peg moved out by half the growth of its unit width.
+    let depth = overlaps[0]["depth"].as_f64().unwrap();
+    assert!(
+        (depth - grow / 2.0).abs() < 1e-3 * grow,
+        "{depth} vs {}",
+        grow / 2.0
+    );
+    let accept = e["accepted_by"]["interference"].as_f64().unwrap();
+    assert!(accept * size >= depth && accept * size < 4.0 * depth, "{e}");
+    let (code, out, err) = ndbg(&[
+        "partitions",
+        d,
+        "--json",
+        "--quiet",
+        "--interference",
+        &accept.to_string(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let mut answer: Vec<(Vec<String>, String)> = v["partitions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let moving = p["moving"].as_array().unwrap();
+            let names = moving.iter().map(|n| n.as_str().unwrap().to_string());
+            (names.collect(), p["cell"].as_str().unwrap().to_string())
+        })
+        .collect();
+    answer.sort();
+    let expected: Vec<(Vec<String>, String)> = reference
+        .iter()
+        .map(|(m, k)| (m.clone(), format!("{k:?}").to_lowercase()))
+        .collect();
+    assert_eq!(answer, expected, "{out}");
+}
+
 /// Noise of 1e-6 of the model size is absorbed by a tolerance that covers what it
 /// does to directions: the normals of the unit faces (a quarter of the model) move by
 /// up to ~1.5e-5, so at --tolerance 1e-4 they are the same planes.

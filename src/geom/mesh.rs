@@ -206,6 +206,13 @@ impl TriMesh {
             vertices,
             triangles,
         };
+        let (split, added) = mesh.split_t_junctions(weld);
+        if split > 0 {
+            notes.push(format!(
+                "split {split} triangles at T-junctions (a vertex within {} of their edge) into {added}",
+                tolerance.show(weld)
+            ));
+        }
         let (mut flipped, mut outward) = mesh.orient();
         let (holes, added) = mesh.close_small_holes(weld);
         if holes > 0 {
@@ -228,6 +235,120 @@ impl TriMesh {
             ));
         }
         (mesh, notes)
+    }
+
+    /// Splits each edge used by one triangle at the open vertices within `weld` of it
+    /// (between its ends), moved onto it, so that a patch tessellated finer than its
+    /// neighbour, or a crack narrower than the weld, is joined edge to edge. Returns the triangles
+    /// split and the triangles they became.
+    fn split_t_junctions(&mut self, weld: f64) -> (usize, usize) {
+        let mut users: FastMap<(u32, u32), u32> = FastMap::default();
+        for t in &self.triangles {
+            for e in 0..3 {
+                let (a, b) = (t[e], t[(e + 1) % 3]);
+                *users.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            }
+        }
+        let open: Vec<(u32, u32)> = users
+            .iter()
+            .filter(|&(_, &n)| n == 1)
+            .map(|(&e, _)| e)
+            .collect();
+        if open.is_empty() {
+            return (0, 0);
+        }
+        // Open vertices on a grid of cells no smaller than twice the weld, so that a
+        // vertex within the weld of an edge lies in the cells around some point
+        // sampled along it at the cell's spacing.
+        let length =
+            |&(a, b): &(u32, u32)| (self.vertices[a as usize] - self.vertices[b as usize]).length();
+        let mut lengths: Vec<f64> = open.iter().map(length).collect();
+        lengths.sort_unstable_by(f64::total_cmp);
+        let cell = lengths[lengths.len() / 2]
+            .max(2.0 * weld)
+            .max(f64::MIN_POSITIVE);
+        let key = |v: Vec3| (v / cell).floor().as_i64vec3().to_array();
+        let mut grid: FastMap<[i64; 3], Vec<u32>> = FastMap::default();
+        let mut corners: Vec<u32> = open.iter().flat_map(|&(a, b)| [a, b]).collect();
+        corners.sort_unstable();
+        corners.dedup();
+        for &v in &corners {
+            grid.entry(key(self.vertices[v as usize]))
+                .or_default()
+                .push(v);
+        }
+        // The vertices inside each open edge, in order from its lower end.
+        let mut inside: FastMap<(u32, u32), Vec<u32>> = FastMap::default();
+        let mut onto: FastMap<u32, Vec3> = FastMap::default();
+        for &(a, b) in &open {
+            let (p, q) = (self.vertices[a as usize], self.vertices[b as usize]);
+            let length = (q - p).length();
+            let samples = (length / cell).ceil() as usize;
+            let mut found: Vec<(f64, u32)> = Vec::new();
+            for k in 0..=samples {
+                let c = key(p.lerp(q, k as f64 / samples.max(1) as f64));
+                for n in 0..27 {
+                    let g = [c[0] + n % 3 - 1, c[1] + n / 3 % 3 - 1, c[2] + n / 9 - 1];
+                    for &v in grid.get(&g).into_iter().flatten() {
+                        let x = self.vertices[v as usize] - p;
+                        let along = x.dot(q - p) / length;
+                        if v != a
+                            && v != b
+                            && along > weld
+                            && along < length - weld
+                            && (x - (q - p) * (along / length)).length() <= weld
+                        {
+                            found.push((along, v));
+                        }
+                    }
+                }
+            }
+            if !found.is_empty() {
+                found.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+                found.dedup_by_key(|f| f.1);
+                for &(along, v) in &found {
+                    onto.entry(v).or_insert(p + (q - p) * (along / length));
+                }
+                inside.insert((a, b), found.into_iter().map(|f| f.1).collect());
+            }
+        }
+        if inside.is_empty() {
+            return (0, 0);
+        }
+        // A vertex within the weld of an edge is on it (as two vertices within the
+        // weld are one point): put it there, so that the faces either side stay flat.
+        for (v, at) in onto {
+            self.vertices[v as usize] = at;
+        }
+        // Split each triangle at the vertices inside one of its edges (an open edge
+        // has one triangle, so each is split once); the pieces go round again for the
+        // other edges.
+        let (mut split, mut added) = (0, 0);
+        for t in std::mem::take(&mut self.triangles) {
+            let mut pending = vec![t];
+            while let Some(t) = pending.pop() {
+                let edge = (0..3).find_map(|e| {
+                    let (a, b) = (t[e], t[(e + 1) % 3]);
+                    inside.remove(&(a.min(b), a.max(b))).map(|v| (e, v))
+                });
+                let Some((e, within)) = edge else {
+                    self.triangles.push(t);
+                    continue;
+                };
+                let (a, b, c) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
+                let mut chain = vec![a];
+                if a < b {
+                    chain.extend(within);
+                } else {
+                    chain.extend(within.into_iter().rev());
+                }
+                chain.push(b);
+                split += 1;
+                added += chain.len() - 1;
+                pending.extend(chain.windows(2).rev().map(|w| [w[0], w[1], c]));
+            }
+        }
+        (split, added)
     }
 
     /// Fills each hole (a loop of edges used by one triangle) that is a missing flat
