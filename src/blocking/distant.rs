@@ -1,7 +1,7 @@
 //! The broad phase for piece pairs outside the arrangement: bounding spheres swept
 //! along a direction, each pair's cone computed once when first met.
 
-use super::{Motion, PartPair, Region};
+use super::{Dbg, Motion, PartPair, Region};
 use crate::error::{Error, Overlap, Result};
 use crate::geom::{
     separation, separation_by_axes, Cone, FastMap, FastSet, PairRelation, Separation, Vec3,
@@ -10,6 +10,9 @@ use crate::model::{Assembly, PartSet, Tolerance};
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, RwLock};
+
+/// A site's direction and side, by their bits.
+type SiteKey = ([u64; 3], [u64; 3]);
 
 /// How two pieces lie, as far as the arrangement needs to know.
 enum Found {
@@ -39,6 +42,9 @@ pub(super) struct Distant {
     pieces: Vec<PieceRef>,
     included: FastSet<(u32, u32)>,
     cones: ConeCache,
+    /// Per site (direction and side, by their bits), the arcs the distant pairs gave
+    /// there when first asked.
+    sites: RwLock<FastMap<SiteKey, Vec<PartPair>>>,
     tolerance: Tolerance,
     motion: Arc<dyn Motion>,
     part_count: usize,
@@ -72,6 +78,7 @@ impl Distant {
             pieces,
             included: FastSet::default(),
             cones: Default::default(),
+            sites: Default::default(),
             tolerance,
             motion,
             part_count: assembly.parts.len(),
@@ -276,17 +283,55 @@ impl Distant {
         found
     }
 
-    /// Every piece pair that gives `arc` at `d`: what an unimplied arc brings into the
-    /// arrangement (all of them, so the choice does not depend on the pose).
-    pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arc: PartPair) -> Vec<(u32, u32)> {
-        let mut pairs = Vec::new();
+    /// [`Distant::blocking`] at a site of the arrangement, except for the arcs in
+    /// `included` (the site's DBG from the arrangement's regions), remembered across
+    /// rounds: regions only join the arrangement, so what the distant pairs gave
+    /// beyond the included arcs of an earlier round, less the arcs now included, is
+    /// what they give now.
+    pub(super) fn blocking_at(&self, d: Vec3, side: Vec3, included: &Dbg) -> Vec<PartPair> {
+        let key = (
+            d.to_array().map(f64::to_bits),
+            side.to_array().map(f64::to_bits),
+        );
+        if let Some(far) = self.sites.read().expect("site cache").get(&key) {
+            return far
+                .iter()
+                .filter(|a| !included.has(a.0, a.1))
+                .copied()
+                .collect();
+        }
+        let far = self.blocking(d, side, |i, j| included.has(i, j));
+        self.sites
+            .write()
+            .expect("site cache")
+            .insert(key, far.clone());
+        far
+    }
+
+    /// The piece pair that gives `arc` at `d` deepest (`d` farthest inside its cone;
+    /// the lower pair of equal depths): what an unimplied arc brings into the
+    /// arrangement. One is enough, and the deepest covers the most around `d`: where
+    /// its cone ends before the arc does, the next round's cells there bring in the
+    /// next pair, so a surface's hundreds of face pairs along `d` do not all come in.
+    pub(super) fn pair_giving(&self, d: Vec3, side: Vec3, arc: PartPair) -> Option<(u32, u32)> {
+        let mut deepest: Option<(f64, (u32, u32))> = None;
         self.ahead_along(d, |m, s| {
             let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
-            if parts == arc && self.blocks_beside(m, s, d, side) {
-                pairs.push((m.min(s), m.max(s)));
+            if parts != arc {
+                return;
+            }
+            let depth = self.with_cone(m, s, |c| {
+                c.filter(|c| c.contains_beside(d, side, self.tolerance.angle()))
+                    .map(|c| c.clearance(d))
+            });
+            if let Some(depth) = depth {
+                let pair = (m.min(s), m.max(s));
+                if deepest.is_none_or(|(e, p)| depth.total_cmp(&e).then(pair.cmp(&p)).is_lt()) {
+                    deepest = Some((depth, pair));
+                }
             }
         });
-        pairs
+        deepest.map(|(_, pair)| pair)
     }
 
     fn blocks_beside(&self, m: u32, s: u32, d: Vec3, side: Vec3) -> bool {
@@ -308,40 +353,52 @@ impl Distant {
     }
 
     /// Calls `visit(moving, staying)` for every distant pair of pieces of different
-    /// parts where the staying piece's bounding sphere meets the moving one's swept
-    /// along `d` (sweep and prune on the circles they project to across `d`).
+    /// parts whose boxes in the frame of `d` (the pieces' vertices projected across
+    /// and along it) overlap across `d`, with the staying one reaching ahead of the
+    /// moving one's back: sweep and prune on the boxes, grown by what the tolerance
+    /// lets a blocked direction lean (a cone that holds `d` within the tolerance
+    /// holds a direction whose sweep overlaps).
     fn ahead_along(&self, d: Vec3, mut visit: impl FnMut(u32, u32)) {
         if !self.motion.reaches_apart() {
             return;
         }
-        let tol = self.tolerance.contact();
+        let margin =
+            self.tolerance.contact_reach() + self.tolerance.angle() * self.tolerance.size();
         let (u, w) = crate::geom::basis(d);
-        let mut order: Vec<(f64, f64, f64, u32)> = self
+        // Per piece: lowest and highest u, w and t (along d).
+        let mut boxes: Vec<([f64; 3], [f64; 3], u32)> = self
             .pieces
             .iter()
             .enumerate()
-            .map(|(k, p)| (p.centre.dot(u), p.centre.dot(w), p.centre.dot(d), k as u32))
+            .map(|(k, p)| {
+                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                for v in p.piece.vertices() {
+                    for (i, x) in [v.dot(u), v.dot(w), v.dot(d)].into_iter().enumerate() {
+                        lo[i] = lo[i].min(x);
+                        hi[i] = hi[i].max(x);
+                    }
+                }
+                (lo, hi, k as u32)
+            })
             .collect();
-        let radius = |k: u32| self.pieces[k as usize].radius + tol;
-        order.sort_by(|x, y| (x.0 - radius(x.3)).total_cmp(&(y.0 - radius(y.3))));
-        for (k, &(ua, wa, ta, a)) in order.iter().enumerate() {
-            let ra = radius(a);
-            for &(ub, wb, tb, b) in &order[k + 1..] {
-                let rb = radius(b);
-                if ub - rb > ua + ra {
+        boxes.sort_by(|x, y| x.0[0].total_cmp(&y.0[0]));
+        for (k, &(alo, ahi, a)) in boxes.iter().enumerate() {
+            for &(blo, bhi, b) in &boxes[k + 1..] {
+                if blo[0] > ahi[0] + margin {
                     break;
                 }
-                if self.pieces[a as usize].part == self.pieces[b as usize].part
-                    || (ua - ub).powi(2) + (wa - wb).powi(2) > (ra + rb).powi(2)
+                if blo[1] > ahi[1] + margin
+                    || alo[1] > bhi[1] + margin
+                    || self.pieces[a as usize].part == self.pieces[b as usize].part
                     || self.included.contains(&(a.min(b), a.max(b)))
                 {
                     continue;
                 }
                 // Moving m meets staying s only if s reaches ahead of m's back.
-                if tb + rb > ta - ra {
+                if bhi[2] + margin > alo[2] {
                     visit(a, b);
                 }
-                if ta + ra > tb - rb {
+                if ahi[2] + margin > blo[2] {
                     visit(b, a);
                 }
             }

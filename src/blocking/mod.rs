@@ -43,7 +43,7 @@ impl Evaluated {
     fn of(sampled: Sampled, distant: &Distant, all: &PartSet) -> Evaluated {
         let (p, side) = (sampled.site.point, sampled.site.side);
         let included = &sampled.dbg;
-        let far = distant.blocking(p, side, |i, j| included.has(i, j));
+        let far = distant.blocking_at(p, side, included);
         // Distant arcs the included ones already imply change no free set.
         let mut reach: FastMap<PartId, PartSet> = FastMap::default();
         let needed: Vec<PartPair> = far
@@ -54,7 +54,7 @@ impl Evaluated {
                     .or_insert_with(|| graph::reached(included.arcs(), all, f.0))
                     .contains(f.1)
             })
-            .flat_map(|&arc| distant.pairs_giving(p, side, arc))
+            .flat_map(|&arc| distant.pair_giving(p, side, arc))
             .collect();
         let dbg = included.clone().with(far.iter().copied());
         Evaluated {

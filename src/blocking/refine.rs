@@ -58,8 +58,7 @@ impl Ndbg {
             .into_iter()
             .flat_map(|(k, arc)| {
                 let c = &self.cells[k];
-                self.distant
-                    .pairs_giving(c.site().point, c.site().side, arc)
+                self.distant.pair_giving(c.site().point, c.site().side, arc)
             })
             .collect();
         if needed.is_empty() {
