@@ -11,6 +11,9 @@ use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, RwLock};
 
+/// How many axes across a direction the distant pieces' projections are compared on.
+const ACROSS: usize = 8;
+
 /// A site's direction and side, by their bits.
 type SiteKey = ([u64; 3], [u64; 3]);
 
@@ -265,20 +268,24 @@ impl Distant {
         let n = self.part_count;
         let mut decided = fixedbitset::FixedBitSet::with_capacity(n * n);
         let mut found: Vec<PartPair> = Vec::new();
-        self.ahead_along(d, |m, s| {
-            let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
-            let k = parts.0 as usize * n + parts.1 as usize;
-            if decided.contains(k) {
-                return;
-            }
-            let known = skip(parts.0, parts.1);
-            if known || self.blocks_beside(m, s, d, side) {
-                decided.insert(k);
-                if !known {
-                    found.push(parts);
+        self.ahead_along(
+            d,
+            |_| true,
+            |m, s| {
+                let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
+                let k = parts.0 as usize * n + parts.1 as usize;
+                if decided.contains(k) {
+                    return;
                 }
-            }
-        });
+                let known = skip(parts.0, parts.1);
+                if known || self.blocks_beside(m, s, d, side) {
+                    decided.insert(k);
+                    if !known {
+                        found.push(parts);
+                    }
+                }
+            },
+        );
         found.sort_unstable();
         found
     }
@@ -308,30 +315,38 @@ impl Distant {
         far
     }
 
-    /// The piece pair that gives `arc` at `d` deepest (`d` farthest inside its cone;
-    /// the lower pair of equal depths): what an unimplied arc brings into the
-    /// arrangement. One is enough, and the deepest covers the most around `d`: where
-    /// its cone ends before the arc does, the next round's cells there bring in the
-    /// next pair, so a surface's hundreds of face pairs along `d` do not all come in.
-    pub(super) fn pair_giving(&self, d: Vec3, side: Vec3, arc: PartPair) -> Option<(u32, u32)> {
-        let mut deepest: Option<(f64, (u32, u32))> = None;
-        self.ahead_along(d, |m, s| {
-            let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
-            if parts != arc {
-                return;
-            }
-            let depth = self.with_cone(m, s, |c| {
-                c.filter(|c| c.contains_beside(d, side, self.tolerance.angle()))
-                    .map(|c| c.clearance(d))
-            });
-            if let Some(depth) = depth {
-                let pair = (m.min(s), m.max(s));
-                if deepest.is_none_or(|(e, p)| depth.total_cmp(&e).then(pair.cmp(&p)).is_lt()) {
-                    deepest = Some((depth, pair));
+    /// For each of `arcs` at `d`, the piece pair that gives it deepest (`d` farthest
+    /// inside its cone, in steps of the angle tolerance so that rounding does not
+    /// decide; the lower pair of equal depths, so that the pose does not): what an
+    /// unimplied arc brings into the arrangement. One is enough, and the deepest
+    /// covers the most around `d`: where its cone ends before the arc does, the next
+    /// round's cells there bring in the next pair, so a surface's hundreds of face
+    /// pairs along `d` do not all come in. One sweep over the pieces of the arcs'
+    /// parts.
+    pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arcs: &[PartPair]) -> Vec<(u32, u32)> {
+        let angle = self.tolerance.angle();
+        let mut deepest: FastMap<PartPair, (i64, (u32, u32))> = FastMap::default();
+        let parts: FastSet<u32> = arcs.iter().flat_map(|a| [a.0, a.1]).collect();
+        self.ahead_along(
+            d,
+            |part| parts.contains(&part),
+            |m, s| {
+                let arc = (self.pieces[m as usize].part, self.pieces[s as usize].part);
+                if !arcs.contains(&arc) {
+                    return;
                 }
-            }
-        });
-        deepest.map(|(_, pair)| pair)
+                let depth = self.with_cone(m, s, |c| {
+                    c.filter(|c| c.contains_beside(d, side, angle))
+                        .map(|c| (c.clearance(d) / angle).round() as i64)
+                });
+                if let Some(depth) = depth {
+                    let pair = (m.min(s), m.max(s));
+                    let best = deepest.entry(arc).or_insert((depth, pair));
+                    *best = (*best).min((depth, pair));
+                }
+            },
+        );
+        deepest.into_values().map(|(_, pair)| pair).collect()
     }
 
     fn blocks_beside(&self, m: u32, s: u32, d: Vec3, side: Vec3) -> bool {
@@ -344,61 +359,82 @@ impl Distant {
     /// (infinite when none does).
     pub(super) fn boundary_distance(&self, d: Vec3) -> f64 {
         let mut least = f64::INFINITY;
-        self.ahead_along(d, |m, s| {
-            if let Some(b) = self.with_cone(m, s, |c| c.map(|c| c.boundary_distance(d))) {
-                least = least.min(b);
-            }
-        });
+        self.ahead_along(
+            d,
+            |_| true,
+            |m, s| {
+                if let Some(b) = self.with_cone(m, s, |c| c.map(|c| c.boundary_distance(d))) {
+                    least = least.min(b);
+                }
+            },
+        );
         least
     }
 
     /// Calls `visit(moving, staying)` for every distant pair of pieces of different
-    /// parts whose boxes in the frame of `d` (the pieces' vertices projected across
-    /// and along it) overlap across `d`, with the staying one reaching ahead of the
-    /// moving one's back: sweep and prune on the boxes, grown by what the tolerance
-    /// lets a blocked direction lean (a cone that holds `d` within the tolerance
-    /// holds a direction whose sweep overlaps).
-    fn ahead_along(&self, d: Vec3, mut visit: impl FnMut(u32, u32)) {
+    /// parts whose projections across `d` overlap (by [`ACROSS`] axes spread over the
+    /// half turn, each piece's vertices projected), with the staying one reaching
+    /// ahead of the moving one's back: sweep and prune on the first axis, every
+    /// extent grown by what the tolerance lets a blocked direction lean (a cone that
+    /// holds `d` within the tolerance holds a direction whose sweep overlaps).
+    /// Several axes, not a box: the thin faces of a curved surface, at every angle
+    /// across `d`, have boxes that meet far more often than the faces do.
+    fn ahead_along(&self, d: Vec3, keep: impl Fn(u32) -> bool, mut visit: impl FnMut(u32, u32)) {
         if !self.motion.reaches_apart() {
             return;
         }
         let margin =
             self.tolerance.contact_reach() + self.tolerance.angle() * self.tolerance.size();
         let (u, w) = crate::geom::basis(d);
-        // Per piece: lowest and highest u, w and t (along d).
-        let mut boxes: Vec<([f64; 3], [f64; 3], u32)> = self
-            .pieces
+        let mut axes = [d; ACROSS + 1];
+        for (i, axis) in axes.iter_mut().take(ACROSS).enumerate() {
+            let (sin, cos) = (i as f64 * std::f64::consts::PI / ACROSS as f64).sin_cos();
+            *axis = u * cos + w * sin;
+        }
+        // Per kept piece: its lowest and highest extent along each axis (the last
+        // one d), in the order of the lowest along the first.
+        type Extents = [f64; ACROSS + 1];
+        let kept: Vec<u32> = (0..self.pieces.len() as u32)
+            .filter(|&k| keep(self.pieces[k as usize].part))
+            .collect();
+        let extents: Vec<(Extents, Extents)> = kept
             .iter()
-            .enumerate()
-            .map(|(k, p)| {
-                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-                for v in p.piece.vertices() {
-                    for (i, x) in [v.dot(u), v.dot(w), v.dot(d)].into_iter().enumerate() {
+            .map(|&k| {
+                let mut lo = [f64::INFINITY; ACROSS + 1];
+                let mut hi = [f64::NEG_INFINITY; ACROSS + 1];
+                for v in self.pieces[k as usize].piece.vertices() {
+                    for (i, axis) in axes.iter().enumerate() {
+                        let x = v.dot(*axis);
                         lo[i] = lo[i].min(x);
                         hi[i] = hi[i].max(x);
                     }
                 }
-                (lo, hi, k as u32)
+                (lo, hi)
             })
             .collect();
-        boxes.sort_by(|x, y| x.0[0].total_cmp(&y.0[0]));
-        for (k, &(alo, ahi, a)) in boxes.iter().enumerate() {
-            for &(blo, bhi, b) in &boxes[k + 1..] {
+        let mut order: Vec<u32> = (0..kept.len() as u32).collect();
+        order.sort_by(|&x, &y| extents[x as usize].0[0].total_cmp(&extents[y as usize].0[0]));
+        for (k, &i) in order.iter().enumerate() {
+            let (alo, ahi) = &extents[i as usize];
+            let a = kept[i as usize];
+            let part = self.pieces[a as usize].part;
+            for &j in &order[k + 1..] {
+                let (blo, bhi) = &extents[j as usize];
                 if blo[0] > ahi[0] + margin {
                     break;
                 }
-                if blo[1] > ahi[1] + margin
-                    || alo[1] > bhi[1] + margin
-                    || self.pieces[a as usize].part == self.pieces[b as usize].part
+                let b = kept[j as usize];
+                if self.pieces[b as usize].part == part
+                    || (1..ACROSS).any(|i| blo[i] > ahi[i] + margin || alo[i] > bhi[i] + margin)
                     || self.included.contains(&(a.min(b), a.max(b)))
                 {
                     continue;
                 }
                 // Moving m meets staying s only if s reaches ahead of m's back.
-                if bhi[2] + margin > alo[2] {
+                if bhi[ACROSS] + margin > alo[ACROSS] {
                     visit(a, b);
                 }
-                if ahi[2] + margin > blo[2] {
+                if ahi[ACROSS] + margin > blo[ACROSS] {
                     visit(b, a);
                 }
             }

@@ -46,7 +46,7 @@ impl Evaluated {
         let far = distant.blocking_at(p, side, included);
         // Distant arcs the included ones already imply change no free set.
         let mut reach: FastMap<PartId, PartSet> = FastMap::default();
-        let needed: Vec<PartPair> = far
+        let unimplied: Vec<PartPair> = far
             .iter()
             .filter(|f| {
                 !reach
@@ -54,8 +54,13 @@ impl Evaluated {
                     .or_insert_with(|| graph::reached(included.arcs(), all, f.0))
                     .contains(f.1)
             })
-            .flat_map(|&arc| distant.pair_giving(p, side, arc))
+            .copied()
             .collect();
+        let needed = if unimplied.is_empty() {
+            Vec::new()
+        } else {
+            distant.pairs_giving(p, side, &unimplied)
+        };
         let dbg = included.clone().with(far.iter().copied());
         Evaluated {
             sampled,

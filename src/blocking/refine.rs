@@ -54,11 +54,20 @@ impl Ndbg {
                 open
             })
             .collect();
-        let needed: BTreeSet<(u32, u32)> = open
-            .into_iter()
-            .flat_map(|(k, arc)| {
+        // Per cell, its open arcs (the set is ordered by cell).
+        let mut by_cell: Vec<(usize, Vec<PartPair>)> = Vec::new();
+        for (k, arc) in open {
+            match by_cell.last_mut() {
+                Some((c, arcs)) if *c == k => arcs.push(arc),
+                _ => by_cell.push((k, vec![arc])),
+            }
+        }
+        let needed: BTreeSet<(u32, u32)> = by_cell
+            .into_par_iter()
+            .flat_map_iter(|(k, arcs)| {
                 let c = &self.cells[k];
-                self.distant.pair_giving(c.site().point, c.site().side, arc)
+                self.distant
+                    .pairs_giving(c.site().point, c.site().side, &arcs)
             })
             .collect();
         if needed.is_empty() {

@@ -241,7 +241,11 @@ fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
             .iter()
             .map(|c| c.x.abs().max(c.y.abs()))
             .fold(0.0, f64::max);
-        if robust::orient2d(p, q, r.0) < -UNIT_ROUNDING * dx.hypot(dy) * scale {
+        // A point already on the hull is no new vertex either: the support of a
+        // sliver may say so past rounding, and each vertex difference comes in once.
+        if robust::orient2d(p, q, r.0) < -UNIT_ROUNDING * dx.hypot(dy) * scale
+            && !hull.iter().any(|h| h.1 == r.1)
+        {
             hull.insert(k + 1, r);
         } else {
             k += 1;
