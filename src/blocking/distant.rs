@@ -14,6 +14,91 @@ use std::sync::{Arc, RwLock};
 /// How many axes across a direction the distant pieces' projections are compared on.
 const ACROSS: usize = 8;
 
+/// Lowest and highest extents along the axes across a direction, and along it (last).
+#[derive(Clone, Copy)]
+struct Extents {
+    lo: [f64; ACROSS + 1],
+    hi: [f64; ACROSS + 1],
+}
+
+impl Extents {
+    fn grow(&mut self, other: &Extents) {
+        for i in 0..=ACROSS {
+            self.lo[i] = self.lo[i].min(other.lo[i]);
+            self.hi[i] = self.hi[i].max(other.hi[i]);
+        }
+    }
+
+    /// Whether the projections across the direction overlap, within `margin`.
+    fn meet(&self, other: &Extents, margin: f64) -> bool {
+        (0..ACROSS)
+            .all(|i| other.lo[i] <= self.hi[i] + margin && self.lo[i] <= other.hi[i] + margin)
+    }
+}
+
+/// Calls `pair(a, b)` (in the order of `order`) for the items of `order`, sorted by
+/// their lowest extent along the first axis, whose projections across the direction
+/// meet: sweep and prune on the first axis.
+fn sweep(order: &[u32], extents: &[Extents], margin: f64, mut pair: impl FnMut(u32, u32)) {
+    for (k, &a) in order.iter().enumerate() {
+        let ea = &extents[a as usize];
+        for &b in &order[k + 1..] {
+            let eb = &extents[b as usize];
+            if eb.lo[0] > ea.hi[0] + margin {
+                break;
+            }
+            if ea.meet(eb, margin) {
+                pair(a, b);
+            }
+        }
+    }
+}
+
+/// Calls `pair(a, b)` for the items `a` of `first` and `b` of `second` (each sorted
+/// by its lowest extent along the first axis) whose projections across the
+/// direction meet: each list swept against the other, so that items of one list are
+/// never compared with each other.
+fn sweep_between(
+    first: &[u32],
+    second: &[u32],
+    extents: &[Extents],
+    margin: f64,
+    mut pair: impl FnMut(u32, u32),
+) {
+    let lo = |k: u32| extents[k as usize].lo[0];
+    // Each pair once, from the one that starts first (ties: from `first`).
+    let mut from = 0;
+    for &a in first {
+        let ea = &extents[a as usize];
+        while from < second.len() && lo(second[from]) < ea.lo[0] {
+            from += 1;
+        }
+        for &b in &second[from..] {
+            if lo(b) > ea.hi[0] + margin {
+                break;
+            }
+            if ea.meet(&extents[b as usize], margin) {
+                pair(a, b);
+            }
+        }
+    }
+    let mut from = 0;
+    for &b in second {
+        let eb = &extents[b as usize];
+        while from < first.len() && lo(first[from]) <= eb.lo[0] {
+            from += 1;
+        }
+        for &a in &first[from..] {
+            if lo(a) > eb.hi[0] + margin {
+                break;
+            }
+            if eb.meet(&extents[a as usize], margin) {
+                pair(a, b);
+            }
+        }
+    }
+}
+
 /// A site's direction and side, by their bits.
 type SiteKey = ([u64; 3], [u64; 3]);
 
@@ -270,7 +355,7 @@ impl Distant {
         let mut found: Vec<PartPair> = Vec::new();
         self.ahead_along(
             d,
-            |_| true,
+            |i, j| !(skip(i, j) && skip(j, i)),
             |m, s| {
                 let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
                 let k = parts.0 as usize * n + parts.1 as usize;
@@ -326,10 +411,9 @@ impl Distant {
     pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arcs: &[PartPair]) -> Vec<(u32, u32)> {
         let angle = self.tolerance.angle();
         let mut deepest: FastMap<PartPair, (i64, (u32, u32))> = FastMap::default();
-        let parts: FastSet<u32> = arcs.iter().flat_map(|a| [a.0, a.1]).collect();
         self.ahead_along(
             d,
-            |part| parts.contains(&part),
+            |i, j| arcs.contains(&(i, j)) || arcs.contains(&(j, i)),
             |m, s| {
                 let arc = (self.pieces[m as usize].part, self.pieces[s as usize].part);
                 if !arcs.contains(&arc) {
@@ -361,7 +445,7 @@ impl Distant {
         let mut least = f64::INFINITY;
         self.ahead_along(
             d,
-            |_| true,
+            |_, _| true,
             |m, s| {
                 if let Some(b) = self.with_cone(m, s, |c| c.map(|c| c.boundary_distance(d))) {
                     least = least.min(b);
@@ -372,14 +456,21 @@ impl Distant {
     }
 
     /// Calls `visit(moving, staying)` for every distant pair of pieces of different
-    /// parts whose projections across `d` overlap (by [`ACROSS`] axes spread over the
-    /// half turn, each piece's vertices projected), with the staying one reaching
-    /// ahead of the moving one's back: sweep and prune on the first axis, every
-    /// extent grown by what the tolerance lets a blocked direction lean (a cone that
-    /// holds `d` within the tolerance holds a direction whose sweep overlaps).
-    /// Several axes, not a box: the thin faces of a curved surface, at every angle
-    /// across `d`, have boxes that meet far more often than the faces do.
-    fn ahead_along(&self, d: Vec3, keep: impl Fn(u32) -> bool, mut visit: impl FnMut(u32, u32)) {
+    /// parts `want`ed whose projections across `d` overlap (by [`ACROSS`] axes spread
+    /// over the half turn, each piece's vertices projected), with the staying one
+    /// reaching ahead of the moving one's back, every extent grown by what the
+    /// tolerance lets a blocked direction lean (a cone that holds `d` within the
+    /// tolerance holds a direction whose sweep overlaps). Several axes, not a box:
+    /// the thin faces of a curved surface, at every angle across `d`, have boxes that
+    /// meet far more often than the faces do. Sweep and prune twice: parts whose
+    /// projections overlap, then the pieces of each such pair, so that the many
+    /// pieces of one part never stand in each other's way.
+    fn ahead_along(
+        &self,
+        d: Vec3,
+        want: impl Fn(u32, u32) -> bool,
+        mut visit: impl FnMut(u32, u32),
+    ) {
         if !self.motion.reaches_apart() {
             return;
         }
@@ -391,54 +482,59 @@ impl Distant {
             let (sin, cos) = (i as f64 * std::f64::consts::PI / ACROSS as f64).sin_cos();
             *axis = u * cos + w * sin;
         }
-        // Per kept piece: its lowest and highest extent along each axis (the last
-        // one d), in the order of the lowest along the first.
-        type Extents = [f64; ACROSS + 1];
-        let kept: Vec<u32> = (0..self.pieces.len() as u32)
-            .filter(|&k| keep(self.pieces[k as usize].part))
-            .collect();
-        let extents: Vec<(Extents, Extents)> = kept
+        let empty = Extents {
+            lo: [f64::INFINITY; ACROSS + 1],
+            hi: [f64::NEG_INFINITY; ACROSS + 1],
+        };
+        // Per piece and per part: its lowest and highest extent along each axis (the
+        // last one d); per part its pieces, by their lowest along the first axis.
+        let mut parts = vec![empty; self.part_count];
+        let mut members: Vec<Vec<u32>> = vec![Vec::new(); self.part_count];
+        let pieces: Vec<Extents> = self
+            .pieces
             .iter()
-            .map(|&k| {
-                let mut lo = [f64::INFINITY; ACROSS + 1];
-                let mut hi = [f64::NEG_INFINITY; ACROSS + 1];
-                for v in self.pieces[k as usize].piece.vertices() {
+            .enumerate()
+            .map(|(k, p)| {
+                let mut e = empty;
+                for v in p.piece.vertices() {
                     for (i, axis) in axes.iter().enumerate() {
                         let x = v.dot(*axis);
-                        lo[i] = lo[i].min(x);
-                        hi[i] = hi[i].max(x);
+                        e.lo[i] = e.lo[i].min(x);
+                        e.hi[i] = e.hi[i].max(x);
                     }
                 }
-                (lo, hi)
+                parts[p.part as usize].grow(&e);
+                members[p.part as usize].push(k as u32);
+                e
             })
             .collect();
-        let mut order: Vec<u32> = (0..kept.len() as u32).collect();
-        order.sort_by(|&x, &y| extents[x as usize].0[0].total_cmp(&extents[y as usize].0[0]));
-        for (k, &i) in order.iter().enumerate() {
-            let (alo, ahi) = &extents[i as usize];
-            let a = kept[i as usize];
-            let part = self.pieces[a as usize].part;
-            for &j in &order[k + 1..] {
-                let (blo, bhi) = &extents[j as usize];
-                if blo[0] > ahi[0] + margin {
-                    break;
+        let by_first = |list: &mut Vec<u32>, of: &[Extents]| {
+            list.sort_by(|&x, &y| of[x as usize].lo[0].total_cmp(&of[y as usize].lo[0]));
+        };
+        let mut order: Vec<u32> = (0..self.part_count as u32).collect();
+        by_first(&mut order, &parts);
+        for m in &mut members {
+            by_first(m, &pieces);
+        }
+        sweep(&order, &parts, margin, |i, j| {
+            if !want(i, j) {
+                return;
+            }
+            let (a, b) = (&members[i as usize], &members[j as usize]);
+            sweep_between(a, b, &pieces, margin, |a, b| {
+                if self.included.contains(&(a.min(b), a.max(b))) {
+                    return;
                 }
-                let b = kept[j as usize];
-                if self.pieces[b as usize].part == part
-                    || (1..ACROSS).any(|i| blo[i] > ahi[i] + margin || alo[i] > bhi[i] + margin)
-                    || self.included.contains(&(a.min(b), a.max(b)))
-                {
-                    continue;
-                }
+                let (ea, eb) = (&pieces[a as usize], &pieces[b as usize]);
                 // Moving m meets staying s only if s reaches ahead of m's back.
-                if bhi[ACROSS] + margin > alo[ACROSS] {
+                if eb.hi[ACROSS] + margin > ea.lo[ACROSS] {
                     visit(a, b);
                 }
-                if ahi[ACROSS] + margin > blo[ACROSS] {
+                if ea.hi[ACROSS] + margin > eb.lo[ACROSS] {
                     visit(b, a);
                 }
-            }
-        }
+            });
+        });
     }
 
     /// How piece `a` (moving) and piece `b` lie, by parry's distance between them.
