@@ -48,17 +48,19 @@ def coal_hull(points):
     return coal.Convex.convexHull(v, False, "")
 
 
-def flat_normal(pts):
-    """The unit normal of a flat point set (a surface's face), or None for a solid."""
+def flat_normal(pts, thickness=0.0):
+    """The unit normal of a flat point set (a surface's face, flat within `thickness`,
+    ndbg's tolerance: qhull fails on what is flat but for rounding), or None for a
+    solid."""
     centred = pts - pts.mean(0)
     _, sv, vt = np.linalg.svd(centred)
-    return vt[2] if sv[2] <= 1e-9 * max(sv[0], 1e-300) else None
+    return vt[2] if sv[2] <= max(1e-9 * sv[0], thickness, 1e-300) else None
 
 
-def axes_of(pts, extra_edge=None):
+def axes_of(pts, extra_edge=None, thickness=0.0):
     """Facet normals and edge directions of the convex hull of pts (flat sets too:
     their plane's normal, the in-plane normals of their sides, and the sides)."""
-    n = flat_normal(pts)
+    n = flat_normal(pts, thickness)
     if n is None:
         hull = trimesh.convex.convex_hull(pts)
         e = hull.vertices[hull.edges_unique[:, 1]] - hull.vertices[hull.edges_unique[:, 0]]
@@ -79,15 +81,15 @@ def axes_of(pts, extra_edge=None):
     return unit(normals), unit(edges)
 
 
-def sat_depth(a, b, sweep=None):
+def sat_depth(a, b, sweep=None, thickness=0.0):
     """Exact-enough penetration depth of two convex point sets by separating axes
-    (a swept by the vector sweep, when given)."""
+    (a swept by the vector sweep, when given; flat within `thickness` is flat)."""
     if sweep is not None:
-        a_axes = axes_of(a, sweep)
+        a_axes = axes_of(a, sweep, thickness)
         a = np.vstack([a, a + sweep])
     else:
-        a_axes = axes_of(a)
-    b_axes = axes_of(b)
+        a_axes = axes_of(a, thickness=thickness)
+    b_axes = axes_of(b, thickness=thickness)
     edges = [np.asarray(a_axes[1]), np.asarray(b_axes[1])]
     cross = np.cross(edges[0][:, None, :], edges[1][None, :, :]).reshape(-1, 3)
     norms = np.linalg.norm(cross, axis=1)
@@ -99,14 +101,20 @@ def sat_depth(a, b, sweep=None):
 
 def original_parts(folder):
     """The parts of a folder input as its mesh files hold them, read by trimesh (not
-    by ndbg): one flat piece per triangle, so a replay tests the original surfaces."""
+    by ndbg): one flat piece per triangle, so a replay tests the original surfaces.
+    Triangles of no area (three points on a line, to rounding) bound nothing and are
+    left out, as ndbg leaves them out: a stray line no face holds is no material."""
     parts = []
     for f in sorted(os.listdir(folder)):
         if os.path.splitext(f)[1].lower() not in (".stl", ".obj"):
             continue
         mesh = trimesh.load(os.path.join(folder, f), force="mesh", process=False, skip_materials=True)
         triangles = np.asarray(mesh.vertices, dtype=float)[np.asarray(mesh.faces)]
-        parts.append({"name": os.path.splitext(f)[0], "pieces": list(triangles)})
+        e1, e2 = triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]
+        area = np.linalg.norm(np.cross(e1, e2), axis=1)
+        sides = np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1)
+        kept = triangles[area > 1e-12 * sides]
+        parts.append({"name": os.path.splitext(f)[0], "pieces": list(kept)})
     return parts
 
 
@@ -121,7 +129,7 @@ class Model:
         self.size = data["size"]
         self.tol = data["tolerance"]["length"]
         # Flat pieces (faces of a surface) have no hull for coal: separating axes.
-        self.hulls = [[None if flat_normal(q) is not None else coal_hull(q) for q in part] for part in self.pieces]
+        self.hulls = [[None if flat_normal(q, self.tol) is not None else coal_hull(q) for q in part] for part in self.pieces]
         self.request = coal.DistanceRequest()
         self.request.enable_signed_distance = True
         self.identity = coal.Transform3s()
@@ -137,7 +145,7 @@ class Model:
             for k in np.flatnonzero(near):
                 b, hb = self.pieces[staying][k], self.hulls[staying][k]
                 if ha is None or hb is None:
-                    worst = max(worst, sat_depth(a, b, d))
+                    worst = max(worst, sat_depth(a, b, d, self.tol))
                     continue
                 if sweep_hull is None:
                     sweep_hull = coal_hull(swept)
@@ -145,7 +153,7 @@ class Model:
                 dist = coal.distance(sweep_hull, self.identity, hb, self.identity, self.request, res)
                 depth = -dist
                 if depth > self.size or not math.isfinite(depth):
-                    depth = sat_depth(a, b, d)  # a solver failure: decide exactly
+                    depth = sat_depth(a, b, d, self.tol)  # a solver failure: decide exactly
                 worst = max(worst, depth)
         return worst
 
