@@ -57,7 +57,8 @@ fn sweep(order: &[u32], extents: &[Extents], margin: f64, mut pair: impl FnMut(u
 /// Calls `pair(a, b)` for the items `a` of `first` and `b` of `second` (each sorted
 /// by its lowest extent along the first axis) whose projections across the
 /// direction meet: each list swept against the other, so that items of one list are
-/// never compared with each other.
+/// never compared with each other. Each pair once, from the one that starts first
+/// (ties: from `first`).
 fn sweep_between(
     first: &[u32],
     second: &[u32],
@@ -65,34 +66,38 @@ fn sweep_between(
     margin: f64,
     mut pair: impl FnMut(u32, u32),
 ) {
-    let lo = |k: u32| extents[k as usize].lo[0];
-    // Each pair once, from the one that starts first (ties: from `first`).
-    let mut from = 0;
-    for &a in first {
+    scan(first, second, extents, margin, false, &mut |a, b| {
+        pair(a, b)
+    });
+    scan(second, first, extents, margin, true, &mut |b, a| pair(a, b));
+}
+
+/// For each item of `from`, the items of `into` that start at or after it (strictly
+/// after, if `strict`) and whose projections meet it (both lists sorted by their
+/// lowest extent along the first axis).
+fn scan(
+    from: &[u32],
+    into: &[u32],
+    extents: &[Extents],
+    margin: f64,
+    strict: bool,
+    pair: &mut impl FnMut(u32, u32),
+) {
+    let mut start = 0;
+    for &a in from {
         let ea = &extents[a as usize];
-        while from < second.len() && lo(second[from]) < ea.lo[0] {
-            from += 1;
+        while start < into.len() && {
+            let lo = extents[into[start] as usize].lo[0];
+            lo < ea.lo[0] || (strict && lo == ea.lo[0])
+        } {
+            start += 1;
         }
-        for &b in &second[from..] {
-            if lo(b) > ea.hi[0] + margin {
+        for &b in &into[start..] {
+            let eb = &extents[b as usize];
+            if eb.lo[0] > ea.hi[0] + margin {
                 break;
             }
-            if ea.meet(&extents[b as usize], margin) {
-                pair(a, b);
-            }
-        }
-    }
-    let mut from = 0;
-    for &b in second {
-        let eb = &extents[b as usize];
-        while from < first.len() && lo(first[from]) <= eb.lo[0] {
-            from += 1;
-        }
-        for &a in &first[from..] {
-            if lo(a) > eb.hi[0] + margin {
-                break;
-            }
-            if eb.meet(&extents[a as usize], margin) {
+            if ea.meet(eb, margin) {
                 pair(a, b);
             }
         }
