@@ -1,5 +1,6 @@
-//! The broad phase for piece pairs outside the arrangement: bounding spheres swept
-//! along a direction, each pair's cone computed once when first met.
+//! The broad phase for piece pairs outside the arrangement: projections across a
+//! direction swept against each other (parts, then their pieces), each pair's cone
+//! computed once when first met.
 
 use super::{Dbg, Motion, PartPair, Region};
 use crate::error::{Error, Overlap, Result};
@@ -130,7 +131,7 @@ struct PieceRef {
 
 /// The pieces of an assembly and which of their pairs have regions in the
 /// arrangement; for the others, the blocking tests along a direction, culled by
-/// bounding spheres, with each pair's cone computed once when first met.
+/// their projections across it, with each pair's cone computed once when first met.
 pub(super) struct Distant {
     pieces: Vec<PieceRef>,
     included: FastSet<(u32, u32)>,
