@@ -415,6 +415,9 @@ impl Distant {
     /// pairs along `d` do not all come in. One sweep over the pieces of the arcs'
     /// parts.
     pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arcs: &[PartPair]) -> Vec<(u32, u32)> {
+        if arcs.is_empty() {
+            return Vec::new();
+        }
         let angle = self.tolerance.angle();
         let mut deepest: FastMap<PartPair, (i64, (u32, u32))> = FastMap::default();
         self.ahead_along(

@@ -56,11 +56,7 @@ impl Evaluated {
             })
             .copied()
             .collect();
-        let needed = if unimplied.is_empty() {
-            Vec::new()
-        } else {
-            distant.pairs_giving(p, side, &unimplied)
-        };
+        let needed = distant.pairs_giving(p, side, &unimplied);
         let dbg = included.clone().with(far.iter().copied());
         Evaluated {
             sampled,
