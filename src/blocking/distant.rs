@@ -1,16 +1,20 @@
-//! The broad phase for piece pairs outside the arrangement: projections across a
-//! direction swept against each other (parts, then their pieces), each pair's cone
-//! computed once when first met.
+//! The broad phase for piece pairs outside the arrangement: parts whose projections
+//! across a direction overlap, then, per such pair, their hierarchies of groups of
+//! pieces descended where the cone of two groups' hulls comes near the direction;
+//! each cone computed once when first met.
 
 use super::{Dbg, Motion, PartPair, Region};
 use crate::error::{Error, Overlap, Result};
 use crate::geom::{
-    separation, separation_by_axes, Cone, FastMap, FastSet, PairRelation, Separation, Vec3,
+    separation, separation_by_axes, Cone, ConvexPiece, FastMap, FastSet, PairRelation, Separation,
+    Vec3,
 };
+use crate::model::tolerance::PARALLEL;
 use crate::model::{Assembly, PartSet, Tolerance};
+use parry3d_f64::shape::ConvexPolyhedron;
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
-use std::sync::{Arc, RwLock};
+use std::sync::{Arc, OnceLock, RwLock};
 
 /// How many axes across a direction the distant pieces' projections are compared on.
 const ACROSS: usize = 8;
@@ -23,13 +27,6 @@ struct Extents {
 }
 
 impl Extents {
-    fn grow(&mut self, other: &Extents) {
-        for i in 0..=ACROSS {
-            self.lo[i] = self.lo[i].min(other.lo[i]);
-            self.hi[i] = self.hi[i].max(other.hi[i]);
-        }
-    }
-
     /// Whether the projections across the direction overlap, within `margin`.
     fn meet(&self, other: &Extents, margin: f64) -> bool {
         (0..ACROSS)
@@ -44,56 +41,6 @@ fn sweep(order: &[u32], extents: &[Extents], margin: f64, mut pair: impl FnMut(u
     for (k, &a) in order.iter().enumerate() {
         let ea = &extents[a as usize];
         for &b in &order[k + 1..] {
-            let eb = &extents[b as usize];
-            if eb.lo[0] > ea.hi[0] + margin {
-                break;
-            }
-            if ea.meet(eb, margin) {
-                pair(a, b);
-            }
-        }
-    }
-}
-
-/// Calls `pair(a, b)` for the items `a` of `first` and `b` of `second` (each sorted
-/// by its lowest extent along the first axis) whose projections across the
-/// direction meet: each list swept against the other, so that items of one list are
-/// never compared with each other. Each pair once, from the one that starts first
-/// (ties: from `first`).
-fn sweep_between(
-    first: &[u32],
-    second: &[u32],
-    extents: &[Extents],
-    margin: f64,
-    mut pair: impl FnMut(u32, u32),
-) {
-    scan(first, second, extents, margin, false, &mut |a, b| {
-        pair(a, b)
-    });
-    scan(second, first, extents, margin, true, &mut |b, a| pair(a, b));
-}
-
-/// For each item of `from`, the items of `into` that start at or after it (strictly
-/// after, if `strict`) and whose projections meet it (both lists sorted by their
-/// lowest extent along the first axis).
-fn scan(
-    from: &[u32],
-    into: &[u32],
-    extents: &[Extents],
-    margin: f64,
-    strict: bool,
-    pair: &mut impl FnMut(u32, u32),
-) {
-    let mut start = 0;
-    for &a in from {
-        let ea = &extents[a as usize];
-        while start < into.len() && {
-            let lo = extents[into[start] as usize].lo[0];
-            lo < ea.lo[0] || (strict && lo == ea.lo[0])
-        } {
-            start += 1;
-        }
-        for &b in &into[start..] {
             let eb = &extents[b as usize];
             if eb.lo[0] > ea.hi[0] + margin {
                 break;
@@ -120,20 +67,80 @@ enum Found {
     Overlap(PartPair, f64, bool),
 }
 
-/// A piece, for pairs: its part, bounding sphere and parry shape.
-struct PieceRef {
+/// A node of a part's hierarchy: a piece (the first nodes, numbered as the pieces
+/// are), or a group of two nodes' pieces, whose hull's cone against another node's
+/// bounds the cones of every pair of pieces under them.
+struct Node {
     part: u32,
-    piece: crate::geom::ConvexPiece,
-    shape: Option<parry3d_f64::shape::ConvexPolyhedron>,
+    body: Body,
+    shape: OnceLock<Option<ConvexPolyhedron>>,
+    children: Option<[u32; 2]>,
+    /// The bounding box's centre and half its diagonal: a bounding sphere (the larger
+    /// node of a pair is split first).
     centre: Vec3,
     radius: f64,
 }
 
+enum Body {
+    Piece(ConvexPiece),
+    /// The distinct vertices of the pieces under a node.
+    Group(Vec<Vec3>),
+}
+
+impl Node {
+    fn new(part: u32, body: Body, children: Option<[u32; 2]>) -> Node {
+        let (lo, hi) = match &body {
+            Body::Piece(piece) => piece.bounds(),
+            Body::Group(points) => crate::geom::convex::bounds(points),
+        };
+        Node {
+            part,
+            body,
+            shape: OnceLock::new(),
+            children,
+            centre: (lo + hi) / 2.0,
+            radius: (hi - lo).length() / 2.0,
+        }
+    }
+
+    /// The node's shape for parry's distance queries, made when first asked: a flat
+    /// group's is a slab about it `thickness` thick (the bound is of its points all
+    /// the same); `None` for a flat piece.
+    fn shape(&self, thickness: f64) -> Option<&ConvexPolyhedron> {
+        self.shape
+            .get_or_init(|| match &self.body {
+                Body::Piece(piece) => piece.parry(),
+                Body::Group(points) => hull_shape(points).or_else(|| {
+                    let off = normal_of(points)? * thickness;
+                    let slab: Vec<Vec3> =
+                        points.iter().flat_map(|p| [*p + off, *p - off]).collect();
+                    hull_shape(&slab)
+                }),
+            })
+            .as_ref()
+    }
+
+    fn points(&self) -> &[Vec3] {
+        match &self.body {
+            Body::Piece(piece) => piece.vertices(),
+            Body::Group(points) => points,
+        }
+    }
+}
+
 /// The pieces of an assembly and which of their pairs have regions in the
 /// arrangement; for the others, the blocking tests along a direction, culled by
-/// their projections across it, with each pair's cone computed once when first met.
+/// the parts' projections across it and by the cones of their hulls, with each
+/// pair's cone computed once when first met.
 pub(super) struct Distant {
-    pieces: Vec<PieceRef>,
+    /// The pieces, then the groups above them.
+    nodes: Vec<Node>,
+    piece_count: usize,
+    /// Per part, its hierarchy's root (`None` for a part without pieces).
+    roots: Vec<Option<u32>>,
+    /// Per part, points with the extents of its pieces: its hull's vertices, or all
+    /// of its pieces' where it has no hull.
+    outlines: Vec<Vec<Vec3>>,
     included: FastSet<(u32, u32)>,
     cones: ConeCache,
     /// Per site (direction and side, by their bits), the arcs the distant pairs gave
@@ -141,7 +148,6 @@ pub(super) struct Distant {
     sites: RwLock<FastMap<SiteKey, Vec<PartPair>>>,
     tolerance: Tolerance,
     motion: Arc<dyn Motion>,
-    part_count: usize,
 }
 
 impl Distant {
@@ -150,41 +156,81 @@ impl Distant {
         tolerance: Tolerance,
         motion: Arc<dyn Motion>,
     ) -> Distant {
-        let pieces = assembly
+        let pieces: Vec<(u32, &ConvexPiece)> = assembly
             .parts
             .iter()
             .enumerate()
             .flat_map(|(i, p)| p.pieces.iter().map(move |c| (i as u32, c)))
-            .collect::<Vec<_>>()
-            .into_par_iter()
-            .map(|(part, piece)| {
-                let (lo, hi) = piece.bounds();
-                PieceRef {
-                    part,
-                    shape: piece.parry(),
-                    piece: piece.clone(),
-                    centre: (lo + hi) / 2.0,
-                    radius: (hi - lo).length() / 2.0,
-                }
+            .collect();
+        let piece_count = pieces.len();
+        let centres: Vec<Vec3> = pieces.iter().map(|(_, c)| c.centroid()).collect();
+        // The hierarchies' shape first (median splits of the pieces' centres), then
+        // every group's points at once.
+        let mut groups: Vec<(u32, Vec<u32>, [u32; 2])> = Vec::new();
+        let mut members: Vec<Vec<u32>> = vec![Vec::new(); assembly.parts.len()];
+        for (k, (part, _)) in pieces.iter().enumerate() {
+            members[*part as usize].push(k as u32);
+        }
+        let roots: Vec<Option<u32>> = members
+            .iter_mut()
+            .enumerate()
+            .map(|(part, m)| {
+                (!m.is_empty()).then(|| split(part as u32, m, &centres, piece_count, &mut groups))
+            })
+            .collect();
+        let mut nodes: Vec<Node> = pieces
+            .par_iter()
+            .map(|&(part, piece)| Node::new(part, Body::Piece(piece.clone()), None))
+            .collect();
+        nodes.par_extend(groups.into_par_iter().map(|(part, under, children)| {
+            let mut seen = FastSet::default();
+            let points: Vec<Vec3> = under
+                .iter()
+                .flat_map(|&k| pieces[k as usize].1.vertices().iter().copied())
+                .filter(|v| seen.insert(v.to_array().map(f64::to_bits)))
+                .collect();
+            Node::new(part, Body::Group(points), Some(children))
+        }));
+        // A part's extents are its hull's, when parry finds one.
+        let outlines = roots
+            .iter()
+            .map(|root| {
+                root.map_or(Vec::new(), |r| {
+                    let node = &nodes[r as usize];
+                    match node.shape(tolerance.length()) {
+                        Some(hull) if node.children.is_some() => hull.points().to_vec(),
+                        _ => node.points().to_vec(),
+                    }
+                })
             })
             .collect();
         Distant {
-            pieces,
+            nodes,
+            piece_count,
+            roots,
+            outlines,
             included: FastSet::default(),
             cones: Default::default(),
             sites: Default::default(),
             tolerance,
             motion,
-            part_count: assembly.parts.len(),
+        }
+    }
+
+    /// Piece `k`.
+    fn piece(&self, k: u32) -> &ConvexPiece {
+        match &self.nodes[k as usize].body {
+            Body::Piece(piece) => piece,
+            Body::Group(_) => unreachable!("the first nodes are the pieces"),
         }
     }
 
     /// Every pair of pieces of different parts.
     pub(super) fn all_pairs(&self) -> Vec<(u32, u32)> {
-        let n = self.pieces.len() as u32;
+        let n = self.piece_count as u32;
         (0..n)
             .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
-            .filter(|&(a, b)| self.pieces[a as usize].part != self.pieces[b as usize].part)
+            .filter(|&(a, b)| self.nodes[a as usize].part != self.nodes[b as usize].part)
             .collect()
     }
 
@@ -192,8 +238,10 @@ impl Distant {
     /// tolerance: all that can touch or interfere (sweep and prune along x).
     pub(super) fn near_pairs(&self) -> Vec<(u32, u32)> {
         let tol = self.tolerance.contact();
-        let boxes: Vec<(Vec3, Vec3)> = self.pieces.iter().map(|p| p.piece.bounds()).collect();
-        let mut order: Vec<u32> = (0..self.pieces.len() as u32).collect();
+        let boxes: Vec<(Vec3, Vec3)> = (0..self.piece_count as u32)
+            .map(|k| self.piece(k).bounds())
+            .collect();
+        let mut order: Vec<u32> = (0..self.piece_count as u32).collect();
         order.sort_by(|&a, &b| boxes[a as usize].0.x.total_cmp(&boxes[b as usize].0.x));
         let mut pairs = Vec::new();
         for (k, &a) in order.iter().enumerate() {
@@ -206,7 +254,7 @@ impl Distant {
                 let apart = (lb - ha).max(la - hb);
                 if apart.y <= tol
                     && apart.z <= tol
-                    && self.pieces[a as usize].part != self.pieces[b as usize].part
+                    && self.nodes[a as usize].part != self.nodes[b as usize].part
                 {
                     pairs.push((a.min(b), a.max(b)));
                 }
@@ -233,7 +281,7 @@ impl Distant {
             .into_iter()
             .collect::<std::result::Result<Vec<_>, _>>()
             .map_err(|(a, b)| {
-                let name = |p: u32| &assembly.parts[self.pieces[p as usize].part as usize].name;
+                let name = |p: u32| &assembly.parts[self.nodes[p as usize].part as usize].name;
                 Error::part(
                     name(a),
                     format!("degenerate piece pair with part '{}'", name(b)),
@@ -295,14 +343,17 @@ impl Distant {
         b: u32,
         contacts_only: bool,
     ) -> std::result::Result<Found, (u32, u32)> {
-        let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
+        let (pa, pb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
         let separation = self.separation(a, b);
         let touching = matches!(separation, Separation::Near);
         if contacts_only && !touching {
             return Ok(Found::Apart);
         }
         let t = &self.tolerance;
-        match self.motion.relation(&pa.piece, &pb.piece, t, separation) {
+        match self
+            .motion
+            .relation(self.piece(a), self.piece(b), t, separation)
+        {
             Some(PairRelation::Blocks(cone)) => {
                 Ok(Found::Blocks((pa.part, pb.part), cone, touching))
             }
@@ -354,27 +405,17 @@ impl Distant {
         side: Vec3,
         skip: impl Fn(u32, u32) -> bool,
     ) -> Vec<PartPair> {
-        // Part pairs decided (known, or found blocking), one bit each: most piece
-        // pairs met belong to one.
-        let n = self.part_count;
-        let mut decided = fixedbitset::FixedBitSet::with_capacity(n * n);
         let mut found: Vec<PartPair> = Vec::new();
         self.ahead_along(
             d,
-            |i, j| !(skip(i, j) && skip(j, i)),
+            &self.slack(),
+            |i, j| !skip(i, j),
             |m, s| {
-                let parts = (self.pieces[m as usize].part, self.pieces[s as usize].part);
-                let k = parts.0 as usize * n + parts.1 as usize;
-                if decided.contains(k) {
-                    return;
+                let blocks = self.blocks_beside(m, s, d, side);
+                if blocks {
+                    found.push((self.nodes[m as usize].part, self.nodes[s as usize].part));
                 }
-                let known = skip(parts.0, parts.1);
-                if known || self.blocks_beside(m, s, d, side) {
-                    decided.insert(k);
-                    if !known {
-                        found.push(parts);
-                    }
-                }
+                blocks
             },
         );
         found.sort_unstable();
@@ -412,8 +453,7 @@ impl Distant {
     /// unimplied arc brings into the arrangement. One is enough, and the deepest
     /// covers the most around `d`: where its cone ends before the arc does, the next
     /// round's cells there bring in the next pair, so a surface's hundreds of face
-    /// pairs along `d` do not all come in. One sweep over the pieces of the arcs'
-    /// parts.
+    /// pairs along `d` do not all come in.
     pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arcs: &[PartPair]) -> Vec<(u32, u32)> {
         if arcs.is_empty() {
             return Vec::new();
@@ -422,63 +462,107 @@ impl Distant {
         let mut deepest: FastMap<PartPair, (i64, (u32, u32))> = FastMap::default();
         self.ahead_along(
             d,
-            |i, j| arcs.contains(&(i, j)) || arcs.contains(&(j, i)),
+            &self.slack(),
+            |i, j| arcs.contains(&(i, j)),
             |m, s| {
-                let arc = (self.pieces[m as usize].part, self.pieces[s as usize].part);
-                if !arcs.contains(&arc) {
-                    return;
-                }
-                let depth = self.with_cone(m, s, |c| {
-                    c.filter(|c| c.contains_beside(d, side, angle))
-                        .map(|c| (c.clearance(d) / angle).round() as i64)
+                let depth = self.with_cone(m, s, |c, sign| {
+                    c.filter(|c| c.contains_beside(d * sign, side * sign, angle))
+                        .map(|c| (c.clearance(d * sign) / angle).round() as i64)
                 });
                 if let Some(depth) = depth {
+                    let arc = (self.nodes[m as usize].part, self.nodes[s as usize].part);
                     let pair = (m.min(s), m.max(s));
                     let best = deepest.entry(arc).or_insert((depth, pair));
                     *best = (*best).min((depth, pair));
                 }
+                false
             },
         );
         deepest.into_values().map(|(_, pair)| pair).collect()
     }
 
     fn blocks_beside(&self, m: u32, s: u32, d: Vec3, side: Vec3) -> bool {
-        self.with_cone(m, s, |c| {
-            c.is_some_and(|c| c.contains_beside(d, side, self.tolerance.angle()))
+        let angle = self.tolerance.angle();
+        self.with_cone(m, s, |c, sign| {
+            c.is_some_and(|c| c.contains_beside(d * sign, side * sign, angle))
         })
     }
 
-    /// [`Cone::boundary_distance`] over the distant pairs that come near along `d`
-    /// (infinite when none does).
-    pub(super) fn boundary_distance(&self, d: Vec3) -> f64 {
-        let mut least = f64::INFINITY;
-        self.ahead_along(
-            d,
-            |_, _| true,
-            |m, s| {
-                if let Some(b) = self.with_cone(m, s, |c| c.map(|c| c.boundary_distance(d))) {
-                    least = least.min(b);
+    /// Whether a distant pair blocks a piece of a `moving` part by one of a `staying`
+    /// part along `d`: each moving part against the staying parts its swept bounding
+    /// sphere meets (no sweep over all parts: a plan asks this for one part against
+    /// the rest, direction after direction).
+    pub(super) fn blocks(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> bool {
+        if !self.motion.reaches_apart() {
+            return false;
+        }
+        let angle = self.tolerance.angle();
+        let reach = self.tolerance.contact_reach();
+        let sphere = |p: u32| self.roots[p as usize].map(|r| &self.nodes[r as usize]);
+        let movers: Vec<u32> = moving.iter().collect();
+        movers.par_iter().any(|&i| {
+            let Some(ni) = sphere(i) else { return false };
+            staying.iter().any(|j| {
+                let Some(nj) = sphere(j) else { return false };
+                let offset = nj.centre - ni.centre;
+                let along = offset.dot(d);
+                let r = ni.radius + nj.radius + reach;
+                if along <= -r || (offset - d * along).length() >= r {
+                    return false;
                 }
-            },
-        );
-        least
+                let mut hit = false;
+                self.descend(i, j, d, &self.slack(), &mut |m, s| {
+                    hit = self.with_cone(m, s, |c, sign| {
+                        c.is_some_and(|c| c.contains(d * sign, angle))
+                    });
+                    hit
+                });
+                hit
+            })
+        })
     }
 
-    /// Calls `visit(moving, staying)` for every distant pair of pieces of different
-    /// parts `want`ed whose projections across `d` overlap (by [`ACROSS`] axes spread
-    /// over the half turn, each piece's vertices projected), with the staying one
-    /// reaching ahead of the moving one's back, every extent grown by what the
-    /// tolerance lets a blocked direction lean (a cone that holds `d` within the
-    /// tolerance holds a direction whose sweep overlaps). Several axes, not a box:
-    /// the thin faces of a curved surface, at every angle across `d`, have boxes that
-    /// meet far more often than the faces do. Sweep and prune twice: parts whose
-    /// projections overlap, then the pieces of each such pair, so that the many
-    /// pieces of one part never stand in each other's way.
+    /// The least of `below` and [`Cone::boundary_distance`] over the distant pairs
+    /// whose cones come within it of `d`: a lower bound on the angle from `d` to a
+    /// boundary of theirs, as `below` is for the caller's.
+    pub(super) fn boundary_distance(&self, d: Vec3, below: f64) -> f64 {
+        let least = std::cell::Cell::new(below);
+        self.ahead_along(
+            d,
+            &least,
+            |_, _| true,
+            |m, s| {
+                if let Some(b) = self.with_cone(m, s, |c, _| c.map(|c| c.boundary_distance(d))) {
+                    least.set(least.get().min(b));
+                }
+                false
+            },
+        );
+        least.get()
+    }
+
+    /// How far outside a bounding cone `d` may be and still be descended for the
+    /// tests of [`Cone::contains_beside`] (which hold within the angle tolerance of
+    /// the cone): twice that, and rounding.
+    fn slack(&self) -> std::cell::Cell<f64> {
+        std::cell::Cell::new(2.0 * self.tolerance.angle() + PARALLEL)
+    }
+
+    /// Calls `visit(moving, staying)` for distant pairs of pieces of different parts
+    /// `want`ed (moving part, staying part) that may block along `d`, until it says
+    /// it is done with their part pair: per part pair whose projections across `d`
+    /// overlap (by [`ACROSS`] axes spread over the half turn, every extent grown by
+    /// what the tolerance lets a blocked direction lean) with the staying part
+    /// reaching ahead of the moving one's back, the two hierarchies descended where
+    /// the cone of two hulls comes within `reach` of `d`. Several axes, not a box: the
+    /// parts of a chair, at every angle across `d`, have boxes that meet far more
+    /// often than the parts do.
     fn ahead_along(
         &self,
         d: Vec3,
+        reach: &std::cell::Cell<f64>,
         want: impl Fn(u32, u32) -> bool,
-        mut visit: impl FnMut(u32, u32),
+        mut visit: impl FnMut(u32, u32) -> bool,
     ) {
         if !self.motion.reaches_apart() {
             return;
@@ -491,121 +575,197 @@ impl Distant {
             let (sin, cos) = (i as f64 * std::f64::consts::PI / ACROSS as f64).sin_cos();
             *axis = u * cos + w * sin;
         }
-        let empty = Extents {
-            lo: [f64::INFINITY; ACROSS + 1],
-            hi: [f64::NEG_INFINITY; ACROSS + 1],
-        };
-        // Per piece and per part: its lowest and highest extent along each axis (the
-        // last one d); per part its pieces, by their lowest along the first axis.
-        let mut parts = vec![empty; self.part_count];
-        let mut members: Vec<Vec<u32>> = vec![Vec::new(); self.part_count];
-        let pieces: Vec<Extents> = self
-            .pieces
+        // Per part: its lowest and highest extent along each axis (the last one d).
+        let parts: Vec<Extents> = self
+            .outlines
             .iter()
-            .enumerate()
-            .map(|(k, p)| {
-                let mut e = empty;
-                for v in p.piece.vertices() {
+            .map(|points| {
+                let mut e = Extents {
+                    lo: [f64::INFINITY; ACROSS + 1],
+                    hi: [f64::NEG_INFINITY; ACROSS + 1],
+                };
+                for v in points {
                     for (i, axis) in axes.iter().enumerate() {
                         let x = v.dot(*axis);
                         e.lo[i] = e.lo[i].min(x);
                         e.hi[i] = e.hi[i].max(x);
                     }
                 }
-                parts[p.part as usize].grow(&e);
-                members[p.part as usize].push(k as u32);
                 e
             })
             .collect();
-        let by_first = |list: &mut Vec<u32>, of: &[Extents]| {
-            list.sort_by(|&x, &y| of[x as usize].lo[0].total_cmp(&of[y as usize].lo[0]));
-        };
-        let mut order: Vec<u32> = (0..self.part_count as u32).collect();
-        by_first(&mut order, &parts);
-        for m in &mut members {
-            by_first(m, &pieces);
-        }
+        let mut order: Vec<u32> = (0..self.roots.len() as u32)
+            .filter(|&p| self.roots[p as usize].is_some())
+            .collect();
+        order.sort_by(|&x, &y| parts[x as usize].lo[0].total_cmp(&parts[y as usize].lo[0]));
         sweep(&order, &parts, margin, |i, j| {
-            if !want(i, j) {
-                return;
+            let (ei, ej) = (&parts[i as usize], &parts[j as usize]);
+            // Moving i meets staying j only if j reaches ahead of i's back.
+            if want(i, j) && ej.hi[ACROSS] + margin > ei.lo[ACROSS] {
+                self.descend(i, j, d, reach, &mut visit);
             }
-            let (a, b) = (&members[i as usize], &members[j as usize]);
-            sweep_between(a, b, &pieces, margin, |a, b| {
-                if self.included.contains(&(a.min(b), a.max(b))) {
-                    return;
-                }
-                let (ea, eb) = (&pieces[a as usize], &pieces[b as usize]);
-                // Moving m meets staying s only if s reaches ahead of m's back.
-                if eb.hi[ACROSS] + margin > ea.lo[ACROSS] {
-                    visit(a, b);
-                }
-                if ea.hi[ACROSS] + margin > eb.lo[ACROSS] {
-                    visit(b, a);
-                }
-            });
+            if want(j, i) && ei.hi[ACROSS] + margin > ej.lo[ACROSS] {
+                self.descend(j, i, d, reach, &mut visit);
+            }
         });
     }
 
-    /// How piece `a` (moving) and piece `b` lie, by parry's distance between them.
-    fn separation(&self, a: u32, b: u32) -> Separation {
-        let (pa, pb) = (&self.pieces[a as usize], &self.pieces[b as usize]);
-        match (&pa.shape, &pb.shape) {
-            (Some(sa), Some(sb)) => separation(sa, sb, &self.tolerance),
-            _ => separation_by_axes(&pa.piece, &pb.piece, &self.tolerance),
-        }
-    }
-
-    /// Whether a distant pair blocks a piece of a `moving` part by one of a `staying`
-    /// part along `d`: each moving piece against the staying pieces its swept
-    /// bounding sphere meets.
-    pub(super) fn blocks(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> bool {
-        if !self.motion.reaches_apart() {
-            return false;
-        }
-        let angle = self.tolerance.angle();
-        let indices = |parts: &PartSet| -> Vec<u32> {
-            (0..self.pieces.len() as u32)
-                .filter(|&k| parts.contains(self.pieces[k as usize].part))
-                .collect()
+    /// [`Distant::ahead_along`] for one part pair: from the two roots, a pair of
+    /// nodes whose hulls' cone is farther than `reach` from `d` is left with all the
+    /// pairs under it (their cones lie inside it), else the larger node is split.
+    fn descend(
+        &self,
+        moving: u32,
+        staying: u32,
+        d: Vec3,
+        reach: &std::cell::Cell<f64>,
+        visit: &mut impl FnMut(u32, u32) -> bool,
+    ) {
+        let (Some(a), Some(b)) = (self.roots[moving as usize], self.roots[staying as usize]) else {
+            return;
         };
-        let (movers, stayers) = (indices(moving), indices(staying));
-        movers.par_iter().any(|&m| {
-            let pm = &self.pieces[m as usize];
-            stayers.iter().any(|&s| {
-                let ps = &self.pieces[s as usize];
-                let offset = ps.centre - pm.centre;
-                let along = offset.dot(d);
-                let reach = pm.radius + ps.radius + self.tolerance.contact_reach();
-                along > -reach
-                    && (offset - d * along).length() < reach
-                    && !self.included.contains(&(m.min(s), m.max(s)))
-                    && self.with_cone(m, s, |c| c.is_some_and(|c| c.contains(d, angle)))
-            })
-        })
+        let mut stack = vec![(a, b)];
+        while let Some((a, b)) = stack.pop() {
+            let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+            match (na.children, nb.children) {
+                (None, None) => {
+                    if !self.included.contains(&(a.min(b), a.max(b))) && visit(a, b) {
+                        return;
+                    }
+                }
+                (ca, cb) => {
+                    let beyond = self.with_cone(a, b, |c, sign| {
+                        c.is_some_and(|c| !c.touches(d * sign, reach.get()))
+                    });
+                    if beyond {
+                        continue;
+                    }
+                    match (ca, cb) {
+                        (Some(ca), Some(_)) if na.radius >= nb.radius => {
+                            stack.extend(ca.map(|c| (c, b)));
+                        }
+                        (Some(ca), None) => stack.extend(ca.map(|c| (c, b))),
+                        (_, Some(cb)) => stack.extend(cb.map(|c| (a, c))),
+                        (None, None) => unreachable!("a leaf pair is visited"),
+                    }
+                }
+            }
+        }
     }
 
-    /// `f` of the cone of piece `m` moving against piece `s` (`None` when it does
-    /// not block), the cone computed once. `f` runs under the cache's read lock:
-    /// no reference count is taken, as sweeps look cones up by the million from
-    /// both threads.
-    fn with_cone<R>(&self, m: u32, s: u32, f: impl FnOnce(Option<&Cone>) -> R) -> R {
-        let shard = self.cones.shard(m, s);
-        if let Some(c) = shard.read().expect("cone cache").get(&(m, s)) {
-            return f(c.as_ref());
+    /// How pieces `a` (moving) and `b` lie, by parry's distance between them.
+    fn separation(&self, a: u32, b: u32) -> Separation {
+        let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        match (na.shape(0.0), nb.shape(0.0)) {
+            (Some(sa), Some(sb)) => separation(sa, sb, &self.tolerance),
+            _ => separation_by_axes(self.piece(a), self.piece(b), &self.tolerance),
         }
-        let (pm, ps) = (&self.pieces[m as usize], &self.pieces[s as usize]);
-        let cone =
+    }
+
+    /// The bound of the groups of pieces of nodes `a` (moving) and `b`, at least one
+    /// of them a group: towards where parry's distance query finds them apart, or
+    /// (for a flat one) from centre to centre; `None` where they are near.
+    fn bound(&self, a: u32, b: u32) -> Option<Cone> {
+        let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+        let thickness = self.tolerance.length();
+        let towards = match (na.shape(thickness), nb.shape(thickness)) {
+            (Some(sa), Some(sb)) => match separation(sa, sb, &self.tolerance) {
+                Separation::Apart(s) => s,
+                Separation::Near => return None,
+            },
+            _ => (nb.centre - na.centre).normalize_or_zero(),
+        };
+        self.motion
+            .bound(na.points(), nb.points(), &self.tolerance, towards)
+    }
+
+    /// `f` of the cone of node `m` moving against node `s`, computed once per
+    /// unordered pair (for the lower node moving) and given with the sign that turns
+    /// directions to its order: for two pieces, where the pair blocks (`None`: not
+    /// at all); above, a [`Motion::bound`] (`None`: no bound). `f` runs under the
+    /// cache's read lock: no reference count is taken, as sweeps look cones up by
+    /// the million from both threads.
+    fn with_cone<R>(&self, m: u32, s: u32, f: impl FnOnce(Option<&Cone>, f64) -> R) -> R {
+        let (key, sign) = if m < s { ((m, s), 1.0) } else { ((s, m), -1.0) };
+        let shard = self.cones.shard(key.0, key.1);
+        if let Some(c) = shard.read().expect("cone cache").get(&key) {
+            return f(c.as_ref(), sign);
+        }
+        let (a, b) = key;
+        let cone = if key.1 < self.piece_count as u32 {
+            let separation = self.separation(a, b);
             match self
                 .motion
-                .relation(&pm.piece, &ps.piece, &self.tolerance, self.separation(m, s))
+                .relation(self.piece(a), self.piece(b), &self.tolerance, separation)
             {
                 Some(PairRelation::Blocks(c)) => Some(c),
                 _ => None,
-            };
-        let answer = f(cone.as_ref());
-        shard.write().expect("cone cache").insert((m, s), cone);
+            }
+        } else {
+            self.bound(a, b)
+        };
+        let answer = f(cone.as_ref(), sign);
+        shard.write().expect("cone cache").insert(key, cone);
         answer
     }
+}
+
+/// Parry's hull of `points` (`None` where they span no volume).
+fn hull_shape(points: &[Vec3]) -> Option<ConvexPolyhedron> {
+    let (vertices, triangles) = crate::geom::convex::convex_hull(points)?;
+    ConvexPolyhedron::from_convex_mesh(vertices, &triangles)
+}
+
+/// A unit normal of a plane through three of `points` far apart (`None` where they
+/// lie on a line).
+fn normal_of(points: &[Vec3]) -> Option<Vec3> {
+    let first = *points.first()?;
+    let farthest = |from: &dyn Fn(Vec3) -> f64| {
+        points
+            .iter()
+            .copied()
+            .max_by(|a, b| from(*a).total_cmp(&from(*b)))
+    };
+    let far = farthest(&|p| (p - first).length_squared())?;
+    let line = (far - first).normalize_or_zero();
+    let third = farthest(&|p| (p - first).cross(line).length_squared())?;
+    let n = line.cross(third - first);
+    (n.length() > PARALLEL * (far - first).length() * (third - first).length())
+        .then(|| n.normalize())
+}
+
+/// Splits the pieces `under` of `part` at the median of their centres along the
+/// axis they spread most on, down to single pieces, pushing each group (its part,
+/// pieces and two children) to `groups`; the node of them all (node ids: the pieces,
+/// then the groups from `first`).
+fn split(
+    part: u32,
+    under: &mut [u32],
+    centres: &[Vec3],
+    first: usize,
+    groups: &mut Vec<(u32, Vec<u32>, [u32; 2])>,
+) -> u32 {
+    if let [one] = under {
+        return *one;
+    }
+    let (lo, hi) = crate::geom::convex::bounds(
+        &under
+            .iter()
+            .map(|&k| centres[k as usize])
+            .collect::<Vec<_>>(),
+    );
+    let axis = (hi - lo).max_position();
+    let mid = under.len() / 2;
+    under.select_nth_unstable_by(mid, |&x, &y| {
+        centres[x as usize][axis].total_cmp(&centres[y as usize][axis])
+    });
+    let (left, right) = under.split_at_mut(mid);
+    let children = [
+        split(part, left, centres, first, groups),
+        split(part, right, centres, first, groups),
+    ];
+    groups.push((part, under.to_vec(), children));
+    (first + groups.len() - 1) as u32
 }
 
 /// Cones of distant piece pairs, computed on first use from any thread: sharded so

@@ -319,10 +319,12 @@ impl Ndbg {
     /// pair's: a lower bound on the angle to it, so where it exceeds the tolerance,
     /// `d` is off every boundary and blocking there does not hinge on the tolerance.
     pub fn boundary_distance(&self, d: Vec3) -> f64 {
-        self.regions
+        let included = self
+            .regions
             .iter()
             .map(|r| r.cone.boundary_distance(d))
-            .fold(self.distant.boundary_distance(d), f64::min)
+            .fold(f64::INFINITY, f64::min);
+        self.distant.boundary_distance(d, included)
     }
 
     pub fn counts(&self) -> CellCounts {

@@ -4,7 +4,9 @@
 //! cones a motion gives, since each region kind so far is a convex cone of directions
 //! or a union of them (Wilson & Latombe §4–§5).
 
-use crate::geom::{blocking_cone_apart, ConvexPiece, PairRelation, Separation};
+use crate::geom::{
+    blocking_cone_apart, enclosing_cone, Cone, ConvexPiece, PairRelation, Separation, Vec3,
+};
 use crate::model::Tolerance;
 
 /// A kind of motion of one subassembly relative to the rest.
@@ -18,6 +20,18 @@ pub trait Motion: Send + Sync {
         tol: &Tolerance,
         separation: Separation,
     ) -> Option<PairRelation>;
+
+    /// A cone holding every direction in which anything inside the hull of points
+    /// `moving` so moved meets anything inside the hull of `staying` (groups of
+    /// pieces), which `towards` may separate: the pairs of pieces of the two groups
+    /// need no test along a direction outside it. `None` where there is no such bound.
+    fn bound(
+        &self,
+        moving: &[Vec3],
+        staying: &[Vec3],
+        tol: &Tolerance,
+        towards: Vec3,
+    ) -> Option<Cone>;
 
     /// Whether pieces apart (beyond the tolerance) can block each other: if not, the
     /// NDBG needs the contacts only.
@@ -37,6 +51,16 @@ impl Motion for Translation {
         separation: Separation,
     ) -> Option<PairRelation> {
         blocking_cone_apart(moving, staying, tol, separation)
+    }
+
+    fn bound(
+        &self,
+        moving: &[Vec3],
+        staying: &[Vec3],
+        tol: &Tolerance,
+        towards: Vec3,
+    ) -> Option<Cone> {
+        enclosing_cone(moving, staying, tol, towards)
     }
 
     fn reaches_apart(&self) -> bool {
@@ -62,6 +86,11 @@ impl Motion for Local {
             Separation::Apart(_) => Some(PairRelation::Free),
             Separation::Near => blocking_cone_apart(moving, staying, tol, separation),
         }
+    }
+
+    /// Pieces apart block nothing: their hulls bound no cone worth a test.
+    fn bound(&self, _: &[Vec3], _: &[Vec3], _: &Tolerance, _: Vec3) -> Option<Cone> {
+        None
     }
 
     fn reaches_apart(&self) -> bool {

@@ -260,6 +260,43 @@ impl ConvexPiece {
     }
 }
 
+/// A convex set by its support function: the index of one of its points farthest
+/// along a direction, asked from the point of the last answer.
+pub trait Support {
+    fn points(&self) -> &[Vec3];
+    fn support(&self, n: Vec3, from: u32) -> u32;
+}
+
+impl Support for ConvexPiece {
+    fn points(&self) -> &[Vec3] {
+        &self.vertices
+    }
+
+    fn support(&self, n: Vec3, from: u32) -> u32 {
+        ConvexPiece::support(self, n, from)
+    }
+}
+
+/// The hull of points, by a scan of them all: exact for any points, with no hull to
+/// compute (or to come out wrong where they lie nearly in a plane).
+pub struct Points<'a>(pub &'a [Vec3]);
+
+impl Support for Points<'_> {
+    fn points(&self) -> &[Vec3] {
+        self.0
+    }
+
+    fn support(&self, n: Vec3, _: u32) -> u32 {
+        let mut best = 0;
+        for (k, p) in self.0.iter().enumerate() {
+            if n.dot(*p) > n.dot(self.0[best]) {
+                best = k;
+            }
+        }
+        best as u32
+    }
+}
+
 /// Quickhull, with degenerate input reported as `None` rather than a panic.
 pub fn convex_hull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
     // Quickhull goes wrong on points a rounding error apart (the same corner computed

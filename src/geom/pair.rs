@@ -13,6 +13,7 @@
 //! origin count as through it, so pieces that are apart or interfere (a CAD overlap) by
 //! at most the tolerance are in contact.
 
+use super::convex::{Points, Support};
 use super::sat::axis_supports;
 use super::{Cone, ConvexPiece, Vec3};
 use crate::model::tolerance::{PARALLEL, UNIT_ROUNDING};
@@ -92,6 +93,22 @@ pub fn blocking_cone_apart(
     }
 }
 
+/// The cone over M = hull(staying) ⊖ hull(moving) of two point sets, where
+/// `towards` separates M from the origin by more than the tolerance (`None`
+/// otherwise): every direction in which anything inside the moving hull translated
+/// to infinity meets anything inside the staying one, since the Minkowski difference
+/// of subsets lies inside M. The bound two groups of pieces give their pairs.
+pub fn enclosing_cone(
+    moving: &[Vec3],
+    staying: &[Vec3],
+    tol: &Tolerance,
+    towards: Vec3,
+) -> Option<Cone> {
+    let (moving, staying) = (Points(moving), Points(staying));
+    separates(&moving, &staying, towards, tol.contact())
+        .then(|| pointed_cone(&moving, &staying, towards))
+}
+
 /// The separation of two parry shapes (at the identity), `a` moving towards `b`.
 pub fn separation(
     a: &parry3d_f64::shape::ConvexPolyhedron,
@@ -123,9 +140,9 @@ pub fn separation_by_axes(
 }
 
 /// Whether every point of M = staying ⊖ moving lies beyond `length_tol` along `s`.
-fn separates(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3, length_tol: f64) -> bool {
+fn separates(moving: &impl Support, staying: &impl Support, s: Vec3, length_tol: f64) -> bool {
     let (a, b) = (moving.support(s, 0), staying.support(-s, 0));
-    s.dot(staying.vertices()[b as usize] - moving.vertices()[a as usize]) > length_tol
+    s.dot(staying.points()[b as usize] - moving.points()[a as usize]) > length_tol
 }
 
 /// The directions of the edges of `piece` that may come within `reach` of `other`:
@@ -205,7 +222,7 @@ fn separating_axes(
 /// Va·Vb vertex differences: starting from the extremes along the frame's axes, each
 /// edge asks for the farthest point beyond it, and splits if one lies outside (exact
 /// orientation predicates, beyond rounding), as quickhull does in 2D.
-fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
+fn pointed_cone(moving: &impl Support, staying: &impl Support, s: Vec3) -> Cone {
     let (u, w) = crate::geom::basis(s);
     // Support queries start where the last one ended: neighbouring edges ask nearby
     // directions.
@@ -279,21 +296,21 @@ fn pointed_cone(moving: &ConvexPiece, staying: &ConvexPiece, s: Vec3) -> Cone {
 /// where s·x > 0 on M: the farthest point of M's central projection along g. By
 /// Dinkelbach's iteration, each step a support query of M, that is of each piece.
 fn projected_support(
-    moving: &ConvexPiece,
-    staying: &ConvexPiece,
+    moving: &impl Support,
+    staying: &impl Support,
     s: Vec3,
     g: Vec3,
     from: &mut (u32, u32),
 ) -> Vec3 {
     let mut support = |n: Vec3| {
         *from = (moving.support(-n, from.0), staying.support(n, from.1));
-        staying.vertices()[from.1 as usize] - moving.vertices()[from.0 as usize]
+        staying.points()[from.1 as usize] - moving.points()[from.0 as usize]
     };
     let mut x = support(g);
     let mut t = g.dot(x) / s.dot(x);
     // Each step strictly increases the ratio over M's finitely many vertices (s·x > 0
     // on M, checked by the caller), so the loop ends; the count is a guard only.
-    let vertex_pairs = moving.vertices().len() * staying.vertices().len();
+    let vertex_pairs = moving.points().len() * staying.points().len();
     for _ in 0..vertex_pairs {
         let y = support(g - s * t);
         let ty = g.dot(y) / s.dot(y);
@@ -398,6 +415,61 @@ mod tests {
                 assert!(on >= 2, "a facet through {on} differences");
             }
         }
+    }
+
+    /// Two groups of points apart: their enclosing cone holds every direction in which
+    /// a piece of one (the hull of some of its points) meets a piece of the other,
+    /// also for flat groups, whose hulls quickhull cannot build.
+    #[test]
+    fn the_enclosing_cone_holds_the_cones_of_the_pieces_within() {
+        let mut rnd = uniform(23);
+        let tol = Tolerance::new(1e-9, 1.0, 1.0);
+        let mut tested = 0;
+        for k in 0..300 {
+            let flat = k % 3 == 0;
+            let dir = Vec3::new(rnd(), rnd(), rnd()).normalize();
+            let far = dir * (1.2 + rnd().abs());
+            let mut cloud = |centre: Vec3| -> Vec<Vec3> {
+                (0..24)
+                    .map(|_| {
+                        let z = if flat { 0.0 } else { rnd() };
+                        centre + Vec3::new(rnd(), rnd(), z)
+                    })
+                    .collect()
+            };
+            let (a, b) = (cloud(Vec3::ZERO), cloud(far));
+            let Some(bound) = enclosing_cone(&a, &b, &tol, dir) else {
+                continue;
+            };
+            // Pieces: the hulls of the groups' halves; of flat groups, triangles.
+            let piece = |points: &[Vec3]| {
+                if flat {
+                    let t = &points[..3];
+                    let n = (t[1] - t[0]).cross(t[2] - t[0]).normalize();
+                    ConvexPiece::flat(t, n)
+                } else {
+                    ConvexPiece::hull(points).unwrap()
+                }
+            };
+            for (pa, pb) in [
+                (&a[..12], &b[..12]),
+                (&a[12..], &b[..12]),
+                (&a[..12], &b[12..]),
+            ] {
+                let Some(PairRelation::Blocks(cone)) = blocking_cone(&piece(pa), &piece(pb), &tol)
+                else {
+                    continue;
+                };
+                tested += 1;
+                for _ in 0..200 {
+                    let d = Vec3::new(rnd(), rnd(), rnd()).normalize();
+                    if cone.contains(d, 0.0) {
+                        assert!(bound.touches(d, PARALLEL), "{d:?} outside the bound");
+                    }
+                }
+            }
+        }
+        assert!(tested > 300, "only {tested} piece pairs");
     }
 
     /// Touching pieces with many edges: the cone from the edges near the contact is
