@@ -77,9 +77,25 @@ fn same_directions(a: &[[f64; 3]], b: &[[f64; 3]], turn: DQuat) -> bool {
             .all(|(x, y)| (turn * Vec3::from(*x) - Vec3::from(*y)).length() < 1e-6)
 }
 
+/// IKEA objects with surface parts (open exports), whose weights are their hulls':
+/// the flat pieces' own volumes are rounding, of a sign that changed with the scale.
+fn surface_models() -> Vec<(String, PathBuf)> {
+    let Some(data) = shared_data() else {
+        return Vec::new();
+    };
+    [
+        "Bench_applaro",
+        "Bench_sjalland",
+        "Table_bjorkudden",
+    ]
+    .iter()
+    .map(|m| (m.to_string(), data.join(format!("ikea/{m}"))))
+    .collect()
+}
+
 #[test]
 fn scales_from_1e_minus_6_to_1e6_give_the_same_answer() {
-    for (name, path) in models() {
+    for (name, path) in models().into_iter().chain(surface_models()) {
         let at = |scale: f64| {
             let options = LoadOptions {
                 scale,

@@ -96,15 +96,16 @@ impl Assembly {
         self.parts.iter().map(|p| p.mesh.triangles.len()).sum()
     }
 
-    /// Each part's volume, the sum of its pieces' (the planner's weights: the heaviest
-    /// part stays put); a surface's (flat pieces) is that of its hull.
+    /// Each part's volume, the sum of its solid pieces' (the planner's weights: the
+    /// heaviest part stays put); a surface's (flat pieces only, whose volumes are
+    /// rounding, of either sign at any scale) is that of its hull.
     pub fn part_volumes(&self) -> Vec<f64> {
         self.parts
             .iter()
             .map(|p| {
-                let solid: f64 = p.pieces.iter().map(|q| q.volume()).sum();
-                if solid > 0.0 {
-                    solid
+                let solid = p.pieces.iter().filter(|q| !q.is_flat());
+                if p.pieces.iter().any(|q| !q.is_flat()) {
+                    solid.map(|q| q.volume()).sum()
                 } else {
                     ConvexPiece::hull(&p.mesh.vertices).map_or(0.0, |h| h.volume())
                 }
