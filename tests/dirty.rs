@@ -305,17 +305,27 @@ fn noise_below_the_tolerance_is_absorbed() {
 
 /// With an eighth of the ring's triangles missing, too much to be a gap, the ring is
 /// an open surface: planned so, and the plan replays with no part crossing another.
+/// A needle on one of its edges (three corners on a line) is left out, with a note.
 #[test]
 fn a_large_hole_plans_as_a_surface_that_replays_clean() {
     let dir = std::env::temp_dir().join(format!("ndbg-dirty-open-{}", std::process::id()));
     let mut parts = product();
-    let cut = parts[1].1.triangles.len() / 8;
-    parts[1].1.triangles.drain(..cut);
+    let ring = &mut parts[1].1;
+    let cut = ring.triangles.len() / 8;
+    ring.triangles.drain(..cut);
+    let [a, b, _] = ring.triangles[0];
+    ring.vertices
+        .push((ring.vertices[a as usize] * 3.0 + ring.vertices[b as usize]) / 4.0);
+    ring.triangles.push([b, a, ring.vertices.len() as u32 - 1]);
     write(&dir, &parts, |_, v| v, |t| t.to_vec());
     let d = dir.to_str().unwrap();
     let (code, out, err) = ndbg(&["plan", d, "--json"]);
     assert!(
         err.contains("part 'ring'") && err.contains("planned as a surface"),
+        "{err}"
+    );
+    assert!(
+        err.contains("part 'ring': left out 1 triangles of no area"),
         "{err}"
     );
     assert_eq!(code, 0, "{err}");

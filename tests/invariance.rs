@@ -83,14 +83,10 @@ fn surface_models() -> Vec<(String, PathBuf)> {
     let Some(data) = shared_data() else {
         return Vec::new();
     };
-    [
-        "Bench_applaro",
-        "Bench_sjalland",
-        "Table_bjorkudden",
-    ]
-    .iter()
-    .map(|m| (m.to_string(), data.join(format!("ikea/{m}"))))
-    .collect()
+    ["Bench_applaro", "Bench_sjalland", "Table_bjorkudden"]
+        .iter()
+        .map(|m| (m.to_string(), data.join(format!("ikea/{m}"))))
+        .collect()
 }
 
 #[test]

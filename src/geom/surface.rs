@@ -13,8 +13,8 @@ use crate::model::Tolerance;
 
 /// The flat pieces of `mesh`: per group of edge-connected coplanar triangles, their
 /// hull polygon if the group's union is convex (within the tolerance), else each
-/// triangle; triangles of no area are left out (they block nothing).
-pub fn surface_pieces(mesh: &TriMesh, tol: &Tolerance) -> Vec<ConvexPiece> {
+/// triangle; triangles of no area are left out (they block nothing), and counted.
+pub fn surface_pieces(mesh: &TriMesh, tol: &Tolerance) -> (Vec<ConvexPiece>, usize) {
     let normal = |t: &[u32; 3]| {
         let p = t.map(|i| mesh.vertices[i as usize]);
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
@@ -71,7 +71,8 @@ pub fn surface_pieces(mesh: &TriMesh, tol: &Tolerance) -> Vec<ConvexPiece> {
             })),
         }
     }
-    pieces
+    let flat = normals.iter().filter(|n| n.is_none()).count();
+    (pieces, flat)
 }
 
 /// The hull polygon (counter-clockwise about `n`) of coplanar triangles, if their

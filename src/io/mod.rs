@@ -373,7 +373,16 @@ fn build_part(
                     "{why}: planned as a surface, each face a piece (other parts may not cross it)"
                 ),
             ));
-            (surface_pieces(&raw.mesh, tolerance), Intake::Surface)
+            let (pieces, flat) = surface_pieces(&raw.mesh, tolerance);
+            if flat > 0 {
+                notes.push(about(
+                    &raw,
+                    &format!(
+                        "left out {flat} triangles of no area (on a line: they bound nothing)"
+                    ),
+                ));
+            }
+            (pieces, Intake::Surface)
         }
     };
     let part = Part {
