@@ -14,7 +14,7 @@
 //! at most the tolerance are in contact.
 
 use super::convex::{Points, Support};
-use super::sat::axis_supports;
+use super::sat::{axis_supports, Axis};
 use super::{Cone, ConvexPiece, Vec3};
 use crate::model::tolerance::{PARALLEL, UNIT_ROUNDING};
 use crate::model::Tolerance;
@@ -133,8 +133,8 @@ pub fn separation_by_axes(
     tol: &Tolerance,
 ) -> Separation {
     let axes = axis_supports(moving.polytope(), staying.polytope(), tol.angle());
-    match axes.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
-        Some(&(n, h)) if h < -tol.contact() => Separation::Apart(-n),
+    match axes.iter().min_by(|a, b| a.support.total_cmp(&b.support)) {
+        Some(a) if a.support < -tol.contact() => Separation::Apart(-a.normal),
         _ => Separation::Near,
     }
 }
@@ -195,19 +195,21 @@ fn separating_axes(
         staying.polytope().with_edges(staying_edges),
         tol.angle(),
     );
-    let (nearest, outside) = facets.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1))?;
+    let nearest = facets
+        .iter()
+        .min_by(|a, b| a.support.total_cmp(&b.support))?;
+    let (nearest, outside) = (nearest.normal, nearest.support);
     if outside >= -length_tol {
         // The origin is on M (within the tolerance) or inside it, by `outside`.
         if outside > length_tol {
             return Some(PairRelation::Overlap { depth: outside });
         }
-        // Contact planes within the angle of each other are one plane (the rule for
-        // directions): noisy tessellations of one face give one facet.
-        let normals = dedup(
-            facets.iter().filter(|f| f.1 <= length_tol).map(|f| -f.0),
+        let mut contact: Vec<&Axis> = facets.iter().filter(|f| f.support <= length_tol).collect();
+        contact.sort_by(|a, b| b.sine.total_cmp(&a.sine));
+        return Some(PairRelation::Blocks(Cone::from_normals(dedup(
+            &contact,
             tol.angle(),
-        );
-        return Some(PairRelation::Blocks(Cone::from_normals(normals)));
+        ))));
     }
     // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
     Some(PairRelation::Blocks(pointed_cone(
@@ -322,14 +324,18 @@ fn projected_support(
     x
 }
 
-/// The normals, one of each group within `angle` of each other.
-fn dedup(normals: impl Iterator<Item = Vec3>, angle: f64) -> Vec<Vec3> {
+/// The contact planes' normals, the best known first (`contact` by falling sine):
+/// planes within the angle of each other are one plane (the rule for directions), so
+/// noisy tessellations of one face give one facet; and an edge product's direction is
+/// known only to the angle over its sine (each edge's to the angle), so a product of
+/// nearly parallel edges within that of a plane taken is that plane, not a sliver of
+/// a wedge beside it that rounding turns one way or the other.
+fn dedup(contact: &[&Axis], angle: f64) -> Vec<Vec3> {
     let mut out: Vec<Vec3> = Vec::new();
-    for m in normals {
-        if !out
-            .iter()
-            .any(|o| (*o - m).length() <= angle.max(UNIT_ROUNDING))
-        {
+    for a in contact {
+        let m = -a.normal;
+        let within = (angle / a.sine).max(UNIT_ROUNDING);
+        if !out.iter().any(|o| (*o - m).length() <= within) {
             out.push(m);
         }
     }
@@ -472,6 +478,40 @@ mod tests {
         assert!(tested > 300, "only {tested} piece pairs");
     }
 
+    /// A block on a block turned by 0.05 rad about the contact's normal, the lower
+    /// one's top corners off its plane by 1/50 of the tolerance: the products of the
+    /// two faces' edges point up to 1e-5 from the normal (more than the angle
+    /// tolerance, less than it over their sine) with M within the tolerance of their
+    /// planes. They are the face's plane: the contact cone is one half-space, not a
+    /// wedge of slivers beside it that rounding turns one way or the other.
+    #[test]
+    fn edge_products_near_a_face_contact_are_its_plane() {
+        let tol = Tolerance::new(1e-6, 1.0, 1.0);
+        let (sin, cos) = 0.05f64.sin_cos();
+        let turn = |v: Vec3| Vec3::new(v.x * cos - v.y * sin, v.x * sin + v.y * cos, v.z);
+        let block = |z: f64, off: [f64; 4]| -> Vec<Vec3> {
+            (0..8)
+                .map(|k| {
+                    let top = k & 4 != 0;
+                    let h = if top { z + 0.2 } else { z };
+                    let h = if top && z < 0.0 { h + off[k % 4] } else { h };
+                    Vec3::new((k & 1) as f64 * 0.2, (k >> 1 & 1) as f64 * 0.2, h)
+                })
+                .collect()
+        };
+        let upper = ConvexPiece::hull(&block(0.0, [0.0; 4])).unwrap();
+        let lower: Vec<Vec3> = block(-0.2, [2e-8, -2e-8, -2e-8, 2e-8])
+            .into_iter()
+            .map(|v| turn(v - Vec3::new(0.1, 0.1, 0.0)) + Vec3::new(0.1, 0.1, 0.0))
+            .collect();
+        let lower = ConvexPiece::hull(&lower).unwrap();
+        let Some(PairRelation::Blocks(cone)) = blocking_cone(&upper, &lower, &tol) else {
+            panic!("a face contact blocks");
+        };
+        assert_eq!(cone.normals().len(), 1, "{:?}", cone.normals());
+        assert!((cone.normals()[0] + Vec3::Z).length() < 1e-5);
+    }
+
     /// Touching pieces with many edges: the cone from the edges near the contact is
     /// the cone from all edge pairs.
     #[test]
@@ -492,7 +532,7 @@ mod tests {
             let gap = |b: &ConvexPiece| {
                 axis_supports(a.polytope(), b.polytope(), 0.0)
                     .into_iter()
-                    .map(|(n, h)| (h, n))
+                    .map(|a| (a.support, a.normal))
                     .min_by(|x, y| x.0.total_cmp(&y.0))
                     .unwrap()
             };

@@ -26,19 +26,29 @@ impl<'a> Polytope<'a> {
     }
 }
 
-/// Each candidate facet normal `n` of M with M's support h(n) (M lies on n·x ≤ h):
-/// B's normals, A's reversed, then both signs of each edge product. Products of edges
-/// within `parallel` (a sine) of each other are no axis: their direction is rounding
-/// noise.
-pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<(Vec3, f64)> {
-    let mut axes: Vec<Vec3> = staying.normals.to_vec();
-    axes.extend(moving.normals.iter().map(|n| -*n));
+/// A candidate facet normal `n` of M with M's support h(n) (M lies on n·x ≤ h), and
+/// the sine of its two edges for an edge product (1 for a facet's normal): how well
+/// its direction is known, since each edge's is only to the angle tolerance.
+#[derive(Clone, Copy, Debug)]
+pub struct Axis {
+    pub normal: Vec3,
+    pub support: f64,
+    pub sine: f64,
+}
+
+/// Every candidate axis: B's normals, A's reversed, then both signs of each edge
+/// product. Products of edges within `parallel` (a sine) of each other are no axis:
+/// their direction is rounding noise.
+pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<Axis> {
+    let mut axes: Vec<(Vec3, f64)> = staying.normals.iter().map(|n| (*n, 1.0)).collect();
+    axes.extend(moving.normals.iter().map(|n| (-*n, 1.0)));
     for e in staying.edges {
         for f in moving.edges {
             let n = e.cross(*f);
-            if n.length() > parallel.max(PARALLEL) {
-                let n = n.normalize();
-                axes.extend([n, -n]);
+            let sine = n.length();
+            if sine > parallel.max(PARALLEL) {
+                let n = n / sine;
+                axes.extend([(n, sine), (-n, sine)]);
             }
         }
     }
@@ -55,7 +65,13 @@ pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<
             .fold(f64::INFINITY, f64::min);
         hi - lo
     };
-    axes.into_iter().map(|n| (n, support(n))).collect()
+    axes.into_iter()
+        .map(|(normal, sine)| Axis {
+            normal,
+            support: support(normal),
+            sine,
+        })
+        .collect()
 }
 
 /// How deep the two interpenetrate: the least support of M over the axes, 0 when
@@ -63,7 +79,7 @@ pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<
 pub fn penetration_depth(moving: Polytope, staying: Polytope, parallel: f64) -> f64 {
     axis_supports(moving, staying, parallel)
         .into_iter()
-        .map(|(_, h)| h)
+        .map(|a| a.support)
         .fold(f64::INFINITY, f64::min)
         .max(0.0)
 }
