@@ -640,13 +640,10 @@ impl Distant {
                     if beyond {
                         continue;
                     }
-                    match (ca, cb) {
-                        (Some(ca), Some(_)) if na.radius >= nb.radius => {
-                            stack.extend(ca.map(|c| (c, b)));
-                        }
-                        (Some(ca), None) => stack.extend(ca.map(|c| (c, b))),
-                        (_, Some(cb)) => stack.extend(cb.map(|c| (a, c))),
-                        (None, None) => unreachable!("a leaf pair is visited"),
+                    // The larger node splits; a piece never does.
+                    match ca.filter(|_| cb.is_none() || na.radius >= nb.radius) {
+                        Some(ca) => stack.extend(ca.map(|c| (c, b))),
+                        None => stack.extend(cb.into_iter().flatten().map(|c| (a, c))),
                     }
                 }
             }

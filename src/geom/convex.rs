@@ -287,10 +287,11 @@ impl Support for Points<'_> {
     }
 
     fn support(&self, n: Vec3, _: u32) -> u32 {
-        let mut best = 0;
+        let (mut best, mut most) = (0, f64::NEG_INFINITY);
         for (k, p) in self.0.iter().enumerate() {
-            if n.dot(*p) > n.dot(self.0[best]) {
-                best = k;
+            let h = n.dot(*p);
+            if h > most {
+                (best, most) = (k, h);
             }
         }
         best as u32

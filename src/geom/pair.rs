@@ -204,10 +204,9 @@ fn separating_axes(
         if outside > length_tol {
             return Some(PairRelation::Overlap { depth: outside });
         }
-        let mut contact: Vec<&Axis> = facets.iter().filter(|f| f.support <= length_tol).collect();
-        contact.sort_by(|a, b| b.sine.total_cmp(&a.sine));
+        let contact = facets.iter().filter(|f| f.support <= length_tol).collect();
         return Some(PairRelation::Blocks(Cone::from_normals(dedup(
-            &contact,
+            contact,
             tol.angle(),
         ))));
     }
@@ -324,13 +323,14 @@ fn projected_support(
     x
 }
 
-/// The contact planes' normals, the best known first (`contact` by falling sine):
+/// The normals of the `contact` planes, the best known first (by falling sine):
 /// planes within the angle of each other are one plane (the rule for directions), so
 /// noisy tessellations of one face give one facet; and an edge product's direction is
 /// known only to the angle over its sine (each edge's to the angle), so a product of
 /// nearly parallel edges within that of a plane taken is that plane, not a sliver of
 /// a wedge beside it that rounding turns one way or the other.
-fn dedup(contact: &[&Axis], angle: f64) -> Vec<Vec3> {
+fn dedup(mut contact: Vec<&Axis>, angle: f64) -> Vec<Vec3> {
+    contact.sort_by(|a, b| b.sine.total_cmp(&a.sine));
     let mut out: Vec<Vec3> = Vec::new();
     for a in contact {
         let m = -a.normal;
