@@ -124,7 +124,7 @@ fn bench(c: &mut Criterion) {
             .map(|r| r.blocked * n.part_count() as u32 + r.blocker)
             .collect();
         g.bench_function(format!("arrangement/{name}"), |b| {
-            b.iter(|| Sphere.arrange(&cones, &unions, &tol))
+            b.iter(|| Sphere.arrange(&cones, &unions, &tol, None))
         });
         // The included regions' DBG at every cell by the crossing rule, against the
         // exact DBG at every cell's point from scratch (included cones, then distant

@@ -303,12 +303,10 @@ fn noise_below_the_tolerance_is_absorbed() {
     assert_eq!(answer, reference, "{notes:?}");
 }
 
-/// With an eighth of the ring's triangles missing, too much to be a gap, the ring is
-/// an open surface: planned so, and the plan replays with no part crossing another.
-/// A needle on one of its edges (three corners on a line) is left out, with a note.
-#[test]
-fn a_large_hole_plans_as_a_surface_that_replays_clean() {
-    let dir = std::env::temp_dir().join(format!("ndbg-dirty-open-{}", std::process::id()));
+/// The product with an eighth of the ring's triangles missing and a needle on one of
+/// its edges, written to a fresh directory named by `tag`.
+fn open_ring(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ndbg-dirty-{tag}-{}", std::process::id()));
     let mut parts = product();
     let ring = &mut parts[1].1;
     let cut = ring.triangles.len() / 8;
@@ -318,6 +316,15 @@ fn a_large_hole_plans_as_a_surface_that_replays_clean() {
         .push((ring.vertices[a as usize] * 3.0 + ring.vertices[b as usize]) / 4.0);
     ring.triangles.push([b, a, ring.vertices.len() as u32 - 1]);
     write(&dir, &parts, |_, v| v, |t| t.to_vec());
+    dir
+}
+
+/// With an eighth of the ring's triangles missing, too much to be a gap, the ring is
+/// an open surface: planned so, and the plan replays with no part crossing another.
+/// A needle on one of its edges (three corners on a line) is left out, with a note.
+#[test]
+fn a_large_hole_plans_as_a_surface_that_replays_clean() {
+    let dir = open_ring("open");
     let d = dir.to_str().unwrap();
     let (code, out, err) = ndbg(&["plan", d, "--json"]);
     assert!(
@@ -406,4 +413,93 @@ fn crossing_shells_of_one_part_give_the_clean_partitions() {
     assert_eq!(splits(&found), splits(&reference));
     let a = load_path(&dir);
     assert!(a.parts.iter().all(|p| p.intake != ndbg::Intake::Surface));
+}
+
+/// `m` with each triangle cut into four at its edges' midpoints.
+fn subdivided(m: &TriMesh) -> TriMesh {
+    let mut out = TriMesh {
+        vertices: m.vertices.clone(),
+        triangles: Vec::new(),
+    };
+    for t in &m.triangles {
+        let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+        let k = out.vertices.len() as u32;
+        out.vertices
+            .extend([(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0]);
+        let (ab, bc, ca) = (k, k + 1, k + 2);
+        out.triangles
+            .extend([[t[0], ab, ca], [ab, t[1], bc], [ca, bc, t[2]], [ab, bc, ca]]);
+    }
+    out
+}
+
+/// The DBG of every cell at its site, and at directions anywhere, is the one every
+/// pair of pieces gives: the surface's faces are culled by groups (touching groups
+/// split once, apart ones bounded by their hulls' cone) and never lose a pair.
+#[test]
+fn a_surfaces_culled_pairs_give_the_blocking_of_every_piece_pair() {
+    use ndbg::geom::{blocking_cone_apart, separation, separation_by_axes, PairRelation};
+    // Every part open and finely cut: hundreds of faces near each other.
+    let dir = std::env::temp_dir().join(format!("ndbg-dirty-culled-{}", std::process::id()));
+    let parts: Vec<(&str, TriMesh)> = product()
+        .into_iter()
+        .map(|(name, m)| {
+            let mut fine = subdivided(&subdivided(&m));
+            let cut = fine.triangles.len() / 8;
+            fine.triangles.drain(..cut);
+            (name, fine)
+        })
+        .collect();
+    write(&dir, &parts, |_, v| v, |t| t.to_vec());
+    let a = load_path(&dir);
+    assert!(
+        a.notes
+            .iter()
+            .filter(|n| n.contains("planned as a surface"))
+            .count()
+            == 3
+    );
+    let tol = a.tolerance;
+    let n = ndbg::blocking::Ndbg::build(&a, tol).unwrap();
+    let mut cones = Vec::new();
+    for (i, p) in a.parts.iter().enumerate() {
+        for (j, q) in a.parts.iter().enumerate() {
+            for x in p.pieces.iter().filter(|_| i != j) {
+                for y in &q.pieces {
+                    let apart = match (x.parry(), y.parry()) {
+                        (Some(sx), Some(sy)) => separation(&sx, &sy, &tol),
+                        _ => separation_by_axes(x, y, &tol),
+                    };
+                    if let Some(PairRelation::Blocks(c)) = blocking_cone_apart(x, y, &tol, apart) {
+                        cones.push((i as u32, j as u32, c));
+                    }
+                }
+            }
+        }
+    }
+    let every_pair = |d: Vec3, side: Vec3| {
+        let mut arcs: Vec<(u32, u32)> = cones
+            .iter()
+            .filter(|(_, _, c)| c.contains_beside(d, side, tol.angle()))
+            .map(|&(i, j, _)| (i, j))
+            .collect();
+        arcs.dedup();
+        arcs
+    };
+    for c in n.cells() {
+        let site = c.site();
+        let dbg = &n.dbgs()[c.dbg() as usize];
+        assert_eq!(
+            dbg.arcs(),
+            every_pair(site.point, site.side),
+            "{:?} cell",
+            c.kind()
+        );
+    }
+    for seed in 0..200 {
+        let d = direction(seed);
+        assert_eq!(n.dbg_at(d).arcs(), every_pair(d, Vec3::ZERO), "along {d:?}");
+    }
+    let pieces: usize = a.parts.iter().map(|p| p.pieces.len()).sum();
+    assert!(pieces > 500, "hundreds of faces to cull: {pieces}");
 }

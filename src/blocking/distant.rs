@@ -11,6 +11,7 @@ use crate::geom::{
 };
 use crate::model::tolerance::PARALLEL;
 use crate::model::{Assembly, PartSet, Tolerance};
+use crate::sphere::ConeIndex;
 use parry3d_f64::shape::ConvexPolyhedron;
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
@@ -128,6 +129,38 @@ impl Node {
     }
 }
 
+/// How many pairs a frontier has before its cones are indexed by direction.
+const INDEXED: usize = 32;
+
+/// How many times [`Distant::slack`] a frontier's index answers for: beyond, all of
+/// its pairs are tried.
+const FRONTIER_REACH: f64 = 2.0;
+
+/// Of two parts, the pairs of nodes (the lower part's first) where the descent from
+/// their roots first finds a cone (two groups' bound, or two pieces' own), every
+/// pair of pieces not in the arrangement under exactly one of them: the groups that
+/// touch or overlap (no bound) are split once, here, and not again at every site.
+/// Their cones, for the lower part moving, are indexed by direction.
+struct Frontier {
+    pairs: Vec<(u32, u32)>,
+    cones: Vec<Cone>,
+    index: Option<ConeIndex>,
+    /// Every pair's position, for a query beyond the index's reach.
+    all: Vec<u32>,
+    reach: f64,
+}
+
+impl Frontier {
+    /// The positions of the pairs whose cones may touch `d` within `reach` (a
+    /// superset).
+    fn near(&self, d: Vec3, reach: f64) -> &[u32] {
+        match &self.index {
+            Some(index) if reach <= self.reach => index.near(d),
+            _ => &self.all,
+        }
+    }
+}
+
 /// The pieces of an assembly and which of their pairs have regions in the
 /// arrangement; for the others, the blocking tests along a direction, culled by
 /// the parts' projections across it and by the cones of their hulls, with each
@@ -143,6 +176,8 @@ pub(super) struct Distant {
     outlines: Vec<Vec<Vec3>>,
     included: FastSet<(u32, u32)>,
     cones: ConeCache,
+    /// Per pair of parts (lower first), its frontier, made on first use.
+    frontiers: RwLock<FastMap<PartPair, Arc<Frontier>>>,
     /// Per site (direction and side, by their bits), the arcs the distant pairs gave
     /// there when first asked.
     sites: RwLock<FastMap<SiteKey, Vec<PartPair>>>,
@@ -211,6 +246,7 @@ impl Distant {
             outlines,
             included: FastSet::default(),
             cones: Default::default(),
+            frontiers: Default::default(),
             sites: Default::default(),
             tolerance,
             motion,
@@ -397,54 +433,87 @@ impl Distant {
     }
 
     /// The arcs `(moving part, staying part)` that pairs outside the arrangement give
-    /// at `d` (beside it towards `side`, for a face), except for part pairs `skip`
-    /// says are known.
+    /// at `d`, beside it towards each of `sides` (zero: at `d`), except for the part
+    /// pairs `skip` says are known at that side: one descent for all of them (an
+    /// edge's midpoint and the faces beside it), a part pair left when every side
+    /// has its arc or knows it.
     pub(super) fn blocking(
         &self,
         d: Vec3,
-        side: Vec3,
-        skip: impl Fn(u32, u32) -> bool,
-    ) -> Vec<PartPair> {
-        let mut found: Vec<PartPair> = Vec::new();
+        sides: &[Vec3],
+        skip: impl Fn(usize, u32, u32) -> bool,
+    ) -> Vec<Vec<PartPair>> {
+        let angle = self.tolerance.angle();
+        let mut found: Vec<Vec<PartPair>> = vec![Vec::new(); sides.len()];
+        let slack = self.slack();
         self.ahead_along(
             d,
-            &self.slack(),
-            |i, j| !skip(i, j),
+            slack,
+            &|c: &Cone, sign: f64| c.touches(d * sign, slack),
+            |i, j| (0..sides.len()).any(|k| !skip(k, i, j)),
             |m, s| {
-                let blocks = self.blocks_beside(m, s, d, side);
-                if blocks {
-                    found.push((self.nodes[m as usize].part, self.nodes[s as usize].part));
-                }
-                blocks
+                let (i, j) = (self.nodes[m as usize].part, self.nodes[s as usize].part);
+                self.with_cone(m, s, |c, sign| {
+                    let Some(c) = c else { return false };
+                    let mut done = true;
+                    for (k, side) in sides.iter().enumerate() {
+                        // A part pair's pieces come one after another.
+                        if skip(k, i, j) || found[k].last() == Some(&(i, j)) {
+                            continue;
+                        }
+                        if c.contains_beside(d * sign, *side * sign, angle) {
+                            found[k].push((i, j));
+                        } else {
+                            done = false;
+                        }
+                    }
+                    done
+                })
             },
         );
-        found.sort_unstable();
+        for f in &mut found {
+            f.sort_unstable();
+        }
         found
     }
 
-    /// [`Distant::blocking`] at a site of the arrangement, except for the arcs in
-    /// `included` (the site's DBG from the arrangement's regions), remembered across
-    /// rounds: regions only join the arrangement, so what the distant pairs gave
-    /// beyond the included arcs of an earlier round, less the arcs now included, is
-    /// what they give now.
-    pub(super) fn blocking_at(&self, d: Vec3, side: Vec3, included: &Dbg) -> Vec<PartPair> {
-        let key = (
-            d.to_array().map(f64::to_bits),
-            side.to_array().map(f64::to_bits),
-        );
-        if let Some(far) = self.sites.read().expect("site cache").get(&key) {
-            return far
+    /// [`Distant::blocking`] at sites of the arrangement at `d` (each a side and the
+    /// DBG of the arrangement's regions there, whose arcs are known), remembered
+    /// across rounds: regions only join the arrangement, so what the distant pairs
+    /// gave beyond the included arcs of an earlier round, less the arcs now
+    /// included, is what they give now.
+    pub(super) fn blocking_at(&self, d: Vec3, sites: &[(Vec3, &Dbg)]) -> Vec<Vec<PartPair>> {
+        let key = |side: Vec3| {
+            (
+                d.to_array().map(f64::to_bits),
+                side.to_array().map(f64::to_bits),
+            )
+        };
+        let mut far: Vec<Option<Vec<PartPair>>> = {
+            let known = self.sites.read().expect("site cache");
+            sites
                 .iter()
-                .filter(|a| !included.has(a.0, a.1))
-                .copied()
-                .collect();
+                .map(|(side, included)| {
+                    known.get(&key(*side)).map(|arcs| {
+                        arcs.iter()
+                            .filter(|a| !included.has(a.0, a.1))
+                            .copied()
+                            .collect()
+                    })
+                })
+                .collect()
+        };
+        let new: Vec<usize> = (0..sites.len()).filter(|&k| far[k].is_none()).collect();
+        if !new.is_empty() {
+            let sides: Vec<Vec3> = new.iter().map(|&k| sites[k].0).collect();
+            let found = self.blocking(d, &sides, |k, i, j| sites[new[k]].1.has(i, j));
+            let mut known = self.sites.write().expect("site cache");
+            for (k, arcs) in new.into_iter().zip(found) {
+                known.insert(key(sites[k].0), arcs.clone());
+                far[k] = Some(arcs);
+            }
         }
-        let far = self.blocking(d, side, |i, j| included.has(i, j));
-        self.sites
-            .write()
-            .expect("site cache")
-            .insert(key, far.clone());
-        far
+        far.into_iter().flatten().collect()
     }
 
     /// For each of `arcs` at `d`, the piece pair that gives it deepest (`d` farthest
@@ -455,37 +524,33 @@ impl Distant {
     /// round's cells there bring in the next pair, so a surface's hundreds of face
     /// pairs along `d` do not all come in.
     pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arcs: &[PartPair]) -> Vec<(u32, u32)> {
-        if arcs.is_empty() {
-            return Vec::new();
-        }
         let angle = self.tolerance.angle();
-        let mut deepest: FastMap<PartPair, (i64, (u32, u32))> = FastMap::default();
-        self.ahead_along(
-            d,
-            &self.slack(),
-            |i, j| arcs.contains(&(i, j)),
-            |m, s| {
-                let depth = self.with_cone(m, s, |c, sign| {
-                    c.filter(|c| c.contains_beside(d * sign, side * sign, angle))
-                        .map(|c| (c.clearance(d * sign) / angle).round() as i64)
+        let slack = self.slack();
+        let depth = |c: &Cone, sign: f64| (c.clearance(d * sign) / angle).round() as i64;
+        arcs.iter()
+            .filter_map(|&(i, j)| {
+                // Branch and bound: a pair under a bound is no deeper than the bound.
+                let best: std::cell::Cell<Option<(i64, (u32, u32))>> = Default::default();
+                let enter = |c: &Cone, sign: f64| {
+                    c.touches(d * sign, slack)
+                        && best
+                            .get()
+                            .is_none_or(|(deepest, _)| depth(c, sign) <= deepest)
+                };
+                self.descend(i, j, d, slack, &enter, &mut |m, s| {
+                    let found = self.with_cone(m, s, |c, sign| {
+                        c.filter(|c| c.contains_beside(d * sign, side * sign, angle))
+                            .map(|c| depth(c, sign))
+                    });
+                    if let Some(depth) = found {
+                        let pair = (depth, (m.min(s), m.max(s)));
+                        best.set(Some(best.get().map_or(pair, |b| b.min(pair))));
+                    }
+                    false
                 });
-                if let Some(depth) = depth {
-                    let arc = (self.nodes[m as usize].part, self.nodes[s as usize].part);
-                    let pair = (m.min(s), m.max(s));
-                    let best = deepest.entry(arc).or_insert((depth, pair));
-                    *best = (*best).min((depth, pair));
-                }
-                false
-            },
-        );
-        deepest.into_values().map(|(_, pair)| pair).collect()
-    }
-
-    fn blocks_beside(&self, m: u32, s: u32, d: Vec3, side: Vec3) -> bool {
-        let angle = self.tolerance.angle();
-        self.with_cone(m, s, |c, sign| {
-            c.is_some_and(|c| c.contains_beside(d * sign, side * sign, angle))
-        })
+                best.get().map(|(_, pair)| pair)
+            })
+            .collect()
     }
 
     /// Whether a distant pair blocks a piece of a `moving` part by one of a `staying`
@@ -511,7 +576,9 @@ impl Distant {
                     return false;
                 }
                 let mut hit = false;
-                self.descend(i, j, d, &self.slack(), &mut |m, s| {
+                let slack = self.slack();
+                let enter = |c: &Cone, sign: f64| c.touches(d * sign, slack);
+                self.descend(i, j, d, slack, &enter, &mut |m, s| {
                     hit = self.with_cone(m, s, |c, sign| {
                         c.is_some_and(|c| c.contains(d * sign, angle))
                     });
@@ -529,7 +596,8 @@ impl Distant {
         let least = std::cell::Cell::new(below);
         self.ahead_along(
             d,
-            &least,
+            below,
+            &|c: &Cone, sign: f64| c.touches(d * sign, least.get()),
             |_, _| true,
             |m, s| {
                 if let Some(b) = self.with_cone(m, s, |c, _| c.map(|c| c.boundary_distance(d))) {
@@ -544,8 +612,8 @@ impl Distant {
     /// How far outside a bounding cone `d` may be and still be descended for the
     /// tests of [`Cone::contains_beside`] (which hold within the angle tolerance of
     /// the cone): twice that, and rounding.
-    fn slack(&self) -> std::cell::Cell<f64> {
-        std::cell::Cell::new(2.0 * self.tolerance.angle() + PARALLEL)
+    fn slack(&self) -> f64 {
+        2.0 * self.tolerance.angle() + PARALLEL
     }
 
     /// Calls `visit(moving, staying)` for distant pairs of pieces of different parts
@@ -560,7 +628,8 @@ impl Distant {
     fn ahead_along(
         &self,
         d: Vec3,
-        reach: &std::cell::Cell<f64>,
+        reach: f64,
+        enter: &impl Fn(&Cone, f64) -> bool,
         want: impl Fn(u32, u32) -> bool,
         mut visit: impl FnMut(u32, u32) -> bool,
     ) {
@@ -602,52 +671,133 @@ impl Distant {
             let (ei, ej) = (&parts[i as usize], &parts[j as usize]);
             // Moving i meets staying j only if j reaches ahead of i's back.
             if want(i, j) && ej.hi[ACROSS] + margin > ei.lo[ACROSS] {
-                self.descend(i, j, d, reach, &mut visit);
+                self.descend(i, j, d, reach, enter, &mut visit);
             }
             if want(j, i) && ei.hi[ACROSS] + margin > ej.lo[ACROSS] {
-                self.descend(j, i, d, reach, &mut visit);
+                self.descend(j, i, d, reach, enter, &mut visit);
             }
         });
     }
 
-    /// [`Distant::ahead_along`] for one part pair: from the two roots, a pair of
-    /// nodes whose hulls' cone is farther than `reach` from `d` is left with all the
-    /// pairs under it (their cones lie inside it), else the larger node is split.
+    /// [`Distant::ahead_along`] for one part pair: from the pairs of its frontier
+    /// whose cones come within `reach` of `d`, a pair of nodes whose hulls' cone is
+    /// farther than `reach` from `d` is left with all the pairs under it (their cones
+    /// lie inside it), else the larger node is split.
     fn descend(
         &self,
         moving: u32,
         staying: u32,
         d: Vec3,
-        reach: &std::cell::Cell<f64>,
+        reach: f64,
+        enter: &impl Fn(&Cone, f64) -> bool,
         visit: &mut impl FnMut(u32, u32) -> bool,
     ) {
-        let (Some(a), Some(b)) = (self.roots[moving as usize], self.roots[staying as usize]) else {
+        let Some(frontier) = self.frontier(moving.min(staying), moving.max(staying)) else {
             return;
         };
-        let mut stack = vec![(a, b)];
-        while let Some((a, b)) = stack.pop() {
-            let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-            match (na.children, nb.children) {
-                (None, None) => {
-                    if !self.included.contains(&(a.min(b), a.max(b))) && visit(a, b) {
-                        return;
+        // The frontier's pairs and cones are for the lower part moving.
+        let sign = if moving < staying { 1.0 } else { -1.0 };
+        let mut stack = Vec::new();
+        for &k in frontier.near(d * sign, reach) {
+            let (lower, upper) = frontier.pairs[k as usize];
+            if !enter(&frontier.cones[k as usize], sign) {
+                continue;
+            }
+            stack.push(if sign > 0.0 {
+                (lower, upper)
+            } else {
+                (upper, lower)
+            });
+            while let Some((a, b)) = stack.pop() {
+                let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
+                match (na.children, nb.children) {
+                    (None, None) => {
+                        if !self.included.contains(&(a.min(b), a.max(b))) && visit(a, b) {
+                            return;
+                        }
                     }
-                }
-                (ca, cb) => {
-                    let beyond = self.with_cone(a, b, |c, sign| {
-                        c.is_some_and(|c| !c.touches(d * sign, reach.get()))
-                    });
-                    if beyond {
-                        continue;
-                    }
-                    // The larger node splits; a piece never does.
-                    match ca.filter(|_| cb.is_none() || na.radius >= nb.radius) {
-                        Some(ca) => stack.extend(ca.map(|c| (c, b))),
-                        None => stack.extend(cb.into_iter().flatten().map(|c| (a, c))),
+                    (ca, cb) => {
+                        let beyond =
+                            self.with_cone(a, b, |c, sign| c.is_some_and(|c| !enter(c, sign)));
+                        if !beyond {
+                            stack.extend(self.split_pair(a, b, ca, cb));
+                        }
                     }
                 }
             }
         }
+    }
+
+    /// The children pairs of nodes `a` and `b`, at least one a group: the larger
+    /// node splits; a piece never does.
+    fn split_pair(
+        &self,
+        a: u32,
+        b: u32,
+        ca: Option<[u32; 2]>,
+        cb: Option<[u32; 2]>,
+    ) -> [(u32, u32); 2] {
+        let (ra, rb) = (self.nodes[a as usize].radius, self.nodes[b as usize].radius);
+        match (ca, cb) {
+            (Some(ca), Some(_)) if ra >= rb => ca.map(|c| (c, b)),
+            (Some(ca), None) => ca.map(|c| (c, b)),
+            (_, Some(cb)) => cb.map(|c| (a, c)),
+            (None, None) => unreachable!("a pair of pieces does not split"),
+        }
+    }
+
+    /// The frontier of parts `lower` < `upper` (`None` if one has no pieces), made
+    /// on first use.
+    fn frontier(&self, lower: u32, upper: u32) -> Option<Arc<Frontier>> {
+        if let Some(f) = self
+            .frontiers
+            .read()
+            .expect("frontiers")
+            .get(&(lower, upper))
+        {
+            return Some(f.clone());
+        }
+        let (a, b) = (self.roots[lower as usize]?, self.roots[upper as usize]?);
+        let (mut pairs, mut cones) = (Vec::new(), Vec::new());
+        let mut stack = vec![(a, b)];
+        while let Some((a, b)) = stack.pop() {
+            let (ca, cb) = (
+                self.nodes[a as usize].children,
+                self.nodes[b as usize].children,
+            );
+            let pieces = ca.is_none() && cb.is_none();
+            if pieces && self.included.contains(&(a.min(b), a.max(b))) {
+                continue;
+            }
+            let cone = self.with_cone(a, b, |c, sign| {
+                c.map(|c| if sign > 0.0 { c.clone() } else { c.reversed() })
+            });
+            match cone {
+                Some(cone) => {
+                    pairs.push((a, b));
+                    cones.push(cone);
+                }
+                None if pieces => {}
+                None => stack.extend(self.split_pair(a, b, ca, cb)),
+            }
+        }
+        let index = (pairs.len() >= INDEXED).then(|| {
+            let refs: Vec<&Cone> = cones.iter().collect();
+            ConeIndex::build(&refs, FRONTIER_REACH * self.slack())
+        });
+        let all = (0..pairs.len() as u32).collect();
+        let frontier = Arc::new(Frontier {
+            pairs,
+            cones,
+            index,
+            all,
+            reach: FRONTIER_REACH * self.slack(),
+        });
+        self.frontiers
+            .write()
+            .expect("frontiers")
+            .insert((lower, upper), frontier.clone());
+        Some(frontier)
     }
 
     /// How pieces `a` (moving) and `b` lie, by parry's distance between them.

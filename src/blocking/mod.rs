@@ -40,10 +40,47 @@ struct Evaluated {
 }
 
 impl Evaluated {
-    fn of(sampled: Sampled, distant: &Distant, all: &PartSet) -> Evaluated {
+    /// Every site of `sampled` evaluated; the distant pairs are asked once per point
+    /// for all the sites there (an edge's midpoint and the faces beside it).
+    fn all(sampled: Vec<Sampled>, distant: &Distant, all: &PartSet) -> Vec<Evaluated> {
+        let mut at_point: FastMap<[u64; 3], usize> = FastMap::default();
+        let mut points: Vec<Vec<usize>> = Vec::new();
+        for (k, s) in sampled.iter().enumerate() {
+            let key = s.site.point.to_array().map(f64::to_bits);
+            let next = points.len();
+            let p = *at_point.entry(key).or_insert(next);
+            if p == next {
+                points.push(Vec::new());
+            }
+            points[p].push(k);
+        }
+        let mut far: Vec<Vec<PartPair>> = vec![Vec::new(); sampled.len()];
+        let found: Vec<Vec<Vec<PartPair>>> = points
+            .par_iter()
+            .map(|ks| {
+                let sites: Vec<(Vec3, &Dbg)> = ks
+                    .iter()
+                    .map(|&k| (sampled[k].site.side, &sampled[k].dbg))
+                    .collect();
+                distant.blocking_at(sampled[ks[0]].site.point, &sites)
+            })
+            .collect();
+        for (ks, arcs) in points.iter().zip(found) {
+            for (&k, a) in ks.iter().zip(arcs) {
+                far[k] = a;
+            }
+        }
+        sampled
+            .into_par_iter()
+            .zip(far)
+            .map(|(s, far)| Evaluated::of(s, far, distant, all))
+            .collect()
+    }
+
+    /// The site `sampled` where the distant pairs give the arcs `far`.
+    fn of(sampled: Sampled, far: Vec<PartPair>, distant: &Distant, all: &PartSet) -> Evaluated {
         let (p, side) = (sampled.site.point, sampled.site.side);
         let included = &sampled.dbg;
-        let far = distant.blocking_at(p, side, included);
         // Distant arcs the included ones already imply change no free set.
         let mut reach: FastMap<PartId, PartSet> = FastMap::default();
         let unimplied: Vec<PartPair> = far
@@ -212,31 +249,35 @@ impl Ndbg {
         mut rounds: usize,
     ) -> Result<Ndbg> {
         let n = assembly.parts.len() as u32;
+        let mut earlier: Option<Arrangement> = None;
         loop {
             rounds += 1;
+            let t0 = std::time::Instant::now();
             let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
             let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
-            let index = ConeIndex::build(&cones, &tolerance);
+            let index = ConeIndex::build(&cones, tolerance.box_margin());
             let space: &dyn DirectionSpace = if assembly.planar {
                 &Circle(Vec3::Z)
             } else {
                 &Sphere
             };
-            let arrangement = space.arrange(&cones, &unions, &tolerance);
+            let arrangement = space.arrange(&cones, &unions, &tolerance, earlier.as_ref());
+            let ta = t0.elapsed().as_secs_f64();
             let sampled = walk(&arrangement, &regions, &index, &tolerance);
+            let t1 = t0.elapsed().as_secs_f64();
+            let ns = sampled.len();
             let all = PartSet::full(n as usize);
-            let evaluated: Vec<Evaluated> = sampled
-                .into_par_iter()
-                .map(|s| Evaluated::of(s, &distant, &all))
-                .collect();
+            let evaluated = Evaluated::all(sampled, &distant, &all);
             let mut needed: Vec<PartPair> = evaluated
                 .iter()
                 .flat_map(|e| e.needed.iter().copied())
                 .collect();
             needed.sort_unstable();
             needed.dedup();
+            eprintln!("DBG round {rounds}: regions {} sites {ns} arrange {ta:.2} +walk {t1:.2} total {:.2} needed {}", regions.len(), t0.elapsed().as_secs_f64(), needed.len());
             if !needed.is_empty() {
                 regions.extend(distant.include(assembly, &needed, false)?.0);
+                earlier = Some(arrangement);
                 continue;
             }
             let (cells, dbgs) = cells_of(evaluated);
@@ -289,8 +330,10 @@ impl Ndbg {
     /// what a face cell reached from an edge at `d` has, evaluated from scratch.
     pub fn dbg_beside(&self, d: Vec3, side: Vec3) -> Dbg {
         let included = included_at(&self.regions, &self.index, self.tolerance.angle(), d, side);
-        let far = self.distant.blocking(d, side, |i, j| included.has(i, j));
-        included.with(far.into_iter())
+        let far = self
+            .distant
+            .blocking(d, &[side], |_, i, j| included.has(i, j));
+        included.with(far.into_iter().flatten())
     }
 
     /// Whether some part of `moving` is blocked by some part of `staying` along `d`,

@@ -11,6 +11,7 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 
 /// The union boundaries on each distinct circle of the cones' facets.
+#[derive(Debug, Default)]
 pub(super) struct Boundaries {
     pub(super) circles: Vec<Vec3>,
     /// Per circle, a box holding its boundary arcs (empty, lo > hi, for none).
@@ -19,19 +20,48 @@ pub(super) struct Boundaries {
     pub(super) frames: Vec<(Vec3, Vec3)>,
     /// Per circle, where it bounds the union of some cone with a facet on it.
     pub(super) arcs: Vec<Arcs>,
+    /// Per circle, the cones with a facet on it, and what of each one's closure on
+    /// it no other cone of its union covers: where the boundaries of more cones
+    /// start from.
+    members: Vec<Vec<u32>>,
+    residues: Vec<Vec<Arcs>>,
+    cone_count: usize,
 }
 
 impl Boundaries {
-    pub(super) fn of(cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Boundaries {
+    /// The boundaries of `cones`, starting from those of `earlier` where it holds
+    /// the boundaries of a prefix of them (with the same unions): a cone's residue
+    /// there loses only what the cones after the prefix cover. Circles are found in
+    /// the cones' order, so the prefix's circles and members come first.
+    pub(super) fn of(
+        cones: &[&Cone],
+        union: &[u32],
+        tol: &Tolerance,
+        earlier: Option<&Boundaries>,
+    ) -> Boundaries {
         let angle_tol = tol.angle();
         let (circles, members) = distinct_circles(cones, angle_tol);
         let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
         let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
         let unions = Unions::of(union, &regions, tol);
-        let arcs: Vec<Arcs> = (0..circles.len())
+        let earlier = earlier.filter(|e| e.cone_count <= cones.len());
+        let (arcs, residues): (Vec<Arcs>, Vec<Vec<Arcs>>) = (0..circles.len())
             .into_par_iter()
-            .map(|c| union_boundary(cones, &unions, &regions, &members[c], frames[c], tol))
-            .collect();
+            .map(|c| {
+                let start = earlier
+                    .filter(|e| c < e.circles.len() && e.circles[c] == circles[c])
+                    .map(|e| Start {
+                        members: &e.members[c],
+                        residues: &e.residues[c],
+                        first_new: e.cone_count as u32,
+                    });
+                let circle = Circle {
+                    members: &members[c],
+                    frame: frames[c],
+                };
+                union_boundary(cones, &unions, &regions, circle, start, tol)
+            })
+            .unzip();
         let bounds = arcs
             .iter()
             .zip(&frames)
@@ -42,6 +72,9 @@ impl Boundaries {
             bounds,
             frames,
             arcs,
+            members,
+            residues,
+            cone_count: cones.len(),
         }
     }
 
@@ -240,17 +273,34 @@ impl<'a> Unions<'a> {
     }
 }
 
-/// The part of the circle with frame (`u`, `w`) on the boundary of the union of some cone
-/// with a facet on it: in that cone's closure, and in no other cone of its union.
+/// A circle of the arrangement: the cones with a facet on it, and its frame.
+struct Circle<'a> {
+    members: &'a [u32],
+    frame: (Vec3, Vec3),
+}
+
+/// What an earlier arrangement of the first `first_new` cones found on a circle:
+/// its members then, and their residues.
+struct Start<'a> {
+    members: &'a [u32],
+    residues: &'a [Arcs],
+    first_new: u32,
+}
+
+/// The part of `circle` on the boundary of the union of some cone with a facet on
+/// it (in that cone's closure, and in no other cone of its union), and each
+/// member's residue: its closure on the circle less the interiors of its union's
+/// other cones. A member `start` knows loses only what the newer cones cover.
 fn union_boundary(
     cones: &[&Cone],
     unions: &Unions,
     regions: &[[Vec3; 2]],
-    members: &[u32],
-    (u, w): (Vec3, Vec3),
+    circle: Circle,
+    start: Option<Start>,
     tol: &Tolerance,
-) -> Arcs {
+) -> (Arcs, Vec<Arcs>) {
     let angle_tol = tol.angle();
+    let (u, w) = circle.frame;
     let on_circle = |cone: &Cone, level: f64| {
         cone.normals().iter().fold(Arcs::full(), |acc, m| {
             acc.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level))
@@ -259,32 +309,41 @@ fn union_boundary(
     // Interiors on this circle, shared by the members of one union.
     let mut interiors: HashMap<u32, Arcs> = HashMap::new();
     let mut total = Arcs::default();
+    let mut residues = Vec::with_capacity(circle.members.len());
     let normal = u.cross(w);
     let margin = Vec3::splat(tol.box_margin());
-    for &k in members {
-        let mut arc = on_circle(cones[k as usize], -angle_tol);
-        if arc.0.is_empty() {
-            continue;
-        }
-        // Mates whose region box meets this one's arcs and reaches the circle's plane.
-        for o in unions.mates(k, arc.bounds((u, w))) {
-            if arc.0.is_empty() {
-                break;
+    for (i, &k) in circle.members.iter().enumerate() {
+        let known = start
+            .as_ref()
+            .filter(|s| s.members.get(i) == Some(&k))
+            .map(|s| (s.residues[i].clone(), s.first_new));
+        let (mut arc, first_mate) =
+            known.unwrap_or_else(|| (on_circle(cones[k as usize], -angle_tol), 0));
+        if !arc.0.is_empty() {
+            // Mates whose region box meets this one's arcs and reaches the circle's plane.
+            for o in unions.mates(k, arc.bounds((u, w))) {
+                if arc.0.is_empty() {
+                    break;
+                }
+                if o < first_mate {
+                    continue;
+                }
+                let [a, b] = regions[o as usize];
+                let (a, b) = (a - margin, b + margin);
+                let reach = ((b - a) / 2.0).dot(normal.abs());
+                if normal.dot((a + b) / 2.0).abs() > reach {
+                    continue;
+                }
+                let inside = interiors
+                    .entry(o)
+                    .or_insert_with(|| on_circle(cones[o as usize], angle_tol));
+                arc = arc.remove_open(inside);
             }
-            let [a, b] = regions[o as usize];
-            let (a, b) = (a - margin, b + margin);
-            let reach = ((b - a) / 2.0).dot(normal.abs());
-            if normal.dot((a + b) / 2.0).abs() > reach {
-                continue;
-            }
-            let inside = interiors
-                .entry(o)
-                .or_insert_with(|| on_circle(cones[o as usize], angle_tol));
-            arc = arc.remove_open(inside);
         }
-        total = total.union(arc);
+        total = total.union(arc.clone());
+        residues.push(arc);
     }
-    total
+    (total, residues)
 }
 
 #[cfg(test)]

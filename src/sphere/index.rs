@@ -2,7 +2,6 @@
 
 use crate::geom::{Cone, Vec3};
 use crate::model::tolerance::PARALLEL;
-use crate::model::Tolerance;
 use std::sync::OnceLock;
 
 /// A cube-map grid over the sphere listing, per grid cell, the cones that may meet it:
@@ -29,7 +28,9 @@ const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
 ];
 
 impl ConeIndex {
-    pub fn build(cones: &[&Cone], tol: &Tolerance) -> ConeIndex {
+    /// The index of `cones` for directions that touch a cone within `margin` (a sine)
+    /// or lie inside it.
+    pub fn build(cones: &[&Cone], margin: f64) -> ConeIndex {
         let resolution = ((cones.len() as f64 / 8.0).sqrt() as usize).clamp(2, 48);
         let g = resolution as f64;
         let caps: Vec<(Vec3, f64)> = (0..6 * resolution * resolution)
@@ -53,7 +54,7 @@ impl ConeIndex {
                             .acos()
                     })
                     .fold(0.0, f64::max);
-                (centre, (radius + PARALLEL).sin() + tol.box_margin())
+                (centre, (radius + PARALLEL).sin() + margin)
             })
             .collect();
         let mut offsets = vec![0u32];

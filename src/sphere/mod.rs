@@ -50,6 +50,8 @@ pub struct Arrangement {
     edges: Vec<Edge>,
     components: usize,
     faces: Vec<Vec<HalfEdge>>,
+    /// The union boundaries it was built from, for an arrangement of more cones.
+    boundaries: std::sync::Arc<boundary::Boundaries>,
 }
 
 /// The circle of the edges of a one-dimensional arrangement: the direction circle.
@@ -62,8 +64,15 @@ pub const DIRECTION_CIRCLE: u32 = u32::MAX;
 pub trait DirectionSpace: Sync {
     /// The arrangement of the boundaries of unions of cones: `union[k]` names the union
     /// cone `k` belongs to, and only the boundary of each union counts (an arc of one
-    /// cone inside another of its union separates nothing).
-    fn arrange(&self, cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Arrangement;
+    /// cone inside another of its union separates nothing). `earlier`, an arrangement
+    /// of a prefix of the cones (with the same unions), saves the work it did.
+    fn arrange(
+        &self,
+        cones: &[&Cone],
+        union: &[u32],
+        tol: &Tolerance,
+        earlier: Option<&Arrangement>,
+    ) -> Arrangement;
 }
 
 /// All directions of space.

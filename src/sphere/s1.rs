@@ -6,15 +6,22 @@ use super::predicates::merge_vertices;
 use super::{Arrangement, Circle, DirectionSpace, Edge, Vertex, DIRECTION_CIRCLE};
 use crate::geom::{basis, Cone, Vec3};
 use crate::model::Tolerance;
+use std::sync::Arc;
 
 impl DirectionSpace for Circle {
     /// Vertices where a union boundary crosses the circle, edges the arcs between
     /// consecutive vertices in order around it (every arc is a cell in one dimension;
     /// a circle no boundary crosses is one loop edge).
-    fn arrange(&self, cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Arrangement {
+    fn arrange(
+        &self,
+        cones: &[&Cone],
+        union: &[u32],
+        tol: &Tolerance,
+        earlier: Option<&Arrangement>,
+    ) -> Arrangement {
         let angle_tol = tol.angle();
         let normal = self.0;
-        let b = Boundaries::of(cones, union, tol);
+        let b = Boundaries::of(cones, union, tol, earlier.map(|e| &*e.boundaries));
         let raw: Vec<(Vec3, u32, u32)> = (0..b.circles.len())
             .flat_map(|c| {
                 let x = b.circles[c].cross(normal);
@@ -63,11 +70,12 @@ impl DirectionSpace for Circle {
             })
             .collect::<Vec<_>>();
         Arrangement {
-            circles: b.circles,
+            circles: b.circles.clone(),
             vertices,
             edges,
             components: 1,
             faces: Vec::new(),
+            boundaries: Arc::new(b),
         }
     }
 }

@@ -8,12 +8,19 @@ use super::{count_components, Arrangement, DirectionSpace, Edge, Sphere, Vertex}
 use crate::geom::{Cone, Vec3};
 use crate::model::Tolerance;
 use rayon::prelude::*;
+use std::sync::Arc;
 
 impl DirectionSpace for Sphere {
     /// Vertices where union boundaries on two circles meet; edges the boundary arcs
     /// between consecutive vertices on a circle, in order along it.
-    fn arrange(&self, cones: &[&Cone], union: &[u32], tol: &Tolerance) -> Arrangement {
-        let b = Boundaries::of(cones, union, tol);
+    fn arrange(
+        &self,
+        cones: &[&Cone],
+        union: &[u32],
+        tol: &Tolerance,
+        earlier: Option<&Arrangement>,
+    ) -> Arrangement {
+        let b = Boundaries::of(cones, union, tol, earlier.map(|e| &*e.boundaries));
         let mut vertices = merge_vertices(&crossings(&b, tol), tol.angle());
         let mut on_circle: Vec<Vec<u32>> = vec![Vec::new(); b.circles.len()];
         for (i, v) in vertices.iter().enumerate() {
@@ -27,11 +34,12 @@ impl DirectionSpace for Sphere {
         }
         let components = count_components(vertices.len(), &edges);
         let mut arrangement = Arrangement {
-            circles: b.circles,
+            circles: b.circles.clone(),
             vertices,
             edges,
             components,
             faces: Vec::new(),
+            boundaries: Arc::new(b),
         };
         arrangement.faces = face_cycles(&arrangement);
         debug_assert!(
