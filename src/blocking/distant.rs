@@ -129,6 +129,12 @@ impl Node {
     }
 }
 
+/// The rounding of the sums of facet normals by which cones are put in buckets to
+/// find equal ones: far above [`crate::model::tolerance::UNIT_ROUNDING`], to which
+/// equal cones agree (two equal cones across a rounding boundary are both kept,
+/// which costs a cone and changes no answer).
+const SUM_ROUNDING: f64 = 1e-9;
+
 /// How many pairs a frontier has before its cones are indexed by direction.
 const INDEXED: usize = 32;
 
@@ -175,9 +181,9 @@ pub(super) struct Distant {
     /// of its pieces' where it has no hull.
     outlines: Vec<Vec<Vec3>>,
     included: FastSet<(u32, u32)>,
-    cones: ConeCache,
+    cones: Shards<Option<Cone>>,
     /// Per pair of parts (lower first), its frontier, made on first use.
-    frontiers: RwLock<FastMap<PartPair, Arc<Frontier>>>,
+    frontiers: Shards<Arc<Frontier>>,
     /// Per site (direction and side, by their bits), the arcs the distant pairs gave
     /// there when first asked.
     sites: RwLock<FastMap<SiteKey, Vec<PartPair>>>,
@@ -334,6 +340,9 @@ impl Distant {
             return Err(self.overlap_error(assembly, &overlaps));
         }
         let mut by_parts: HashMap<PartPair, Vec<Cone>> = HashMap::new();
+        // Per part pair and rounded sum of facet normals, the positions of its cones
+        // with that sum: equal cones are looked for among those only.
+        let mut by_sum: FastMap<(PartPair, [i64; 3]), Vec<usize>> = FastMap::default();
         let mut contacts = HashSet::new();
         for (&pair, f) in pairs.iter().zip(found) {
             let Found::Blocks((i, j), cone, touching) = f else {
@@ -345,7 +354,11 @@ impl Distant {
             self.included.insert(pair);
             // Equal cones of one part pair (gridded pieces) block the same directions.
             let cones = by_parts.entry((i, j)).or_default();
-            if !cones.iter().any(|c| c.same_as(&cone)) {
+            let sum: Vec3 = cone.normals().iter().sum();
+            let rounded = (sum / SUM_ROUNDING).round().as_i64vec3().to_array();
+            let same = by_sum.entry(((i, j), rounded)).or_default();
+            if !same.iter().any(|&k| cones[k].same_as(&cone)) {
+                same.push(cones.len());
                 cones.push(cone);
             }
         }
@@ -692,6 +705,16 @@ impl Distant {
         enter: &impl Fn(&Cone, f64) -> bool,
         visit: &mut impl FnMut(u32, u32) -> bool,
     ) {
+        let (Some(a), Some(b)) = (self.roots[moving as usize], self.roots[staying as usize]) else {
+            return;
+        };
+        // Two parts of one piece each: their pair is its own frontier.
+        if self.nodes[a as usize].children.is_none() && self.nodes[b as usize].children.is_none() {
+            if !self.included.contains(&(a.min(b), a.max(b))) {
+                visit(a, b);
+            }
+            return;
+        }
         let Some(frontier) = self.frontier(moving.min(staying), moving.max(staying)) else {
             return;
         };
@@ -749,12 +772,8 @@ impl Distant {
     /// The frontier of parts `lower` < `upper` (`None` if one has no pieces), made
     /// on first use.
     fn frontier(&self, lower: u32, upper: u32) -> Option<Arc<Frontier>> {
-        if let Some(f) = self
-            .frontiers
-            .read()
-            .expect("frontiers")
-            .get(&(lower, upper))
-        {
+        let shard = self.frontiers.shard(lower, upper);
+        if let Some(f) = shard.read().expect("frontiers").get(&(lower, upper)) {
             return Some(f.clone());
         }
         let (a, b) = (self.roots[lower as usize]?, self.roots[upper as usize]?);
@@ -793,7 +812,7 @@ impl Distant {
             all,
             reach: FRONTIER_REACH * self.slack(),
         });
-        self.frontiers
+        shard
             .write()
             .expect("frontiers")
             .insert((lower, upper), frontier.clone());
@@ -915,24 +934,23 @@ fn split(
     (first + groups.len() - 1) as u32
 }
 
-/// Cones of distant piece pairs, computed on first use from any thread: sharded so
-/// that threads rarely share a lock, with a fast hash (lookups dominate the sweeps).
-struct ConeCache {
-    shards: Vec<RwLock<ConeMap>>,
+/// Values per pair of ids, computed on first use from any thread (cones of piece
+/// pairs, frontiers of part pairs): sharded so that threads rarely share a lock,
+/// with a fast hash (lookups dominate the sweeps).
+struct Shards<V> {
+    shards: Vec<RwLock<FastMap<(u32, u32), V>>>,
 }
 
-type ConeMap = FastMap<(u32, u32), Option<Cone>>;
-
-impl Default for ConeCache {
+impl<V> Default for Shards<V> {
     fn default() -> Self {
-        ConeCache {
+        Shards {
             shards: (0..64).map(|_| RwLock::default()).collect(),
         }
     }
 }
 
-impl ConeCache {
-    fn shard(&self, m: u32, s: u32) -> &RwLock<ConeMap> {
+impl<V> Shards<V> {
+    fn shard(&self, m: u32, s: u32) -> &RwLock<FastMap<(u32, u32), V>> {
         let k = (m.wrapping_mul(0x9E37_79B9) ^ s) as usize % self.shards.len();
         &self.shards[k]
     }
