@@ -252,7 +252,6 @@ impl Ndbg {
         let mut earlier: Option<Arrangement> = None;
         loop {
             rounds += 1;
-            let t0 = std::time::Instant::now();
             let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
             let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
             let index = ConeIndex::build(&cones, tolerance.box_margin());
@@ -262,10 +261,7 @@ impl Ndbg {
                 &Sphere
             };
             let arrangement = space.arrange(&cones, &unions, &tolerance, earlier.as_ref());
-            let ta = t0.elapsed().as_secs_f64();
             let sampled = walk(&arrangement, &regions, &index, &tolerance);
-            let t1 = t0.elapsed().as_secs_f64();
-            let ns = sampled.len();
             let all = PartSet::full(n as usize);
             let evaluated = Evaluated::all(sampled, &distant, &all);
             let mut needed: Vec<PartPair> = evaluated
@@ -274,7 +270,6 @@ impl Ndbg {
                 .collect();
             needed.sort_unstable();
             needed.dedup();
-            eprintln!("DBG round {rounds}: regions {} sites {ns} arrange {ta:.2} +walk {t1:.2} total {:.2} needed {}", regions.len(), t0.elapsed().as_secs_f64(), needed.len());
             if !needed.is_empty() {
                 regions.extend(distant.include(assembly, &needed, false)?.0);
                 earlier = Some(arrangement);
