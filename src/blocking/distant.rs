@@ -634,8 +634,8 @@ impl Distant {
     /// it is done with their part pair: per part pair whose projections across `d`
     /// overlap (by [`ACROSS`] axes spread over the half turn, every extent grown by
     /// what the tolerance lets a blocked direction lean) with the staying part
-    /// reaching ahead of the moving one's back, the two hierarchies descended where
-    /// the cone of two hulls comes within `reach` of `d`. Several axes, not a box: the
+    /// reaching ahead of the moving one's back, the two hierarchies descended through
+    /// the bounds `enter` takes ([`Distant::descend`]). Several axes, not a box: the
     /// parts of a chair, at every angle across `d`, have boxes that meet far more
     /// often than the parts do.
     fn ahead_along(
@@ -693,9 +693,11 @@ impl Distant {
     }
 
     /// [`Distant::ahead_along`] for one part pair: from the pairs of its frontier
-    /// whose cones come within `reach` of `d`, a pair of nodes whose hulls' cone is
-    /// farther than `reach` from `d` is left with all the pairs under it (their cones
-    /// lie inside it), else the larger node is split.
+    /// whose cones `enter` takes (given a cone and the sign that turns `d` to its
+    /// order; the frontier's index is asked for those within `reach` of `d`, which
+    /// `enter` must not exceed), a pair of nodes whose hulls' cone `enter` refuses is
+    /// left with all the pairs under it (their cones lie inside it), else the larger
+    /// node is split.
     fn descend(
         &self,
         moving: u32,
