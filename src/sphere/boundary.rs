@@ -350,6 +350,55 @@ fn union_boundary(
 mod tests {
     use super::*;
 
+    /// Boundaries built on those of a prefix of the cones (an earlier round's) are
+    /// the boundaries built from scratch: a residue loses only what the newer cones
+    /// cover, and removing open sets from a closed one in any order leaves the same.
+    #[test]
+    fn boundaries_grown_from_a_prefix_are_those_from_scratch() {
+        let tol = Tolerance::new(1e-6, 1.0, 1.0);
+        let mut s = 0x2545_f491_4f6c_dd1d_u64;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 1_000_000) as f64 / 1e6
+        };
+        let cones: Vec<Cone> = (0..150)
+            .map(|_| {
+                let (z, a) = (2.0 * rnd() - 1.0, 2.0 * PI * rnd());
+                let r = (1.0 - z * z).sqrt();
+                let axis = Vec3::new(r * a.cos(), r * a.sin(), z);
+                let (u, w) = basis(axis);
+                let tilt = 1.25 + 0.25 * rnd();
+                let sides = 3 + (rnd() * 3.0) as usize;
+                Cone::from_normals(
+                    (0..sides)
+                        .map(|k| {
+                            let phi = 2.0 * PI * (k as f64 + 0.5 * rnd()) / sides as f64;
+                            axis * tilt.cos() + (u * phi.cos() + w * phi.sin()) * tilt.sin()
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        let union: Vec<u32> = (0..cones.len() as u32).map(|k| k % 3).collect();
+        let all: Vec<&Cone> = cones.iter().collect();
+        let scratch = Boundaries::of(&all, &union, &tol, None);
+        let prefix = Boundaries::of(&all[..90], &union[..90], &tol, None);
+        let grown = Boundaries::of(&all, &union, &tol, Some(&prefix));
+        assert_eq!(scratch.circles, grown.circles);
+        for (a, b) in scratch.arcs.iter().zip(&grown.arcs) {
+            assert_eq!(a.0, b.0);
+        }
+        // Unions overlap: some arcs are cut by others, some wholly covered.
+        let kept = scratch.arcs.iter().filter(|a| !a.0.is_empty()).count();
+        assert!(
+            kept > 100 && kept < scratch.circles.len(),
+            "{kept} of {}",
+            scratch.circles.len()
+        );
+    }
+
     #[test]
     fn an_interval_across_pi_wraps_into_two() {
         let a = Arcs::wrapped(3.0, 3.5);
