@@ -728,11 +728,19 @@ impl Distant {
             if !enter(&frontier.cones[k as usize], sign) {
                 continue;
             }
-            stack.push(if sign > 0.0 {
+            let (a, b) = if sign > 0.0 {
                 (lower, upper)
             } else {
                 (upper, lower)
-            });
+            };
+            // A pair of groups has passed `enter` here: its children are next.
+            match (
+                self.nodes[a as usize].children,
+                self.nodes[b as usize].children,
+            ) {
+                (None, None) => stack.push((a, b)),
+                (ca, cb) => stack.extend(self.split_pair(a, b, ca, cb)),
+            }
             while let Some((a, b)) = stack.pop() {
                 let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
                 match (na.children, nb.children) {
