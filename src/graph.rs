@@ -6,7 +6,9 @@
 //! In a DBG, arc `a → b` means `a` is blocked by `b`: the parts `a` reaches must move
 //! with it, and a strongly connected set cannot be split along that direction.
 
+use crate::geom::FastMap;
 use crate::model::{PartId, PartSet};
+use petgraph::graph::DiGraph;
 
 /// The arcs out of `p`.
 pub fn out_of(arcs: &[(PartId, PartId)], p: PartId) -> &[(PartId, PartId)] {
@@ -104,6 +106,83 @@ impl Rows {
         }
         PartSet::from_blocks(self.n, seen)
     }
+
+    /// Whether row `a` holds `b`.
+    fn has(&self, a: PartId, b: PartId) -> bool {
+        let (a, b) = (a as usize, b as usize);
+        self.bits[a * self.words + b / usize::BITS as usize] >> (b % usize::BITS as usize) & 1 == 1
+    }
+}
+
+/// Up to how many parts [`Reach`] keeps every part's reach (n² bits: 32 MiB here).
+const DENSE_REACH: usize = 1 << 14;
+
+/// Whether one part reaches another through a graph's arcs, over every part, for
+/// many questions about one graph: every part's reach at once up to [`DENSE_REACH`]
+/// parts, beyond that each asking part's reach searched once.
+pub enum Reach<'a> {
+    Dense(Rows),
+    Searched {
+        arcs: &'a [(PartId, PartId)],
+        all: PartSet,
+        seen: FastMap<PartId, PartSet>,
+    },
+}
+
+impl<'a> Reach<'a> {
+    /// The reach of `arcs` (sorted) over parts `0..n`.
+    pub fn of(n: usize, arcs: &'a [(PartId, PartId)]) -> Reach<'a> {
+        if n > DENSE_REACH {
+            return Reach::Searched {
+                arcs,
+                all: PartSet::full(n),
+                seen: FastMap::default(),
+            };
+        }
+        let mut graph = DiGraph::<(), (), PartId>::with_capacity(n, arcs.len());
+        for _ in 0..n {
+            graph.add_node(());
+        }
+        graph.extend_with_edges(arcs);
+        // Tarjan's components come successors first: a component's reach is its
+        // members and their successors' reaches, all known when it comes.
+        let words = n.div_ceil(usize::BITS as usize);
+        let mut rows = Rows {
+            n,
+            words,
+            bits: vec![0usize; n * words],
+        };
+        let mut row = vec![0usize; words];
+        for component in petgraph::algo::tarjan_scc(&graph) {
+            row.fill(0);
+            for v in &component {
+                let v = v.index();
+                row[v / usize::BITS as usize] |= 1 << (v % usize::BITS as usize);
+                for &(_, y) in out_of(arcs, v as PartId) {
+                    let y = y as usize;
+                    for (r, b) in row.iter_mut().zip(&rows.bits[y * words..(y + 1) * words]) {
+                        *r |= b;
+                    }
+                }
+            }
+            for v in &component {
+                let v = v.index();
+                rows.bits[v * words..(v + 1) * words].copy_from_slice(&row);
+            }
+        }
+        Reach::Dense(rows)
+    }
+
+    /// Whether `a` reaches `b`.
+    pub fn reaches(&mut self, a: PartId, b: PartId) -> bool {
+        match self {
+            Reach::Dense(rows) => rows.has(a, b),
+            Reach::Searched { arcs, all, seen } => seen
+                .entry(a)
+                .or_insert_with(|| reached(arcs, all, a))
+                .contains(b),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -134,6 +213,37 @@ mod tests {
         }
         let no_70 = big.minus(&PartSet::of(130, [70]));
         assert_eq!(rows.reached(&no_70, 5).to_vec(), vec![0, 5]);
+    }
+
+    #[test]
+    fn reach_over_components_is_the_search_from_each_part() {
+        // Two cycles across block boundaries, one leading into the other, and a tail.
+        let mut arcs: Vec<(PartId, PartId)> = vec![
+            (0, 70),
+            (70, 5),
+            (5, 0),
+            (5, 129),
+            (129, 100),
+            (100, 129),
+            (3, 0),
+        ];
+        arcs.sort_unstable();
+        let all = PartSet::full(130);
+        let mut dense = Reach::of(130, &arcs);
+        assert!(matches!(dense, Reach::Dense(_)));
+        let mut searched = Reach::Searched {
+            arcs: &arcs,
+            all: all.clone(),
+            seen: FastMap::default(),
+        };
+        for a in [0, 3, 5, 70, 100, 129, 64] {
+            let r = reached(&arcs, &all, a);
+            for b in 0..130 {
+                assert_eq!(dense.reaches(a, b), r.contains(b), "{a} → {b}");
+                assert_eq!(searched.reaches(a, b), r.contains(b), "{a} → {b}");
+            }
+        }
+        assert!(dense.reaches(3, 100) && !dense.reaches(100, 3));
     }
 
     #[test]

@@ -42,7 +42,7 @@ struct Evaluated {
 impl Evaluated {
     /// Every site of `sampled` evaluated; the distant pairs are asked once per point
     /// for all the sites there (an edge's midpoint and the faces beside it).
-    fn all(sampled: Vec<Sampled>, distant: &Distant, all: &PartSet) -> Vec<Evaluated> {
+    fn all(sampled: Vec<Sampled>, distant: &Distant, parts: usize) -> Vec<Evaluated> {
         let mut at_point: FastMap<[u64; 3], usize> = FastMap::default();
         let mut points: Vec<Vec<usize>> = Vec::new();
         for (k, s) in sampled.iter().enumerate() {
@@ -73,26 +73,24 @@ impl Evaluated {
         sampled
             .into_par_iter()
             .zip(far)
-            .map(|(s, far)| Evaluated::of(s, far, distant, all))
+            .map(|(s, far)| Evaluated::of(s, far, distant, parts))
             .collect()
     }
 
-    /// The site `sampled` where the distant pairs give the arcs `far`.
-    fn of(sampled: Sampled, far: Vec<PartPair>, distant: &Distant, all: &PartSet) -> Evaluated {
+    /// The site `sampled` where the distant pairs give the arcs `far` (of `parts`).
+    fn of(sampled: Sampled, far: Vec<PartPair>, distant: &Distant, parts: usize) -> Evaluated {
         let (p, side) = (sampled.site.point, sampled.site.side);
         let included = &sampled.dbg;
         // Distant arcs the included ones already imply change no free set.
-        let mut reach: FastMap<PartId, PartSet> = FastMap::default();
-        let unimplied: Vec<PartPair> = far
-            .iter()
-            .filter(|f| {
-                !reach
-                    .entry(f.0)
-                    .or_insert_with(|| graph::reached(included.arcs(), all, f.0))
-                    .contains(f.1)
-            })
-            .copied()
-            .collect();
+        let unimplied: Vec<PartPair> = if far.is_empty() {
+            Vec::new()
+        } else {
+            let mut reach = graph::Reach::of(parts, included.arcs());
+            far.iter()
+                .filter(|f| !reach.reaches(f.0, f.1))
+                .copied()
+                .collect()
+        };
         let needed = distant.pairs_giving(p, side, &unimplied);
         let dbg = included.clone().with(far.iter().copied());
         Evaluated {
@@ -262,8 +260,7 @@ impl Ndbg {
             };
             let arrangement = space.arrange(&cones, &unions, &tolerance, earlier.as_ref());
             let sampled = walk(&arrangement, &regions, &index, &tolerance);
-            let all = PartSet::full(n as usize);
-            let evaluated = Evaluated::all(sampled, &distant, &all);
+            let evaluated = Evaluated::all(sampled, &distant, n as usize);
             let mut needed: Vec<PartPair> = evaluated
                 .iter()
                 .flat_map(|e| e.needed.iter().copied())

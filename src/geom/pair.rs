@@ -239,10 +239,9 @@ fn pointed_cone(moving: &impl Support, staying: &impl Support, s: Vec3) -> Cone 
             x,
         )
     };
-    let mut hull: Vec<(robust::Coord<f64>, Vec3)> =
-        [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
-            .map(&mut extreme)
-            .to_vec();
+    // Room for the hull of a box's difference without growing.
+    let mut hull: Vec<(robust::Coord<f64>, Vec3)> = Vec::with_capacity(16);
+    hull.extend([(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)].map(&mut extreme));
     hull.dedup_by(|a, b| a.1 == b.1);
     if hull.len() > 1 && hull[0].1 == hull[hull.len() - 1].1 {
         hull.pop();
@@ -270,8 +269,8 @@ fn pointed_cone(moving: &impl Support, staying: &impl Support, s: Vec3) -> Cone 
         }
     }
     let centre = hull.iter().map(|h| h.1.normalize()).sum::<Vec3>();
-    let mut normals = Vec::new();
-    let mut arc_bounds = Vec::new();
+    let mut normals = Vec::with_capacity(hull.len());
+    let mut arc_bounds = Vec::with_capacity(hull.len());
     for k in 0..hull.len() {
         let (a, b) = (hull[k].1, hull[(k + 1) % hull.len()].1);
         let m = a.cross(b);
