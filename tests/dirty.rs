@@ -467,7 +467,7 @@ fn a_surfaces_culled_pairs_give_the_blocking_of_every_piece_pair() {
             for x in p.pieces.iter().filter(|_| i != j) {
                 for y in &q.pieces {
                     let apart = match (x.parry(), y.parry()) {
-                        (Some(sx), Some(sy)) => separation(&sx, &sy, &tol),
+                        (Some(sx), Some(sy)) => separation(&sx, &sy, Vec3::ZERO, &tol),
                         _ => separation_by_axes(x, y, &tol),
                     };
                     if let Some(PairRelation::Blocks(c)) = blocking_cone_apart(x, y, &tol, apart) {

@@ -288,35 +288,75 @@ fn lazy_arrangement_gives_the_full_answers() {
         }
     }
     for (name, a) in models {
-        let tol = a.tolerance;
-        let lazy = Ndbg::build_with(
-            &a,
+        assert_lazy_is_full(&name, &a);
+    }
+}
+
+/// [`lazy_arrangement_gives_the_full_answers`] for one model.
+fn assert_lazy_is_full(name: &str, a: &Assembly) {
+    let tol = a.tolerance;
+    let build = |pairs| {
+        Ndbg::build_with(
+            a,
             tol,
-            Pairs::Lazy,
+            pairs,
             std::sync::Arc::new(ndbg::blocking::Translation),
         )
-        .unwrap();
-        let full = Ndbg::build_with(
-            &a,
-            tol,
-            Pairs::All,
-            std::sync::Arc::new(ndbg::blocking::Translation),
-        )
-        .unwrap();
+        .unwrap()
+    };
+    let (lazy, full) = (build(Pairs::Lazy), build(Pairs::All));
+    assert_eq!(
+        moving_sets(&parts_of(a, &lazy)),
+        moving_sets(&parts_of(a, &full)),
+        "{name}: partitions differ"
+    );
+    assert!(lazy.regions().len() <= full.regions().len(), "{name}");
+    for c in lazy.cells() {
         assert_eq!(
-            moving_sets(&parts_of(&a, &lazy)),
-            moving_sets(&parts_of(&a, &full)),
-            "{name}: partitions differ"
+            lazy.dbgs()[c.dbg() as usize],
+            full.dbg_beside(c.site().point, c.site().side),
+            "{name}: the DBG at a {:?} point",
+            c.kind()
         );
-        assert!(lazy.regions().len() <= full.regions().len(), "{name}");
-        for c in lazy.cells() {
-            assert_eq!(
-                lazy.dbgs()[c.dbg() as usize],
-                full.dbg_beside(c.site().point, c.site().side),
-                "{name}: the DBG at a {:?} point",
-                c.kind()
-            );
+    }
+}
+
+/// Translates of one cube, some touching and some apart, at several scales: the
+/// lazy arrangement, whose distant cones translates share (one stand-in pair per
+/// shape pair and offset), gives the full arrangement's answers, where every pair's
+/// cone is its own; and so does the same grid turned off the axes, where rounding
+/// leaves no two cubes translates to the bit and nothing is shared.
+#[test]
+fn translates_sharing_distant_cones_give_the_full_answers() {
+    let cube = voxel_mesh(&[[0, 0, 0]]);
+    let at = [0.0, 1.0, 2.5, 4.0];
+    for (seed, scale) in [(0u64, 1e-6), (0, 1.0), (0, 1e6), (5, 1.0)] {
+        let q = if seed == 0 {
+            parry3d_f64::glamx::DQuat::IDENTITY
+        } else {
+            rotation(seed)
+        };
+        let dir = std::env::temp_dir().join(format!(
+            "ndbg-translates-{seed}-{scale}-{}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        for (k, [x, y, z]) in (0..27).map(|k| (k, [at[k % 3], at[k / 3 % 3 + 1], at[k / 9]])) {
+            let mut obj = String::new();
+            for v in &cube.vertices {
+                let p = q * (*v + Vec3::new(x, y, z)) * scale;
+                obj += &format!("v {} {} {}\n", p.x, p.y, p.z);
+            }
+            for t in &cube.triangles {
+                obj += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+            }
+            std::fs::write(dir.join(format!("c{k:02}.obj")), obj).unwrap();
         }
+        let a = load_path(&dir);
+        assert_eq!(a.parts.len(), 27);
+        assert_lazy_is_full(&format!("translates turned by {seed} at scale {scale}"), &a);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
 

@@ -12,9 +12,11 @@ use crate::geom::{
 use crate::model::tolerance::PARALLEL;
 use crate::model::{Assembly, PartSet, Tolerance};
 use crate::sphere::ConeIndex;
+use foldhash::fast::FixedState;
 use parry3d_f64::shape::ConvexPolyhedron;
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
+use std::hash::{BuildHasher, Hash};
 use std::sync::{Arc, OnceLock, RwLock};
 
 /// How many axes across a direction the distant pieces' projections are compared on.
@@ -181,9 +183,10 @@ pub(super) struct Distant {
     /// of its pieces' where it has no hull.
     outlines: Vec<Vec<Vec3>>,
     included: FastSet<(u32, u32)>,
-    cones: Shards<Option<Cone>>,
+    shapes: Shapes,
+    cones: Shards<ConeKey, Option<Cone>>,
     /// Per pair of parts (lower first), its frontier, made on first use.
-    frontiers: Shards<Arc<Frontier>>,
+    frontiers: Shards<(u32, u32), Arc<Frontier>>,
     /// Per site (direction and side, by their bits), the arcs the distant pairs gave
     /// there when first asked.
     sites: RwLock<FastMap<SiteKey, Vec<PartPair>>>,
@@ -204,6 +207,7 @@ impl Distant {
             .flat_map(|(i, p)| p.pieces.iter().map(move |c| (i as u32, c)))
             .collect();
         let piece_count = pieces.len();
+        let shapes = Shapes::of(&pieces);
         let centres: Vec<Vec3> = pieces.iter().map(|(_, c)| c.centroid()).collect();
         // The hierarchies' shape first (median splits of the pieces' centres), then
         // every group's points at once.
@@ -250,6 +254,7 @@ impl Distant {
             piece_count,
             roots,
             outlines,
+            shapes,
             included: FastSet::default(),
             cones: Default::default(),
             frontiers: Default::default(),
@@ -782,7 +787,7 @@ impl Distant {
     /// The frontier of parts `lower` < `upper` (`None` if one has no pieces), made
     /// on first use.
     fn frontier(&self, lower: u32, upper: u32) -> Option<Arc<Frontier>> {
-        let shard = self.frontiers.shard(lower, upper);
+        let shard = self.frontiers.shard(&(lower, upper));
         if let Some(f) = shard.read().expect("frontiers").get(&(lower, upper)) {
             return Some(f.clone());
         }
@@ -831,10 +836,34 @@ impl Distant {
 
     /// How pieces `a` (moving) and `b` lie, by parry's distance between them.
     fn separation(&self, a: u32, b: u32) -> Separation {
+        self.separation_shifted(a, b, Vec3::ZERO, self.piece(b))
+    }
+
+    /// [`Distant::separation`] with `b` moved by `shift` (`moved`: that piece).
+    fn separation_shifted(&self, a: u32, b: u32, shift: Vec3, moved: &ConvexPiece) -> Separation {
         let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
         match (na.shape(0.0), nb.shape(0.0)) {
-            (Some(sa), Some(sb)) => separation(sa, sb, &self.tolerance),
-            _ => separation_by_axes(self.piece(a), self.piece(b), &self.tolerance),
+            (Some(sa), Some(sb)) => separation(sa, sb, shift, &self.tolerance),
+            _ => separation_by_axes(self.piece(a), moved, &self.tolerance),
+        }
+    }
+
+    /// Where pieces `a0` (moving) and `b0` moved by `shift` block ([`Shapes::key`]):
+    /// for translates, the same cone whichever of them is asked first.
+    fn piece_cone(&self, (a0, b0): (u32, u32), shift: Vec3) -> Option<Cone> {
+        let moved;
+        let (staying, separation) = if shift == Vec3::ZERO {
+            (self.piece(b0), self.separation(a0, b0))
+        } else {
+            moved = self.piece(b0).moved(|v| v + shift);
+            (&moved, self.separation_shifted(a0, b0, shift, &moved))
+        };
+        match self
+            .motion
+            .relation(self.piece(a0), staying, &self.tolerance, separation)
+        {
+            Some(PairRelation::Blocks(c)) => Some(c),
+            _ => None,
         }
     }
 
@@ -845,7 +874,7 @@ impl Distant {
         let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
         let thickness = self.tolerance.length();
         let towards = match (na.shape(thickness), nb.shape(thickness)) {
-            (Some(sa), Some(sb)) => match separation(sa, sb, &self.tolerance) {
+            (Some(sa), Some(sb)) => match separation(sa, sb, Vec3::ZERO, &self.tolerance) {
                 Separation::Apart(s) => s,
                 Separation::Near => return None,
             },
@@ -856,27 +885,26 @@ impl Distant {
     }
 
     /// `f` of the cone of node `m` moving against node `s`, computed once per
-    /// unordered pair (for the lower node moving) and given with the sign that turns
-    /// directions to its order: for two pieces, where the pair blocks (`None`: not
-    /// at all); above, a [`Motion::bound`] (`None`: no bound). `f` runs under the
+    /// unordered pair (for the lower node moving; for pieces, once per [`ConeKey`])
+    /// and given with the sign that turns directions to its order: for two pieces,
+    /// where the pair blocks (`None`: not at all); above, a [`Motion::bound`]
+    /// (`None`: no bound). `f` runs under the
     /// cache's read lock: no reference count is taken, as sweeps look cones up by
     /// the million from both threads.
     fn with_cone<R>(&self, m: u32, s: u32, f: impl FnOnce(Option<&Cone>, f64) -> R) -> R {
-        let (key, sign) = if m < s { ((m, s), 1.0) } else { ((s, m), -1.0) };
-        let shard = self.cones.shard(key.0, key.1);
+        let ((a, b), sign) = if m < s { ((m, s), 1.0) } else { ((s, m), -1.0) };
+        let pieces = b < self.piece_count as u32;
+        let (key, stand_ins, shift) = if pieces {
+            self.shapes.key(a, b)
+        } else {
+            (ConeKey::Nodes(a, b), (a, b), Vec3::ZERO)
+        };
+        let shard = self.cones.shard(&key);
         if let Some(c) = shard.read().expect("cone cache").get(&key) {
             return f(c.as_ref(), sign);
         }
-        let (a, b) = key;
-        let cone = if key.1 < self.piece_count as u32 {
-            let separation = self.separation(a, b);
-            match self
-                .motion
-                .relation(self.piece(a), self.piece(b), &self.tolerance, separation)
-            {
-                Some(PairRelation::Blocks(c)) => Some(c),
-                _ => None,
-            }
+        let cone = if pieces {
+            self.piece_cone(stand_ins, shift)
         } else {
             self.bound(a, b)
         };
@@ -944,14 +972,14 @@ fn split(
     (first + groups.len() - 1) as u32
 }
 
-/// Values per pair of ids, computed on first use from any thread (cones of piece
-/// pairs, frontiers of part pairs): sharded so that threads rarely share a lock,
-/// with a fast hash (lookups dominate the sweeps).
-struct Shards<V> {
-    shards: Vec<RwLock<FastMap<(u32, u32), V>>>,
+/// Values per key, computed on first use from any thread (cones of node pairs,
+/// frontiers of part pairs): sharded so that threads rarely share a lock, with a
+/// fast hash (lookups dominate the sweeps).
+struct Shards<K, V> {
+    shards: Vec<RwLock<FastMap<K, V>>>,
 }
 
-impl<V> Default for Shards<V> {
+impl<K, V> Default for Shards<K, V> {
     fn default() -> Self {
         Shards {
             shards: (0..64).map(|_| RwLock::default()).collect(),
@@ -959,9 +987,75 @@ impl<V> Default for Shards<V> {
     }
 }
 
-impl<V> Shards<V> {
-    fn shard(&self, m: u32, s: u32) -> &RwLock<FastMap<(u32, u32), V>> {
-        let k = (m.wrapping_mul(0x9E37_79B9) ^ s) as usize % self.shards.len();
+impl<K: Hash, V> Shards<K, V> {
+    fn shard(&self, key: &K) -> &RwLock<FastMap<K, V>> {
+        let k = FixedState::default().hash_one(key) as usize % self.shards.len();
         &self.shards[k]
+    }
+}
+
+/// What a cone is cached by: two nodes; or, for two pieces that have translates
+/// elsewhere, their shapes' classes and the offset between their origins (by its
+/// bits), so that translates of one pair of pieces (a grid of parts, a row of
+/// bolts) share one cone.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum ConeKey {
+    Nodes(u32, u32),
+    Translates(u32, u32, [u64; 3]),
+}
+
+/// The pieces' shape classes: pieces whose vertices less their origin (the least
+/// corner of their box), as sets, agree to the bit are translates of one shape, and
+/// the first of them stands for the class. To the bit, not to a rounding: a cone
+/// from a stand-in moved by more than rounding would decide the exact fits of a
+/// model's own pose otherwise than its own pieces do.
+struct Shapes {
+    /// Per piece, its class and origin.
+    of: Vec<(u32, Vec3)>,
+    /// Per class, its first piece and how many pieces it has.
+    classes: Vec<(u32, u32)>,
+}
+
+impl Shapes {
+    fn of(pieces: &[(u32, &ConvexPiece)]) -> Shapes {
+        let mut index: FastMap<Vec<[u64; 3]>, u32> = FastMap::default();
+        let mut classes: Vec<(u32, u32)> = Vec::new();
+        let of = pieces
+            .iter()
+            .enumerate()
+            .map(|(k, (_, piece))| {
+                let origin = piece.bounds().0;
+                let mut relative: Vec<[u64; 3]> = piece
+                    .vertices()
+                    .iter()
+                    .map(|v| (*v - origin).to_array().map(f64::to_bits))
+                    .collect();
+                relative.sort_unstable();
+                let next = classes.len() as u32;
+                let class = *index.entry(relative).or_insert(next);
+                if class == next {
+                    classes.push((k as u32, 0));
+                }
+                classes[class as usize].1 += 1;
+                (class, origin)
+            })
+            .collect();
+        Shapes { of, classes }
+    }
+
+    /// The key of the cone of pieces `a` (moving) and `b`, with the stand-ins that
+    /// give it (the first pieces of their classes) and the shift that puts the second
+    /// where `b` lies from `a` (zero when `a` and `b` stand for themselves: a class
+    /// of one piece shares no cone).
+    fn key(&self, a: u32, b: u32) -> (ConeKey, (u32, u32), Vec3) {
+        let ((ca, oa), (cb, ob)) = (self.of[a as usize], self.of[b as usize]);
+        let ((a0, na), (b0, nb)) = (self.classes[ca as usize], self.classes[cb as usize]);
+        if na < 2 || nb < 2 {
+            return (ConeKey::Nodes(a, b), (a, b), Vec3::ZERO);
+        }
+        let offset = ob - oa;
+        let shift = offset - (self.of[b0 as usize].1 - self.of[a0 as usize].1);
+        let bits = offset.to_array().map(f64::to_bits);
+        (ConeKey::Translates(ca, cb, bits), (a0, b0), shift)
     }
 }

@@ -2,7 +2,7 @@
 
 use super::args::Input;
 use super::print;
-use super::session::planned;
+use super::session::{leave, planned};
 use ndbg::report::{Blocking, Info, Pieces, Seconds};
 use ndbg::validate::unit_direction;
 use ndbg::{Error, Result, Strategy};
@@ -57,5 +57,6 @@ pub fn info(input: &Input) -> Result<ExitCode> {
     } else {
         print::info(&report);
     }
+    leave(l);
     Ok(ExitCode::SUCCESS)
 }

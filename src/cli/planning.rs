@@ -1,7 +1,7 @@
 //! `plan`, `partitions` and `validate`.
 
 use super::args::{Input, MotionArg};
-use super::session::planned;
+use super::session::{leave, planned};
 use super::{answer, print};
 use ndbg::blocking::Ndbg;
 use ndbg::plan::{Context, Plan};
@@ -11,22 +11,23 @@ use std::path::Path;
 use std::process::ExitCode;
 
 pub fn plan(input: &Input, strategy: Strategy) -> Result<ExitCode> {
-    let (plan, _) = input.load()?.settle(planned(strategy))?;
+    let (plan, loaded) = input.load()?.settle(planned(strategy))?;
     if input.json {
         print::json(&plan);
     } else {
         print::plan(&plan);
     }
+    leave(loaded);
     Ok(answer(plan.feasible))
 }
 
 pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
     let loaded = input.load_for(motion.motion())?;
-    let global = match motion {
+    let translation = match motion {
         MotionArg::Local => Some(Ndbg::build(&loaded.assembly, loaded.assembly.tolerance)?),
         MotionArg::Translation => None,
     };
-    let global = global
+    let global = translation
         .as_ref()
         .map(|g| Context::new(g, &loaded.names, loaded.weights()));
     let report = Partitions::of(&loaded.context(), global.as_ref());
@@ -35,6 +36,7 @@ pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
     } else {
         print::partitions(&report);
     }
+    leave((loaded, translation));
     Ok(answer(!report.partitions.is_empty()))
 }
 

@@ -1,6 +1,7 @@
 //! `andor` and `connections`.
 
 use super::args::Input;
+use super::session::leave;
 use super::{answer, print};
 use ndbg::report::Connections;
 use ndbg::sequences::{settled, Weights};
@@ -14,12 +15,13 @@ pub fn and_or(
     weights: Weights,
 ) -> Result<ExitCode> {
     let l = input.load()?;
-    let (g, _) = settled(&l.assembly, l.ndbg, allow_disconnected, max_nodes, weights)?;
+    let (g, ndbg) = settled(&l.assembly, l.ndbg, allow_disconnected, max_nodes, weights)?;
     if input.json {
         print::json(&g);
     } else {
         print::and_or(&g);
     }
+    leave((ndbg, l.assembly));
     Ok(answer(g.measures.feasible))
 }
 

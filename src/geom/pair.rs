@@ -53,7 +53,7 @@ pub fn blocking_cone(
     if moving.edges().len() * staying.edges().len() <= FULL_SAT_AXES {
         return separating_axes(moving, staying, moving.edges(), staying.edges(), tol);
     }
-    let separation = separation(&moving.parry()?, &staying.parry()?, tol);
+    let separation = separation(&moving.parry()?, &staying.parry()?, Vec3::ZERO, tol);
     blocking_cone_apart(moving, staying, tol, separation)
 }
 
@@ -109,15 +109,18 @@ pub fn enclosing_cone(
         .then(|| pointed_cone(&moving, &staying, towards))
 }
 
-/// The separation of two parry shapes (at the identity), `a` moving towards `b`.
+/// The separation of two parry shapes, `a` (where it is) moving towards `b` moved
+/// by `shift`.
 pub fn separation(
     a: &parry3d_f64::shape::ConvexPolyhedron,
     b: &parry3d_f64::shape::ConvexPolyhedron,
+    shift: Vec3,
     tol: &Tolerance,
 ) -> Separation {
     let length_tol = tol.contact();
     use parry3d_f64::{math::Pose, query};
-    match query::closest_points(&Pose::IDENTITY, a, &Pose::IDENTITY, b, f64::MAX) {
+    let at = Pose::from_translation(shift);
+    match query::closest_points(&Pose::IDENTITY, a, &at, b, f64::MAX) {
         Ok(query::ClosestPoints::WithinMargin(pa, pb)) if (pb - pa).length() > length_tol => {
             Separation::Apart((pb - pa).normalize())
         }
