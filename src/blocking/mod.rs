@@ -332,10 +332,22 @@ impl Ndbg {
     /// exactly (every piece pair, included or distant).
     pub fn blocks(&self, d: Vec3, moving: &PartSet, staying: &PartSet) -> bool {
         let angle = self.tolerance.angle();
-        self.index.near(d).iter().any(|&k| {
-            let r = &self.regions[k as usize];
+        let blocks = |k: &u32| {
+            let r = &self.regions[*k as usize];
             moving.contains(r.blocked) && staying.contains(r.blocker) && r.cone.contains(d, angle)
-        }) || self.distant.blocks(d, moving, staying)
+        };
+        // The regions near `d`, or those of the moving parts where they are fewer (a
+        // part or a few leaving a large assembly).
+        let near = self.index.near(d);
+        let mine = moving.iter().map(|p| self.by_blocked[p as usize].len());
+        let included = if mine.sum::<usize>() < near.len() {
+            moving
+                .iter()
+                .any(|p| self.by_blocked[p as usize].iter().any(blocks))
+        } else {
+            near.iter().any(blocks)
+        };
+        included || self.distant.blocks(d, moving, staying)
     }
 
     /// How far `d` is from blocking `moving` against `staying` (positive: free with
