@@ -29,6 +29,16 @@ pub(super) struct Cell {
     pub(super) faces: Vec<Face>,
 }
 
+impl Cell {
+    /// Whether every point of the cell is behind `plane` by more than `eps`: what
+    /// [`clip`] behind it would keep unchanged.
+    pub(super) fn behind(&self, plane: Plane, eps: f64) -> bool {
+        self.faces
+            .iter()
+            .all(|f| f.points.iter().all(|&p| plane.height(p) < -eps))
+    }
+}
+
 /// The part of a convex polygon behind `plane` (in front, if `front`), with points
 /// within `eps` of it kept on both sides; `None` when less than a triangle is left.
 /// Also whether some point is strictly on the kept side, and which points are on

@@ -10,7 +10,7 @@
 //! the part's within a shell of the tolerance over its surface, or the decomposition
 //! is refused.
 
-use super::{ConvexPiece, TriMesh, Vec3};
+use super::{ConvexPiece, FastSet, TriMesh, Vec3};
 use crate::model::Tolerance;
 
 /// Cells beyond this mean the mesh is too finely curved for exact decomposition.
@@ -88,7 +88,13 @@ fn decompose_solid(mesh: &TriMesh, tolerance: &Tolerance) -> Result<Decomposed, 
             // Every face supports the rest: the inside of the cell is convex.
             let piece = faces
                 .iter()
-                .try_fold(cell, |c, f| clip(&c, f.plane, eps, false))
+                .try_fold(cell, |c, f| {
+                    if c.behind(f.plane, eps) {
+                        Some(c)
+                    } else {
+                        clip(&c, f.plane, eps, false)
+                    }
+                })
                 .and_then(|c| leaf_piece(&c, eps, length_tol));
             if let Some(p) = &piece {
                 leaves.push((p.volume(), p.centroid(), None));
@@ -177,9 +183,12 @@ fn faces_of(mesh: &TriMesh) -> Vec<Face> {
 /// The faces whose plane has some vertex of the cell's faces in front of it by more
 /// than the tolerance: the ones that keep the cell's inside from being convex.
 fn not_supporting(faces: &[Face], length_tol: f64) -> Vec<usize> {
+    // Faces share corners: each once.
+    let mut seen = FastSet::default();
     let points: Vec<Vec3> = faces
         .iter()
         .flat_map(|f| f.points.iter().copied())
+        .filter(|p| seen.insert(p.to_array().map(f64::to_bits)))
         .collect();
     let hull = super::convex::convex_hull(&points).map(|(v, _)| v);
     let support = hull.as_deref().unwrap_or(&points);
