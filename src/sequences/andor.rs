@@ -11,7 +11,6 @@ use crate::geom::FastMap;
 use crate::graph;
 use crate::model::{PartId, PartSet};
 use crate::plan::Context;
-use std::collections::HashMap;
 
 /// The AND/OR graph; fails when it would exceed `max_nodes` nodes.
 pub fn and_or_graph(
@@ -183,7 +182,7 @@ fn precedence_of(
     trees: &[u128],
 ) -> Precedence {
     let mask = |set: &PartSet| set.iter().fold(0u64, |m, p| m | 1 << p);
-    let mut complete: HashMap<u64, Vec<[u64; 2]>> = HashMap::new();
+    let mut complete: FastMap<u64, Vec<[u64; 2]>> = FastMap::default();
     if n <= 64 {
         for (node, [a, b], _) in arcs {
             if trees[*a] > 0 && trees[*b] > 0 {

@@ -4,13 +4,13 @@
 use super::Split;
 use crate::blocking::Ndbg;
 use crate::error::{Error, Result};
-use crate::geom::{FastMap, Vec3};
+use crate::geom::{FastMap, FastSet, Vec3};
 use crate::graph;
 use crate::model::{PartId, PartSet};
 use fixedbitset::FixedBitSet;
 use petgraph::algo::condensation;
 use petgraph::graph::{DiGraph, NodeIndex};
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::BTreeMap;
 
 /// Ideals enumerated per subassembly before connected subsets are tried instead.
 pub(super) const MAX_IDEALS: usize = 100_000;
@@ -71,7 +71,7 @@ pub(super) fn decompositions(
     let mut splits: BTreeMap<PartSet, Split> = Default::default();
     for r in graphs {
         let mut graph: DiGraph<PartId, ()> = DiGraph::new();
-        let node: HashMap<PartId, _> = set.iter().map(|p| (p, graph.add_node(p))).collect();
+        let node: FastMap<PartId, _> = set.iter().map(|p| (p, graph.add_node(p))).collect();
         for (a, b) in &r.arcs {
             graph.add_edge(node[a], node[b], ());
         }
@@ -108,7 +108,7 @@ fn ideals(dag: &DiGraph<Vec<PartId>, ()>, left: &mut usize) -> Option<Vec<Vec<No
         }
         reach[v.index()] = r;
     }
-    let mut out: HashSet<FixedBitSet> = HashSet::new();
+    let mut out: FastSet<FixedBitSet> = FastSet::default();
     let mut frontier: Vec<FixedBitSet> = vec![FixedBitSet::with_capacity(n)];
     while !frontier.is_empty() {
         let mut next = Vec::new();
@@ -145,7 +145,7 @@ pub(super) fn connected_decompositions(
     contacts: &[(PartId, PartId)],
 ) -> Result<Vec<(PartSet, Split)>> {
     let members = set.to_vec();
-    let position: HashMap<PartId, usize> =
+    let position: FastMap<PartId, usize> =
         members.iter().enumerate().map(|(k, &p)| (p, k)).collect();
     let neighbours: Vec<Vec<usize>> = members
         .iter()

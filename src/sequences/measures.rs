@@ -4,9 +4,9 @@
 
 use super::enumerate::Restricted;
 use super::{binomial, Arc, ChosenTree, Measures, Weights};
+use crate::geom::FastMap;
 use crate::graph;
 use crate::model::PartSet;
-use std::collections::HashMap;
 
 /// D(n): the relative degrees of freedom of a node's loosest way apart, from the
 /// widest cell kind (by DBG) in which its DBG is not strongly connected: 0 when
@@ -119,7 +119,7 @@ pub(super) fn measures(
 /// leave in one DBG. `best[i][g]` is the fewest changes to take node `i` apart when
 /// its first part leaves in DBG `g`.
 fn direction_changes(nodes: &[PartSet], arcs: &[Arc], order: &[usize]) -> Option<u32> {
-    let mut best: Vec<HashMap<u32, u32>> = vec![HashMap::new(); nodes.len()];
+    let mut best: Vec<FastMap<u32, u32>> = vec![FastMap::default(); nodes.len()];
     // Per finished node, its fewest changes whatever DBG it starts in.
     let mut least: Vec<Option<u32>> = vec![None; nodes.len()];
     for &i in order.iter().filter(|&&i| nodes[i].len() > 1) {

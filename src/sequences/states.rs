@@ -1,8 +1,8 @@
 //! The directed graph of assembly states, counted.
 
 use super::Arc;
+use crate::geom::{FastMap, FastSet};
 use crate::model::PartSet;
-use std::collections::{HashMap, HashSet};
 
 /// States of the directed graph of assembly states enumerated before giving up.
 pub const MAX_STATES: usize = 100_000;
@@ -11,7 +11,7 @@ pub const MAX_STATES: usize = 100_000;
 /// from the whole assembly down to single parts; an edge applies one decomposition.
 /// Its node and edge counts, or `None` beyond [`MAX_STATES`] states.
 pub(super) fn state_graph(nodes: &[PartSet], arcs: &[Arc]) -> Option<(usize, usize)> {
-    let mut by_node: HashMap<usize, Vec<[usize; 2]>> = HashMap::new();
+    let mut by_node: FastMap<usize, Vec<[usize; 2]>> = FastMap::default();
     for (node, parts, _) in arcs {
         by_node.entry(*node).or_default().push(*parts);
     }
@@ -29,7 +29,7 @@ pub(super) fn state_graph(nodes: &[PartSet], arcs: &[Arc]) -> Option<(usize, usi
     if least[0] > MAX_STATES {
         return None;
     }
-    let mut seen: HashSet<Vec<usize>> = HashSet::from([vec![0]]);
+    let mut seen: FastSet<Vec<usize>> = FastSet::from_iter([vec![0]]);
     let mut todo = vec![vec![0usize]];
     let mut edges = 0;
     while let Some(state) = todo.pop() {
