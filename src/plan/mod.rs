@@ -259,23 +259,27 @@ pub fn disassemble(ctx: &Context, strategy: Strategy) -> Disassembly {
             Some(lone) => lone.free_of(&set),
             None => BTreeSet::new(),
         };
-        let n = set.capacity();
-        let sides = if singles.is_empty() {
-            ctx.splits(&set)
-        } else {
-            singles.into_iter().map(|p| PartSet::of(n, [p])).collect()
-        };
         let stays = ctx.heaviest(&set);
-        let choice = sides
-            .into_iter()
-            .map(|c| mover(&set, &c, stays))
-            .collect::<BTreeSet<_>>()
-            .into_iter()
-            .min_by_key(|m| match strategy {
-                Strategy::Single | Strategy::MinMoving => m.len(),
-                Strategy::Balanced => set.len() - m.len().min(set.len() - m.len()),
+        let moving = if singles.is_empty() {
+            ctx.splits(&set)
+                .into_iter()
+                .map(|c| mover(&set, &c, stays))
+                .collect::<BTreeSet<_>>()
+                .into_iter()
+                .min_by_key(|m| match strategy {
+                    Strategy::Single | Strategy::MinMoving => m.len(),
+                    Strategy::Balanced => set.len() - m.len().min(set.len() - m.len()),
+                })
+        } else {
+            // The least part free alone that is not the one staying (sets order as
+            // their sorted members do), else the rest leaving that one.
+            let one = |p| PartSet::of(set.capacity(), [p]);
+            Some(match singles.into_iter().find(|&p| p != stays) {
+                Some(p) => one(p),
+                None => set.minus(&one(stays)),
             })
-            .and_then(|m| Some((ctx.free_direction(&set, &m)?, m)));
+        };
+        let choice = moving.and_then(|m| Some((ctx.free_direction(&set, &m)?, m)));
         match choice {
             Some(((d, cell), moving)) => {
                 let rest = set.minus(&moving);
