@@ -524,7 +524,12 @@ impl Distant {
         let new: Vec<usize> = (0..sites.len()).filter(|&k| far[k].is_none()).collect();
         if !new.is_empty() {
             let sides: Vec<Vec3> = new.iter().map(|&k| sites[k].0).collect();
-            let found = self.blocking(d, &sides, |k, i, j| sites[new[k]].1.has(i, j));
+            // The known arcs hashed: the sweep asks about every part pair it meets.
+            let known: Vec<FastSet<PartPair>> = new
+                .iter()
+                .map(|&k| sites[k].1.arcs().iter().copied().collect())
+                .collect();
+            let found = self.blocking(d, &sides, |k, i, j| known[k].contains(&(i, j)));
             let mut known = self.sites.write().expect("site cache");
             for (k, arcs) in new.into_iter().zip(found) {
                 known.insert(key(sites[k].0), arcs.clone());
