@@ -125,9 +125,26 @@ impl Dbg {
         &self.arcs
     }
 
-    /// This DBG with `more` arcs.
+    /// This DBG with `more` arcs (any order, repeats allowed): merged into the sorted
+    /// arcs, not sorted again with them.
     pub(crate) fn with(self, more: impl Iterator<Item = (u32, u32)>) -> Dbg {
-        Dbg::of(self.arcs.into_iter().chain(more))
+        let more = Dbg::of(more).arcs;
+        if more.is_empty() {
+            return self;
+        }
+        let mut arcs = Vec::with_capacity(self.arcs.len() + more.len());
+        let (mut a, mut b) = (self.arcs.iter().peekable(), more.iter().peekable());
+        while let (Some(&&x), Some(&&y)) = (a.peek(), b.peek()) {
+            arcs.push(x.min(y));
+            if x <= y {
+                a.next();
+            }
+            if y <= x {
+                b.next();
+            }
+        }
+        arcs.extend(a.chain(b));
+        Dbg { arcs }
     }
 
     /// Whether part `a` is blocked by part `b`.
@@ -140,22 +157,73 @@ impl Dbg {
         crate::graph::out_of(&self.arcs, p)
     }
 
-    /// This DBG with each of `arcs` present exactly where `holds` says it is.
+    /// This DBG with each of `arcs` (sorted, distinct) present exactly where `holds`
+    /// says it is.
     pub(crate) fn redecided(
         &self,
         arcs: &[(PartId, PartId)],
         holds: impl Fn(&(PartId, PartId)) -> bool,
     ) -> Dbg {
-        let mut out = self.arcs.clone();
+        // One merge of the sorted arcs with the sorted re-decided ones.
+        debug_assert!(arcs.windows(2).all(|w| w[0] < w[1]), "sorted, distinct");
+        let mut out = Vec::with_capacity(self.arcs.len() + arcs.len());
+        let mut rest = self.arcs.iter().peekable();
         for arc in arcs {
-            match (out.binary_search(arc), holds(arc)) {
-                (Err(at), true) => out.insert(at, *arc),
-                (Ok(at), false) => {
-                    out.remove(at);
+            while let Some(&&x) = rest.peek() {
+                if x >= *arc {
+                    break;
                 }
-                _ => {}
+                out.push(x);
+                rest.next();
+            }
+            if rest.peek() == Some(&arc) {
+                rest.next();
+            }
+            if holds(arc) {
+                out.push(*arc);
             }
         }
+        out.extend(rest);
         Dbg { arcs: out }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pseudo-random arcs among 12 parts, repeats and all.
+    fn arcs(seed: u64, count: usize) -> Vec<(u32, u32)> {
+        let mut x = seed | 1;
+        (0..count)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                ((x % 12) as u32, (x / 12 % 12) as u32)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn merged_arcs_are_those_sorted_afresh() {
+        for seed in 1..50 {
+            let (a, b) = (arcs(seed, 40), arcs(seed + 100, (seed % 7) as usize * 5));
+            let joined = Dbg::of(a.iter().copied()).with(b.iter().copied());
+            assert_eq!(joined, Dbg::of(a.iter().chain(&b).copied()));
+            // Re-deciding keeps the other arcs and sets each re-decided one as told.
+            let decided = Dbg::of(b.iter().copied()).arcs;
+            let holds = |arc: &(u32, u32)| (arc.0 + arc.1) % 2 == 0;
+            let redone = joined.redecided(&decided, holds);
+            let expected = Dbg::of(
+                joined
+                    .arcs()
+                    .iter()
+                    .filter(|x| !decided.contains(x))
+                    .chain(decided.iter().filter(|x| holds(x)))
+                    .copied(),
+            );
+            assert_eq!(redone, expected);
+        }
     }
 }
