@@ -213,7 +213,7 @@ mod tests {
             assert_eq!(joined, Dbg::of(a.iter().chain(&b).copied()));
             // Re-deciding keeps the other arcs and sets each re-decided one as told.
             let decided = Dbg::of(b.iter().copied()).arcs;
-            let holds = |arc: &(u32, u32)| (arc.0 + arc.1) % 2 == 0;
+            let holds = |arc: &(u32, u32)| (arc.0 + arc.1).is_multiple_of(2);
             let redone = joined.redecided(&decided, holds);
             let expected = Dbg::of(
                 joined
