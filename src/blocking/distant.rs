@@ -890,10 +890,9 @@ impl Distant {
     }
 
     /// `f` of the cone of node `m` moving against node `s`, computed once per
-    /// unordered pair (for the lower node moving; for pieces, once per [`ConeKey`])
-    /// and given with the sign that turns directions to its order: for two pieces,
-    /// where the pair blocks (`None`: not at all); above, a [`Motion::bound`]
-    /// (`None`: no bound). `f` runs under the
+    /// [`ConeKey`] (for the lower node moving) and given with the sign that turns
+    /// directions to its order: for two pieces, where the pair blocks (`None`: not
+    /// at all); above, a [`Motion::bound`] (`None`: no bound). `f` runs under the
     /// cache's read lock: no reference count is taken, as sweeps look cones up by
     /// the million from both threads.
     fn with_cone<R>(&self, m: u32, s: u32, f: impl FnOnce(Option<&Cone>, f64) -> R) -> R {
@@ -977,7 +976,7 @@ fn split(
     (first + groups.len() - 1) as u32
 }
 
-/// Values per key, computed on first use from any thread (cones of node pairs,
+/// Values per key, computed on first use from any thread (cones by [`ConeKey`],
 /// frontiers of part pairs): sharded so that threads rarely share a lock, with a
 /// fast hash (lookups dominate the sweeps).
 struct Shards<K, V> {

@@ -37,7 +37,7 @@ pub fn stop_after(seconds: f64, json: bool) {
 
 /// `x` left unfreed at the end of a command: the process exits next, and the
 /// system takes back a large NDBG's millions of allocations at once, faster than
-/// freeing them one by one (0.05 s of a 1000-part plan).
+/// freeing them one by one (about 0.1 s of a 1000-part plan).
 pub fn leave<T>(x: T) {
     std::mem::forget(x);
 }
