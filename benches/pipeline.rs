@@ -193,7 +193,8 @@ fn grids(c: &mut Criterion) {
 /// The AND/OR graph of products with 4 to 23 parts: the NDBG refined for every
 /// subassembly (what `ndbg andor` runs), and the graph alone over the refined NDBG.
 fn and_or(c: &mut Criterion) {
-    use ndbg::sequences::{and_or_graph, settled, Weights};
+    use ndbg::sequences::{and_or_graph, Weights};
+    use ndbg::Session;
     let mut g = c.benchmark_group("andor");
     g.sample_size(10);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -203,14 +204,13 @@ fn and_or(c: &mut Criterion) {
             &LoadOptions::default(),
         )
         .unwrap();
-        let tol = a.tolerance;
         let w = Weights::default();
+        let session = || Session::new(a.clone()).unwrap();
         g.bench_function(format!("settled/{m}"), |b| {
-            b.iter(|| settled(&a, Ndbg::build(&a, tol).unwrap(), false, 100_000, w).unwrap())
+            b.iter(|| session().and_or(false, 100_000, w).unwrap())
         });
-        let (_, nd) = settled(&a, Ndbg::build(&a, tol).unwrap(), false, 100_000, w).unwrap();
-        let (names, volumes) = (a.part_names(), a.part_volumes());
-        let ctx = Context::new(&nd, &names, &volumes);
+        let (_, settled) = session().and_or(false, 100_000, w).unwrap();
+        let ctx = settled.context();
         g.bench_function(format!("graph/{m}"), |b| {
             b.iter(|| and_or_graph(&ctx, false, 100_000, w).unwrap())
         });

@@ -5,7 +5,8 @@
 //! [`sphere`] arranges the cones' boundaries on the sphere (or circle) of directions →
 //! [`blocking`] holds the directional blocking graph of every cell → [`plan`] finds
 //! partitions and disassembly plans, [`sequences`] every assembly sequence → [`validate`]
-//! replays plans. [`graph`] holds the graph algorithms they share.
+//! replays plans. [`session`] holds an assembly with its NDBG and answers what every
+//! front end asks. [`graph`] holds the graph algorithms they share.
 //!
 //! See ARCHITECTURE.md for where to add an input format, a motion type or a kind of
 //! blocking region.
@@ -19,6 +20,7 @@ pub mod model;
 pub mod plan;
 pub mod report;
 pub mod sequences;
+pub mod session;
 pub mod sphere;
 pub mod validate;
 
@@ -27,3 +29,4 @@ pub use error::{Error, Result};
 pub use io::{load, LoadOptions};
 pub use model::{Assembly, Intake, PartId, PartSet, Tolerance};
 pub use plan::{Plan, Strategy};
+pub use session::Session;

@@ -6,7 +6,7 @@
 
 use crate::blocking::{CellCounts, Ndbg};
 use crate::model::{Assembly, Intake, PartId, Units};
-use crate::plan::{self, Context, Partition};
+use crate::plan::{self, Context, Partition, Plan};
 use crate::validate::Failure;
 use serde::Serialize;
 
@@ -142,6 +142,16 @@ impl Blocking {
 pub struct Validation {
     pub steps: usize,
     pub failures: Vec<Failure>,
+}
+
+impl Validation {
+    /// `plan` replayed against `assembly`'s pieces.
+    pub fn of(assembly: &Assembly, plan: &Plan) -> crate::Result<Validation> {
+        Ok(Validation {
+            steps: plan.steps.len(),
+            failures: crate::validate::replay(assembly, plan)?,
+        })
+    }
 }
 
 /// Seconds per phase.

@@ -6,13 +6,15 @@ use common::*;
 use ndbg::blocking::Ndbg;
 use ndbg::sequences::Weights;
 use ndbg::sequences::{Precedence, Relations};
-use ndbg::Assembly;
+use ndbg::{Assembly, Session};
 use std::collections::BTreeSet;
 
 /// The AND/OR graph of `a` weighted by `w`, with the NDBG it came from, refined for
 /// the graph's subassemblies.
 fn settled(a: &Assembly, w: Weights) -> (ndbg::sequences::AndOrGraph, Ndbg) {
-    ndbg::sequences::settled(a, Solved::of(a).ndbg, false, 100_000, w).unwrap()
+    let session = Session::new(a.clone()).unwrap();
+    let (g, session) = session.and_or(false, 100_000, w).unwrap();
+    (g, session.ndbg)
 }
 
 fn graph_and_ndbg(a: &Assembly) -> (ndbg::sequences::AndOrGraph, Ndbg) {

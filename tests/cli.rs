@@ -260,7 +260,7 @@ fn bench_takes_a_dataset_one_assembly_per_subfolder() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let message = v["assemblies"][0]["message"].as_str().unwrap();
     assert!(
-        message.contains("--tolerance must be in (0, 1)"),
+        message.contains("tolerance must be in (0, 1), got 2"),
         "{message}"
     );
     // A run past the time limit is a timeout.

@@ -6,7 +6,6 @@ use ndbg::io::{load, LoadOptions};
 use ndbg::model::{Units, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::sequences::Weights;
 use ndbg::{Assembly, Error, Result, Strategy};
-use parry3d_f64::glamx::{DQuat, EulerRot};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -273,30 +272,6 @@ impl Input {
     }
 
     pub fn options(&self) -> Result<LoadOptions> {
-        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(Error::Usage(format!(
-                "--tolerance must be in (0, 1), got {}",
-                self.tolerance
-            )));
-        }
-        if !(self.scale > 0.0 && self.scale.is_finite()) {
-            return Err(Error::Usage(format!(
-                "--scale must be positive and finite, got {}",
-                self.scale
-            )));
-        }
-        if !(0.0..1.0).contains(&self.interference) {
-            return Err(Error::Usage(format!(
-                "--interference must be in [0, 1), got {}",
-                self.interference
-            )));
-        }
-        if self.segments < 3 {
-            return Err(Error::Usage(format!(
-                "--segments must be at least 3, got {}",
-                self.segments
-            )));
-        }
         let packages = self
             .packages
             .iter()
@@ -306,7 +281,7 @@ impl Input {
                     .ok_or_else(|| Error::Usage(format!("--package expects NAME=DIR, got '{p}'")))
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(LoadOptions {
+        let options = LoadOptions {
             scale: self.scale,
             segments: self.segments,
             packages,
@@ -315,30 +290,19 @@ impl Input {
             faces: self.pieces == Pieces::Faces,
             interference: self.interference,
             units: self.units,
-        })
+        };
+        options.check()?;
+        Ok(options)
     }
 
     /// The assembly as loaded, rotated if asked.
     pub fn assembly(&self) -> Result<Assembly> {
         let mut a = load(&self.input, &self.options()?)?;
         if let Some(r) = &self.rotate {
-            if r.len() != 3 || r.iter().any(|x| !x.is_finite()) {
-                return Err(Error::Usage(
-                    "--rotate expects three angles RX,RY,RZ in degrees".into(),
-                ));
-            }
-            if a.planar && (r[0] != 0.0 || r[1] != 0.0) {
-                return Err(Error::Usage(
-                    "a 2D assembly turns in its plane only: --rotate 0,0,RZ".into(),
-                ));
-            }
-            let q = DQuat::from_euler(
-                EulerRot::XYZ,
-                r[0].to_radians(),
-                r[1].to_radians(),
-                r[2].to_radians(),
-            );
-            a.map_vertices(|v| q * v);
+            let degrees: [f64; 3] = r.as_slice().try_into().map_err(|_| {
+                Error::Usage("--rotate expects three angles RX,RY,RZ in degrees".into())
+            })?;
+            a.rotate(degrees)?;
         }
         Ok(a)
     }

@@ -3,8 +3,7 @@
 use super::args::Input;
 use super::session::leave;
 use super::{answer, print};
-use ndbg::report::Connections;
-use ndbg::sequences::{settled, Weights};
+use ndbg::sequences::Weights;
 use ndbg::Result;
 use std::process::ExitCode;
 
@@ -14,20 +13,19 @@ pub fn and_or(
     max_nodes: usize,
     weights: Weights,
 ) -> Result<ExitCode> {
-    let l = input.load()?;
-    let (g, ndbg) = settled(&l.assembly, l.ndbg, allow_disconnected, max_nodes, weights)?;
+    let session = input.load()?.session;
+    let (g, session) = session.and_or(allow_disconnected, max_nodes, weights)?;
     if input.json {
         print::json(&g);
     } else {
         print::and_or(&g);
     }
-    leave((ndbg, l.assembly));
+    leave(session);
     Ok(answer(g.measures.feasible))
 }
 
 pub fn connections(input: &Input) -> Result<ExitCode> {
-    let l = input.load()?;
-    let report = Connections::of(&l.names, &l.ndbg);
+    let report = input.load()?.session.connections();
     if input.json {
         print::json(&report);
     } else {

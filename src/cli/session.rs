@@ -2,9 +2,8 @@
 
 use super::args::Input;
 use indicatif::{ProgressBar, ProgressStyle};
-use ndbg::blocking::{Motion, Ndbg, Pairs, Translation};
-use ndbg::plan::{self, Context, Plan};
-use ndbg::{Assembly, Error, PartSet, Result, Strategy};
+use ndbg::blocking::{Motion, Pairs, Translation};
+use ndbg::{Assembly, Error, Result, Session};
 use std::io::IsTerminal;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -44,45 +43,9 @@ pub fn leave<T>(x: T) {
 
 /// An assembly loaded with its NDBG, and how long each took.
 pub struct Loaded {
-    pub assembly: Assembly,
-    pub ndbg: Ndbg,
-    pub names: Vec<String>,
-    weights: Vec<f64>,
+    pub session: Session,
     pub load_s: f64,
     pub ndbg_s: f64,
-}
-
-impl Loaded {
-    pub fn weights(&self) -> &[f64] {
-        &self.weights
-    }
-
-    pub fn context(&self) -> Context<'_> {
-        Context::new(&self.ndbg, &self.names, &self.weights)
-    }
-
-    /// `query`'s answer once the NDBG is refined for the subassemblies it names
-    /// ([`Ndbg::settle`]).
-    pub fn settle<T>(
-        mut self,
-        mut query: impl FnMut(&Context) -> Result<(T, Vec<PartSet>)>,
-    ) -> Result<(T, Loaded)> {
-        let (names, weights) = (&self.names, &self.weights);
-        let (answer, ndbg) = self
-            .ndbg
-            .settle(&self.assembly, |n| query(&Context::new(n, names, weights)))?;
-        self.ndbg = ndbg;
-        Ok((answer, self))
-    }
-}
-
-/// A plan, naming the subassemblies it found stuck (a stuck one may only look stuck
-/// in a lazy cell, so the NDBG is refined for them).
-pub fn planned(strategy: Strategy) -> impl FnMut(&Context) -> Result<(Plan, Vec<PartSet>)> {
-    move |ctx| {
-        let found = plan::disassemble(ctx, strategy);
-        Ok((found.report(ctx), found.stuck))
-    }
 }
 
 impl Input {
@@ -153,10 +116,10 @@ impl Input {
         } else {
             Pairs::Lazy
         };
-        let ndbg = Ndbg::build_with(&assembly, assembly.tolerance, pairs, motion)?;
+        let session = Session::build_with(assembly, pairs, motion)?;
         let ndbg_s = t.elapsed().as_secs_f64();
         bar.finish_and_clear();
-        let c = ndbg.counts();
+        let c = session.ndbg.counts();
         let detail = format!(
             "answering over {} cells ({} vertices, {} edges, {} faces)",
             c.vertices + c.edges + c.faces,
@@ -166,10 +129,7 @@ impl Input {
         );
         enter(&bar, "answering", detail);
         Ok(Loaded {
-            names: assembly.part_names(),
-            weights: assembly.part_volumes(),
-            assembly,
-            ndbg,
+            session,
             load_s,
             ndbg_s,
         })

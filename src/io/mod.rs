@@ -59,6 +59,27 @@ impl Default for LoadOptions {
     }
 }
 
+impl LoadOptions {
+    /// Options in range: what every front end checks before loading.
+    pub fn check(&self) -> Result<()> {
+        let problem = if !(self.relative_tolerance > 0.0 && self.relative_tolerance < 1.0) {
+            format!(
+                "tolerance must be in (0, 1), got {}",
+                self.relative_tolerance
+            )
+        } else if !(self.scale > 0.0 && self.scale.is_finite()) {
+            format!("scale must be positive and finite, got {}", self.scale)
+        } else if !(0.0..1.0).contains(&self.interference) {
+            format!("interference must be in [0, 1), got {}", self.interference)
+        } else if self.segments < 3 {
+            format!("segments must be at least 3, got {}", self.segments)
+        } else {
+            return Ok(());
+        };
+        Err(Error::Usage(problem))
+    }
+}
+
 /// A part as a reader found it, before its pieces are checked.
 pub struct RawPart {
     pub name: String,

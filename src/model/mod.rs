@@ -8,6 +8,7 @@ pub use parts::{PartId, PartSet};
 pub use tolerance::{show_length, Frame, Tolerance, Units, DEFAULT_RELATIVE_TOLERANCE};
 
 use crate::geom::{ConvexPiece, TriMesh, Vec3};
+use parry3d_f64::glamx::{DQuat, EulerRot};
 
 /// One part: its mesh as given and the convex pieces whose union it is.
 #[derive(Clone, Debug)]
@@ -115,6 +116,31 @@ impl Assembly {
 
     pub fn part_names(&self) -> Vec<String> {
         self.parts.iter().map(|p| p.name.clone()).collect()
+    }
+
+    /// The whole assembly turned by Euler angles in degrees (about x, then y, then z),
+    /// e.g. to check that answers do not depend on orientation; a 2D assembly turns
+    /// in its plane only.
+    pub fn rotate(&mut self, degrees: [f64; 3]) -> crate::Result<()> {
+        if degrees.iter().any(|x| !x.is_finite()) {
+            return Err(crate::Error::Usage(format!(
+                "rotation angles must be finite, got {degrees:?}"
+            )));
+        }
+        let [x, y, z] = degrees;
+        if self.planar && (x != 0.0 || y != 0.0) {
+            return Err(crate::Error::Usage(
+                "a 2D assembly turns in its plane only: rotate by (0, 0, RZ)".into(),
+            ));
+        }
+        let q = DQuat::from_euler(
+            EulerRot::XYZ,
+            x.to_radians(),
+            y.to_radians(),
+            z.to_radians(),
+        );
+        self.map_vertices(|v| q * v);
+        Ok(())
     }
 
     /// Applies a rigid motion to every vertex of every part and piece.

@@ -12,18 +12,9 @@ use crate::graph;
 use crate::model::{PartId, PartSet};
 use crate::plan::Context;
 
-/// The AND/OR graph; fails when it would exceed `max_nodes` nodes.
+/// The AND/OR graph and its nodes as part sets (node 0 the whole assembly); fails
+/// when it would exceed `max_nodes` nodes.
 pub fn and_or_graph(
-    ctx: &Context,
-    allow_disconnected: bool,
-    max_nodes: usize,
-    weights: Weights,
-) -> Result<AndOrGraph> {
-    Ok(build(ctx, allow_disconnected, max_nodes, weights)?.0)
-}
-
-/// The AND/OR graph and its nodes as part sets (node 0 the whole assembly).
-pub(super) fn build(
     ctx: &Context,
     allow_disconnected: bool,
     max_nodes: usize,

@@ -17,10 +17,6 @@ pub use andor::and_or_graph;
 pub use precedence::{Precedence, Relations};
 pub use states::MAX_STATES;
 
-use crate::blocking::Ndbg;
-use crate::error::Result;
-use crate::model::Assembly;
-use crate::plan::Context;
 use serde::Serialize;
 
 /// A decomposition of node `node` into nodes `parts`, with a direction for the first.
@@ -138,22 +134,6 @@ impl Split {
 
 /// A hyperarc as built: node, halves, and the split.
 type Arc = (usize, [usize; 2], Split);
-
-/// The AND/OR graph of `assembly` once `ndbg` is refined for every subassembly in it
-/// ([`Ndbg::settle`]), with the refined NDBG.
-pub fn settled(
-    assembly: &Assembly,
-    ndbg: Ndbg,
-    allow_disconnected: bool,
-    max_nodes: usize,
-    weights: Weights,
-) -> Result<(AndOrGraph, Ndbg)> {
-    let (names, volumes) = (assembly.part_names(), assembly.part_volumes());
-    ndbg.settle(assembly, |n| {
-        let ctx = Context::new(n, &names, &volumes);
-        andor::build(&ctx, allow_disconnected, max_nodes, weights)
-    })
-}
 
 /// The number of ways to choose `k` of `n`.
 fn binomial(n: u128, k: u128) -> u128 {
