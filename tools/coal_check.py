@@ -123,19 +123,26 @@ class Model:
         """The pieces ndbg reports, or `parts` (name and pieces each) instead."""
         parts = data["parts"] if parts is None else parts
         self.names = [p["name"] for p in parts]
-        self.pieces = [[np.asarray(q, dtype=float) for q in p["pieces"]] for p in parts]
-        self.lo = [np.array([q.min(0) for q in part]).reshape(-1, 3) for part in self.pieces]
-        self.hi = [np.array([q.max(0) for q in part]).reshape(-1, 3) for part in self.pieces]
         self.size = data["size"]
         self.tol = data["tolerance"]["length"]
+        # coal's solvers stop at absolute epsilons: it works on the model centred and
+        # divided by its size, so that the check means the same at every scale.
+        points = np.vstack([np.asarray(q, dtype=float) for p in parts for q in p["pieces"]])
+        self.centre = (points.min(0) + points.max(0)) / 2
+        self.pieces = [[(np.asarray(q, dtype=float) - self.centre) / self.size for q in p["pieces"]] for p in parts]
+        self.lo = [np.array([q.min(0) for q in part]).reshape(-1, 3) for part in self.pieces]
+        self.hi = [np.array([q.max(0) for q in part]).reshape(-1, 3) for part in self.pieces]
         # Flat pieces (faces of a surface) have no hull for coal: separating axes.
-        self.hulls = [[None if flat_normal(q, self.tol) is not None else coal_hull(q) for q in part] for part in self.pieces]
+        thickness = self.tol / self.size
+        self.hulls = [[None if flat_normal(q, thickness) is not None else coal_hull(q) for q in part] for part in self.pieces]
         self.request = coal.DistanceRequest()
         self.request.enable_signed_distance = True
         self.identity = coal.Transform3s()
 
     def depth(self, moving, d, staying):
         """Deepest penetration of part `moving` swept by vector d into part `staying`."""
+        d = np.asarray(d, dtype=float) / self.size
+        thickness = self.tol / self.size
         worst = 0.0
         for a, ha in zip(self.pieces[moving], self.hulls[moving]):
             swept = np.vstack([a, a + d])
@@ -145,17 +152,17 @@ class Model:
             for k in np.flatnonzero(near):
                 b, hb = self.pieces[staying][k], self.hulls[staying][k]
                 if ha is None or hb is None:
-                    worst = max(worst, sat_depth(a, b, d, self.tol))
+                    worst = max(worst, sat_depth(a, b, d, thickness))
                     continue
                 if sweep_hull is None:
                     sweep_hull = coal_hull(swept)
                 res = coal.DistanceResult()
                 dist = coal.distance(sweep_hull, self.identity, hb, self.identity, self.request, res)
                 depth = -dist
-                if depth > self.size or not math.isfinite(depth):
-                    depth = sat_depth(a, b, d, self.tol)  # a solver failure: decide exactly
+                if depth > 1.0 or not math.isfinite(depth):
+                    depth = sat_depth(a, b, d, thickness)  # a solver failure: decide exactly
                 worst = max(worst, depth)
-        return worst
+        return worst * self.size
 
 
 def replay(model, plan):
