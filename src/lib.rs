@@ -5,7 +5,7 @@
 //! [`sphere`] arranges the cones' boundaries on the sphere (or circle) of directions →
 //! [`blocking`] holds the directional blocking graph of every cell → [`plan`] finds
 //! partitions and disassembly plans, [`sequences`] every assembly sequence → [`validate`]
-//! replays plans. [`session`] holds an assembly with its NDBG and answers what every
+//! replays plans, [`view`] draws them. [`session`] holds an assembly with its NDBG and answers what every
 //! front end asks. [`graph`] holds the graph algorithms they share.
 //!
 //! See ARCHITECTURE.md for where to add an input format, a motion type or a kind of
@@ -23,6 +23,7 @@ pub mod sequences;
 pub mod session;
 pub mod sphere;
 pub mod validate;
+pub mod view;
 
 pub use blocking::Ndbg;
 pub use error::{Error, Result};

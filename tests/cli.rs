@@ -271,3 +271,79 @@ fn bench_takes_a_dataset_one_assembly_per_subfolder() {
     assert_eq!(v["assemblies"][0]["outcome"], "timeout", "{out}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The model a page of `ndbg view` carries.
+fn page_model(page: &Path) -> serde_json::Value {
+    let html = std::fs::read_to_string(page).unwrap();
+    let start = r#"<script type="application/json" id="model">"#;
+    let body = &html[html.find(start).unwrap() + start.len()..];
+    serde_json::from_str(&body[..body.find("</script>").unwrap()]).unwrap()
+}
+
+/// `view` writes one self-contained page: three.js inlined (no address to fetch),
+/// every part's mesh and the plan's steps; a given plan is shown as given, and one
+/// that does not replay clean is shown with its failures and exit 2.
+#[test]
+fn view_writes_a_self_contained_page_of_the_plan() {
+    let input = repo("urdf/peg_in_hole.urdf");
+    let i = input.to_str().unwrap();
+    let d = std::env::temp_dir().join(format!("ndbg-view-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let page = d.join("plan.html");
+    let (code, _, err) = ndbg(&["view", i, "--out", page.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains(r#""three":"data:text/javascript;base64,"#));
+    assert!(!html.contains("src=\"http") && !html.contains("from \"http"));
+    let model = page_model(&page);
+    let (_, out, _) = ndbg(&["plan", i, "--json", "--quiet"]);
+    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(model["steps"], plan["steps"]);
+    let names: Vec<&str> = model["parts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["block", "peg"]);
+    for p in model["parts"].as_array().unwrap() {
+        let (v, t) = (
+            p["vertices"].as_array().unwrap(),
+            p["triangles"].as_array().unwrap(),
+        );
+        assert!(v.len() >= 24 && v.len() % 3 == 0 && t.len() % 3 == 0);
+        assert!(t
+            .iter()
+            .all(|k| (k.as_u64().unwrap() as usize) < v.len() / 3));
+    }
+    assert_eq!(model["failures"], serde_json::json!([]));
+    // A plan through the block: drawn, with its failure.
+    let mut bad = plan.clone();
+    bad["steps"][0]["direction"] = serde_json::json!([1.0, 0.0, 0.0]);
+    let file = d.join("bad.json");
+    std::fs::write(&file, bad.to_string()).unwrap();
+    let args = [
+        "view",
+        i,
+        "--plan",
+        file.to_str().unwrap(),
+        "--out",
+        page.to_str().unwrap(),
+    ];
+    let (code, _, err) = ndbg(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("'peg' penetrates 'block'"), "{err}");
+    let failures = page_model(&page)["failures"].clone();
+    assert!(
+        failures[0].as_str().unwrap().contains("penetrates"),
+        "{failures}"
+    );
+    // Not a plan, or nowhere to write: errors naming the file.
+    std::fs::write(&file, "{\"steps\": 3}").unwrap();
+    let (code, _, err) = ndbg(&args);
+    assert!(code == 1 && err.contains("not a plan"), "{err}");
+    let nowhere = d.join("no-such-dir/plan.html");
+    let (code, _, err) = ndbg(&["view", i, "--out", nowhere.to_str().unwrap()]);
+    assert!(code == 1 && err.contains("no-such-dir"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

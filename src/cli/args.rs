@@ -82,6 +82,18 @@ pub enum Command {
         /// A JSON file holding a list of directions.
         directions: PathBuf,
     },
+    /// One self-contained HTML page (three.js, no network needed to open it) showing
+    /// the assembly and its disassembly as an animated exploded view.
+    View {
+        #[command(flatten)]
+        input: Input,
+        /// The plan to show (JSON from `ndbg plan --json`); default: plan it now.
+        #[arg(long)]
+        plan: Option<PathBuf>,
+        /// Where to write the page.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Parts, pieces, triangles and cells of an assembly, with timings per phase and
     /// peak memory.
     Info {
@@ -105,6 +117,7 @@ impl Command {
             | Command::Connections { input }
             | Command::Pieces { input }
             | Command::Blocking { input, .. }
+            | Command::View { input, .. }
             | Command::Info { input } => Some(input),
             Command::Bench(_) => None,
         }

@@ -36,6 +36,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Connections { input } => sequences::connections(&input),
         Command::Pieces { input } => inspect::pieces(&input),
         Command::Blocking { input, directions } => inspect::blocking(&input, &directions),
+        Command::View { input, plan, out } => planning::view(&input, plan.as_deref(), &out),
         Command::Info { input } => inspect::info(&input),
         Command::Bench(options) => bench::bench(&options),
     }

@@ -37,17 +37,46 @@ pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
     Ok(answer(!report.partitions.is_empty()))
 }
 
+/// A plan file as a plan.
+fn read_plan(path: &Path) -> Result<Plan> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
+    serde_json::from_str(&text).map_err(|e| Error::input(path, format!("not a plan: {e}")))
+}
+
 pub fn validate(input: &Input, plan: &Path) -> Result<ExitCode> {
     let assembly = input.assembly()?;
     input.announce(&assembly);
-    let text = std::fs::read_to_string(plan).map_err(|e| Error::input(plan, e.to_string()))?;
-    let parsed: Plan =
-        serde_json::from_str(&text).map_err(|e| Error::input(plan, format!("not a plan: {e}")))?;
-    let report = Validation::of(&assembly, &parsed)?;
+    let report = Validation::of(&assembly, &read_plan(plan)?)?;
     if input.json {
         print::json(&report);
     } else {
         print::validation(&report);
     }
     Ok(answer(report.failures.is_empty()))
+}
+
+/// `plan` (or the plan made now) drawn over the input into the page `out`; a plan
+/// that does not replay clean is drawn with its failures, and exits 2.
+pub fn view(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> {
+    let (plan, assembly) = match plan {
+        Some(path) => {
+            let assembly = input.assembly()?;
+            input.announce(&assembly);
+            (read_plan(path)?, assembly)
+        }
+        None => {
+            let (plan, session) = input.load()?.session.plan(Strategy::Single)?;
+            (plan, session.assembly)
+        }
+    };
+    let replay = Validation::of(&assembly, &plan)?;
+    for f in &replay.failures {
+        eprintln!("warning: {f}");
+    }
+    let page = ndbg::view::html(&assembly, &plan, &replay.failures);
+    std::fs::write(out, page).map_err(|e| Error::input(out, e.to_string()))?;
+    if !input.quiet {
+        eprintln!("wrote {} ({} steps)", out.display(), plan.steps.len());
+    }
+    Ok(answer(replay.failures.is_empty()))
 }

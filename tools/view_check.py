@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""Opens pages of `ndbg view` in headless Chromium and checks what it drew.
+
+For every INPUT: the page written by `ndbg view INPUT` loads with WebGL ("ready");
+its screenshot is not blank; with flat probe colours and every step done, each part
+is drawn; moving the slider from 0 to 1 moves the first step's moving parts on the
+screen and no other part, and changes the picture. Screenshots are kept in OUTDIR.
+
+Usage: view_check.py NDBG_BINARY OUTDIR INPUT...
+Prints one line per model, then 'N passed, M failed'.
+"""
+
+import html
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from PIL import Image
+
+SIZE = (1000, 700)
+BACKGROUND = np.array([0xF4, 0xF5, 0xF7])
+
+
+def chromium(url, *args):
+    with tempfile.TemporaryDirectory() as profile:
+        out = subprocess.run(
+            [os.environ.get("CHROMIUM", "chromium"), "--headless", "--no-sandbox", "--disable-gpu",
+             "--enable-unsafe-swiftshader", "--use-angle=swiftshader", "--no-first-run",
+             "--disable-background-networking", "--disable-component-update", "--disable-sync",
+             f"--user-data-dir={profile}", f"--window-size={SIZE[0]},{SIZE[1]}",
+             "--virtual-time-budget=10000", *args, url],
+            capture_output=True, text=True, timeout=120)
+    if out.returncode != 0:
+        raise RuntimeError(f"chromium {url}: {out.stderr.strip()[-500:]}")
+    return out.stdout
+
+
+def status(page, fragment):
+    """The page's #status element: its text and data attributes."""
+    dom = chromium(f"file://{page}#{fragment}", "--dump-dom")
+    m = re.search(r'<span id="status"([^>]*)>([^<]*)</span>', dom)
+    if not m:
+        raise RuntimeError("no #status element in the page")
+    attrs = {k: html.unescape(v) for k, v in re.findall(r'data-([a-z]+)="([^"]*)"', m.group(1))}
+    return m.group(2), attrs
+
+
+def screenshot(page, fragment, path):
+    chromium(f"file://{page}#{fragment}", f"--screenshot={path}")
+    return np.asarray(Image.open(path).convert("RGB"), dtype=int)
+
+
+def check(binary, outdir, path):
+    stem = re.sub(r"[^A-Za-z0-9]+", "_", path).strip("_")
+    page = os.path.abspath(os.path.join(outdir, f"{stem}.html"))
+    run = subprocess.run([binary, "view", path, "--out", page, "--quiet"], capture_output=True, text=True)
+    if run.returncode != 0:
+        return [f"ndbg view: exit {run.returncode}: {run.stderr.strip()}"]
+    model = json.loads(re.search(r'<script type="application/json" id="model">(.*?)</script>', open(page).read(), re.S).group(1))
+    steps = model["steps"]
+    failures = []
+    text, first = status(page, "t=0")
+    if first.get("state") != "ready":
+        return [f"page not ready: {text}"]
+    shot0 = screenshot(page, "t=0", os.path.join(outdir, f"{stem}-t0.png"))
+    # The 3D view lies between the header and the footer.
+    view = slice(70, SIZE[1] - 50)
+    drawn = np.any(np.abs(shot0[view] - BACKGROUND) > 8, axis=2).mean()
+    if drawn < 0.005:
+        failures.append(f"screenshot blank: {drawn:.2%} of the view drawn")
+    _, probe = status(page, f"t={len(steps)}&probe")
+    shot = screenshot(page, f"t={len(steps)}&probe", os.path.join(outdir, f"{stem}-probe.png"))
+    for name, hexcolour in json.loads(probe["colors"]).items():
+        rgb = np.array([int(hexcolour[i:i + 2], 16) for i in (0, 2, 4)])
+        seen = int(np.all(np.abs(shot[view] - rgb) <= 2, axis=2).sum())
+        if seen < 20:
+            failures.append(f"part {name} not drawn ({seen} pixels of #{hexcolour})")
+    if steps:
+        _, after = status(page, "t=1")
+        shot1 = screenshot(page, "t=1", os.path.join(outdir, f"{stem}-t1.png"))
+        before, after = json.loads(first["parts"]), json.loads(after["parts"])
+        for name in before:
+            moved = float(np.hypot(*np.subtract(after[name], before[name])))
+            if name in steps[0]["moving"] and moved < 20:
+                failures.append(f"slider: {name} moves in step 1 but moved {moved:.1f} px")
+            if name not in steps[0]["moving"] and moved > 0.5:
+                failures.append(f"slider: {name} stays in step 1 but moved {moved:.1f} px")
+        changed = np.any(shot1 != shot0, axis=2).mean()
+        if changed < 0.001:
+            failures.append(f"slider: the picture did not change ({changed:.3%} of pixels)")
+    return failures
+
+
+def main():
+    if len(sys.argv) < 4:
+        sys.exit(__doc__)
+    binary, outdir, inputs = sys.argv[1], sys.argv[2], sys.argv[3:]
+    os.makedirs(outdir, exist_ok=True)
+    passed = failed = 0
+    for path in inputs:
+        try:
+            failures = check(binary, outdir, path)
+        except Exception as e:  # a crash of the browser or the page is a failure
+            failures = [f"{type(e).__name__}: {e}"]
+        print(("ok  " if not failures else "FAIL") + f" {path}")
+        for f in failures:
+            print(f"     {f}")
+        passed += not failures
+        failed += bool(failures)
+    print(f"{passed} passed, {failed} failed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
