@@ -347,3 +347,75 @@ fn view_writes_a_self_contained_page_of_the_plan() {
     assert!(code == 1 && err.contains("no-such-dir"), "{err}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `export --gltf` writes valid binary glTF (read back by the gltf crate, which
+/// validates it): a node per part with its mesh, the plan's animation and one per
+/// step, each moving that step's parts along its direction and no other.
+#[test]
+fn export_writes_the_exploded_view_as_gltf() {
+    let input = repo("urdf/flashlight.urdf");
+    let i = input.to_str().unwrap();
+    let d = std::env::temp_dir().join(format!("ndbg-gltf-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let glb = d.join("plan.glb");
+    let (code, _, err) = ndbg(&["export", i, "--gltf", glb.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let (_, out, _) = ndbg(&["plan", i, "--json", "--quiet"]);
+    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let steps = plan["steps"].as_array().unwrap();
+    let g = gltf::Gltf::from_slice(&std::fs::read(&glb).unwrap()).unwrap();
+    let names: Vec<&str> = g
+        .nodes()
+        .filter(|n| n.mesh().is_some())
+        .map(|n| n.name().unwrap())
+        .collect();
+    assert_eq!(names, ["receptacle", "stick", "cap", "handle"]);
+    for n in g.nodes().filter(|n| n.mesh().is_some()) {
+        let p = n.mesh().unwrap().primitives().next().unwrap();
+        assert!(p.get(&gltf::Semantic::Positions).unwrap().count() >= 8);
+        assert_eq!(p.indices().unwrap().count() % 3, 0);
+    }
+    let animations: Vec<_> = g.animations().collect();
+    assert_eq!(animations.len(), steps.len() + 1);
+    assert_eq!(animations[0].name(), Some("disassembly"));
+    for (a, step) in animations[1..].iter().zip(steps) {
+        let mut moved: Vec<&str> = a
+            .channels()
+            .map(|c| c.target().node().name().unwrap())
+            .collect();
+        moved.sort();
+        let mut moving: Vec<&str> = step["moving"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m.as_str().unwrap())
+            .collect();
+        moving.sort();
+        assert_eq!(moved, moving, "{:?}", a.name());
+        assert!(a.name().unwrap().starts_with("step "));
+        // Each moving part slides along the step's direction (the parts' own frame).
+        let d: Vec<f64> = step["direction"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        for c in a.channels() {
+            let Some(gltf::animation::util::ReadOutputs::Translations(t)) =
+                c.reader(|_| g.blob.as_deref()).read_outputs()
+            else {
+                panic!("{:?}: not a translation", a.name())
+            };
+            let t: Vec<[f32; 3]> = t.collect();
+            let slide: Vec<f64> = (0..3).map(|i| (t[1][i] - t[0][i]) as f64).collect();
+            let length = slide.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let along: f64 = slide.iter().zip(&d).map(|(s, d)| s * d).sum::<f64>() / length;
+            assert!(
+                length > 0.0 && along > 1.0 - 1e-6,
+                "{:?}: {slide:?} along {d:?}",
+                a.name()
+            );
+        }
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}

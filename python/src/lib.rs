@@ -170,6 +170,47 @@ impl Assembly {
     }
 }
 
+impl Assembly {
+    /// `draw(assembly, plan, failures)` written to `out`, for `plan` (or the plan
+    /// made now); the replay of the plan as `validate` gives it.
+    fn picture(
+        &mut self,
+        py: Python<'_>,
+        out: PathBuf,
+        plan: Option<&Bound<'_, PyAny>>,
+        draw: impl FnOnce(&ndbg::Assembly, &Plan, &[ndbg::validate::Failure]) -> ndbg::Result<Vec<u8>>
+            + Send,
+    ) -> PyResult<Py<PyAny>> {
+        let given = plan.map(|p| parsed_plan(py, p)).transpose()?;
+        let report = py
+            .detach(|| -> ndbg::Result<Validation> {
+                let plan = match given {
+                    Some(p) => p,
+                    None => self.settle(|s| s.plan(Strategy::Single))?,
+                };
+                let assembly = self.assembly()?;
+                let report = Validation::of(assembly, &plan)?;
+                let bytes = draw(assembly, &plan, &report.failures)?;
+                std::fs::write(&out, bytes).map_err(|e| ndbg::Error::input(&out, e.to_string()))?;
+                Ok(report)
+            })
+            .map_err(|e| raised(py, e))?;
+        to_python(py, &report)
+    }
+}
+
+/// A plan from a dict as `plan` gives, or from its JSON text.
+fn parsed_plan(py: Python<'_>, plan: &Bound<'_, PyAny>) -> PyResult<Plan> {
+    let text: String = match plan.extract::<String>() {
+        Ok(text) => text,
+        Err(_) => py
+            .import("json")?
+            .call_method1("dumps", (plan,))?
+            .extract()?,
+    };
+    serde_json::from_str(&text).map_err(|e| raised(py, usage(format!("not a plan: {e}"))))
+}
+
 fn lost(why: &str) -> ndbg::Error {
     usage(format!(
         "this assembly's NDBG was lost to an earlier error ({why}); load it again"
@@ -311,20 +352,39 @@ impl Assembly {
     /// A plan (a dict as `plan` gives, or its JSON text) replayed against the
     /// pieces: `{"steps": n, "failures": [...]}`, empty failures when it is clean.
     fn validate(&self, py: Python<'_>, plan: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
-        let text: String = match plan.extract::<String>() {
-            Ok(text) => text,
-            Err(_) => py
-                .import("json")?
-                .call_method1("dumps", (plan,))?
-                .extract()?,
-        };
-        let parsed: Plan = serde_json::from_str(&text)
-            .map_err(|e| raised(py, usage(format!("not a plan: {e}"))))?;
+        let parsed = parsed_plan(py, plan)?;
         let assembly = self.assembly().map_err(|e| raised(py, e))?;
         let report = py
             .detach(|| Validation::of(assembly, &parsed))
             .map_err(|e| raised(py, e))?;
         to_python(py, &report)
+    }
+
+    /// Writes `out`, one self-contained HTML page showing `plan` (a dict or its JSON
+    /// text; default: `plan()`) as an animated exploded view, as `ndbg view` does;
+    /// returns the plan's replay, as `validate` does.
+    #[pyo3(signature = (out, plan = None))]
+    fn view(
+        &mut self,
+        py: Python<'_>,
+        out: PathBuf,
+        plan: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<PyAny>> {
+        self.picture(py, out, plan, |a, p, failures| {
+            Ok(ndbg::view::html::page(a, p, failures).into_bytes())
+        })
+    }
+
+    /// Writes `out`, the same exploded view as binary glTF 2.0 (a node per part, an
+    /// animation per step), as `ndbg export --gltf` does; returns the plan's replay.
+    #[pyo3(signature = (out, plan = None))]
+    fn export_gltf(
+        &mut self,
+        py: Python<'_>,
+        out: PathBuf,
+        plan: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Py<PyAny>> {
+        self.picture(py, out, plan, |a, p, _| ndbg::view::gltf::glb(a, p))
     }
 
     /// The convex pieces of every part in the input's coordinates, with the model

@@ -182,3 +182,22 @@ def test_overlapping_meshes_raise_an_overlap_naming_both_parts():
     assert "'a'" in str(e.value) and "'b'" in str(e.value)
     # The assembly is kept: accepting the interference answers.
     assert ndbg.from_meshes({"a": a, "b": b}, interference=0.6).plan()["interference"]
+
+
+def test_pictures_of_a_plan_are_written_and_read_back(tmp_path):
+    a = ndbg.load(str(REPO / "urdf/flashlight.urdf"))
+    plan = a.plan()
+    assert a.view(tmp_path / "plan.html") == {"steps": 3, "failures": []}
+    assert "three" in (tmp_path / "plan.html").read_text()
+    assert a.export_gltf(tmp_path / "plan.glb", plan) == {"steps": 3, "failures": []}
+    # trimesh reads the glTF independently: every part, with its mesh as ndbg has it.
+    scene = trimesh.load(tmp_path / "plan.glb")
+    assert sorted(scene.geometry) == sorted(a.names)
+    for name, part in zip(a.names, a.pieces()["parts"]):
+        lo = np.min([np.min(q, axis=0) for q in part["pieces"]], axis=0)
+        hi = np.max([np.max(q, axis=0) for q in part["pieces"]], axis=0)
+        assert np.allclose(np.ptp(scene.geometry[name].vertices, axis=0), hi - lo, atol=1e-5)
+    # A plan through a part is drawn, and its replay says so.
+    bad = json.loads(json.dumps(plan))
+    bad["steps"][0]["direction"] = [-x for x in bad["steps"][0]["direction"]]
+    assert a.view(tmp_path / "bad.html", bad)["failures"]

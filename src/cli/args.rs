@@ -94,6 +94,18 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// The same exploded view as binary glTF 2.0: one node per part, one animation
+    /// per step and one of the whole plan (Blender, any glTF viewer).
+    Export {
+        #[command(flatten)]
+        input: Input,
+        /// The plan to show (JSON from `ndbg plan --json`); default: plan it now.
+        #[arg(long)]
+        plan: Option<PathBuf>,
+        /// Where to write the .glb file.
+        #[arg(long)]
+        gltf: PathBuf,
+    },
     /// Parts, pieces, triangles and cells of an assembly, with timings per phase and
     /// peak memory.
     Info {
@@ -118,6 +130,7 @@ impl Command {
             | Command::Pieces { input }
             | Command::Blocking { input, .. }
             | Command::View { input, .. }
+            | Command::Export { input, .. }
             | Command::Info { input } => Some(input),
             Command::Bench(_) => None,
         }

@@ -37,6 +37,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Pieces { input } => inspect::pieces(&input),
         Command::Blocking { input, directions } => inspect::blocking(&input, &directions),
         Command::View { input, plan, out } => planning::view(&input, plan.as_deref(), &out),
+        Command::Export { input, plan, gltf } => planning::export(&input, plan.as_deref(), &gltf),
         Command::Info { input } => inspect::info(&input),
         Command::Bench(options) => bench::bench(&options),
     }

@@ -6,7 +6,8 @@ use super::{answer, print};
 use ndbg::blocking::Ndbg;
 use ndbg::plan::Plan;
 use ndbg::report::Validation;
-use ndbg::{Error, Result, Strategy};
+use ndbg::validate::Failure;
+use ndbg::{Assembly, Error, Result, Strategy};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -55,9 +56,9 @@ pub fn validate(input: &Input, plan: &Path) -> Result<ExitCode> {
     Ok(answer(report.failures.is_empty()))
 }
 
-/// `plan` (or the plan made now) drawn over the input into the page `out`; a plan
-/// that does not replay clean is drawn with its failures, and exits 2.
-pub fn view(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> {
+/// `plan` (or the plan made now) over the input, and its replay's failures (on
+/// stderr as warnings): what `view` and `export` show.
+fn shown(input: &Input, plan: Option<&Path>) -> Result<(Plan, Assembly, Vec<Failure>)> {
     let (plan, assembly) = match plan {
         Some(path) => {
             let assembly = input.assembly()?;
@@ -69,14 +70,39 @@ pub fn view(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> 
             (plan, session.assembly)
         }
     };
-    let replay = Validation::of(&assembly, &plan)?;
-    for f in &replay.failures {
+    let failures = Validation::of(&assembly, &plan)?.failures;
+    for f in &failures {
         eprintln!("warning: {f}");
     }
-    let page = ndbg::view::html(&assembly, &plan, &replay.failures);
-    std::fs::write(out, page).map_err(|e| Error::input(out, e.to_string()))?;
+    Ok((plan, assembly, failures))
+}
+
+/// `bytes` written to `out`; exit 2 when the plan shown does not replay clean.
+fn written(
+    input: &Input,
+    out: &Path,
+    bytes: &[u8],
+    plan: &Plan,
+    failures: &[Failure],
+) -> Result<ExitCode> {
+    std::fs::write(out, bytes).map_err(|e| Error::input(out, e.to_string()))?;
     if !input.quiet {
         eprintln!("wrote {} ({} steps)", out.display(), plan.steps.len());
     }
-    Ok(answer(replay.failures.is_empty()))
+    Ok(answer(failures.is_empty()))
+}
+
+/// The plan drawn over the input into the page `out`; a plan that does not replay
+/// clean is drawn with its failures.
+pub fn view(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> {
+    let (plan, assembly, failures) = shown(input, plan)?;
+    let page = ndbg::view::html::page(&assembly, &plan, &failures);
+    written(input, out, page.as_bytes(), &plan, &failures)
+}
+
+/// The plan's exploded view over the input as binary glTF in `out`.
+pub fn export(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> {
+    let (plan, assembly, failures) = shown(input, plan)?;
+    let glb = ndbg::view::gltf::glb(&assembly, &plan)?;
+    written(input, out, &glb, &plan, &failures)
 }

@@ -1,86 +1,78 @@
-//! `ndbg view`: one self-contained HTML page showing an assembly and a disassembly
-//! plan as an animated exploded view (a step slider, play, the moving subassembly
-//! highlighted, part names on hover), drawn by three.js. three.js is vendored from
-//! the npm registry (`tools/vendor_three.sh`, MIT licence in `vendor/`) and embedded
-//! in the page, so it opens with no network.
+//! Pictures of a plan: an HTML page ([`html`], drawn by three.js in a browser) and a
+//! glTF 2.0 file ([`gltf`], for Blender or any glTF viewer), both the assembly as an
+//! exploded view that takes the plan's steps one after another. Both take the
+//! offsets of [`Exploded`], in model coordinates (centred, about unit size: the
+//! single precision of browsers and glTF holds at any scale and any origin).
 
+pub mod gltf;
+pub mod html;
+
+use crate::geom::Vec3;
 use crate::model::Assembly;
 use crate::plan::Plan;
-use crate::validate::Failure;
-use base64::Engine;
-use serde::Serialize;
 
-const PAGE: &str = include_str!("page.html");
-const VIEWER: &str = include_str!("viewer.js");
-const THREE: &str = include_str!("vendor/three.module.min.js");
-const ORBIT: &str = include_str!("vendor/OrbitControls.js");
-const THREE_LICENSE: &str = include_str!("vendor/LICENSE-three.txt");
-
-/// One part as the page draws it: its mesh in model coordinates (centred, about
-/// unit size, so that the browser's single precision holds at any scale).
-#[derive(Serialize)]
-struct PartMesh<'a> {
-    name: &'a str,
-    vertices: Vec<f32>,
-    triangles: Vec<u32>,
+/// How far each step's moving subassembly slides, and so where every part is after
+/// each step.
+pub struct Exploded {
+    /// Per step, the distance its subassembly slides (model units): past the whole
+    /// assembly, the first step twice as far as the last, so that parts leaving the
+    /// same way stay apart.
+    pub reach: Vec<f64>,
+    /// Per step boundary k (0 before the first step, then after each), each part's
+    /// offset from its assembled place.
+    pub offsets: Vec<Vec<Vec3>>,
 }
 
-/// What the page reads: the parts, the plan's steps and stuck sets, and the replay's
-/// failures (a plan that does not replay clean is shown, and says so).
-#[derive(Serialize)]
-struct Model<'a> {
-    parts: Vec<PartMesh<'a>>,
-    steps: &'a [crate::plan::Step],
-    stuck: &'a [Vec<String>],
-    failures: Vec<String>,
+impl Exploded {
+    /// The exploded view of `plan` over `assembly`; a part the plan names that the
+    /// assembly lacks is left out (a plan for another assembly moves nothing here).
+    pub fn of(assembly: &Assembly, plan: &Plan) -> Exploded {
+        let (lo, hi) = assembly
+            .parts
+            .iter()
+            .flat_map(|p| &p.mesh.vertices)
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        let size = (hi - lo).length();
+        let n = plan.steps.len();
+        let last = n.saturating_sub(1).max(1) as f64;
+        let reach: Vec<f64> = (0..n)
+            .map(|k| 1.2 * size * (1.0 + (n - 1 - k) as f64 / last))
+            .collect();
+        let index: std::collections::HashMap<&str, usize> = assembly
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.name.as_str(), k))
+            .collect();
+        let mut offsets = vec![vec![Vec3::ZERO; assembly.parts.len()]];
+        for (step, r) in plan.steps.iter().zip(&reach) {
+            let mut next = offsets[offsets.len() - 1].clone();
+            let along = Vec3::from(step.direction).normalize_or_zero() * *r;
+            for k in step.moving.iter().filter_map(|m| index.get(m.as_str())) {
+                next[*k] += along;
+            }
+            offsets.push(next);
+        }
+        Exploded { reach, offsets }
+    }
 }
 
-/// The page for `plan` over `assembly`, whose replay gave `failures`.
-pub fn html(assembly: &Assembly, plan: &Plan, failures: &[Failure]) -> String {
-    let parts = assembly
-        .parts
-        .iter()
-        .map(|p| PartMesh {
-            name: &p.name,
-            vertices: p
-                .mesh
-                .vertices
-                .iter()
-                .flat_map(|v| v.to_array().map(|x| x as f32))
-                .collect(),
-            triangles: p.mesh.triangles.iter().flatten().copied().collect(),
-        })
-        .collect();
-    let model = Model {
-        parts,
-        steps: &plan.steps,
-        stuck: &plan.stuck,
-        failures: failures.iter().map(|f| f.to_string()).collect(),
+/// Part `k`'s colour as linear RGB (glTF's colour factors): hues a golden angle
+/// apart, muted, as the page draws them.
+pub fn colour(k: usize) -> [f32; 3] {
+    let (h, s, l): (f64, f64, f64) = ((k as f64 * 0.618_034).fract(), 0.35, 0.62);
+    let a = s * l.min(1.0 - l);
+    let channel = |n: f64| {
+        let x = (n + h * 12.0) % 12.0;
+        let srgb = l - a * (x - 3.0).min(9.0 - x).clamp(-1.0, 1.0);
+        let linear = if srgb <= 0.04045 {
+            srgb / 12.92
+        } else {
+            ((srgb + 0.055) / 1.055).powf(2.4)
+        };
+        linear as f32
     };
-    let module = |source: &str| {
-        let encoded = base64::engine::general_purpose::STANDARD.encode(source);
-        format!("data:text/javascript;base64,{encoded}")
-    };
-    let import_map = serde_json::json!({
-        "imports": {"three": module(THREE), "three/orbit": module(ORBIT)}
-    });
-    let licence = format!("/* three.js, embedded in the import map above:\n{THREE_LICENSE}*/\n");
-    PAGE.replace("{{TITLE}}", &escape_html(&assembly.name))
-        .replace("{{IMPORTMAP}}", &in_script(&import_map.to_string()))
-        .replace("{{VIEWER}}", &format!("{licence}{VIEWER}"))
-        .replace(
-            "{{MODEL}}",
-            &in_script(&serde_json::to_string(&model).expect("the model serializes")),
-        )
-}
-
-/// JSON text safe inside a `<script>` element (which only `</` could end).
-fn in_script(json: &str) -> String {
-    json.replace("</", "<\\/")
-}
-
-fn escape_html(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    [channel(0.0), channel(8.0), channel(4.0)]
 }

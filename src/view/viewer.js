@@ -65,24 +65,19 @@ const steps = model.steps.map((s) => ({
   along: new THREE.Vector3(...s.direction).normalize(),
 }));
 
-// How far each step's subassembly slides: past the whole assembly, the first step
-// twice as far as the last, so that parts leaving the same way stay apart.
-const whole = new THREE.Box3();
-meshes.forEach((m) => whole.union(m.geometry.boundingBox));
-const size = whole.getSize(new THREE.Vector3()).length();
-steps.forEach((s, k) => { s.reach = 1.2 * size * (1 + (steps.length - 1 - k) / Math.max(steps.length - 1, 1)); });
-
-// Each part's offset at slider value t: the steps it moved in, the current one in part.
+// Each part's offset at slider value t: the steps it moved in, each by its reach
+// (ndbg's view::Exploded), the current one in part.
 function place(t) {
   meshes.forEach((m) => m.position.set(0, 0, 0));
   steps.forEach((s, k) => {
     const f = Math.min(Math.max(t - k, 0), 1);
-    if (f > 0) s.parts.forEach((p) => meshes[p].position.addScaledVector(s.along, f * s.reach));
+    if (f > 0) s.parts.forEach((p) => meshes[p].position.addScaledVector(s.along, f * model.reach[k]));
   });
 }
 
 // The camera frames the assembly before and after every step.
-const extent = whole.clone();
+const extent = new THREE.Box3();
+meshes.forEach((m) => extent.union(m.geometry.boundingBox));
 place(steps.length);
 meshes.forEach((m) => extent.union(m.geometry.boundingBox.clone().translate(m.position)));
 const sphere = extent.getBoundingSphere(new THREE.Sphere());

@@ -1,0 +1,287 @@
+//! `ndbg export --gltf`: the exploded view as binary glTF 2.0 (gltf-json, the glTF
+//! crates' own model), for Blender or any glTF viewer: one node per part (its mesh
+//! and material), one animation per step moving that step's subassembly, and one
+//! animation of the whole plan, a second per step. Lengths are the input's; glTF's
+//! y is up, so the root node turns the input's z up.
+
+use super::{colour, Exploded};
+use crate::error::{Error, Result};
+use crate::model::Assembly;
+use crate::plan::Plan;
+use gltf_json as json;
+use json::validation::Checked::Valid;
+use json::validation::USize64;
+use std::borrow::Cow;
+
+/// The BIN chunk being written, and the glTF document that describes it.
+struct Writer {
+    root: json::Root,
+    bin: Vec<u8>,
+}
+
+/// What an accessor holds.
+enum Data<'a> {
+    Points(&'a [[f32; 3]]),
+    Indices(&'a [u32]),
+    Times(&'a [f32]),
+}
+
+impl Writer {
+    /// `data` appended to the BIN chunk with its view and accessor (`target` for the
+    /// GPU buffers of meshes; bounds where glTF requires them).
+    fn accessor(
+        &mut self,
+        data: Data,
+        target: Option<json::buffer::Target>,
+    ) -> json::Index<json::Accessor> {
+        let (bytes, count, type_, component, bounds): (Vec<u8>, usize, _, _, _) = match data {
+            Data::Points(p) => {
+                let (lo, hi) = p.iter().fold(
+                    ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]),
+                    |(lo, hi), q| {
+                        (
+                            [0, 1, 2].map(|i| lo[i].min(q[i])),
+                            [0, 1, 2].map(|i| hi[i].max(q[i])),
+                        )
+                    },
+                );
+                let bytes = p.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
+                let bounds = target.map(|_| {
+                    (
+                        json::Value::from(lo.to_vec()),
+                        json::Value::from(hi.to_vec()),
+                    )
+                });
+                (
+                    bytes,
+                    p.len(),
+                    json::accessor::Type::Vec3,
+                    json::accessor::ComponentType::F32,
+                    bounds,
+                )
+            }
+            Data::Indices(i) => {
+                let bytes = i.iter().flat_map(|x| x.to_le_bytes()).collect();
+                (
+                    bytes,
+                    i.len(),
+                    json::accessor::Type::Scalar,
+                    json::accessor::ComponentType::U32,
+                    None,
+                )
+            }
+            Data::Times(t) => {
+                let bytes = t.iter().flat_map(|x| x.to_le_bytes()).collect();
+                let (lo, hi) = (t[0], t[t.len() - 1]);
+                let bounds = Some((json::Value::from(vec![lo]), json::Value::from(vec![hi])));
+                (
+                    bytes,
+                    t.len(),
+                    json::accessor::Type::Scalar,
+                    json::accessor::ComponentType::F32,
+                    bounds,
+                )
+            }
+        };
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(&bytes);
+        while !self.bin.len().is_multiple_of(4) {
+            self.bin.push(0);
+        }
+        let view = self.root.push(json::buffer::View {
+            buffer: json::Index::new(0),
+            byte_length: USize64::from(bytes.len()),
+            byte_offset: Some(USize64::from(offset)),
+            byte_stride: None,
+            extensions: None,
+            extras: Default::default(),
+            name: None,
+            target: target.map(Valid),
+        });
+        let (min, max) = bounds.unzip();
+        self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: None,
+            count: USize64::from(count),
+            component_type: Valid(json::accessor::GenericComponentType(component)),
+            extensions: None,
+            extras: Default::default(),
+            type_: Valid(type_),
+            min,
+            max,
+            name: None,
+            normalized: false,
+            sparse: None,
+        })
+    }
+
+    /// An animation of the parts `moving` (node, its translations at the `times`).
+    fn animation(
+        &mut self,
+        name: String,
+        times: json::Index<json::Accessor>,
+        moving: &[(json::Index<json::Node>, Vec<[f32; 3]>)],
+    ) {
+        let mut channels = Vec::new();
+        let mut samplers = Vec::new();
+        for (node, path) in moving {
+            let output = self.accessor(Data::Points(path), None);
+            channels.push(json::animation::Channel {
+                sampler: json::Index::new(samplers.len() as u32),
+                target: json::animation::Target {
+                    extensions: None,
+                    extras: Default::default(),
+                    node: *node,
+                    path: Valid(json::animation::Property::Translation),
+                },
+                extensions: None,
+                extras: Default::default(),
+            });
+            samplers.push(json::animation::Sampler {
+                extensions: None,
+                extras: Default::default(),
+                input: times,
+                interpolation: Valid(json::animation::Interpolation::Linear),
+                output,
+            });
+        }
+        self.root.push(json::Animation {
+            extensions: None,
+            extras: Default::default(),
+            channels,
+            name: Some(name),
+            samplers,
+        });
+    }
+}
+
+/// The binary glTF of `plan`'s exploded view over `assembly`.
+pub fn glb(assembly: &Assembly, plan: &Plan) -> Result<Vec<u8>> {
+    let unit = assembly.frame.unit;
+    let user = |v: crate::geom::Vec3| (v / unit).to_array().map(|x| x as f32);
+    let mut w = Writer {
+        root: json::Root::default(),
+        bin: Vec::new(),
+    };
+    let mut nodes = Vec::new();
+    for (k, part) in assembly.parts.iter().enumerate() {
+        let points: Vec<[f32; 3]> = part.mesh.vertices.iter().map(|v| user(*v)).collect();
+        let indices: Vec<u32> = part.mesh.triangles.iter().flatten().copied().collect();
+        let positions = w.accessor(
+            Data::Points(&points),
+            Some(json::buffer::Target::ArrayBuffer),
+        );
+        let indices = w.accessor(
+            Data::Indices(&indices),
+            Some(json::buffer::Target::ElementArrayBuffer),
+        );
+        let [r, g, b] = colour(k);
+        let material = w.root.push(json::Material {
+            double_sided: true,
+            name: Some(part.name.clone()),
+            pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                base_color_factor: json::material::PbrBaseColorFactor([r, g, b, 1.0]),
+                metallic_factor: json::material::StrengthFactor(0.0),
+                roughness_factor: json::material::StrengthFactor(0.8),
+                ..Default::default()
+            },
+            ..Default::default()
+        });
+        let mesh = w.root.push(json::Mesh {
+            extensions: None,
+            extras: Default::default(),
+            name: Some(part.name.clone()),
+            primitives: vec![json::mesh::Primitive {
+                attributes: [(Valid(json::mesh::Semantic::Positions), positions)].into(),
+                extensions: None,
+                extras: Default::default(),
+                indices: Some(indices),
+                material: Some(material),
+                mode: Valid(json::mesh::Mode::Triangles),
+                targets: None,
+            }],
+            weights: None,
+        });
+        nodes.push(w.root.push(json::Node {
+            mesh: Some(mesh),
+            name: Some(part.name.clone()),
+            ..Default::default()
+        }));
+    }
+    // z up to glTF's y up: a quarter turn about x, after the model's origin.
+    let turn = parry3d_f64::glamx::DQuat::from_rotation_x(-std::f64::consts::FRAC_PI_2);
+    let origin = (turn * assembly.frame.origin).to_array().map(|x| x as f32);
+    let q = turn.to_array().map(|x| x as f32);
+    let root = w.root.push(json::Node {
+        children: Some(nodes.clone()),
+        name: Some(assembly.name.clone()),
+        rotation: Some(json::scene::UnitQuaternion(q)),
+        translation: Some(origin),
+        ..Default::default()
+    });
+    w.root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: Some(assembly.name.clone()),
+        nodes: vec![root],
+    });
+    w.root.scene = Some(json::Index::new(0));
+
+    let exploded = Exploded::of(assembly, plan);
+    let offsets: Vec<Vec<[f32; 3]>> = exploded
+        .offsets
+        .iter()
+        .map(|at| at.iter().map(|v| user(*v)).collect())
+        .collect();
+    let track = |k: usize, steps: std::ops::RangeInclusive<usize>| -> Vec<[f32; 3]> {
+        steps.map(|s| offsets[s][k]).collect()
+    };
+    let n = plan.steps.len();
+    if n > 0 {
+        let whole: Vec<f32> = (0..=n).map(|s| s as f32).collect();
+        let times = w.accessor(Data::Times(&whole), None);
+        let moved: Vec<_> = (0..nodes.len())
+            .filter(|&k| (0..n).any(|s| offsets[s][k] != offsets[s + 1][k]))
+            .map(|k| (nodes[k], track(k, 0..=n)))
+            .collect();
+        w.animation("disassembly".into(), times, &moved);
+        let one = w.accessor(Data::Times(&[0.0, 1.0]), None);
+        for (s, step) in plan.steps.iter().enumerate() {
+            let moving: Vec<_> = (0..nodes.len())
+                .filter(|&k| offsets[s][k] != offsets[s + 1][k])
+                .map(|k| (nodes[k], track(k, s..=s + 1)))
+                .collect();
+            w.animation(
+                format!("step {}: {}", s + 1, step.moving.join(", ")),
+                one,
+                &moving,
+            );
+        }
+    }
+    w.root.push(json::Buffer {
+        byte_length: USize64::from(w.bin.len()),
+        extensions: None,
+        extras: Default::default(),
+        name: None,
+        uri: None,
+    });
+    let text = json::serialize::to_vec(&w.root).expect("a glTF document serializes");
+    // A GLB's length field has 32 bits.
+    if text.len() + w.bin.len() > u32::MAX as usize - 64 {
+        return Err(Error::Usage(format!(
+            "assembly '{}' is too large for binary glTF (4 GiB at most)",
+            assembly.name
+        )));
+    }
+    gltf::binary::Glb {
+        header: gltf::binary::Header {
+            magic: *b"glTF",
+            version: 2,
+            length: 0,
+        },
+        json: Cow::Owned(text),
+        bin: Some(Cow::Owned(w.bin)),
+    }
+    .to_vec()
+    .map_err(|e| Error::Usage(format!("binary glTF: {e}")))
+}
