@@ -419,3 +419,65 @@ fn export_writes_the_exploded_view_as_gltf() {
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `batch --out` appends a JSON line per assembly and resumes: what is recorded is
+/// not run again (an unfinished last line is cut off and its assembly run again),
+/// and parallel jobs give the same records as one at a time.
+#[test]
+fn batch_records_json_lines_and_resumes() {
+    let d = std::env::temp_dir().join(format!("ndbg-batch-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let models =
+        ["flashlight", "pen", "peg_in_hole", "t_peg"].map(|m| repo(&format!("urdf/{m}.urdf")));
+    let inputs: Vec<&str> = models.iter().map(|p| p.to_str().unwrap()).collect();
+    let out = d.join("runs.jsonl");
+    let o = out.to_str().unwrap();
+    let lines = || -> Vec<serde_json::Value> {
+        let text = std::fs::read_to_string(&out).unwrap();
+        text.lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect()
+    };
+    let (code, _, err) = ndbg(&[&["batch", "--out", o, "--json"], &inputs[..2]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(lines().len(), 2);
+    // Resumed over all four, two at a time: only the two new ones run.
+    let (code, stdout, err) =
+        ndbg(&[&["batch", "--out", o, "--json", "--jobs", "2"], &inputs[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    let runs = lines();
+    assert_eq!(runs.len(), 4);
+    let mut recorded: Vec<&str> = runs.iter().map(|r| r["input"].as_str().unwrap()).collect();
+    recorded.sort();
+    let mut all = inputs.clone();
+    all.sort();
+    assert_eq!(recorded, all);
+    // The report covers every assembly, in the order given.
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let reported: Vec<&str> = v["assemblies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["input"].as_str().unwrap())
+        .collect();
+    assert_eq!(reported, inputs);
+    assert_eq!(v["summary"]["outcomes"], serde_json::json!({"planned": 4}));
+    // A run stopped while writing its last line: that assembly runs again.
+    let text = std::fs::read_to_string(&out).unwrap();
+    let cut = text.trim_end().rfind('\n').unwrap() + 1;
+    let last = &text[cut..];
+    std::fs::write(&out, format!("{}{}", &text[..cut], &last[..last.len() / 2])).unwrap();
+    let (code, _, err) = ndbg(&[&["batch", "--out", o, "--json"], &inputs[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("cut off an unfinished last line"), "{err}");
+    assert_eq!(lines().len(), 4);
+    // A line that is no record is an error naming the file and line.
+    std::fs::write(&out, "{\"not\": 1}\n").unwrap();
+    let (code, _, err) = ndbg(&[&["batch", "--out", o], &inputs[..1]].concat());
+    assert!(
+        code == 1 && err.contains("runs.jsonl") && err.contains("line 1"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -114,7 +114,9 @@ pub enum Command {
     },
     /// One line per assembly and a summary: what the intake made of each part, the
     /// outcome, the replay and the timings (`ndbg info` for each, in its own process,
-    /// so that memory is per model and a time limit stops it).
+    /// so that memory is per model and a time limit stops it). `batch` is the same,
+    /// for runs over whole benchmark suites (`--jobs`, `--out`).
+    #[command(visible_alias = "batch")]
     Bench(Bench),
 }
 
@@ -149,6 +151,14 @@ pub struct Bench {
     /// One JSON object: every assembly's record and the summary.
     #[arg(long)]
     pub json: bool,
+    /// Assemblies run at once (each its own process); 1 keeps the timings clean.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Append each assembly's record to FILE as one JSON line as it finishes;
+    /// assemblies already recorded there are not run again (a stopped run resumes),
+    /// and the table and summary cover them all.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
     /// Options for every run, after `--` (e.g. `-- --interference 3e-2`).
     #[arg(last = true)]
     pub options: Vec<String>,

@@ -3,18 +3,19 @@
 
 use super::args::{checked_time_limit, Bench};
 use super::print;
+use indicatif::{ProgressBar, ProgressStyle};
 use ndbg::io::{extension, folder_entries, is_mesh_file};
 use ndbg::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::BTreeMap;
-use std::io::Read;
+use std::io::{IsTerminal, Read};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::{Duration, Instant};
 
 /// What became of one assembly.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// Every part comes apart.
@@ -42,7 +43,7 @@ impl Outcome {
 }
 
 /// One assembly's run.
-#[derive(Serialize)]
+#[derive(Serialize, Deserialize)]
 pub struct Record {
     /// The assembly's name in the table: its path within the folder it came from, or
     /// the input as given.
@@ -110,14 +111,74 @@ pub fn bench(b: &Bench) -> Result<ExitCode> {
             "MiB"
         );
     }
-    let mut records = Vec::new();
-    for (name, input) in &inputs {
-        let record = run(&exe, name, input, limit, &b.options)?;
-        if !b.json {
-            println!("{}", line(&record));
-        }
-        records.push(record);
+    if b.jobs == 0 {
+        return Err(Error::Usage("--jobs must be at least 1".into()));
     }
+    let mut records = match &b.out {
+        Some(out) => recorded(out)?,
+        None => Vec::new(),
+    };
+    let done: std::collections::HashSet<PathBuf> =
+        records.iter().map(|r| r.input.clone()).collect();
+    let todo: Vec<&(String, PathBuf)> = inputs.iter().filter(|(_, i)| !done.contains(i)).collect();
+    let mut log = match &b.out {
+        Some(out) => Some(
+            std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(out)
+                .map_err(|e| Error::input(out, e.to_string()))?,
+        ),
+        None => None,
+    };
+    if !b.json {
+        for r in &records {
+            println!("{}", line(r));
+        }
+    }
+    let bar = progress(todo.len());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::scope(|scope| -> Result<()> {
+        for _ in 0..b.jobs.min(todo.len()) {
+            let (send, next, todo, exe) = (send.clone(), &next, &todo, &exe);
+            scope.spawn(move || loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some((name, input)) = todo.get(k) else {
+                    break;
+                };
+                if send.send(run(exe, name, input, limit, &b.options)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(send);
+        for record in receive {
+            let record = record?;
+            if let (Some(file), Some(out)) = (log.as_mut(), &b.out) {
+                let mut text = serde_json::to_string(&record).expect("records serialize");
+                text.push('\n');
+                std::io::Write::write_all(file, text.as_bytes())
+                    .map_err(|e| Error::input(out, e.to_string()))?;
+            }
+            bar.suspend(|| {
+                if !b.json {
+                    println!("{}", line(&record));
+                }
+            });
+            bar.inc(1);
+            records.push(record);
+        }
+        Ok(())
+    })?;
+    bar.finish_and_clear();
+    // The table and report in the order of the inputs.
+    let order: BTreeMap<&Path, usize> = inputs
+        .iter()
+        .enumerate()
+        .map(|(k, (_, i))| (i.as_path(), k))
+        .collect();
+    records.sort_by_key(|r| order.get(r.input.as_path()).copied().unwrap_or(usize::MAX));
     let summary = summarise(&records);
     if b.json {
         print::json(&Report {
@@ -134,6 +195,57 @@ pub fn bench(b: &Bench) -> Result<ExitCode> {
         )));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Assemblies done and their rate on stderr, on a terminal only.
+fn progress(n: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(n as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} assemblies, {per_sec}, {elapsed} (eta {eta})",
+        )
+        .expect("valid template"),
+    );
+    bar
+}
+
+/// The records of an earlier run in `out` (none if it does not exist yet). An
+/// unfinished last line (a run stopped while writing it) is cut off, with a note:
+/// its assembly runs again.
+fn recorded(out: &Path) -> Result<Vec<Record>> {
+    let mut text = match std::fs::read_to_string(out) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(Error::input(out, e.to_string())),
+    };
+    if !text.is_empty() && !text.ends_with('\n') {
+        let complete = text.rfind('\n').map_or(0, |k| k + 1);
+        text.truncate(complete);
+        std::fs::OpenOptions::new()
+            .write(true)
+            .open(out)
+            .and_then(|f| f.set_len(complete as u64))
+            .map_err(|e| Error::input(out, e.to_string()))?;
+        eprintln!(
+            "note: {}: cut off an unfinished last line (its assembly runs again)",
+            out.display()
+        );
+    }
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(k, l)| {
+            serde_json::from_str(l).map_err(|e| {
+                Error::input(
+                    out,
+                    format!("line {}: not a record of ndbg bench: {e}", k + 1),
+                )
+            })
+        })
+        .collect()
 }
 
 /// The assemblies an input stands for, named: itself, or for a folder holding no
