@@ -154,6 +154,10 @@ pub struct Bench {
     /// Assemblies run at once (each its own process); 1 keeps the timings clean.
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
+    /// List the assemblies a run would run (name and input; JSON lines with
+    /// `--json`): those the inputs stand for, less those recorded in `--out`.
+    #[arg(long)]
+    pub list: bool,
     /// Append each assembly's record to FILE as one JSON line as it finishes;
     /// assemblies already recorded there are not run again (a stopped run resumes),
     /// and the table and summary cover them all.

@@ -93,6 +93,26 @@ pub fn bench(b: &Bench) -> Result<ExitCode> {
         return Err(Error::Usage("bench needs at least one input".into()));
     }
     let exe = std::env::current_exe().map_err(|e| Error::Usage(e.to_string()))?;
+    if b.jobs == 0 {
+        return Err(Error::Usage("--jobs must be at least 1".into()));
+    }
+    let mut records = match &b.out {
+        Some(out) => recorded(out)?,
+        None => Vec::new(),
+    };
+    let done: std::collections::HashSet<PathBuf> =
+        records.iter().map(|r| r.input.clone()).collect();
+    let todo: Vec<&(String, PathBuf)> = inputs.iter().filter(|(_, i)| !done.contains(i)).collect();
+    if b.list {
+        for (name, input) in &todo {
+            if b.json {
+                println!("{}", serde_json::json!({"name": name, "input": input}));
+            } else {
+                println!("{name:<28} {}", input.display());
+            }
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     if !b.json {
         println!(
             "{:<28} {:>5} {:>6} {:>7} {:>6} {:<22} {:>4} {:<8} {:<6} {:>7} {:>7} {:>7} {:>7}",
@@ -111,16 +131,6 @@ pub fn bench(b: &Bench) -> Result<ExitCode> {
             "MiB"
         );
     }
-    if b.jobs == 0 {
-        return Err(Error::Usage("--jobs must be at least 1".into()));
-    }
-    let mut records = match &b.out {
-        Some(out) => recorded(out)?,
-        None => Vec::new(),
-    };
-    let done: std::collections::HashSet<PathBuf> =
-        records.iter().map(|r| r.input.clone()).collect();
-    let todo: Vec<&(String, PathBuf)> = inputs.iter().filter(|(_, i)| !done.contains(i)).collect();
     let mut log = match &b.out {
         Some(out) => Some(
             std::fs::OpenOptions::new()
