@@ -136,16 +136,6 @@ fn approximate_decomposition_is_explicit_and_announced() {
     let dir = std::env::temp_dir().join(format!("ndbg-approx-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let obj = |m: &ndbg::geom::TriMesh| {
-        let mut s = String::new();
-        for v in &m.vertices {
-            s += &format!("v {} {} {}\n", v.x, v.y, v.z);
-        }
-        for t in &m.triangles {
-            s += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
-        }
-        s
-    };
     let el = voxel_mesh(&[[0, 0, 0], [1, 0, 0], [0, 1, 0]]);
     std::fs::write(dir.join("el.obj"), obj(&el)).unwrap();
     std::fs::write(dir.join("block.obj"), obj(&voxel_mesh(&[[4, 0, 0]]))).unwrap();
@@ -479,5 +469,67 @@ fn batch_records_json_lines_and_resumes() {
         code == 1 && err.contains("runs.jsonl") && err.contains("line 1"),
         "{err}"
     );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// `view --svg` draws where a subassembly can leave: a box resting on a plate leaves
+/// over the open upper hemisphere (free samples in the upper disc only, none below),
+/// and the flashlight's cap at one exact-fit vertex only (a free point, no free
+/// sample); an unknown part is an error naming it.
+#[test]
+fn sphere_pictures_show_where_a_subassembly_leaves() {
+    let d = std::env::temp_dir().join(format!("ndbg-sphere-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(d.join("model")).unwrap();
+    let plate: Vec<[i32; 3]> = (0..3)
+        .flat_map(|x| (0..3).map(move |y| [x, y, 0]))
+        .collect();
+    std::fs::write(d.join("model/plate.obj"), obj(&voxel_mesh(&plate))).unwrap();
+    std::fs::write(d.join("model/box.obj"), obj(&voxel_mesh(&[[1, 1, 1]]))).unwrap();
+    let svg = d.join("sphere.svg");
+    let s = svg.to_str().unwrap();
+    // The area of free samples (rectangles in the free colour, 3 high) by disc, as a
+    // share of the disc (radius 90): the left disc is z >= 0.
+    let free_by_disc = |text: &str| {
+        let mut discs = [0.0, 0.0];
+        for r in text
+            .split("<rect ")
+            .skip(1)
+            .filter(|r| r.contains(r##"fill="#9be39b""##))
+        {
+            let field: Vec<f64> = r
+                .split('"')
+                .skip(1)
+                .step_by(2)
+                .take(3)
+                .map(|x| x.parse().unwrap())
+                .collect();
+            discs[usize::from(field[0] > 200.0)] +=
+                3.0 * field[2] / (std::f64::consts::PI * 90.0 * 90.0);
+        }
+        discs
+    };
+    let model = d.join("model");
+    let (code, _, err) = ndbg(&[
+        "view",
+        model.to_str().unwrap(),
+        "--svg",
+        s,
+        "--moving",
+        "box",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let [up, down] = free_by_disc(&text);
+    assert!(up > 0.95 && down == 0.0, "{up} {down}");
+    let flashlight = repo("urdf/flashlight.urdf");
+    let f = flashlight.to_str().unwrap();
+    let (code, _, err) = ndbg(&["view", f, "--svg", s, "--moving", "cap"]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(free_by_disc(&text), [0.0, 0.0]);
+    assert!(text.contains(r##"r="3" fill="#0a8f2a""##), "no free vertex");
+    let (code, _, err) = ndbg(&["view", f, "--svg", s, "--moving", "lid"]);
+    assert!(code == 1 && err.contains("no part 'lid'"), "{err}");
     let _ = std::fs::remove_dir_all(&d);
 }

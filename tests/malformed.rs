@@ -13,17 +13,6 @@ fn dir(tag: &str) -> PathBuf {
     d
 }
 
-fn obj(m: &ndbg::geom::TriMesh) -> String {
-    let mut s = String::new();
-    for v in &m.vertices {
-        s += &format!("v {} {} {}\n", v.x, v.y, v.z);
-    }
-    for t in &m.triangles {
-        s += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
-    }
-    s
-}
-
 fn cube_at(x: i32) -> String {
     obj(&voxel_mesh(&[[x, 0, 0]]))
 }

@@ -3,8 +3,9 @@
 
 For every INPUT: the page written by `ndbg view INPUT` loads with WebGL ("ready");
 its screenshot is not blank; with flat probe colours and every step done, each part
-is drawn; moving the slider from 0 to 1 moves the first step's moving parts on the
-screen and no other part, and changes the picture. Screenshots are kept in OUTDIR.
+is drawn; the first step's sphere of directions is shown; moving the slider from 0
+to 1 moves the first step's moving parts on the screen and no other part, and
+changes the picture. Screenshots are kept in OUTDIR.
 
 Usage: view_check.py NDBG_BINARY OUTDIR INPUT...
 Prints one line per model, then 'N passed, M failed'.
@@ -46,6 +47,7 @@ def status(page, fragment):
     if not m:
         raise RuntimeError("no #status element in the page")
     attrs = {k: html.unescape(v) for k, v in re.findall(r'data-([a-z]+)="([^"]*)"', m.group(1))}
+    attrs["sphere"] = bool(re.search(r'<aside id="sphere"[^>]*><svg', dom))
     return m.group(2), attrs
 
 
@@ -79,6 +81,8 @@ def check(binary, outdir, path):
         seen = int(np.all(np.abs(shot[view] - rgb) <= 2, axis=2).sum())
         if seen < 20:
             failures.append(f"part {name} not drawn ({seen} pixels of #{hexcolour})")
+    if steps and not first["sphere"]:
+        failures.append("no sphere of directions shown for step 1")
     if steps:
         _, after = status(page, "t=1")
         shot1 = screenshot(page, "t=1", os.path.join(outdir, f"{stem}-t1.png"))

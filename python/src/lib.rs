@@ -171,15 +171,14 @@ impl Assembly {
 }
 
 impl Assembly {
-    /// `draw(assembly, plan, failures)` written to `out`, for `plan` (or the plan
+    /// `draw(session, plan, failures)` written to `out`, for `plan` (or the plan
     /// made now); the replay of the plan as `validate` gives it.
     fn picture(
         &mut self,
         py: Python<'_>,
         out: PathBuf,
         plan: Option<&Bound<'_, PyAny>>,
-        draw: impl FnOnce(&ndbg::Assembly, &Plan, &[ndbg::validate::Failure]) -> ndbg::Result<Vec<u8>>
-            + Send,
+        draw: impl FnOnce(&Session, &Plan, &[ndbg::validate::Failure]) -> ndbg::Result<Vec<u8>> + Send,
     ) -> PyResult<Py<PyAny>> {
         let given = plan.map(|p| parsed_plan(py, p)).transpose()?;
         let report = py
@@ -188,9 +187,9 @@ impl Assembly {
                     Some(p) => p,
                     None => self.settle(|s| s.plan(Strategy::Single))?,
                 };
-                let assembly = self.assembly()?;
-                let report = Validation::of(assembly, &plan)?;
-                let bytes = draw(assembly, &plan, &report.failures)?;
+                let session = self.session()?;
+                let report = Validation::of(&session.assembly, &plan)?;
+                let bytes = draw(session, &plan, &report.failures)?;
                 std::fs::write(&out, bytes).map_err(|e| ndbg::Error::input(&out, e.to_string()))?;
                 Ok(report)
             })
@@ -370,8 +369,9 @@ impl Assembly {
         out: PathBuf,
         plan: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Py<PyAny>> {
-        self.picture(py, out, plan, |a, p, failures| {
-            Ok(ndbg::view::html::page(a, p, failures).into_bytes())
+        self.picture(py, out, plan, |s, p, failures| {
+            let spheres = ndbg::view::step_spheres(&s.ndbg, &s.assembly, p)?;
+            Ok(ndbg::view::html::page(&s.assembly, p, failures, &spheres).into_bytes())
         })
     }
 
@@ -384,7 +384,9 @@ impl Assembly {
         out: PathBuf,
         plan: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Py<PyAny>> {
-        self.picture(py, out, plan, |a, p, _| ndbg::view::gltf::glb(a, p))
+        self.picture(py, out, plan, |s, p, _| {
+            ndbg::view::gltf::glb(&s.assembly, p)
+        })
     }
 
     /// The convex pieces of every part in the input's coordinates, with the model

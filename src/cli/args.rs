@@ -91,8 +91,16 @@ pub enum Command {
         #[arg(long)]
         plan: Option<PathBuf>,
         /// Where to write the page.
+        #[arg(long, required_unless_present = "svg")]
+        out: Option<PathBuf>,
+        /// Also (or only) write the sphere of directions of `--moving` as SVG here:
+        /// where that subassembly can leave the rest, exact fits as arcs and points.
         #[arg(long)]
-        out: PathBuf,
+        svg: Option<PathBuf>,
+        /// The parts of the subassembly `--svg` draws (comma-separated names);
+        /// default: the plan's first step's, within the subassembly it splits.
+        #[arg(long, value_delimiter = ',')]
+        moving: Vec<String>,
     },
     /// The same exploded view as binary glTF 2.0: one node per part, one animation
     /// per step and one of the whole plan (Blender, any glTF viewer).

@@ -7,7 +7,7 @@ use ndbg::blocking::Ndbg;
 use ndbg::plan::Plan;
 use ndbg::report::Validation;
 use ndbg::validate::Failure;
-use ndbg::{Assembly, Error, Result, Strategy};
+use ndbg::{view, Error, PartSet, Result, Session, Strategy};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -56,53 +56,87 @@ pub fn validate(input: &Input, plan: &Path) -> Result<ExitCode> {
     Ok(answer(report.failures.is_empty()))
 }
 
-/// `plan` (or the plan made now) over the input, and its replay's failures (on
-/// stderr as warnings): what `view` and `export` show.
-fn shown(input: &Input, plan: Option<&Path>) -> Result<(Plan, Assembly, Vec<Failure>)> {
-    let (plan, assembly) = match plan {
-        Some(path) => {
-            let assembly = input.assembly()?;
-            input.announce(&assembly);
-            (read_plan(path)?, assembly)
-        }
-        None => {
-            let (plan, session) = input.load()?.session.plan(Strategy::Single)?;
-            (plan, session.assembly)
-        }
+/// `plan` (or the plan made now) over the input with its NDBG, and its replay's
+/// failures (on stderr as warnings): what `view` and `export` show.
+fn shown(input: &Input, plan: Option<&Path>) -> Result<(Plan, Session, Vec<Failure>)> {
+    let session = input.load()?.session;
+    let (plan, session) = match plan {
+        Some(path) => (read_plan(path)?, session),
+        None => session.plan(Strategy::Single)?,
     };
-    let failures = Validation::of(&assembly, &plan)?.failures;
+    let failures = Validation::of(&session.assembly, &plan)?.failures;
     for f in &failures {
         eprintln!("warning: {f}");
     }
-    Ok((plan, assembly, failures))
+    Ok((plan, session, failures))
 }
 
-/// `bytes` written to `out`; exit 2 when the plan shown does not replay clean.
-fn written(
-    input: &Input,
-    out: &Path,
-    bytes: &[u8],
-    plan: &Plan,
-    failures: &[Failure],
-) -> Result<ExitCode> {
+/// `bytes` written to `out`.
+fn write(input: &Input, out: &Path, bytes: &[u8], what: &str) -> Result<()> {
     std::fs::write(out, bytes).map_err(|e| Error::input(out, e.to_string()))?;
     if !input.quiet {
-        eprintln!("wrote {} ({} steps)", out.display(), plan.steps.len());
+        eprintln!("wrote {} ({what})", out.display());
     }
-    Ok(answer(failures.is_empty()))
+    Ok(())
 }
 
-/// The plan drawn over the input into the page `out`; a plan that does not replay
-/// clean is drawn with its failures.
-pub fn view(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> {
-    let (plan, assembly, failures) = shown(input, plan)?;
-    let page = ndbg::view::html::page(&assembly, &plan, &failures);
-    written(input, out, page.as_bytes(), &plan, &failures)
+/// The plan drawn over the input into the page `out` (a plan that does not replay
+/// clean is drawn with its failures, and exits 2), and the sphere of directions of
+/// `moving` (default: the first step's) into `svg`.
+pub fn view(
+    input: &Input,
+    plan: Option<&Path>,
+    out: Option<&Path>,
+    svg: Option<&Path>,
+    moving: &[String],
+) -> Result<ExitCode> {
+    let (plan, session, failures) = shown(input, plan)?;
+    let a = &session.assembly;
+    if let Some(svg) = svg {
+        let (moving, within, marked) = match plan.steps.first() {
+            _ if !moving.is_empty() => (
+                view::part_set(a, moving)?,
+                PartSet::full(a.parts.len()),
+                None,
+            ),
+            Some(step) => (
+                view::part_set(a, &step.moving)?,
+                view::part_set(a, &step.from)?,
+                Some(step.direction.into()),
+            ),
+            None => {
+                return Err(Error::Usage(
+                    "the plan has no step: name the parts to draw with --moving".into(),
+                ))
+            }
+        };
+        let names: Vec<&str> = moving
+            .iter()
+            .map(|p| a.parts[p as usize].name.as_str())
+            .collect();
+        let title = format!("where {} can leave", names.join(", "));
+        let picture = view::sphere::svg(&session.ndbg, a.planar, &moving, &within, marked, &title);
+        write(input, svg, picture.as_bytes(), "sphere of directions")?;
+    }
+    if let Some(out) = out {
+        let spheres = view::step_spheres(&session.ndbg, a, &plan)?;
+        let page = view::html::page(a, &plan, &failures, &spheres);
+        write(
+            input,
+            out,
+            page.as_bytes(),
+            &format!("{} steps", plan.steps.len()),
+        )?;
+    }
+    leave(session);
+    Ok(answer(failures.is_empty()))
 }
 
 /// The plan's exploded view over the input as binary glTF in `out`.
 pub fn export(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> {
-    let (plan, assembly, failures) = shown(input, plan)?;
-    let glb = ndbg::view::gltf::glb(&assembly, &plan)?;
-    written(input, out, &glb, &plan, &failures)
+    let (plan, session, failures) = shown(input, plan)?;
+    let glb = view::gltf::glb(&session.assembly, &plan)?;
+    write(input, out, &glb, &format!("{} steps", plan.steps.len()))?;
+    leave(session);
+    Ok(answer(failures.is_empty()))
 }

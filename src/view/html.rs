@@ -35,12 +35,15 @@ struct Model<'a> {
     parts: Vec<PartMesh<'a>>,
     steps: &'a [crate::plan::Step],
     reach: Vec<f64>,
+    /// Per step (the first [`super::MAX_SPHERES`]), its sphere of directions (SVG).
+    spheres: &'a [String],
     stuck: &'a [Vec<String>],
     failures: Vec<String>,
 }
 
-/// The page for `plan` over `assembly`, whose replay gave `failures`.
-pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure]) -> String {
+/// The page for `plan` over `assembly`, whose replay gave `failures`, with the
+/// spheres of directions of its steps ([`super::step_spheres`]).
+pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure], spheres: &[String]) -> String {
     let parts = assembly
         .parts
         .iter()
@@ -59,6 +62,7 @@ pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure]) -> String {
         parts,
         steps: &plan.steps,
         reach: Exploded::of(assembly, plan).reach,
+        spheres,
         stuck: &plan.stuck,
         failures: failures.iter().map(|f| f.to_string()).collect(),
     };
@@ -70,7 +74,7 @@ pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure]) -> String {
         "imports": {"three": module(THREE), "three/orbit": module(ORBIT)}
     });
     let licence = format!("/* three.js, embedded in the import map above:\n{THREE_LICENSE}*/\n");
-    PAGE.replace("{{TITLE}}", &escape_html(&assembly.name))
+    PAGE.replace("{{TITLE}}", &super::escape_html(&assembly.name))
         .replace("{{IMPORTMAP}}", &in_script(&import_map.to_string()))
         .replace("{{VIEWER}}", &format!("{licence}{VIEWER}"))
         .replace(
@@ -82,10 +86,4 @@ pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure]) -> String {
 /// JSON text safe inside a `<script>` element (which only `</` could end).
 fn in_script(json: &str) -> String {
     json.replace("</", "<\\/")
-}
-
-fn escape_html(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }

@@ -6,9 +6,12 @@
 
 pub mod gltf;
 pub mod html;
+pub mod sphere;
 
+use crate::blocking::Ndbg;
+use crate::error::{Error, Result};
 use crate::geom::Vec3;
-use crate::model::Assembly;
+use crate::model::{Assembly, PartSet};
 use crate::plan::Plan;
 
 /// How far each step's moving subassembly slides, and so where every part is after
@@ -75,4 +78,58 @@ pub fn colour(k: usize) -> [f32; 3] {
         linear as f32
     };
     [channel(0.0), channel(8.0), channel(4.0)]
+}
+
+/// Text safe in HTML and SVG.
+fn escape_html(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// Steps whose spheres of directions a page carries (each some tens of kB).
+pub const MAX_SPHERES: usize = 64;
+
+/// The parts named, as a set of `assembly`'s; an unknown name is an error.
+pub fn part_set(assembly: &Assembly, names: &[String]) -> Result<PartSet> {
+    let n = assembly.parts.len();
+    names
+        .iter()
+        .map(|name| {
+            assembly
+                .parts
+                .iter()
+                .position(|p| &p.name == name)
+                .map(|k| k as u32)
+                .ok_or_else(|| {
+                    Error::Usage(format!("no part '{name}' in assembly '{}'", assembly.name))
+                })
+        })
+        .collect::<Result<Vec<_>>>()
+        .map(|members| PartSet::of(n, members))
+}
+
+/// The sphere of directions of each of the first [`MAX_SPHERES`] steps of `plan`:
+/// where its moving subassembly leaves the rest of the subassembly it splits, its
+/// direction marked.
+pub fn step_spheres(ndbg: &Ndbg, assembly: &Assembly, plan: &Plan) -> Result<Vec<String>> {
+    plan.steps
+        .iter()
+        .take(MAX_SPHERES)
+        .enumerate()
+        .map(|(k, step)| {
+            let moving = part_set(assembly, &step.moving)?;
+            let from = part_set(assembly, &step.from)?;
+            let title = format!("step {}: where {} can leave", k + 1, step.moving.join(", "));
+            let d = Vec3::from(step.direction);
+            Ok(sphere::svg(
+                ndbg,
+                assembly.planar,
+                &moving,
+                &from,
+                Some(d),
+                &title,
+            ))
+        })
+        .collect()
 }

@@ -120,8 +120,16 @@ function draw() {
     meshes.forEach((m, k) => m.material.color.copy(current?.parts.includes(k) ? highlight : colour(k)));
   }
   caption.textContent = describe(t);
+  // The current step's sphere of directions, where the page carries it.
+  const k = current === null ? -1 : Math.floor(t);
+  if (k !== shownSphere) {
+    sphereBox.innerHTML = model.spheres[k] ?? "";
+    shownSphere = k;
+  }
   render();
 }
+const sphereBox = document.getElementById("sphere");
+let shownSphere = null;
 
 // The picture from the camera as it is, and each part's screen centre.
 function render() {

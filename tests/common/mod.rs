@@ -115,6 +115,18 @@ pub fn direction(seed: u64) -> Vec3 {
     rotation(seed) * Vec3::Z
 }
 
+/// `m` as the text of an OBJ file.
+pub fn obj(m: &ndbg::geom::TriMesh) -> String {
+    let mut s = String::new();
+    for v in &m.vertices {
+        s += &format!("v {} {} {}\n", v.x, v.y, v.z);
+    }
+    for t in &m.triangles {
+        s += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    s
+}
+
 /// The closed boundary of a union of unit voxels (no two voxels may meet only along an
 /// edge), outward triangles.
 pub fn voxel_mesh(cells: &[[i32; 3]]) -> ndbg::geom::TriMesh {
