@@ -20,15 +20,6 @@ const BLOCKED: &str = "#e3e3e8";
 const FREE_LINE: &str = "#0a8f2a";
 const BLOCKED_LINE: &str = "#9a9aa6";
 
-/// Whether `moving` leaves the rest of `within` along `d`.
-fn leaves(ndbg: &Ndbg, moving: &PartSet, within: &PartSet, d: Vec3) -> bool {
-    !ndbg
-        .dbg_at(d)
-        .arcs()
-        .iter()
-        .any(|&(a, b)| moving.contains(a) && within.contains(b) && !moving.contains(b))
-}
-
 /// Where `d` is drawn: the disc (0 upper, 1 lower) and the point in it.
 fn project(d: Vec3) -> (usize, f64, f64) {
     let (disc, z, x) = if d.z >= 0.0 {
@@ -70,7 +61,8 @@ pub fn svg(
     marked: Option<Vec3>,
     title: &str,
 ) -> String {
-    let free = |d: Vec3| leaves(ndbg, moving, within, d);
+    let staying = within.minus(moving);
+    let free = |d: Vec3| !ndbg.blocks(d, moving, &staying);
     let (w, h) = (4.0 * RADIUS + 50.0, 2.0 * RADIUS + 48.0);
     let mut s = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {w} {h}" width="{w}" height="{h}" font-family="sans-serif" font-size="11"><title>{}</title>"#,
