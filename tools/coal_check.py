@@ -125,15 +125,15 @@ class Model:
         self.names = [p["name"] for p in parts]
         self.size = data["size"]
         self.tol = data["tolerance"]["length"]
-        # coal's solvers stop at absolute epsilons: it works on the model centred and
-        # divided by its size, so that the check means the same at every scale.
-        points = np.vstack([np.asarray(q, dtype=float) for p in parts for q in p["pieces"]])
-        self.centre = (points.min(0) + points.max(0)) / 2
-        self.pieces = [[(np.asarray(q, dtype=float) - self.centre) / self.size for q in p["pieces"]] for p in parts]
+        # coal's solvers stop at absolute epsilons: it works on the model scaled by the
+        # power of two nearest 1/size (exactly, so no rounding changes), so that the
+        # check means the same at every scale.
+        self.unit = 2.0 ** -round(math.log2(self.size))
+        self.pieces = [[np.asarray(q, dtype=float) * self.unit for q in p["pieces"]] for p in parts]
         self.lo = [np.array([q.min(0) for q in part]).reshape(-1, 3) for part in self.pieces]
         self.hi = [np.array([q.max(0) for q in part]).reshape(-1, 3) for part in self.pieces]
         # Flat pieces (faces of a surface) have no hull for coal: separating axes.
-        thickness = self.tol / self.size
+        thickness = self.tol * self.unit
         self.hulls = [[None if flat_normal(q, thickness) is not None else coal_hull(q) for q in part] for part in self.pieces]
         self.request = coal.DistanceRequest()
         self.request.enable_signed_distance = True
@@ -141,8 +141,8 @@ class Model:
 
     def depth(self, moving, d, staying):
         """Deepest penetration of part `moving` swept by vector d into part `staying`."""
-        d = np.asarray(d, dtype=float) / self.size
-        thickness = self.tol / self.size
+        d = np.asarray(d, dtype=float) * self.unit
+        thickness = self.tol * self.unit
         worst = 0.0
         for a, ha in zip(self.pieces[moving], self.hulls[moving]):
             swept = np.vstack([a, a + d])
@@ -159,10 +159,10 @@ class Model:
                 res = coal.DistanceResult()
                 dist = coal.distance(sweep_hull, self.identity, hb, self.identity, self.request, res)
                 depth = -dist
-                if depth > 1.0 or not math.isfinite(depth):
+                if depth > self.size * self.unit or not math.isfinite(depth):
                     depth = sat_depth(a, b, d, thickness)  # a solver failure: decide exactly
                 worst = max(worst, depth)
-        return worst * self.size
+        return worst / self.unit
 
 
 def replay(model, plan):
