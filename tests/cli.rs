@@ -262,6 +262,21 @@ fn bench_takes_a_dataset_one_assembly_per_subfolder() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// `ndbg plan INPUT --json`'s plan.
+fn plan_of(input: &str) -> serde_json::Value {
+    let (code, out, err) = ndbg(&["plan", input, "--json", "--quiet"]);
+    assert!(code == 0 || code == 2, "{input}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+/// A fresh temporary folder named for the test and this process.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("ndbg-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
 /// The model a page of `ndbg view` carries.
 fn page_model(page: &Path) -> serde_json::Value {
     let html = std::fs::read_to_string(page).unwrap();
@@ -277,8 +292,7 @@ fn page_model(page: &Path) -> serde_json::Value {
 fn view_writes_a_self_contained_page_of_the_plan() {
     let input = repo("urdf/peg_in_hole.urdf");
     let i = input.to_str().unwrap();
-    let d = std::env::temp_dir().join(format!("ndbg-view-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    let d = scratch("view");
     let page = d.join("plan.html");
     let (code, _, err) = ndbg(&["view", i, "--out", page.to_str().unwrap(), "--quiet"]);
     assert_eq!(code, 0, "{err}");
@@ -286,8 +300,7 @@ fn view_writes_a_self_contained_page_of_the_plan() {
     assert!(html.contains(r#""three":"data:text/javascript;base64,"#));
     assert!(!html.contains("src=\"http") && !html.contains("from \"http"));
     let model = page_model(&page);
-    let (_, out, _) = ndbg(&["plan", i, "--json", "--quiet"]);
-    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let plan = plan_of(i);
     assert_eq!(model["steps"], plan["steps"]);
     let names: Vec<&str> = model["parts"]
         .as_array()
@@ -345,13 +358,11 @@ fn view_writes_a_self_contained_page_of_the_plan() {
 fn export_writes_the_exploded_view_as_gltf() {
     let input = repo("urdf/flashlight.urdf");
     let i = input.to_str().unwrap();
-    let d = std::env::temp_dir().join(format!("ndbg-gltf-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    let d = scratch("gltf");
     let glb = d.join("plan.glb");
     let (code, _, err) = ndbg(&["export", i, "--gltf", glb.to_str().unwrap(), "--quiet"]);
     assert_eq!(code, 0, "{err}");
-    let (_, out, _) = ndbg(&["plan", i, "--json", "--quiet"]);
-    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let plan = plan_of(i);
     let steps = plan["steps"].as_array().unwrap();
     let g = gltf::Gltf::from_slice(&std::fs::read(&glb).unwrap()).unwrap();
     let names: Vec<&str> = g
@@ -415,9 +426,7 @@ fn export_writes_the_exploded_view_as_gltf() {
 /// and parallel jobs give the same records as one at a time.
 #[test]
 fn batch_records_json_lines_and_resumes() {
-    let d = std::env::temp_dir().join(format!("ndbg-batch-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
+    let d = scratch("batch");
     let models =
         ["flashlight", "pen", "peg_in_hole", "t_peg"].map(|m| repo(&format!("urdf/{m}.urdf")));
     let inputs: Vec<&str> = models.iter().map(|p| p.to_str().unwrap()).collect();
@@ -478,9 +487,8 @@ fn batch_records_json_lines_and_resumes() {
 /// sample); an unknown part is an error naming it.
 #[test]
 fn sphere_pictures_show_where_a_subassembly_leaves() {
-    let d = std::env::temp_dir().join(format!("ndbg-sphere-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(d.join("model")).unwrap();
+    let d = scratch("sphere");
+    std::fs::create_dir(d.join("model")).unwrap();
     let plate: Vec<[i32; 3]> = (0..3)
         .flat_map(|x| (0..3).map(move |y| [x, y, 0]))
         .collect();
