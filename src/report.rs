@@ -194,6 +194,8 @@ pub struct Info {
     /// The unit of the user's coordinates, when known.
     pub units: Option<Units>,
     pub intake: Vec<PartIntake>,
+    /// What the intake repaired or chose, as the command line notes it.
+    pub notes: Vec<String>,
     pub seconds: Seconds,
     pub peak_rss_mib: f64,
 }
@@ -226,6 +228,7 @@ impl Info {
                     pieces: p.pieces.len(),
                 })
                 .collect(),
+            notes: a.notes.clone(),
             seconds,
             peak_rss_mib: peak_rss_mib(),
         }

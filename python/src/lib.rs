@@ -10,7 +10,7 @@ use ndbg::model::{Units, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::report::{Pieces, Validation};
 use ndbg::sequences::Weights;
 use ndbg::{Plan, Session, Strategy};
-use numpy::PyReadonlyArray2;
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -387,6 +387,32 @@ impl Assembly {
         self.picture(py, out, plan, |s, p, _| {
             ndbg::view::gltf::glb(&s.assembly, p)
         })
+    }
+
+    /// Each part's mesh as ndbg holds it after the intake (repairs made), in the
+    /// input's coordinates: `{name: (vertices, faces)}`, an (n, 3) float64 and an
+    /// (m, 3) int64 array (0-based indices).
+    fn meshes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let a = self.assembly().map_err(|e| raised(py, e))?;
+        let out = PyDict::new(py);
+        for p in &a.parts {
+            let m = &p.mesh;
+            let v: Vec<f64> = m
+                .vertices
+                .iter()
+                .flat_map(|v| a.frame.to_user(*v).to_array())
+                .collect();
+            let f: Vec<i64> = m
+                .triangles
+                .iter()
+                .flatten()
+                .map(|&i| i64::from(i))
+                .collect();
+            let v = PyArray1::from_vec(py, v).reshape([m.vertices.len(), 3])?;
+            let f = PyArray1::from_vec(py, f).reshape([m.triangles.len(), 3])?;
+            out.set_item(&p.name, (v, f))?;
+        }
+        Ok(out)
     }
 
     /// The convex pieces of every part in the input's coordinates, with the model

@@ -139,6 +139,20 @@ def test_trimesh_assemblies_plan_and_replay_clean_with_coal(scale):
             assert p["cell"] == cell and np.arccos(abs(p["direction"][2])) < spread, p
 
 
+def test_meshes_come_back_as_numpy_arrays_in_the_inputs_coordinates():
+    meshes = box_stack()
+    for m in meshes.values():
+        m.apply_translation((1e3, -2e3, 5.0))
+    a = ndbg.from_meshes(meshes)
+    back = a.meshes()
+    assert list(back) == list(meshes)
+    for name, (v, f) in back.items():
+        assert v.dtype == np.float64 and f.dtype == np.int64 and v.shape[1] == f.shape[1] == 3
+        got = trimesh.Trimesh(v, f, process=False)
+        assert np.isclose(got.volume, meshes[name].volume, rtol=1e-9)
+        assert np.allclose(got.bounds, meshes[name].bounds, rtol=0, atol=1e-9)
+
+
 def test_meshes_may_be_arrays_and_the_ring_blocks_sideways():
     meshes = {n: (m.vertices, m.faces.astype(np.int32)) for n, m in peg_in_hole(0.05).items()}
     a = ndbg.from_meshes(meshes, name="peg in ring")
