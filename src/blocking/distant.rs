@@ -321,9 +321,13 @@ impl Distant {
         pairs: &[(u32, u32)],
         contacts_only: bool,
     ) -> Result<(Vec<Region>, Vec<PartPair>)> {
+        super::progress::pairs_asked(pairs.len());
         let found = pairs
             .par_iter()
-            .map(|&(a, b)| self.relation(a, b, contacts_only))
+            .map(|&(a, b)| {
+                super::progress::pair_done();
+                self.relation(a, b, contacts_only)
+            })
             .collect::<Vec<_>>()
             .into_iter()
             .collect::<std::result::Result<Vec<_>, _>>()

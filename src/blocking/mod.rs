@@ -10,11 +10,13 @@
 mod dbg;
 mod distant;
 mod motion;
+mod progress;
 mod refine;
 mod walk;
 
 pub use dbg::{Cell, CellKind, Dbg, Region, Site};
 pub use motion::{Local, Motion, Translation};
+pub use progress::{progress, Progress};
 pub use walk::{walk, Sampled};
 
 use crate::error::Result;
@@ -54,6 +56,7 @@ impl Evaluated {
             }
             points[p].push(k);
         }
+        progress::sites_asked(sampled.len());
         let mut far: Vec<Vec<PartPair>> = vec![Vec::new(); sampled.len()];
         let found: Vec<Vec<Vec<PartPair>>> = points
             .par_iter()
@@ -73,7 +76,10 @@ impl Evaluated {
         sampled
             .into_par_iter()
             .zip(far)
-            .map(|(s, far)| Evaluated::of(s, far, distant, parts))
+            .map(|(s, far)| {
+                progress::site_done();
+                Evaluated::of(s, far, distant, parts)
+            })
             .collect()
     }
 

@@ -2,9 +2,10 @@
 
 use super::args::Input;
 use indicatif::{ProgressBar, ProgressStyle};
-use ndbg::blocking::{Motion, Pairs, Translation};
+use ndbg::blocking::{progress, Motion, Pairs, Translation};
 use ndbg::{Assembly, Error, Result, Session};
 use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -46,6 +47,23 @@ pub struct Loaded {
     pub session: Session,
     pub load_s: f64,
     pub ndbg_s: f64,
+}
+
+/// The NDBG's counts on `bar` after `detail` until `stop`: piece pairs and cell
+/// sites done, of those asked, and the pairs' rate.
+fn counting(bar: &ProgressBar, detail: &str, start: Instant, stop: &AtomicBool) {
+    if bar.is_hidden() {
+        return;
+    }
+    while !stop.load(Ordering::Relaxed) {
+        let p = progress();
+        let rate = p.pairs_done as f64 / start.elapsed().as_secs_f64().max(1e-3);
+        bar.set_message(format!(
+            "{detail}: {}/{} piece pairs ({rate:.0}/s), {}/{} cell sites",
+            p.pairs_done, p.pairs_asked, p.sites_done, p.sites_asked
+        ));
+        std::thread::sleep(Duration::from_millis(100));
+    }
 }
 
 impl Input {
@@ -109,14 +127,20 @@ impl Input {
             assembly.piece_count(),
             assembly.triangle_count()
         );
-        enter(&bar, "blocking", detail);
+        enter(&bar, "blocking", detail.clone());
         let t = Instant::now();
         let pairs = if self.all_pairs {
             Pairs::All
         } else {
             Pairs::Lazy
         };
-        let session = Session::build_with(assembly, pairs, motion)?;
+        let stop = AtomicBool::new(false);
+        let session = std::thread::scope(|scope| {
+            scope.spawn(|| counting(&bar, &detail, t, &stop));
+            let built = Session::build_with(assembly, pairs, motion);
+            stop.store(true, Ordering::Relaxed);
+            built
+        })?;
         let ndbg_s = t.elapsed().as_secs_f64();
         bar.finish_and_clear();
         let c = session.ndbg.counts();
