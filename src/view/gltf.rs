@@ -4,7 +4,7 @@
 //! animation of the whole plan, a second per step. Lengths are the input's; glTF's
 //! y is up, so the root node turns the input's z up.
 
-use super::{colour, Exploded};
+use super::{colour, offsets};
 use crate::error::{Error, Result};
 use crate::model::Assembly;
 use crate::plan::Plan;
@@ -227,9 +227,7 @@ pub fn glb(assembly: &Assembly, plan: &Plan) -> Result<Vec<u8>> {
     });
     w.root.scene = Some(json::Index::new(0));
 
-    let exploded = Exploded::of(assembly, plan);
-    let offsets: Vec<Vec<[f32; 3]>> = exploded
-        .offsets
+    let offsets: Vec<Vec<[f32; 3]>> = offsets(assembly, plan)
         .iter()
         .map(|at| at.iter().map(|v| user(*v)).collect())
         .collect();

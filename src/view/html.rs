@@ -4,8 +4,6 @@
 //! the npm registry (`tools/vendor_three.sh`, MIT licence in `vendor/`) and embedded
 //! in the page, so it opens with no network.
 
-use super::Exploded;
-
 use crate::model::Assembly;
 use crate::plan::Plan;
 use crate::validate::Failure;
@@ -61,7 +59,7 @@ pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure], spheres: &[S
     let model = Model {
         parts,
         steps: &plan.steps,
-        reach: Exploded::of(assembly, plan).reach,
+        reach: super::reach(assembly, plan),
         spheres,
         stuck: &plan.stuck,
         failures: failures.iter().map(|f| f.to_string()).collect(),

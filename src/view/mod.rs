@@ -1,7 +1,7 @@
 //! Pictures of a plan: an HTML page ([`html`], drawn by three.js in a browser) and a
 //! glTF 2.0 file ([`gltf`], for Blender or any glTF viewer), both the assembly as an
-//! exploded view that takes the plan's steps one after another. Both take the
-//! offsets of [`Exploded`], in model coordinates (centred, about unit size: the
+//! exploded view that takes the plan's steps one after another. Both slide each
+//! step by its [`reach`], in model coordinates (centred, about unit size: the
 //! single precision of browsers and glTF holds at any scale and any origin).
 
 pub mod gltf;
@@ -14,52 +14,46 @@ use crate::geom::Vec3;
 use crate::model::{Assembly, PartSet};
 use crate::plan::Plan;
 
-/// How far each step's moving subassembly slides, and so where every part is after
-/// each step.
-pub struct Exploded {
-    /// Per step, the distance its subassembly slides (model units): past the whole
-    /// assembly, the first step twice as far as the last, so that parts leaving the
-    /// same way stay apart.
-    pub reach: Vec<f64>,
-    /// Per step boundary k (0 before the first step, then after each), each part's
-    /// offset from its assembled place.
-    pub offsets: Vec<Vec<Vec3>>,
+/// Per step of `plan`, the distance its subassembly slides (model units): past the
+/// whole assembly, the first step twice as far as the last, so that parts leaving
+/// the same way stay apart.
+pub fn reach(assembly: &Assembly, plan: &Plan) -> Vec<f64> {
+    let (lo, hi) = assembly
+        .parts
+        .iter()
+        .flat_map(|p| &p.mesh.vertices)
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        });
+    let size = (hi - lo).length();
+    let n = plan.steps.len();
+    let last = n.saturating_sub(1).max(1) as f64;
+    (0..n)
+        .map(|k| 1.2 * size * (1.0 + (n - 1 - k) as f64 / last))
+        .collect()
 }
 
-impl Exploded {
-    /// The exploded view of `plan` over `assembly`; a part the plan names that the
-    /// assembly lacks is left out (a plan for another assembly moves nothing here).
-    pub fn of(assembly: &Assembly, plan: &Plan) -> Exploded {
-        let (lo, hi) = assembly
-            .parts
-            .iter()
-            .flat_map(|p| &p.mesh.vertices)
-            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(*v), hi.max(*v))
-            });
-        let size = (hi - lo).length();
-        let n = plan.steps.len();
-        let last = n.saturating_sub(1).max(1) as f64;
-        let reach: Vec<f64> = (0..n)
-            .map(|k| 1.2 * size * (1.0 + (n - 1 - k) as f64 / last))
-            .collect();
-        let index: std::collections::HashMap<&str, usize> = assembly
-            .parts
-            .iter()
-            .enumerate()
-            .map(|(k, p)| (p.name.as_str(), k))
-            .collect();
-        let mut offsets = vec![vec![Vec3::ZERO; assembly.parts.len()]];
-        for (step, r) in plan.steps.iter().zip(&reach) {
-            let mut next = offsets[offsets.len() - 1].clone();
-            let along = Vec3::from(step.direction).normalize_or_zero() * *r;
-            for k in step.moving.iter().filter_map(|m| index.get(m.as_str())) {
-                next[*k] += along;
-            }
-            offsets.push(next);
+/// Per step boundary k (0 before the first step, then after each), each part's
+/// offset from its assembled place, each step sliding by its [`reach`]; a part the
+/// plan names that the assembly lacks is left out (a plan for another assembly
+/// moves nothing here).
+pub fn offsets(assembly: &Assembly, plan: &Plan) -> Vec<Vec<Vec3>> {
+    let index: std::collections::HashMap<&str, usize> = assembly
+        .parts
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (p.name.as_str(), k))
+        .collect();
+    let mut offsets = vec![vec![Vec3::ZERO; assembly.parts.len()]];
+    for (step, r) in plan.steps.iter().zip(reach(assembly, plan)) {
+        let mut next = offsets[offsets.len() - 1].clone();
+        let along = Vec3::from(step.direction).normalize_or_zero() * r;
+        for k in step.moving.iter().filter_map(|m| index.get(m.as_str())) {
+            next[*k] += along;
         }
-        Exploded { reach, offsets }
+        offsets.push(next);
     }
+    offsets
 }
 
 /// Part `k`'s colour as linear RGB (glTF's colour factors): hues a golden angle

@@ -20,6 +20,14 @@ const BLOCKED: &str = "#e3e3e8";
 const FREE_LINE: &str = "#0a8f2a";
 const BLOCKED_LINE: &str = "#9a9aa6";
 
+/// The centre of disc `disc` (0 upper, 1 lower).
+fn centre(disc: usize) -> (f64, f64) {
+    (
+        RADIUS + 10.0 + disc as f64 * (2.0 * RADIUS + 30.0),
+        RADIUS + 24.0,
+    )
+}
+
 /// Where `d` is drawn: the disc (0 upper, 1 lower) and the point in it.
 fn project(d: Vec3) -> (usize, f64, f64) {
     let (disc, z, x) = if d.z >= 0.0 {
@@ -29,14 +37,14 @@ fn project(d: Vec3) -> (usize, f64, f64) {
     };
     let r = z.clamp(-1.0, 1.0).acos() / std::f64::consts::FRAC_PI_2 * RADIUS;
     let a = d.y.atan2(x);
-    let cx = RADIUS + 10.0 + disc as f64 * (2.0 * RADIUS + 30.0);
-    (disc, cx + r * a.cos(), RADIUS + 24.0 - r * a.sin())
+    let (cx, cy) = centre(disc);
+    (disc, cx + r * a.cos(), cy - r * a.sin())
 }
 
 /// The direction drawn at (x, y) of `disc`, if inside it.
 fn unproject(disc: usize, x: f64, y: f64) -> Option<Vec3> {
-    let cx = RADIUS + 10.0 + disc as f64 * (2.0 * RADIUS + 30.0);
-    let (u, v) = (x - cx, RADIUS + 24.0 - y);
+    let (cx, cy) = centre(disc);
+    let (u, v) = (x - cx, cy - y);
     let r = (u * u + v * v).sqrt() / RADIUS;
     (r <= 1.0).then(|| {
         let polar = r * std::f64::consts::FRAC_PI_2;
@@ -72,7 +80,7 @@ pub fn svg(
     if planar {
         // The circle of directions in the xy-plane, as a ring in the first disc.
         let steps = 720;
-        let (cx, cy) = (RADIUS + 10.0, RADIUS + 24.0);
+        let (cx, cy) = centre(0);
         let arcs: Vec<bool> = (0..steps)
             .into_par_iter()
             .map(|k| {
@@ -117,10 +125,7 @@ pub fn svg(
         );
     } else {
         for disc in 0..2 {
-            let (cx, cy) = (
-                RADIUS + 10.0 + disc as f64 * (2.0 * RADIUS + 30.0),
-                RADIUS + 24.0,
-            );
+            let (cx, cy) = centre(disc);
             let n = (2.0 * RADIUS / SAMPLE) as usize;
             let samples: Vec<(f64, f64, bool)> = (0..n * n)
                 .into_par_iter()

@@ -66,7 +66,7 @@ const steps = model.steps.map((s) => ({
 }));
 
 // Each part's offset at slider value t: the steps it moved in, each by its reach
-// (ndbg's view::Exploded), the current one in part.
+// (ndbg's view::reach), the current one in part.
 function place(t) {
   meshes.forEach((m) => m.position.set(0, 0, 0));
   steps.forEach((s, k) => {
