@@ -65,6 +65,8 @@ enum Found {
     /// The moving piece's part is blocked by the other's in the cone; whether the
     /// pieces touch.
     Blocks(PartPair, Cone, bool),
+    /// In contact, and free of each other along every direction.
+    Touches(PartPair),
     /// Interpenetrating this deep (model units); whether that is slight enough to
     /// suggest a tolerance for.
     Overlap(PartPair, f64, bool),
@@ -354,13 +356,18 @@ impl Distant {
         let mut by_sum: FastMap<(PartPair, [i64; 3]), Vec<usize>> = FastMap::default();
         let mut contacts = HashSet::new();
         for (&pair, f) in pairs.iter().zip(found) {
-            let Found::Blocks((i, j), cone, touching) = f else {
-                continue;
+            let ((i, j), cone, touching) = match f {
+                Found::Blocks(parts, cone, touching) => (parts, Some(cone), touching),
+                Found::Touches(parts) => (parts, None, true),
+                Found::Apart | Found::Overlap(..) => continue,
             };
             if touching {
                 contacts.insert((i.min(j), i.max(j)));
             }
             self.included.insert(pair);
+            let Some(cone) = cone else {
+                continue;
+            };
             // Equal cones of one part pair (gridded pieces) block the same directions.
             let cones = by_parts.entry((i, j)).or_default();
             let sum: Vec3 = cone.normals().iter().sum();
@@ -415,6 +422,7 @@ impl Distant {
             Some(PairRelation::Blocks(cone)) => {
                 Ok(Found::Blocks((pa.part, pb.part), cone, touching))
             }
+            Some(PairRelation::Free) if touching => Ok(Found::Touches((pa.part, pb.part))),
             Some(PairRelation::Free) => Ok(Found::Apart),
             Some(PairRelation::Overlap { depth }) => {
                 let shallow =

@@ -68,6 +68,77 @@ impl Cone {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// The cone with only the facets that bound it, or `None` where it holds no
+    /// direction, so that it blocks nowhere on either side of any boundary: the
+    /// contact cone of pieces interfering deeply (accepted interference) has a facet
+    /// for every plane of their Minkowski difference within reach of the origin,
+    /// thousands for curved pieces, of which a few bound it, or planes that surround
+    /// the origin, or a facet and its opposite (flat pieces in one plane, whose
+    /// cone no direction is inside of, within the tolerance or beside).
+    ///
+    /// Otherwise from the hull K of the facet normals, by GJK and EPA over its support function
+    /// (parry's): where K holds the origin deeper than `angle_tol` (EPA's inner hull
+    /// does, so K does), every direction is more than that outside some facet
+    /// ([`Cone::contains_beside`] asks `m·d ≥ −angle_tol` of every one), and there is
+    /// no direction. Where the origin is outside K, the direction `c` to its nearest
+    /// point has `c·m > 0` for every normal `m` (checked, with a margin), so the
+    /// facets that bound the cone are the corners of the normals centrally projected
+    /// on `c·x = 1`; a normal inside is a positive combination of the others with
+    /// weights adding to at least one (they are unit vectors), so its facet holds
+    /// wherever theirs do, within the tolerance too. Otherwise (fewer than four facets,
+    /// the origin near K's boundary) the cone is kept as it is.
+    pub fn essential(self, angle_tol: f64) -> Option<Cone> {
+        use parry3d_f64::query::{gjk::VoronoiSimplex, point};
+        let bits = |m: Vec3| m.to_array().map(f64::to_bits);
+        let known: super::FastSet<[u64; 3]> = self.normals.iter().map(|m| bits(*m)).collect();
+        if self.normals.iter().any(|m| known.contains(&bits(-*m))) {
+            return None;
+        }
+        if self.normals.len() < 4 {
+            return Some(self);
+        }
+        let hull = NormalHull(&self.normals);
+        let nearest = point::local_point_projection_on_support_map(
+            &hull,
+            &mut VoronoiSimplex::new(),
+            Vec3::ZERO,
+            false,
+        );
+        if nearest.is_inside {
+            return (nearest.point.length() <= angle_tol + PARALLEL).then_some(self);
+        }
+        let c = nearest.point.normalize_or_zero();
+        let seen = self
+            .normals
+            .iter()
+            .map(|m| m.dot(c))
+            .fold(f64::INFINITY, f64::min);
+        if seen <= PARALLEL.sqrt() {
+            return Some(self);
+        }
+        let (u, w) = super::basis(c);
+        let projected: Vec<[f64; 2]> = self
+            .normals
+            .iter()
+            .map(|m| [m.dot(u) / m.dot(c), m.dot(w) / m.dot(c)])
+            .collect();
+        let mut kept = vec![false; self.normals.len()];
+        for k in super::convex::hull_2d(&projected) {
+            kept[k] = true;
+        }
+        let (normals, arc_bounds) = self
+            .normals
+            .into_iter()
+            .zip(self.arc_bounds)
+            .zip(kept)
+            .filter_map(|(facet, kept)| kept.then_some(facet))
+            .unzip();
+        Some(Cone {
+            normals,
+            arc_bounds,
+        })
+    }
+
     /// Whether two cones have the same facets (to [`UNIT_ROUNDING`]), in any order.
     pub fn same_as(&self, other: &Cone) -> bool {
         let covers = |a: &Cone, b: &Cone| {
@@ -134,8 +205,147 @@ impl Cone {
     }
 }
 
+/// The hull of a cone's facet normals, as a support function.
+struct NormalHull<'a>(&'a [Vec3]);
+
+impl parry3d_f64::shape::SupportMap for NormalHull<'_> {
+    fn local_support_point(&self, dir: Vec3) -> Vec3 {
+        self.0
+            .iter()
+            .copied()
+            .max_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)))
+            .expect("a cone has normals")
+    }
+}
+
 /// The box holding the great circle with unit normal `n`.
 fn circle_bounds(n: Vec3) -> [Vec3; 2] {
     let e = (Vec3::ONE - n * n).max(Vec3::ZERO).powf(0.5) + Vec3::splat(PARALLEL);
     [-e, e]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// A xorshift generator of numbers in [0, 1).
+    fn uniform(mut s: u64) -> impl FnMut() -> f64 {
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 1_000_000) as f64 / 1e6
+        }
+    }
+
+    fn unit(rnd: &mut impl FnMut() -> f64) -> Vec3 {
+        let (z, a) = (2.0 * rnd() - 1.0, 2.0 * PI * rnd());
+        let r = (1.0 - z * z).sqrt();
+        Vec3::new(r * a.cos(), r * a.sin(), z)
+    }
+
+    /// Pointed cones of a few facets with hundreds of implied ones mixed in (unit
+    /// positive combinations of the facets, as a curved contact's planes are): the
+    /// essential cone keeps exactly the facets, in their order, and blocks the same
+    /// directions, also within the tolerance of its boundary.
+    #[test]
+    fn the_essential_cone_drops_implied_facets_only() {
+        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
+        let angle = 1e-6;
+        for _ in 0..200 {
+            let axis = unit(&mut rnd);
+            let (u, w) = crate::geom::basis(axis);
+            let sides = 3 + (rnd() * 6.0) as usize;
+            let tilt = 0.2 + 1.2 * rnd();
+            let facets: Vec<Vec3> = (0..sides)
+                .map(|k| {
+                    let phi = 2.0 * PI * (k as f64 + 0.6 * rnd()) / sides as f64;
+                    axis * tilt.cos() + (u * phi.cos() + w * phi.sin()) * tilt.sin()
+                })
+                .collect();
+            let mut normals = facets.clone();
+            for _ in 0..300 {
+                let implied: Vec3 = facets.iter().map(|f| *f * rnd()).sum();
+                normals.insert((rnd() * normals.len() as f64) as usize, implied.normalize());
+            }
+            let cone = Cone::from_normals(normals);
+            let essential = cone.clone().essential(angle).expect("a pointed cone");
+            let order: Vec<Vec3> = cone
+                .normals()
+                .iter()
+                .copied()
+                .filter(|m| facets.contains(m))
+                .collect();
+            assert_eq!(essential.normals(), &order[..]);
+            for _ in 0..500 {
+                // Directions spread over the sphere, and near the cone's boundary.
+                let d = if rnd() < 0.5 {
+                    unit(&mut rnd)
+                } else {
+                    let f = facets[(rnd() * sides as f64) as usize];
+                    (unit(&mut rnd) + f * (4.0 * rnd() - 2.0)).normalize()
+                };
+                let s = unit(&mut rnd);
+                assert_eq!(cone.contains(d, angle), essential.contains(d, angle));
+                assert_eq!(
+                    cone.contains_beside(d, s, angle),
+                    essential.contains_beside(d, s, angle)
+                );
+            }
+        }
+    }
+
+    /// Contact planes all around the origin (normals spread over the sphere) leave no
+    /// direction: no sampled direction is within the tolerance of every facet, so the
+    /// cone blocks nowhere and is dropped; so is one with a facet and its opposite; a
+    /// cone of fewer than four other facets is kept.
+    #[test]
+    fn surrounding_contact_planes_leave_no_direction() {
+        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
+        let angle = 1e-6;
+        let mut dropped = 0;
+        for _ in 0..100 {
+            let count = 6 + (rnd() * 60.0) as usize;
+            let normals: Vec<Vec3> = (0..count).map(|_| unit(&mut rnd)).collect();
+            let cone = Cone::from_normals(normals);
+            match cone.clone().essential(angle) {
+                None => {
+                    dropped += 1;
+                    for _ in 0..2000 {
+                        assert!(!cone.touches(unit(&mut rnd), angle));
+                    }
+                }
+                // Spread normals may leave a cone; it then blocks what it did.
+                Some(kept) => {
+                    for _ in 0..2000 {
+                        let d = unit(&mut rnd);
+                        assert_eq!(cone.contains(d, angle), kept.contains(d, angle));
+                    }
+                }
+            }
+        }
+        assert!(dropped > 80, "only {dropped} of 100 dropped");
+        let three = Cone::from_normals(vec![Vec3::X, Vec3::Y, -Vec3::X - Vec3::Y]);
+        assert_eq!(three.clone().essential(angle), Some(three));
+        // A facet and its opposite: blocked nowhere, beside no direction either.
+        let n = unit(&mut rnd);
+        let slab = Cone::from_normals(vec![n, unit(&mut rnd), -n]);
+        for _ in 0..2000 {
+            let (d, s) = (unit(&mut rnd), unit(&mut rnd));
+            let d = (d - n * n.dot(d) * rnd()).normalize();
+            assert!(!slab.contains(d, angle) && !slab.contains_beside(d, s, angle));
+        }
+        assert_eq!(slab.essential(angle), None);
+        // Six normals along ± the axes: nothing is within the tolerance of all of them.
+        let around = Cone::from_normals(vec![
+            Vec3::X,
+            -Vec3::X,
+            Vec3::Y,
+            -Vec3::Y,
+            Vec3::Z,
+            -Vec3::Z,
+        ]);
+        assert_eq!(around.essential(angle), None);
+    }
 }

@@ -317,6 +317,45 @@ pub fn convex_hull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
         .filter(|(_, t)| t.len() >= 4)
 }
 
+/// Andrew's monotone chain: the indices of the corners of the convex hull of
+/// `points` in the plane, counter-clockwise, points on its edges left out (exact
+/// orientation predicates).
+pub fn hull_2d(points: &[[f64; 2]]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (p, q) = (points[a], points[b]);
+        p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1]))
+    });
+    order.dedup_by(|a, b| points[*a] == points[*b]);
+    let coord = |k: usize| robust::Coord {
+        x: points[k][0],
+        y: points[k][1],
+    };
+    let mut hull: Vec<usize> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let chain: Vec<usize> = if pass == 0 {
+            order.clone()
+        } else {
+            order.iter().rev().copied().collect()
+        };
+        for k in chain {
+            while hull.len() >= start + 2
+                && robust::orient2d(
+                    coord(hull[hull.len() - 2]),
+                    coord(hull[hull.len() - 1]),
+                    coord(k),
+                ) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(k);
+        }
+        hull.pop();
+    }
+    hull
+}
+
 /// Axis-aligned bounds of a point set (`(+inf, -inf)` when empty).
 pub fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
     points.iter().fold(

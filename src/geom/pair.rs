@@ -26,8 +26,9 @@ pub enum PairRelation {
     Blocks(Cone),
     /// The pieces interpenetrate by more than the tolerance.
     Overlap { depth: f64 },
-    /// The moving piece is blocked in no direction (a motion that pieces apart do not
-    /// hinder: [`crate::blocking::Local`]).
+    /// The moving piece is blocked in no direction: pieces apart under a motion they
+    /// do not hinder ([`crate::blocking::Local`]), or pieces in contact whose contact
+    /// planes leave no direction ([`Cone::essential`]).
     Free,
 }
 
@@ -208,10 +209,8 @@ fn separating_axes(
             return Some(PairRelation::Overlap { depth: outside });
         }
         let contact = facets.iter().filter(|f| f.support <= length_tol).collect();
-        return Some(PairRelation::Blocks(Cone::from_normals(dedup(
-            contact,
-            tol.angle(),
-        ))));
+        let cone = Cone::from_normals(dedup(contact, tol.angle())).essential(tol.angle());
+        return Some(cone.map_or(PairRelation::Free, PairRelation::Blocks));
     }
     // A gap: -nearest separates, every point of M has (-nearest)·x >= -outside > tol.
     Some(PairRelation::Blocks(pointed_cone(

@@ -105,40 +105,19 @@ fn convex_union(mesh: &TriMesh, members: &[usize], n: Vec3, tol: &Tolerance) -> 
             (p[1] - p[0]).cross(p[2] - p[0]).dot(n) / 2.0
         })
         .sum();
-    let mut flat: Vec<(f64, f64, Vec3)> =
-        corners.iter().map(|c| (c.dot(u), c.dot(w), *c)).collect();
-    flat.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    flat.dedup_by(|a, b| a.2 == b.2);
-    // Andrew's monotone chain, counter-clockwise.
-    let cross = |o: &(f64, f64, Vec3), a: &(f64, f64, Vec3), b: &(f64, f64, Vec3)| {
-        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
-    };
-    let mut hull: Vec<(f64, f64, Vec3)> = Vec::new();
-    for pass in 0..2 {
-        let start = hull.len();
-        let points: Vec<_> = if pass == 0 {
-            flat.clone()
-        } else {
-            flat.iter().rev().cloned().collect()
-        };
-        for p in points {
-            while hull.len() >= start + 2
-                && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], &p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
+    let flat: Vec<[f64; 2]> = corners.iter().map(|c| [c.dot(u), c.dot(w)]).collect();
+    let hull: Vec<Vec3> = super::convex::hull_2d(&flat)
+        .into_iter()
+        .map(|k| corners[k])
+        .collect();
     if hull.len() < 3 {
         return None;
     }
     let (mut hull_area, mut perimeter) = (0.0, 0.0);
     for k in 0..hull.len() {
-        let (a, b) = (&hull[k], &hull[(k + 1) % hull.len()]);
-        hull_area += (a.0 * b.1 - a.1 * b.0) / 2.0;
-        perimeter += (b.2 - a.2).length();
+        let (a, b) = (hull[k], hull[(k + 1) % hull.len()]);
+        hull_area += (a.dot(u) * b.dot(w) - a.dot(w) * b.dot(u)) / 2.0;
+        perimeter += (b - a).length();
     }
-    (hull_area - area <= tol.length() * perimeter).then(|| hull.into_iter().map(|h| h.2).collect())
+    (hull_area - area <= tol.length() * perimeter).then_some(hull)
 }
