@@ -227,17 +227,8 @@ fn circle_bounds(n: Vec3) -> [Vec3; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::uniform;
     use std::f64::consts::PI;
-
-    /// A xorshift generator of numbers in [0, 1).
-    fn uniform(mut s: u64) -> impl FnMut() -> f64 {
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 1_000_000) as f64 / 1e6
-        }
-    }
 
     fn unit(rnd: &mut impl FnMut() -> f64) -> Vec3 {
         let (z, a) = (2.0 * rnd() - 1.0, 2.0 * PI * rnd());

@@ -33,3 +33,15 @@ pub fn basis(n: Vec3) -> (Vec3, Vec3) {
 /// pairs) need no protection against adversarial collisions.
 pub type FastMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
 pub type FastSet<K> = std::collections::HashSet<K, foldhash::fast::FixedState>;
+
+/// A xorshift generator of numbers in [0, 1), for tests that need reproducible
+/// random geometry.
+#[cfg(test)]
+pub(crate) fn uniform(mut s: u64) -> impl FnMut() -> f64 {
+    move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s % 1_000_000) as f64 / 1e6
+    }
+}

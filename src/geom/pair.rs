@@ -347,14 +347,10 @@ fn dedup(mut contact: Vec<&Axis>, angle: f64) -> Vec<Vec3> {
 mod tests {
     use super::*;
 
-    /// A xorshift generator of numbers in [−0.5, 0.5).
-    fn uniform(mut s: u64) -> impl FnMut() -> f64 {
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 1_000_000) as f64 / 1e6 - 0.5
-        }
+    /// Reproducible numbers in [−0.5, 0.5).
+    fn uniform(s: u64) -> impl FnMut() -> f64 {
+        let mut next = crate::geom::uniform(s);
+        move || next() - 0.5
     }
 
     fn random_piece(rnd: &mut impl FnMut() -> f64, centre: Vec3) -> ConvexPiece {
