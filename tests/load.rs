@@ -128,24 +128,34 @@ fn bad_input_gives_clear_errors() {
     assert!(err(&d.join("broken.urdf")).contains("malformed URDF"));
 
     let open = tmp("open");
-    std::fs::write(
-        open.join("open.obj"),
-        cube_obj(0.0)
-            .lines()
-            .take(19)
-            .collect::<Vec<_>>()
-            .join("\n"),
-    )
-    .unwrap();
-    // An open mesh is no solid: it is planned as a surface, and a note says why.
+    let text = cube_obj(0.3)
+        .lines()
+        .take(19)
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(open.join("open.obj"), &text).unwrap();
+    // An open mesh is no solid: it is planned as a surface, and a note says why,
+    // naming the open edge by its ends as the file has them.
     let a = load_path(&open);
-    assert!(
-        a.notes.iter().any(|n| n.contains("part 'open'")
-            && n.contains("open: edge")
-            && n.contains("planned as a surface")),
-        "{:?}",
-        a.notes
-    );
+    let note = a
+        .notes
+        .iter()
+        .find(|n| n.contains("part 'open'") && n.contains("planned as a surface"))
+        .unwrap_or_else(|| panic!("{:?}", a.notes));
+    let ends = note
+        .split("open: edge (")
+        .nth(1)
+        .and_then(|rest| rest.split(") has no opposite edge").next())
+        .unwrap_or_else(|| panic!("{note}"));
+    let file: Vec<Vec<f64>> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("v "))
+        .map(|v| v.split(' ').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    for end in ends.split(")–(") {
+        let p: Vec<f64> = end.split(", ").map(|x| x.parse().unwrap()).collect();
+        assert!(file.contains(&p), "{end} is no vertex of the file: {note}");
+    }
     // The five faces left, each a square (its two triangles in one plane).
     let pieces = &a.parts[0].pieces;
     assert!(

@@ -90,7 +90,9 @@ impl TriMesh {
     }
 
     /// Checks that the mesh bounds a solid: every directed edge once, its reverse once.
-    pub fn check_closed_manifold(&self) -> Result<(), String> {
+    /// A failure names the edge by where its ends are, as `at` shows a vertex (the
+    /// indices of a repaired mesh are no file's).
+    pub fn check_closed_manifold(&self, at: impl Fn(Vec3) -> String) -> Result<(), String> {
         let mut edges: FastMap<(u32, u32), u32> =
             FastMap::with_capacity_and_hasher(self.triangles.len() * 3, Default::default());
         for t in &self.triangles {
@@ -98,14 +100,19 @@ impl TriMesh {
                 *edges.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
             }
         }
+        let edge = |a: u32, b: u32| {
+            let [a, b] = [a, b].map(|v| at(self.vertices[v as usize]));
+            format!("edge {a}–{b}")
+        };
         for (&(a, b), &n) in &edges {
             if n > 1 {
                 return Err(format!(
-                    "non-manifold: edge {a}-{b} is used {n} times in the same direction"
+                    "non-manifold: {} is used {n} times in the same direction",
+                    edge(a, b)
                 ));
             }
             if !edges.contains_key(&(b, a)) {
-                return Err(format!("open: edge {a}-{b} has no opposite edge"));
+                return Err(format!("open: {} has no opposite edge", edge(a, b)));
             }
         }
         Ok(())

@@ -291,7 +291,7 @@ pub fn build_assembly(
         .in_units(options.units);
     let built = raw
         .into_par_iter()
-        .map(|p| build_part(p, &tolerance, options))
+        .map(|p| build_part(p, &tolerance, &frame, options))
         .collect::<Result<Vec<_>>>()?;
     let mut notes = notes;
     let mut parts = Vec::new();
@@ -339,6 +339,7 @@ fn check_parts(raw: &[RawPart]) -> Result<()> {
 fn build_part(
     mut raw: RawPart,
     tolerance: &Tolerance,
+    frame: &Frame,
     options: &LoadOptions,
 ) -> Result<(Part, Vec<String>)> {
     let mut notes = Vec::new();
@@ -359,7 +360,14 @@ fn build_part(
         Err("its faces are asked for as pieces (--pieces faces)".to_string())
     } else {
         raw.mesh
-            .check_closed_manifold()
+            .check_closed_manifold(|v| {
+                // Nine significant digits: the file's value, not the frame's rounding.
+                let [x, y, z] = frame.to_user(v).to_array().map(|c| {
+                    let short: f64 = format!("{c:.8e}").parse().expect("a number");
+                    short
+                });
+                format!("({x}, {y}, {z})")
+            })
             .map_err(|m| format!("no closed solid ({m})"))
     };
     let pieces = match solid {
