@@ -988,9 +988,6 @@ fn split(
     (first + groups.len() - 1) as u32
 }
 
-/// The seed of the hash that picks a key's shard.
-const SHARD_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
-
 /// Values per key, computed on first use from any thread (cones by [`ConeKey`],
 /// frontiers of part pairs): sharded so that threads rarely share a lock, with a
 /// fast hash (lookups dominate the sweeps).
@@ -1007,11 +1004,8 @@ impl<K, V> Default for Shards<K, V> {
 }
 
 impl<K: Hash, V> Shards<K, V> {
-    /// The shard of `key`, by a hash of another seed than the maps': by the maps'
-    /// own, every key of a shard would share the low bits that place it in the map,
-    /// and probes would run long.
     fn shard(&self, key: &K) -> &RwLock<FastMap<K, V>> {
-        let k = FixedState::with_seed(SHARD_SEED).hash_one(key) as usize % self.shards.len();
+        let k = FixedState::default().hash_one(key) as usize % self.shards.len();
         &self.shards[k]
     }
 }
