@@ -449,3 +449,61 @@ fn local_motion_frees_every_partition_of_translation() {
     }
     assert!(checked > 10, "{checked}");
 }
+
+/// Open sheets in one plane, two overlapping and a third touching one along an edge:
+/// surfaces that touch but never cross, so they are in contact and block each other
+/// in no direction. Their contact cones (a face and its opposite) are dropped before
+/// the arrangement, the contacts kept: at scales 1e-6, 1 and 1e6 and rotated.
+#[test]
+fn sheets_in_one_plane_touch_and_block_nothing() {
+    let square = |corners: [[f64; 3]; 4]| ndbg::geom::TriMesh {
+        vertices: corners.iter().map(|c| Vec3::from_array(*c)).collect(),
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+    };
+    let dir = std::env::temp_dir().join(format!("ndbg-sheets-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let sheets = [
+        square([
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ]),
+        square([
+            [0.5, 0.0, 0.0],
+            [1.5, 0.0, 0.0],
+            [1.5, 1.0, 0.0],
+            [0.5, 1.0, 0.0],
+        ]),
+        square([
+            [1.5, 0.0, 0.0],
+            [2.5, 0.0, 0.0],
+            [2.5, 1.0, 0.0],
+            [1.5, 1.0, 0.0],
+        ]),
+    ];
+    for (k, s) in sheets.iter().enumerate() {
+        std::fs::write(dir.join(format!("s{k}.obj")), obj(s)).unwrap();
+    }
+    for scale in [1e-6, 1.0, 1e6] {
+        let options = ndbg::io::LoadOptions {
+            scale,
+            ..Default::default()
+        };
+        let loaded = ndbg::io::load(&dir, &options).unwrap();
+        for a in [loaded.clone(), rotated(&loaded, rotation(scale.to_bits()))] {
+            let n = build(&a);
+            assert_eq!(n.contacts(), &[(0, 1), (1, 2)], "scale {scale}");
+            assert!(n.regions().is_empty(), "{} regions", n.regions().len());
+            for k in 0..200 {
+                let d = direction(k);
+                assert!(
+                    n.dbg_at(d).arcs().is_empty(),
+                    "blocked along {d:?}, scale {scale}"
+                );
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
