@@ -76,9 +76,9 @@ impl Cone {
     /// the origin, or a facet and its opposite (flat pieces in one plane, whose
     /// cone no direction is inside of, within the tolerance or beside).
     ///
-    /// Otherwise from the hull K of the facet normals, by GJK and EPA over its support function
-    /// (parry's): where K holds the origin deeper than `angle_tol` (EPA's inner hull
-    /// does, so K does), every direction is more than that outside some facet
+    /// Otherwise from the hull K of the facet normals, by parry's GJK and EPA over
+    /// its support function: where K holds the origin deeper than `angle_tol` (EPA's
+    /// inner hull does, so K does), every direction is more than that outside some facet
     /// ([`Cone::contains_beside`] asks `m·d ≥ −angle_tol` of every one), and there is
     /// no direction. Where the origin is outside K, the direction `c` to its nearest
     /// point has `c·m > 0` for every normal `m` (checked, with a margin), so the

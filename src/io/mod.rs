@@ -362,10 +362,10 @@ fn build_part(
         raw.mesh
             .check_closed_manifold(|v| {
                 // Nine significant digits: the file's value, not the frame's rounding.
-                let [x, y, z] = frame.to_user(v).to_array().map(|c| {
-                    let short: f64 = format!("{c:.8e}").parse().expect("a number");
-                    short
-                });
+                let [x, y, z] = frame
+                    .to_user(v)
+                    .to_array()
+                    .map(|c| format!("{c:.8e}").parse::<f64>().expect("a number"));
                 format!("({x}, {y}, {z})")
             })
             .map_err(|m| format!("no closed solid ({m})"))
