@@ -356,13 +356,7 @@ mod tests {
     #[test]
     fn boundaries_grown_from_a_prefix_are_those_from_scratch() {
         let tol = Tolerance::new(1e-6, 1.0, 1.0);
-        let mut s = 0x2545_f491_4f6c_dd1d_u64;
-        let mut rnd = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 1_000_000) as f64 / 1e6
-        };
+        let mut rnd = crate::geom::uniform(0x2545_f491_4f6c_dd1d);
         let cones: Vec<Cone> = (0..150)
             .map(|_| {
                 let (z, a) = (2.0 * rnd() - 1.0, 2.0 * PI * rnd());

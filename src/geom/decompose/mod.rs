@@ -346,13 +346,8 @@ mod tests {
 
     #[test]
     fn clipped_cells_stay_closed_convex_polytopes() {
-        let mut s: u64 = 99;
-        let mut rnd = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 1_000_000) as f64 / 1e6 - 0.5
-        };
+        let mut next = crate::geom::uniform(99);
+        let mut rnd = || next() - 0.5;
         for _ in 0..500 {
             let mut c = cell_box(Vec3::splat(-1.0), Vec3::splat(1.0));
             let mut plane = Plane { n: Vec3::X, d: 0.0 };
