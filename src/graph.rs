@@ -32,23 +32,6 @@ pub fn reached(arcs: &[(PartId, PartId)], within: &PartSet, from: PartId) -> Par
     seen
 }
 
-/// The arcs reversed, sorted.
-fn reversed(arcs: &[(PartId, PartId)]) -> Vec<(PartId, PartId)> {
-    let mut r: Vec<(PartId, PartId)> = arcs.iter().map(|&(a, b)| (b, a)).collect();
-    r.sort_unstable();
-    r
-}
-
-/// Whether the arcs inside `within` connect every part of it to every other (one
-/// search each way from one part). A set of fewer than two parts is.
-pub fn strongly_connected(arcs: &[(PartId, PartId)], within: &PartSet) -> bool {
-    let Some(first) = within.iter().next() else {
-        return true;
-    };
-    reached(arcs, within, first).len() == within.len()
-        && reached(&reversed(arcs), within, first).len() == within.len()
-}
-
 /// Whether the contacts (each listed both ways, sorted) inside `within` connect it.
 pub fn connected(contacts: &[(PartId, PartId)], within: &PartSet) -> bool {
     within
@@ -244,15 +227,6 @@ mod tests {
             }
         }
         assert!(dense.reaches(3, 100) && !dense.reaches(100, 3));
-    }
-
-    #[test]
-    fn strong_connection() {
-        let arcs = sample();
-        assert!(strongly_connected(&arcs, &PartSet::of(5, [0, 1, 2])));
-        assert!(!strongly_connected(&arcs, &PartSet::of(5, [0, 1, 2, 3])));
-        assert!(!strongly_connected(&arcs, &PartSet::of(5, [0, 1])));
-        assert!(strongly_connected(&arcs, &PartSet::of(5, [4])));
     }
 
     #[test]

@@ -96,10 +96,28 @@ impl PartSet {
 }
 
 /// Sets compare as the ascending lists of their members: the order reports and
-/// tie-breaks use.
+/// tie-breaks use. Word by word: the lists agree below the least part `x` in one set
+/// only; the set holding `x` comes first unless the other has nothing above `x` (it
+/// is then a prefix of the first).
 impl Ord for PartSet {
     fn cmp(&self, other: &PartSet) -> Ordering {
-        self.iter().cmp(other.iter())
+        let (a, b) = (self.blocks(), other.blocks());
+        let Some(i) = (0..a.len().max(b.len())).find(|&i| a.get(i) != b.get(i)) else {
+            return Ordering::Equal;
+        };
+        let (x, y) = (
+            a.get(i).copied().unwrap_or(0),
+            b.get(i).copied().unwrap_or(0),
+        );
+        let low = (x ^ y) & (x ^ y).wrapping_neg();
+        // Whether `bits` (holding the word `i` given) has a part above `low`'s.
+        let above = |bits: &[usize], word: usize| {
+            word & !(low | (low - 1)) != 0 || bits.iter().skip(i + 1).any(|&w| w != 0)
+        };
+        match (x & low != 0, above(a, x), above(b, y)) {
+            (true, _, true) | (false, false, _) => Ordering::Less,
+            _ => Ordering::Greater,
+        }
     }
 }
 
@@ -131,6 +149,21 @@ mod tests {
             assert_eq!(&a.to_vec(), la);
             for (b, lb) in sets.iter().zip(&lists) {
                 assert_eq!(a.cmp(b), la.cmp(lb), "{la:?} vs {lb:?}");
+            }
+        }
+        // Random sets over three words, sparse and dense, many sharing a prefix.
+        let mut random = crate::geom::uniform(7);
+        let lists: Vec<Vec<PartId>> = (0..300)
+            .map(|k| {
+                let keep = [0.02, 0.3, 0.9][k % 3];
+                let upto = (random() * 150.0) as PartId;
+                (0..upto).filter(|&p| p < 20 || random() < keep).collect()
+            })
+            .collect();
+        for la in &lists {
+            for lb in &lists {
+                let (a, b) = (PartSet::of(150, la.clone()), PartSet::of(150, lb.clone()));
+                assert_eq!(a.cmp(&b), la.cmp(lb), "{la:?} vs {lb:?}");
             }
         }
     }

@@ -1,7 +1,7 @@
 //! The AND/OR graph built top-down from the whole assembly: each node's feasible
 //! decompositions, then its counts, measures and precedence relations.
 
-use super::enumerate::{connected_decompositions, decompositions, restricted, MAX_IDEALS};
+use super::enumerate::{connected_decompositions, decompositions, Dbgs, MAX_IDEALS};
 use super::measures::{loosest, measures};
 use super::precedence::{self, Precedence};
 use super::states::state_graph;
@@ -92,6 +92,7 @@ impl Grown {
             let w = &mut widest[c.dbg() as usize];
             *w = (*w).max(c.kind() as u32);
         }
+        let dbgs = Dbgs::of(ndbg);
         let mut freedom = Vec::new();
         let mut k = 0;
         while k < nodes.len() {
@@ -101,8 +102,8 @@ impl Grown {
             if set.len() < 2 {
                 continue;
             }
-            let graphs = restricted(ndbg, &set);
-            freedom[k - 1] = loosest(&set, &graphs, &widest);
+            let graphs = dbgs.restricted(&set);
+            freedom[k - 1] = loosest(&graphs, &widest);
             // Whichever enumeration stays small: closures of the DBGs (few where parts
             // are held), or connected subsets (few where everything slides, as in a
             // tower).

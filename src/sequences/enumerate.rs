@@ -4,13 +4,11 @@
 use super::Split;
 use crate::blocking::Ndbg;
 use crate::error::{Error, Result};
-use crate::geom::{FastMap, FastSet, Vec3};
-use crate::graph;
+use crate::geom::{FastMap, Vec3};
+use crate::graph::{self, Rows};
 use crate::model::{PartId, PartSet};
-use fixedbitset::FixedBitSet;
 use petgraph::algo::condensation;
 use petgraph::graph::{DiGraph, NodeIndex};
-use std::collections::BTreeMap;
 
 /// Ideals enumerated per subassembly before connected subsets are tried instead.
 pub(super) const MAX_IDEALS: usize = 100_000;
@@ -18,45 +16,75 @@ pub(super) const MAX_IDEALS: usize = 100_000;
 /// Connected subsets of a subassembly enumerated per node before giving up.
 const MAX_CONNECTED_SUBSETS: usize = 2_000_000;
 
-/// The DBGs restricted to a subassembly, alike ones once: the arcs within it, the
-/// DBGs (with a cell) that restrict to them, and a direction of one of their cells (a
-/// witness for whatever leaves: free sets are closed, so an edge point of a face
-/// serves the face).
+/// The DBGs restricted to a subassembly that let some part of it leave, alike ones
+/// once: the arcs within it, the DBGs (with a cell) that restrict to them, and a
+/// direction of one of their cells (a witness for whatever leaves: free sets are
+/// closed, so an edge point of a face serves the face).
 pub(super) struct Restricted {
     pub(super) arcs: Vec<(PartId, PartId)>,
     pub(super) dbgs: Vec<u32>,
     witness: Vec3,
 }
 
-/// Every DBG with a cell, restricted to `set`, alike ones merged (in the order of
-/// their first DBG).
-pub(super) fn restricted(ndbg: &Ndbg, set: &PartSet) -> Vec<Restricted> {
-    let mut witness: Vec<Option<Vec3>> = vec![None; ndbg.dbgs().len()];
-    for c in ndbg.cells() {
-        witness[c.dbg() as usize].get_or_insert(c.site().point);
-    }
-    let mut out: Vec<Restricted> = Vec::new();
-    let mut seen: FastMap<Vec<(PartId, PartId)>, usize> = FastMap::default();
-    for (g, (dbg, w)) in ndbg.dbgs().iter().zip(witness).enumerate() {
-        let Some(witness) = w else { continue };
-        let arcs: Vec<(PartId, PartId)> = set
+/// Every DBG with a cell as bit rows both ways, with a witness direction, made once
+/// per AND/OR graph: most DBGs hold a node together (strongly connected within it),
+/// and the rows tell so in a few word operations, before any graph is built.
+pub(super) struct Dbgs<'a> {
+    ndbg: &'a Ndbg,
+    rows: Vec<(u32, Rows, Rows, Vec3)>,
+}
+
+impl<'a> Dbgs<'a> {
+    pub(super) fn of(ndbg: &'a Ndbg) -> Dbgs<'a> {
+        let mut witness: Vec<Option<Vec3>> = vec![None; ndbg.dbgs().len()];
+        for c in ndbg.cells() {
+            witness[c.dbg() as usize].get_or_insert(c.site().point);
+        }
+        let n = ndbg.part_count();
+        let rows = ndbg
+            .dbgs()
             .iter()
-            .flat_map(|a| dbg.blockers_of(a).iter().filter(|x| set.contains(x.1)))
-            .copied()
+            .zip(witness)
+            .enumerate()
+            .filter_map(|(g, (dbg, w))| {
+                let back: Vec<(PartId, PartId)> = dbg.arcs().iter().map(|&(a, b)| (b, a)).collect();
+                w.map(|w| (g as u32, Rows::of(n, dbg.arcs()), Rows::of(n, &back), w))
+            })
             .collect();
-        match seen.get(&arcs) {
-            Some(&k) => out[k].dbgs.push(g as u32),
-            None => {
-                seen.insert(arcs.clone(), out.len());
-                out.push(Restricted {
-                    arcs,
-                    dbgs: vec![g as u32],
-                    witness,
-                });
+        Dbgs { ndbg, rows }
+    }
+
+    /// The DBGs restricted to `set` in which some part of it can leave, alike ones
+    /// merged (in the order of their first DBG).
+    pub(super) fn restricted(&self, set: &PartSet) -> Vec<Restricted> {
+        let first = set.iter().next().expect("a node has parts");
+        let mut out: Vec<Restricted> = Vec::new();
+        let mut seen: FastMap<Vec<(PartId, PartId)>, usize> = FastMap::default();
+        for (g, forward, backward, witness) in &self.rows {
+            let whole = |rows: &Rows| rows.reached(set, first).len() == set.len();
+            if whole(forward) && whole(backward) {
+                continue;
+            }
+            let dbg = &self.ndbg.dbgs()[*g as usize];
+            let arcs: Vec<(PartId, PartId)> = set
+                .iter()
+                .flat_map(|a| dbg.blockers_of(a).iter().filter(|x| set.contains(x.1)))
+                .copied()
+                .collect();
+            match seen.get(&arcs) {
+                Some(&k) => out[k].dbgs.push(*g),
+                None => {
+                    seen.insert(arcs.clone(), out.len());
+                    out.push(Restricted {
+                        arcs,
+                        dbgs: vec![*g],
+                        witness: *witness,
+                    });
+                }
             }
         }
+        out
     }
-    out
 }
 
 /// Every split of `set` some cell allows, from the ideals of each distinct DBG
@@ -68,7 +96,7 @@ pub(super) fn decompositions(
 ) -> Option<Vec<(PartSet, Split)>> {
     let mut left = budget.unwrap_or(usize::MAX);
     let first = set.iter().next().expect("a node has parts");
-    let mut splits: BTreeMap<PartSet, Split> = Default::default();
+    let mut splits: FastMap<PartSet, Split> = FastMap::default();
     for r in graphs {
         let mut graph: DiGraph<PartId, ()> = DiGraph::new();
         let node: FastMap<PartId, _> = set.iter().map(|p| (p, graph.add_node(p))).collect();
@@ -76,9 +104,11 @@ pub(super) fn decompositions(
             graph.add_edge(node[a], node[b], ());
         }
         let dag = condensation(graph, true);
-        for ideal in ideals(&dag, &mut left)? {
-            let members = ideal.iter().flat_map(|&c| dag[c].iter().copied());
-            let side = PartSet::of(set.capacity(), members);
+        // A split both of whose halves are ideals takes its direction from the half
+        // holding the first part.
+        let mut sides = ideals(&dag, set.capacity(), &mut left)?;
+        sides.sort_by_key(|side| !side.contains(first));
+        for side in sides {
             if side.len() == set.len() {
                 continue;
             }
@@ -89,51 +119,60 @@ pub(super) fn decompositions(
             }
         }
     }
-    Some(splits.into_iter().collect())
+    Some(sorted(splits))
 }
 
-/// The non-empty successor-closed sets of SCCs of a condensation DAG: unions of the
-/// SCCs' closures, grown one closure at a time (as bit sets over the SCCs, not parts).
-/// `None` once more than `left` have been found in all.
-fn ideals(dag: &DiGraph<Vec<PartId>, ()>, left: &mut usize) -> Option<Vec<Vec<NodeIndex>>> {
-    let n = dag.node_count();
-    // Successor closure of each SCC, sinks first (the order is topological).
-    let order = petgraph::algo::toposort(dag, None).expect("a condensation is acyclic");
-    let mut reach: Vec<FixedBitSet> = vec![FixedBitSet::with_capacity(n); n];
-    for v in order.into_iter().rev() {
-        let mut r = FixedBitSet::with_capacity(n);
-        r.insert(v.index());
-        for w in dag.neighbors(v) {
-            r.union_with(&reach[w.index()]);
-        }
-        reach[v.index()] = r;
-    }
-    let mut out: FastSet<FixedBitSet> = FastSet::default();
-    let mut frontier: Vec<FixedBitSet> = vec![FixedBitSet::with_capacity(n)];
-    while !frontier.is_empty() {
-        let mut next = Vec::new();
-        for base in &frontier {
-            for (i, closure) in reach.iter().enumerate() {
-                if base.contains(i) {
-                    continue;
-                }
-                let mut s = base.clone();
-                s.union_with(closure);
-                if !out.contains(&s) {
-                    *left = left.checked_sub(1)?;
-                    out.insert(s.clone());
-                    next.push(s);
-                }
+/// The non-empty successor-closed sets of SCCs of a condensation DAG, as the parts
+/// they hold (of `n`), each once. `None` once more than `left` have been found in all.
+fn ideals(dag: &DiGraph<Vec<PartId>, ()>, n: usize, left: &mut usize) -> Option<Vec<PartSet>> {
+    let mut order = petgraph::algo::toposort(dag, None).expect("a condensation is acyclic");
+    order.reverse();
+    let mut found = Ideals {
+        dag,
+        order,
+        chosen: vec![false; dag.node_count()],
+        parts: PartSet::empty(n),
+        out: Vec::new(),
+        left,
+    };
+    found.decide(0)?;
+    Some(found.out)
+}
+
+/// The search behind [`ideals`]: SCCs decided sinks first, each out and then, if all
+/// its successors are in, in, so that every branch ends in a distinct ideal.
+struct Ideals<'a> {
+    dag: &'a DiGraph<Vec<PartId>, ()>,
+    order: Vec<NodeIndex>,
+    chosen: Vec<bool>,
+    parts: PartSet,
+    out: Vec<PartSet>,
+    left: &'a mut usize,
+}
+
+impl Ideals<'_> {
+    fn decide(&mut self, k: usize) -> Option<()> {
+        let Some(&v) = self.order.get(k) else {
+            if !self.parts.is_empty() {
+                *self.left = self.left.checked_sub(1)?;
+                self.out.push(self.parts.clone());
             }
+            return Some(());
+        };
+        self.decide(k + 1)?;
+        if self.dag.neighbors(v).all(|w| self.chosen[w.index()]) {
+            self.chosen[v.index()] = true;
+            self.dag[v].iter().for_each(|&p| {
+                self.parts.insert(p);
+            });
+            self.decide(k + 1)?;
+            self.chosen[v.index()] = false;
+            self.dag[v].iter().for_each(|&p| {
+                self.parts.remove(p);
+            });
         }
-        frontier = next;
+        Some(())
     }
-    let mut ideals: Vec<Vec<NodeIndex>> = out
-        .into_iter()
-        .map(|s| s.ones().map(NodeIndex::new).collect())
-        .collect();
-    ideals.sort();
-    Some(ideals)
 }
 
 /// The splits of `set` into two connected halves where one half leaves in some DBG:
@@ -168,7 +207,7 @@ pub(super) fn connected_decompositions(
         let chosen = (0..members.len()).filter(|&k| inside[k] == keep);
         PartSet::of(set.capacity(), chosen.map(|k| members[k]))
     };
-    let mut splits: BTreeMap<PartSet, Split> = Default::default();
+    let mut splits: FastMap<PartSet, Split> = FastMap::default();
     let mut count = 0usize;
     let mut visit = |inside: &[bool]| -> Result<()> {
         count += 1;
@@ -202,7 +241,7 @@ pub(super) fn connected_decompositions(
         grow(&mut inside, extension, v, &neighbours, &mut visit)?;
         inside[v] = false;
     }
-    Ok(splits.into_iter().collect())
+    Ok(sorted(splits))
 }
 
 /// Connected subsets whose least position is `v` (Wernicke's ESU): extend by one part
@@ -234,7 +273,7 @@ fn grow(
 /// Notes that in the DBGs of `r` the half `first` of a split (the one holding the
 /// node's first part) leaves if `leaving_first`, else its complement does.
 fn record(
-    splits: &mut BTreeMap<PartSet, Split>,
+    splits: &mut FastMap<PartSet, Split>,
     first: PartSet,
     leaving_first: bool,
     r: &Restricted,
@@ -245,4 +284,11 @@ fn record(
         leaves: Default::default(),
     });
     split.leaves[usize::from(!leaving_first)].extend(&r.dbgs);
+}
+
+/// The splits by their first half (the order reports and tie-breaks follow).
+fn sorted(splits: FastMap<PartSet, Split>) -> Vec<(PartSet, Split)> {
+    let mut splits: Vec<(PartSet, Split)> = splits.into_iter().collect();
+    splits.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+    splits
 }

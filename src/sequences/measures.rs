@@ -5,17 +5,15 @@
 use super::enumerate::Restricted;
 use super::{binomial, Arc, ChosenTree, Measures, Weights};
 use crate::geom::FastMap;
-use crate::graph;
 use crate::model::PartSet;
 
 /// D(n): the relative degrees of freedom of a node's loosest way apart, from the
-/// widest cell kind (by DBG) in which its DBG is not strongly connected: 0 when
+/// widest cell kind among the DBGs in which some part of it leaves (`graphs`): 0 when
 /// nothing can leave, 1 along isolated directions (vertex cells: exact fits), 2 along
 /// arcs (edge cells), 3 over open sets (faces: free to move in a cone).
-pub(super) fn loosest(set: &PartSet, graphs: &[Restricted], widest: &[u32]) -> u32 {
+pub(super) fn loosest(graphs: &[Restricted], widest: &[u32]) -> u32 {
     graphs
         .iter()
-        .filter(|r| !graph::strongly_connected(&r.arcs, set))
         .flat_map(|r| r.dbgs.iter().map(|&g| widest[g as usize] + 1))
         .max()
         .unwrap_or(0)

@@ -29,29 +29,29 @@ pub(super) fn state_graph(nodes: &[PartSet], arcs: &[Arc]) -> Option<(usize, usi
     if least[0] > MAX_STATES {
         return None;
     }
-    let mut seen: FastSet<Vec<usize>> = FastSet::from_iter([vec![0]]);
-    let mut todo = vec![vec![0usize]];
+    // A state is its blocks' node indices, ascending; the successor of a state by a
+    // decomposition of one block is built in one buffer, kept only when new.
+    let mut seen: FastSet<Vec<u32>> = FastSet::from_iter([vec![0]]);
+    let mut todo = vec![vec![0u32]];
+    let mut next = Vec::new();
     let mut edges = 0;
     while let Some(state) = todo.pop() {
         for (k, &block) in state.iter().enumerate() {
-            if nodes[block].len() < 2 {
-                continue;
-            }
-            for parts in by_node.get(&block).into_iter().flatten() {
-                let mut next: Vec<usize> = state
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| *j != k)
-                    .map(|(_, &b)| b)
-                    .collect();
-                next.extend(parts);
-                next.sort_unstable();
+            for &[a, b] in by_node.get(&(block as usize)).into_iter().flatten() {
+                next.clear();
+                next.extend_from_slice(&state[..k]);
+                next.extend_from_slice(&state[k + 1..]);
+                for c in [a, b] {
+                    let at = next.partition_point(|&x| x < c as u32);
+                    next.insert(at, c as u32);
+                }
                 edges += 1;
-                if seen.insert(next.clone()) {
-                    if seen.len() > MAX_STATES {
+                if !seen.contains(&next) {
+                    if seen.len() == MAX_STATES {
                         return None;
                     }
-                    todo.push(next);
+                    seen.insert(next.clone());
+                    todo.push(next.clone());
                 }
             }
         }
