@@ -97,7 +97,7 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
     let collisions: Vec<Option<Failure>> = checks
         .par_iter()
         .map(|&(step, m, s, d)| {
-            let depth = part_sweep_depth(assembly, m, s, d);
+            let depth = part_sweep_depth(assembly, m, s, d, tolerance.contact());
             (depth > tolerance.contact()).then(|| Failure::Collision {
                 step,
                 moving: assembly.parts[m].name.clone(),
@@ -242,8 +242,15 @@ pub fn unit_direction(d: [f64; 3]) -> Option<Vec3> {
 }
 
 /// The deepest penetration of part `moving` swept by `d` (a translation vector) into
-/// part `staying`, over all their piece pairs.
-pub fn part_sweep_depth(assembly: &Assembly, moving: usize, staying: usize, d: Vec3) -> f64 {
+/// part `staying`, over all their piece pairs: exactly where it is more than
+/// `within`, and where it is not, perhaps a bound between the depth and `within`.
+pub fn part_sweep_depth(
+    assembly: &Assembly,
+    moving: usize,
+    staying: usize,
+    d: Vec3,
+    within: f64,
+) -> f64 {
     assembly.parts[moving]
         .pieces
         .iter()
@@ -251,16 +258,17 @@ pub fn part_sweep_depth(assembly: &Assembly, moving: usize, staying: usize, d: V
             assembly.parts[staying]
                 .pieces
                 .iter()
-                .map(move |b| sweep_depth(a, d, b))
+                .map(move |b| sweep_depth(a, d, b, within))
         })
         .fold(0.0, f64::max)
 }
 
-/// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart). The
+/// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart; exact
+/// where more than `within`, as [`penetration_depth`] gives it). The
 /// swept hull is never built (a hull of a long thin sweep is ill-conditioned): its
 /// facets are `a`'s and those spanned by an edge of `a` and `d`, its edges `a`'s
 /// and `d`, which is all the separating-axis test needs.
-fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
+fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece, within: f64) -> f64 {
     let vertices: Vec<Vec3> = a.vertices().iter().flat_map(|v| [*v, *v + d]).collect();
     let (sl, sh) = crate::geom::convex::bounds(&vertices);
     let (bl, bh) = b.bounds();
@@ -284,5 +292,5 @@ fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece) -> f64 {
         normals: &normals,
         edges: &edges,
     };
-    penetration_depth(swept, b.polytope(), PARALLEL)
+    penetration_depth(swept, b.polytope(), PARALLEL, within)
 }

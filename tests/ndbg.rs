@@ -69,8 +69,9 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
                     if i == j {
                         continue;
                     }
+                    let within = 2.0 * tol.length();
                     let swept =
-                        ndbg::validate::part_sweep_depth(&a, i, j, d * reach) > 2.0 * tol.length();
+                        ndbg::validate::part_sweep_depth(&a, i, j, d * reach, within) > within;
                     let arc = dbg.arcs().binary_search(&(i as u32, j as u32)).is_ok();
                     assert_eq!(
                         arc, swept,

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The planner a user would write without ndbg, measured beside ndbg.
 
-Baseline: sample K directions (a Fibonacci sphere, plus the axes and every piece's
+Partitions (the default): sample K directions (a Fibonacci sphere, plus the axes and every piece's
 face normals); for each, build the blocking graph from pairwise coal sweep tests
 (coal_check.Model.depth) and take each part's closure under "blocked by" as a moving
 set; keep the inclusion-minimal ones per part, each split once. ndbg: `ndbg
@@ -17,7 +17,14 @@ closure for minimal when the smaller one lies in a direction it did not reach, s
 only complete runs report splits the baseline found and ndbg did not. This is how the table reaches the big grids, where the full baseline would
 take hours.
 
-Usage: baseline.py NDBG_BINARY INPUT... [--directions K] [--budget S]
+Plans (`--mode plan`): a greedy sampled planner, one part at a time: at each step
+the first remaining part (in the input's order) that some sampled direction (the
+same sample) frees from every other remaining part, found by coal sweep tests behind
+a box broad phase; ndbg: `ndbg plan`. Prints model, parts, ndbg time, baseline time,
+ratio, and the steps each took (`stuck` where the baseline found no free part). With
+--budget, the baseline's time is extrapolated from the steps done (`~T`).
+
+Usage: baseline.py NDBG_BINARY INPUT... [--mode partitions|plan] [--directions K] [--budget S]
 """
 
 import argparse
@@ -60,13 +67,84 @@ def splits(n, per_direction, weights):
     return found
 
 
+def directions(hulls, k):
+    """The axes and face normals first (where a practitioner looks first: exact fits
+    and sliding faces), then the Fibonacci sphere in a spread-out order, so that a
+    budget cut keeps a fair sample."""
+    normals = [nrm for part in hulls for h in part for nrm in h.face_normals]
+    sampled = fibonacci(k)
+    first = np.unique(np.round(np.vstack([sampled[-6:], np.asarray(normals)]), 12), axis=0)
+    rest = np.unique(np.round(sampled[:-6], 12), axis=0)
+    rest = rest[np.random.default_rng(0).permutation(len(rest))]
+    return np.vstack([first, rest])
+
+
+def sampled_plan(model, dirs, budget):
+    """The greedy sampled planner: (steps done, whether it got stuck, seconds, and
+    whether the budget cut it short)."""
+    n = len(model.names)
+    reach = 3.0 * model.size
+    lo = np.array([part.min(0) for part in model.lo])
+    hi = np.array([part.max(0) for part in model.hi])
+    remaining = list(range(n))
+    t = time.perf_counter()
+    steps = 0
+    while len(remaining) > 1:
+        if budget is not None and time.perf_counter() - t > budget:
+            return steps, False, time.perf_counter() - t, True
+        freed = None
+        for p in remaining:
+            others = np.array([q for q in remaining if q != p])
+            for d in dirs:
+                v = d * reach * model.unit
+                slo, shi = np.minimum(lo[p], lo[p] + v), np.maximum(hi[p], hi[p] + v)
+                near = others[~(np.any(lo[others] > shi, axis=1) | np.any(hi[others] < slo, axis=1))]
+                if all(model.depth(p, d * reach, q) <= 2 * model.tol for q in near):
+                    freed = p
+                    break
+            if freed is not None:
+                break
+        if freed is None:
+            return steps, True, time.perf_counter() - t, False
+        remaining.remove(freed)
+        steps += 1
+    return steps, False, time.perf_counter() - t, False
+
+
+def compare_plans(args, path):
+    t = time.perf_counter()
+    out = subprocess.run([args.binary, "plan", path, "--json", "--quiet"], capture_output=True, text=True)
+    ndbg_s = time.perf_counter() - t
+    if out.returncode not in (0, 2):
+        print(f"{path}: ndbg failed: {out.stderr.strip()}")
+        return
+    ours = json.loads(out.stdout)
+    info = ndbg(args.binary, ["info", path, "--json"])
+    model = Model(ndbg(args.binary, ["pieces", path]))
+    n = len(model.names)
+    hulls = [[trimesh.convex.convex_hull(q) for q in part] for part in model.pieces]
+    steps, stuck, base_s, cut = sampled_plan(model, directions(hulls, args.directions), args.budget)
+    if cut:
+        base_s *= (n - 1) / max(steps, 1)
+    base = f"~{base_s:.0f}" if cut else f"{base_s:.2f}"
+    mine = len(ours["steps"]) if ours["feasible"] else "stuck"
+    theirs = "stuck" if stuck else (f"{steps} of {n - 1} done" if cut else steps)
+    print(f"{info['name']:<28} {n:>5} {ndbg_s:>8.3f} {base:>9} {base_s / ndbg_s:>7.0f}x  {mine} / {theirs}")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("binary")
     ap.add_argument("inputs", nargs="+")
+    ap.add_argument("--mode", choices=["partitions", "plan"], default="partitions")
     ap.add_argument("--directions", type=int, default=2000)
     ap.add_argument("--budget", type=float, default=None, help="seconds per model, then extrapolate")
     args = ap.parse_args()
+    if args.mode == "plan":
+        print(f"{'model':<28} {'parts':>5} {'ndbg s':>8} {'base s':>9} {'ratio':>7}  steps (ndbg / baseline)")
+        for path in args.inputs:
+            compare_plans(args, path)
+        return
     print(f"{'model':<28} {'parts':>5} {'pieces':>6} {'tris':>7} {'ndbg s':>8} {'base s':>9} {'ratio':>7}  partitions (ndbg / baseline / only ndbg)")
     for path in args.inputs:
         t = time.perf_counter()
@@ -81,16 +159,8 @@ def main():
         n = len(model.names)
         hulls = [[trimesh.convex.convex_hull(q) for q in part] for part in model.pieces]
         weights = [sum(h.volume for h in part) for part in hulls]
+        dirs = directions(hulls, args.directions)
         t = time.perf_counter()
-        # The axes and face normals first (where a practitioner looks first: exact
-        # fits and sliding faces), then the Fibonacci sphere in a spread-out order,
-        # so that a budget cut keeps a fair sample.
-        normals = [nrm for part in hulls for h in part for nrm in h.face_normals]
-        sampled = fibonacci(args.directions)
-        first = np.unique(np.round(np.vstack([sampled[-6:], np.asarray(normals)]), 12), axis=0)
-        rest = np.unique(np.round(sampled[:-6], 12), axis=0)
-        rest = rest[np.random.default_rng(0).permutation(len(rest))]
-        dirs = np.vstack([first, rest])
         reach = 3.0 * model.size
         per_direction, rows = [], 0
         for d in dirs:

@@ -5,6 +5,7 @@
 
 use super::{Dbg, Motion, PartPair, Region};
 use crate::error::{Error, Overlap, Result};
+use crate::geom::convex::PointHull;
 use crate::geom::{
     separation, separation_by_axes, Cone, ConvexPiece, FastMap, FastSet, PairRelation, Separation,
     Vec3,
@@ -133,6 +134,58 @@ impl Node {
     }
 }
 
+/// Up to how many points a part's outline keeps: the sweep projects every outline on
+/// several axes at every direction it is asked about.
+const OUTLINE_POINTS: usize = 96;
+
+/// A part's extents for the sweep, few points however curved the part: some of its
+/// points, spread out (each the farthest from those before), and the slack by which
+/// the part reaches beyond their hull, so that along any unit axis the part lies
+/// within their extent widened by the slack.
+struct Outline {
+    points: Vec<Vec3>,
+    slack: f64,
+}
+
+impl Outline {
+    /// The outline of `points`; `rounding` (a length) is added to a slack to cover the
+    /// rounding of the distances it comes from.
+    fn of(points: Vec<Vec3>, rounding: f64) -> Outline {
+        use parry3d_f64::query::{gjk::VoronoiSimplex, point};
+        if points.len() <= OUTLINE_POINTS {
+            return Outline { points, slack: 0.0 };
+        }
+        let mut kept = vec![points[0]];
+        let mut gap: Vec<f64> = points
+            .iter()
+            .map(|p| p.distance_squared(points[0]))
+            .collect();
+        while kept.len() < OUTLINE_POINTS {
+            let far = (0..points.len()).max_by(|&a, &b| gap[a].total_cmp(&gap[b]));
+            let p = points[far.expect("more points than kept")];
+            kept.push(p);
+            for (g, q) in gap.iter_mut().zip(&points) {
+                *g = g.min(q.distance_squared(p));
+            }
+        }
+        // GJK's nearest point is a combination of hull points, so its distance is at
+        // least the distance to the hull: an upper bound, as the slack must be.
+        let hull = PointHull(&kept);
+        let slack = points
+            .iter()
+            .map(|&p| {
+                let simplex = &mut VoronoiSimplex::new();
+                let near = point::local_point_projection_on_support_map(&hull, simplex, p, true);
+                p.distance(near.point)
+            })
+            .fold(0.0, f64::max);
+        Outline {
+            points: kept,
+            slack: slack + rounding,
+        }
+    }
+}
+
 /// The rounding of the sums of facet normals by which cones are put in buckets to
 /// find equal ones: far above [`crate::model::tolerance::UNIT_ROUNDING`], to which
 /// equal cones agree (two equal cones across a rounding boundary are both kept,
@@ -181,9 +234,8 @@ pub(super) struct Distant {
     piece_count: usize,
     /// Per part, its hierarchy's root (`None` for a part without pieces).
     roots: Vec<Option<u32>>,
-    /// Per part, points with the extents of its pieces: its hull's vertices, or all
-    /// of its pieces' where it has no hull.
-    outlines: Vec<Vec<Vec3>>,
+    /// Per part, the outline its extents come from.
+    outlines: Vec<Outline>,
     included: FastSet<(u32, u32)>,
     shapes: Shapes,
     cones: Shards<ConeKey, Option<Cone>>,
@@ -240,15 +292,16 @@ impl Distant {
         }));
         // A part's extents are its hull's, when parry finds one.
         let outlines = roots
-            .iter()
+            .par_iter()
             .map(|root| {
-                root.map_or(Vec::new(), |r| {
+                let points = root.map_or(Vec::new(), |r| {
                     let node = &nodes[r as usize];
                     match node.shape(tolerance.length()) {
                         Some(hull) if node.children.is_some() => hull.points().to_vec(),
                         _ => node.points().to_vec(),
                     }
-                })
+                });
+                Outline::of(points, tolerance.length())
             })
             .collect();
         Distant {
@@ -683,16 +736,16 @@ impl Distant {
         let parts: Vec<Extents> = self
             .outlines
             .iter()
-            .map(|points| {
+            .map(|outline| {
                 let mut e = Extents {
                     lo: [f64::INFINITY; ACROSS + 1],
                     hi: [f64::NEG_INFINITY; ACROSS + 1],
                 };
-                for v in points {
+                for v in &outline.points {
                     for (i, axis) in axes.iter().enumerate() {
                         let x = v.dot(*axis);
-                        e.lo[i] = e.lo[i].min(x);
-                        e.hi[i] = e.hi[i].max(x);
+                        e.lo[i] = e.lo[i].min(x - outline.slack);
+                        e.hi[i] = e.hi[i].max(x + outline.slack);
                     }
                 }
                 e

@@ -97,7 +97,7 @@ impl Cone {
         if self.normals.len() < 4 {
             return Some(self);
         }
-        let hull = NormalHull(&self.normals);
+        let hull = super::convex::PointHull(&self.normals);
         let nearest = point::local_point_projection_on_support_map(
             &hull,
             &mut VoronoiSimplex::new(),
@@ -202,19 +202,6 @@ impl Cone {
             normals,
             arc_bounds,
         }
-    }
-}
-
-/// The hull of a cone's facet normals, as a support function.
-struct NormalHull<'a>(&'a [Vec3]);
-
-impl parry3d_f64::shape::SupportMap for NormalHull<'_> {
-    fn local_support_point(&self, dir: Vec3) -> Vec3 {
-        self.0
-            .iter()
-            .copied()
-            .max_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)))
-            .expect("a cone has normals")
     }
 }
 

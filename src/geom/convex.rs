@@ -298,6 +298,19 @@ impl Support for Points<'_> {
     }
 }
 
+/// The hull of some points (at least one), as a support function for parry's GJK.
+pub struct PointHull<'a>(pub &'a [Vec3]);
+
+impl parry3d_f64::shape::SupportMap for PointHull<'_> {
+    fn local_support_point(&self, dir: Vec3) -> Vec3 {
+        self.0
+            .iter()
+            .copied()
+            .max_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)))
+            .expect("a hull of points has one")
+    }
+}
+
 /// Quickhull, with degenerate input reported as `None` rather than a panic.
 pub fn convex_hull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
     // Quickhull goes wrong on points a rounding error apart (the same corner computed

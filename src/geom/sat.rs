@@ -7,6 +7,7 @@
 //! some axis exactly when the two are apart; when they overlap, the least h over the
 //! axes is the penetration depth.
 
+use super::convex::PointHull;
 use super::Vec3;
 use crate::model::tolerance::PARALLEL;
 
@@ -52,34 +53,102 @@ pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<
             }
         }
     }
-    let support = |n: Vec3| {
-        let hi = staying
-            .vertices
-            .iter()
-            .map(|y| n.dot(*y))
-            .fold(f64::NEG_INFINITY, f64::max);
-        let lo = moving
-            .vertices
-            .iter()
-            .map(|x| n.dot(*x))
-            .fold(f64::INFINITY, f64::min);
-        hi - lo
-    };
     axes.into_iter()
         .map(|(normal, sine)| Axis {
             normal,
-            support: support(normal),
+            support: support(moving, staying, normal),
             sine,
         })
         .collect()
 }
 
-/// How deep the two interpenetrate: the least support of M over the axes, 0 when
-/// some axis separates them.
-pub fn penetration_depth(moving: Polytope, staying: Polytope, parallel: f64) -> f64 {
+/// How deep the two interpenetrate, 0 when apart: exactly where that is more than
+/// `within`, and where it is not, perhaps a bound between the depth and `within`.
+/// The depth is the least support of M over the axes, and the support along any
+/// unit direction bounds it: GJK's direction between the two (EPA's where they
+/// overlap) and the one between their vertices' means (where two round pieces touch,
+/// EPA has no depth to go by) are taken first, their support found over every
+/// vertex, and every axis is tried only when neither bound is `within` (the edge products are as many as
+/// the edge counts multiplied, too many on curved pieces of thousands of edges).
+pub fn penetration_depth(moving: Polytope, staying: Polytope, parallel: f64, within: f64) -> f64 {
+    let mean = |points: &[Vec3]| points.iter().sum::<Vec3>() / points.len() as f64;
+    let centres = (mean(moving.vertices) - mean(staying.vertices)).try_normalize();
+    for n in [gjk_direction(moving.vertices, staying.vertices), centres]
+        .into_iter()
+        .flatten()
+    {
+        let bound = support(moving, staying, n).min(support(moving, staying, -n));
+        if bound <= within {
+            return bound.max(0.0);
+        }
+    }
     axis_supports(moving, staying, parallel)
         .into_iter()
         .map(|a| a.support)
         .fold(f64::INFINITY, f64::min)
         .max(0.0)
+}
+
+/// The support of M along `n`.
+fn support(moving: Polytope, staying: Polytope, n: Vec3) -> f64 {
+    let hi = staying.vertices.iter().map(|y| n.dot(*y));
+    let lo = moving.vertices.iter().map(|x| n.dot(*x));
+    hi.fold(f64::NEG_INFINITY, f64::max) - lo.fold(f64::INFINITY, f64::min)
+}
+
+/// The unit direction parry's GJK (and EPA) find between the hulls of two point sets.
+fn gjk_direction(a: &[Vec3], b: &[Vec3]) -> Option<Vec3> {
+    use parry3d_f64::query::contact::contact_support_map_support_map_with_params as contact;
+    use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
+    let (a, b) = (PointHull(a), PointHull(b));
+    let identity = parry3d_f64::math::Pose::IDENTITY;
+    match contact(&identity, &a, &b, 0.0, &mut VoronoiSimplex::new(), None) {
+        GJKResult::ClosestPoints(_, _, n) | GJKResult::NoIntersection(n) => n.try_normalize(),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{uniform, ConvexPiece};
+
+    /// Random hulls of 6–40 points on ellipsoids, near each other (apart, touching or
+    /// overlapping): the depth with a bound `within` is the full test's wherever that
+    /// is deeper, and otherwise between the full test's and `within`.
+    #[test]
+    fn the_first_direction_bounds_the_depth_and_the_full_test_decides_the_rest() {
+        let mut random = uniform(11);
+        let mut hull = |centre: Vec3| {
+            let count = 6 + (random() * 35.0) as usize;
+            let axes = Vec3::new(0.2 + random(), 0.2 + random(), 0.2 + random());
+            let points: Vec<Vec3> = (0..count)
+                .map(|_| {
+                    let d = Vec3::new(random() - 0.5, random() - 0.5, random() - 0.5);
+                    centre + d.normalize() * axes
+                })
+                .collect();
+            ConvexPiece::hull(&points).expect("a solid hull")
+        };
+        let (mut deep, mut shallow) = (0, 0);
+        for k in 0..300 {
+            let a = hull(Vec3::ZERO);
+            let b = hull(Vec3::new(0.6 + 0.01 * (k % 150) as f64, 0.3, 0.0));
+            let exact = penetration_depth(a.polytope(), b.polytope(), PARALLEL, f64::NEG_INFINITY);
+            for within in [0.0, 0.05, 0.3] {
+                let depth = penetration_depth(a.polytope(), b.polytope(), PARALLEL, within);
+                if exact > within {
+                    assert_eq!(depth, exact);
+                    deep += 1;
+                } else {
+                    assert!(depth >= exact - 1e-12 && depth <= within, "{depth} {exact}");
+                    shallow += 1;
+                }
+            }
+        }
+        assert!(
+            deep > 100 && shallow > 100,
+            "{deep} deep, {shallow} shallow"
+        );
+    }
 }
