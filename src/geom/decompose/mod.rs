@@ -21,11 +21,171 @@ const CANDIDATES: usize = 16;
 
 mod cell;
 
-use cell::{cell_box, clip, clip_polygon, leaf_piece, Face, Plane};
+use cell::{cell_box, clip, clip_polygon, leaf_piece, Cell, Face, Plane};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-enum Node {
-    Leaf(Option<ConvexPiece>),
-    Split(usize, usize),
+/// A cell of the partition with the faces inside it, and whether each may not
+/// support the others: a face that supports a cell's faces supports those of its
+/// sub-cells, which lie within their hull.
+struct Region {
+    cell: Cell,
+    faces: Vec<Face>,
+    maybe: Vec<bool>,
+}
+
+/// A leaf cell's volume and centre, with its winding number where known: what the
+/// pieces must add up to when the mesh crosses itself.
+type Leaf = (f64, Vec3, Option<f64>);
+
+/// What a cell of the partition is: a leaf, with its piece when it holds one, or two
+/// sides of a plane (`None` where the plane leaves nothing of the cell).
+enum Step {
+    Leaf(Option<ConvexPiece>, Option<Leaf>),
+    Split(Option<Region>, Option<Region>),
+}
+
+/// One solid's partition, its pieces and leaves.
+type Parts = (Vec<ConvexPiece>, Vec<Leaf>);
+
+/// Levels of the partition whose two sides are partitioned in parallel; below them,
+/// each side is partitioned on one thread, from a stack of its own (a deep tree needs
+/// no deep call stack).
+const PARALLEL_LEVELS: usize = 10;
+
+/// The partition of one solid: its mesh, tolerances, and the cells made so far.
+struct Partition<'a> {
+    mesh: &'a TriMesh,
+    eps: f64,
+    length_tol: f64,
+    cells: AtomicUsize,
+}
+
+impl Partition<'_> {
+    /// The pieces under `region`, sibling pieces merged where their union is convex.
+    fn parallel(&self, region: Region, level: usize) -> Result<Parts, String> {
+        if level == PARALLEL_LEVELS {
+            return self.sequential(region);
+        }
+        match self.step(region)? {
+            Step::Leaf(piece, leaf) => {
+                Ok((piece.into_iter().collect(), leaf.into_iter().collect()))
+            }
+            Step::Split(back, front) => {
+                let side = |r: Option<Region>| {
+                    r.map_or(Ok(Default::default()), |r| self.parallel(r, level + 1))
+                };
+                let (back, front) = rayon::join(|| side(back), || side(front));
+                let ((b, mut leaves), (f, more)) = (back?, front?);
+                leaves.extend(more);
+                Ok((self.merge(b, f), leaves))
+            }
+        }
+    }
+
+    /// [`Partition::parallel`] on one thread: the tree depth first, then merged from
+    /// the leaves up (children come after their parents).
+    fn sequential(&self, region: Region) -> Result<Parts, String> {
+        // Per node, its pieces (leaves) or its sides' node indices.
+        let mut nodes: Vec<Result<Vec<ConvexPiece>, [Option<usize>; 2]>> = vec![Ok(Vec::new())];
+        let mut leaves = Vec::new();
+        let mut todo = vec![(0usize, region)];
+        while let Some((at, region)) = todo.pop() {
+            match self.step(region)? {
+                Step::Leaf(piece, leaf) => {
+                    nodes[at] = Ok(piece.into_iter().collect());
+                    leaves.extend(leaf);
+                }
+                Step::Split(back, front) => {
+                    let mut sides = [None; 2];
+                    for (slot, side) in [back, front].into_iter().enumerate() {
+                        if let Some(r) = side {
+                            sides[slot] = Some(nodes.len());
+                            todo.push((nodes.len(), r));
+                            nodes.push(Ok(Vec::new()));
+                        }
+                    }
+                    nodes[at] = Err(sides);
+                }
+            }
+        }
+        let mut pieces: Vec<Vec<ConvexPiece>> = Vec::with_capacity(nodes.len());
+        pieces.resize_with(nodes.len(), Vec::new);
+        for (at, node) in nodes.into_iter().enumerate().rev() {
+            pieces[at] = match node {
+                Ok(p) => p,
+                Err(sides) => {
+                    let [b, f] =
+                        sides.map(|s| s.map_or(Vec::new(), |k| std::mem::take(&mut pieces[k])));
+                    self.merge(b, f)
+                }
+            };
+        }
+        Ok((std::mem::take(&mut pieces[0]), leaves))
+    }
+
+    /// One cell: a leaf when no face crosses it (all inside or all outside, as the
+    /// winding number says) or when every face supports the others (its inside is
+    /// convex), else split on the best plane of a concave face.
+    fn step(&self, region: Region) -> Result<Step, String> {
+        if self.cells.fetch_add(1, Ordering::Relaxed) > 2 * MAX_PIECES {
+            return Err(format!("more than {MAX_PIECES} convex cells needed"));
+        }
+        let (eps, length_tol) = (self.eps, self.length_tol);
+        let Region { cell, faces, maybe } = region;
+        if faces.is_empty() {
+            let Some(p) = leaf_piece(&cell, eps, length_tol) else {
+                return Ok(Step::Leaf(None, None));
+            };
+            let w = self.mesh.winding_number(p.centroid());
+            let leaf = (p.volume(), p.centroid(), Some(w));
+            return Ok(Step::Leaf((w > 0.5).then_some(p), Some(leaf)));
+        }
+        let concave = not_supporting(&faces, &maybe, length_tol);
+        if concave.is_empty() {
+            let piece = faces
+                .iter()
+                .try_fold(cell, |c, f| {
+                    if c.behind(f.plane, eps) {
+                        Some(c)
+                    } else {
+                        clip(&c, f.plane, eps, false)
+                    }
+                })
+                .and_then(|c| leaf_piece(&c, eps, length_tol));
+            let leaf = piece.as_ref().map(|p| (p.volume(), p.centroid(), None));
+            return Ok(Step::Leaf(piece, leaf));
+        }
+        let plane = best_splitter(&faces, &concave, eps);
+        let mut is_concave = vec![false; faces.len()];
+        for &k in &concave {
+            is_concave[k] = true;
+        }
+        let mut sides: [(Vec<Face>, Vec<bool>); 2] = Default::default();
+        for (f, c) in faces.iter().zip(is_concave) {
+            let (b, a) = split_face(f, plane, eps);
+            for (side, part) in sides.iter_mut().zip([b, a]) {
+                if let Some(part) = part {
+                    side.0.push(part);
+                    side.1.push(c);
+                }
+            }
+        }
+        let [back, front] = sides;
+        let region = |front: bool, (faces, maybe): (Vec<Face>, Vec<bool>)| {
+            clip(&cell, plane, eps, front).map(|cell| Region { cell, faces, maybe })
+        };
+        Ok(Step::Split(region(false, back), region(true, front)))
+    }
+
+    /// Two siblings' pieces, one piece where each is one and their union is convex.
+    fn merge(&self, b: Vec<ConvexPiece>, f: Vec<ConvexPiece>) -> Vec<ConvexPiece> {
+        if let ([x], [y]) = (b.as_slice(), f.as_slice()) {
+            if let Some(u) = union_if_convex(x, y, self.eps) {
+                return vec![u];
+            }
+        }
+        [b, f].concat()
+    }
 }
 
 /// Decomposes `mesh` (closed, outward triangles) into convex pieces, each of its
@@ -62,65 +222,18 @@ fn decompose_solid(mesh: &TriMesh, tolerance: &Tolerance) -> Result<Decomposed, 
     let faces = faces_of(mesh);
     let (lo, hi) = super::convex::bounds(&mesh.vertices);
     let margin = Vec3::splat((hi - lo).length() * 0.01 + length_tol);
-    let mut nodes: Vec<Node> = Vec::new();
-    // (node index, cell, faces inside it)
-    let mut todo = vec![(0usize, cell_box(lo - margin, hi + margin), faces)];
-    nodes.push(Node::Leaf(None));
-    // Every leaf cell's volume and centre, with its winding number where known: what
-    // the pieces must add up to when the mesh crosses itself.
-    let mut leaves: Vec<(f64, Vec3, Option<f64>)> = Vec::new();
-    while let Some((at, cell, faces)) = todo.pop() {
-        if nodes.len() > 2 * MAX_PIECES {
-            return Err(format!("more than {MAX_PIECES} convex cells needed"));
-        }
-        if faces.is_empty() {
-            // No surface crosses the cell: it is all inside or all outside.
-            let piece = leaf_piece(&cell, eps, length_tol).filter(|p| {
-                let w = mesh.winding_number(p.centroid());
-                leaves.push((p.volume(), p.centroid(), Some(w)));
-                w > 0.5
-            });
-            nodes[at] = Node::Leaf(piece);
-            continue;
-        }
-        let concave = not_supporting(&faces, length_tol);
-        if concave.is_empty() {
-            // Every face supports the rest: the inside of the cell is convex.
-            let piece = faces
-                .iter()
-                .try_fold(cell, |c, f| {
-                    if c.behind(f.plane, eps) {
-                        Some(c)
-                    } else {
-                        clip(&c, f.plane, eps, false)
-                    }
-                })
-                .and_then(|c| leaf_piece(&c, eps, length_tol));
-            if let Some(p) = &piece {
-                leaves.push((p.volume(), p.centroid(), None));
-            }
-            nodes[at] = Node::Leaf(piece);
-            continue;
-        }
-        let plane = best_splitter(&faces, &concave, eps);
-        let (mut behind, mut before) = (Vec::new(), Vec::new());
-        for f in faces {
-            let (b, a) = split_face(&f, plane, eps);
-            behind.extend(b);
-            before.extend(a);
-        }
-        let (back, front) = (nodes.len(), nodes.len() + 1);
-        nodes.push(Node::Leaf(None));
-        nodes.push(Node::Leaf(None));
-        nodes[at] = Node::Split(back, front);
-        if let Some(c) = clip(&cell, plane, eps, false) {
-            todo.push((back, c, behind));
-        }
-        if let Some(c) = clip(&cell, plane, eps, true) {
-            todo.push((front, c, before));
-        }
-    }
-    let pieces = merged(nodes, eps);
+    let whole = Region {
+        cell: cell_box(lo - margin, hi + margin),
+        maybe: vec![true; faces.len()],
+        faces,
+    };
+    let partition = Partition {
+        mesh,
+        eps,
+        length_tol,
+        cells: AtomicUsize::new(0),
+    };
+    let (pieces, leaves) = partition.parallel(whole, 0)?;
     let total: f64 = pieces.iter().map(|p| p.volume()).sum();
     let volume = mesh.volume();
     // Exact within the tolerance: no more volume than a shell of that thickness.
@@ -180,9 +293,15 @@ fn faces_of(mesh: &TriMesh) -> Vec<Face> {
         .collect()
 }
 
-/// The faces whose plane has some vertex of the cell's faces in front of it by more
-/// than the tolerance: the ones that keep the cell's inside from being convex.
-fn not_supporting(faces: &[Face], length_tol: f64) -> Vec<usize> {
+/// Up to how many faces are tested against every point of a cell rather than
+/// against the vertices of the points' hull (which costs about as much to build).
+const TESTED_WITHOUT_HULL: usize = 200;
+
+/// The faces (of those `maybe` marks) whose plane has some vertex of the cell's faces
+/// in front of it by more than the tolerance: the ones that keep the cell's inside
+/// from being convex.
+fn not_supporting(faces: &[Face], maybe: &[bool], length_tol: f64) -> Vec<usize> {
+    let tested: Vec<usize> = (0..faces.len()).filter(|&k| maybe[k]).collect();
     // Faces share corners: each once.
     let mut seen = FastSet::default();
     let points: Vec<Vec3> = faces
@@ -190,9 +309,12 @@ fn not_supporting(faces: &[Face], length_tol: f64) -> Vec<usize> {
         .flat_map(|f| f.points.iter().copied())
         .filter(|p| seen.insert(p.to_array().map(f64::to_bits)))
         .collect();
-    let hull = super::convex::convex_hull(&points).map(|(v, _)| v);
+    let hull = (tested.len() > TESTED_WITHOUT_HULL)
+        .then(|| super::convex::convex_hull(&points).map(|(v, _)| v))
+        .flatten();
     let support = hull.as_deref().unwrap_or(&points);
-    (0..faces.len())
+    tested
+        .into_iter()
         .filter(|&k| {
             let p = faces[k].plane;
             support.iter().any(|&v| p.height(v) > length_tol)
@@ -245,32 +367,6 @@ fn split_face(f: &Face, plane: Plane, eps: f64) -> (Option<Face>, Option<Face>) 
         return (None, None);
     }
     (part(false), part(true))
-}
-
-/// The pieces of the partition, children before parents, with sibling pieces merged
-/// where their union is convex within the tolerance.
-fn merged(nodes: Vec<Node>, slack: f64) -> Vec<ConvexPiece> {
-    let mut pieces: Vec<Vec<ConvexPiece>> = Vec::with_capacity(nodes.len());
-    pieces.resize_with(nodes.len(), Vec::new);
-    for (at, node) in nodes.into_iter().enumerate().rev() {
-        pieces[at] = match node {
-            Node::Leaf(p) => p.into_iter().collect(),
-            Node::Split(back, front) => {
-                let (b, f) = (
-                    std::mem::take(&mut pieces[back]),
-                    std::mem::take(&mut pieces[front]),
-                );
-                match (b.len(), f.len()) {
-                    (1, 1) => match union_if_convex(&b[0], &f[0], slack) {
-                        Some(u) => vec![u],
-                        None => [b, f].concat(),
-                    },
-                    _ => [b, f].concat(),
-                }
-            }
-        };
-    }
-    std::mem::take(&mut pieces[0])
 }
 
 /// The hull of two pieces when their union is convex within `slack`: every triangle
