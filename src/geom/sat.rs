@@ -62,24 +62,47 @@ pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<
         .collect()
 }
 
+/// How many times GJK is asked again, the moving polytope moved by `within` along
+/// the best direction so far.
+const REFINEMENTS: usize = 3;
+
 /// How deep the two interpenetrate, 0 when apart: exactly where that is more than
 /// `within`, and where it is not, perhaps a bound between the depth and `within`.
 /// The depth is the least support of M over the axes, and the support along any
-/// unit direction bounds it: GJK's direction between the two (EPA's where they
-/// overlap) and the one between their vertices' means (where two round pieces touch,
-/// EPA has no depth to go by) are taken first, their support found over every
-/// vertex, and every axis is tried only when neither bound is `within` (the edge products are as many as
-/// the edge counts multiplied, too many on curved pieces of thousands of edges).
+/// unit direction bounds it, so a few directions are tried first, their support
+/// found over every vertex: GJK's between the two (EPA's where they overlap), then
+/// GJK's again with the moving one moved by `within` along the best so far (where
+/// they only touch, EPA has no depth to go by, but so moved they are apart, and GJK
+/// finds the plane between), and the one between their vertices' means. Every axis
+/// is tried only when none of them bounds the depth by `within` (the edge products
+/// are as many as the edge counts multiplied, too many on curved pieces of thousands
+/// of edges).
 pub fn penetration_depth(moving: Polytope, staying: Polytope, parallel: f64, within: f64) -> f64 {
+    // The least support found so far, and along which direction.
+    let mut best = (f64::INFINITY, Vec3::ZERO);
+    let bounded = |best: &mut (f64, Vec3), n: Vec3| {
+        for n in [n, -n] {
+            let h = support(moving, staying, n);
+            if h < best.0 {
+                *best = (h, n);
+            }
+        }
+        best.0 <= within
+    };
+    let mut shift = Vec3::ZERO;
+    for _ in 0..REFINEMENTS {
+        let Some(n) = gjk_direction(moving.vertices, staying.vertices, shift) else {
+            break;
+        };
+        if bounded(&mut best, n) {
+            return best.0.max(0.0);
+        }
+        shift = best.1 * within;
+    }
     let mean = |points: &[Vec3]| points.iter().sum::<Vec3>() / points.len() as f64;
-    let centres = (mean(moving.vertices) - mean(staying.vertices)).try_normalize();
-    for n in [gjk_direction(moving.vertices, staying.vertices), centres]
-        .into_iter()
-        .flatten()
-    {
-        let bound = support(moving, staying, n).min(support(moving, staying, -n));
-        if bound <= within {
-            return bound.max(0.0);
+    if let Some(n) = (mean(moving.vertices) - mean(staying.vertices)).try_normalize() {
+        if bounded(&mut best, n) {
+            return best.0.max(0.0);
         }
     }
     axis_supports(moving, staying, parallel)
@@ -96,13 +119,15 @@ fn support(moving: Polytope, staying: Polytope, n: Vec3) -> f64 {
     hi.fold(f64::NEG_INFINITY, f64::max) - lo.fold(f64::INFINITY, f64::min)
 }
 
-/// The unit direction parry's GJK (and EPA) find between the hulls of two point sets.
-fn gjk_direction(a: &[Vec3], b: &[Vec3]) -> Option<Vec3> {
+/// The unit direction parry's GJK (and EPA) find between the hulls of two point sets,
+/// the first moved by `shift`.
+fn gjk_direction(a: &[Vec3], b: &[Vec3], shift: Vec3) -> Option<Vec3> {
     use parry3d_f64::query::contact::contact_support_map_support_map_with_params as contact;
     use parry3d_f64::query::gjk::{GJKResult, VoronoiSimplex};
     let (a, b) = (PointHull(a), PointHull(b));
-    let identity = parry3d_f64::math::Pose::IDENTITY;
-    match contact(&identity, &a, &b, 0.0, &mut VoronoiSimplex::new(), None) {
+    // Where the second is as seen from the first.
+    let pose = parry3d_f64::math::Pose::from_translation(-shift);
+    match contact(&pose, &a, &b, 0.0, &mut VoronoiSimplex::new(), None) {
         GJKResult::ClosestPoints(_, _, n) | GJKResult::NoIntersection(n) => n.try_normalize(),
         _ => None,
     }
@@ -150,5 +175,68 @@ mod tests {
             deep > 100 && shallow > 100,
             "{deep} deep, {shallow} shallow"
         );
+    }
+
+    /// Tessellated spheres touching at one vertex, swept apart or into each other:
+    /// where they only touch, EPA has no depth to go by; the bound is still within
+    /// the tolerance, and the full test agrees.
+    #[test]
+    fn touching_round_pieces_are_bounded_as_the_full_test_finds() {
+        let sphere = |centre: Vec3| {
+            let mut points = vec![centre + Vec3::Z * 0.5, centre - Vec3::Z * 0.5];
+            for i in 1..8 {
+                let theta = std::f64::consts::PI * i as f64 / 8.0;
+                for j in 0..16 {
+                    let phi = std::f64::consts::TAU * j as f64 / 16.0;
+                    let (st, ct) = if i == 4 { (1.0, 0.0) } else { theta.sin_cos() };
+                    let (sp, cp) = [(0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0)]
+                        .get(j / 4)
+                        .copied()
+                        .filter(|_| j % 4 == 0)
+                        .unwrap_or_else(|| phi.sin_cos());
+                    points.push(centre + 0.5 * Vec3::new(st * cp, st * sp, ct));
+                }
+            }
+            ConvexPiece::hull(&points).expect("a solid hull")
+        };
+        let (a, b) = (sphere(Vec3::ZERO), sphere(Vec3::X));
+        let within = 1e-9;
+        for (d, apart) in [
+            (-Vec3::X, true),
+            (Vec3::new(-1.0, 1.0, 0.5), true),
+            (Vec3::new(1.0, 1.0, 0.0), false),
+        ] {
+            let moved: Vec<Vec3> = a
+                .vertices()
+                .iter()
+                .flat_map(|&v| [v, v + d * 3.0])
+                .collect();
+            let mut normals = a.normals().to_vec();
+            let along = d.normalize();
+            normals.extend(
+                a.edges()
+                    .iter()
+                    .filter_map(|e| e.cross(along).try_normalize())
+                    .flat_map(|n| [n, -n]),
+            );
+            let mut edges = a.edges().to_vec();
+            edges.push(along);
+            let swept = Polytope {
+                vertices: &moved,
+                normals: &normals,
+                edges: &edges,
+            };
+            let exact = penetration_depth(swept, b.polytope(), PARALLEL, f64::NEG_INFINITY);
+            let depth = penetration_depth(swept, b.polytope(), PARALLEL, within);
+            assert_eq!(exact <= within, apart, "{d:?}: {exact}");
+            if apart {
+                assert!(
+                    depth >= exact - 1e-12 && depth <= within,
+                    "{d:?}: {depth} {exact}"
+                );
+            } else {
+                assert_eq!(depth, exact);
+            }
+        }
     }
 }
