@@ -6,7 +6,7 @@
 //! tried first and reports 0 for long sweeps that do intersect.)
 
 use crate::error::Result;
-use crate::geom::sat::{penetration_depth, Polytope};
+use crate::geom::sat::{penetration_depth, Swept};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
 use crate::model::{show_length, Assembly, Units};
@@ -264,33 +264,13 @@ pub fn part_sweep_depth(
 }
 
 /// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart; exact
-/// where more than `within`, as [`penetration_depth`] gives it). The
-/// swept hull is never built (a hull of a long thin sweep is ill-conditioned): its
-/// facets are `a`'s and those spanned by an edge of `a` and `d`, its edges `a`'s
-/// and `d`, which is all the separating-axis test needs.
+/// where more than `within`, as [`penetration_depth`] gives it).
 fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece, within: f64) -> f64 {
-    let vertices: Vec<Vec3> = a.vertices().iter().flat_map(|v| [*v, *v + d]).collect();
-    let (sl, sh) = crate::geom::convex::bounds(&vertices);
+    let swept = Swept::of(a, d);
+    let (sl, sh) = crate::geom::convex::bounds(swept.polytope().vertices);
     let (bl, bh) = b.bounds();
     if (bl - sh).max(sl - bh).max_element() > 0.0 {
         return 0.0;
     }
-    let along = d.normalize();
-    let mut normals = a.normals().to_vec();
-    // The sweep's side facets, spanned by an edge and `d`, face either way.
-    normals.extend(
-        a.edges()
-            .iter()
-            .map(|e| e.cross(along))
-            .filter(|n| n.length() > PARALLEL)
-            .flat_map(|n| [n.normalize(), -n.normalize()]),
-    );
-    let mut edges = a.edges().to_vec();
-    edges.push(along);
-    let swept = Polytope {
-        vertices: &vertices,
-        normals: &normals,
-        edges: &edges,
-    };
-    penetration_depth(swept, b.polytope(), PARALLEL, within)
+    penetration_depth(swept.polytope(), b.polytope(), PARALLEL, within)
 }

@@ -111,18 +111,27 @@ def sampled_plan(model, dirs, budget):
     return steps, False, time.perf_counter() - t, False
 
 
-def compare_plans(args, path):
+def timed(args, command, path):
+    """ndbg's answer to `command` on `path`, its seconds, the model's info, the model
+    (ndbg's pieces, for coal) and the pieces' hulls; None where ndbg fails (said)."""
     t = time.perf_counter()
-    out = subprocess.run([args.binary, "plan", path, "--json", "--quiet"], capture_output=True, text=True)
+    out = subprocess.run([args.binary, command, path, "--json", "--quiet"], capture_output=True, text=True)
     ndbg_s = time.perf_counter() - t
     if out.returncode not in (0, 2):
         print(f"{path}: ndbg failed: {out.stderr.strip()}")
-        return
-    ours = json.loads(out.stdout)
+        return None
     info = ndbg(args.binary, ["info", path, "--json"])
     model = Model(ndbg(args.binary, ["pieces", path]))
-    n = len(model.names)
     hulls = [[trimesh.convex.convex_hull(q) for q in part] for part in model.pieces]
+    return json.loads(out.stdout), ndbg_s, info, model, hulls
+
+
+def compare_plans(args, path):
+    found = timed(args, "plan", path)
+    if found is None:
+        return
+    ours, ndbg_s, info, model, hulls = found
+    n = len(model.names)
     steps, stuck, base_s, cut = sampled_plan(model, directions(hulls, args.directions), args.budget)
     if cut:
         base_s *= (n - 1) / max(steps, 1)
@@ -147,17 +156,11 @@ def main():
         return
     print(f"{'model':<28} {'parts':>5} {'pieces':>6} {'tris':>7} {'ndbg s':>8} {'base s':>9} {'ratio':>7}  partitions (ndbg / baseline / only ndbg)")
     for path in args.inputs:
-        t = time.perf_counter()
-        out = subprocess.run([args.binary, "partitions", path, "--json", "--quiet"], capture_output=True, text=True)
-        ndbg_s = time.perf_counter() - t
-        if out.returncode != 0:
-            print(f"{path}: ndbg failed: {out.stderr.strip()}")
+        found = timed(args, "partitions", path)
+        if found is None:
             continue
-        ours = json.loads(out.stdout)
-        info = ndbg(args.binary, ["info", path, "--json"])
-        model = Model(ndbg(args.binary, ["pieces", path]))
+        ours, ndbg_s, info, model, hulls = found
         n = len(model.names)
-        hulls = [[trimesh.convex.convex_hull(q) for q in part] for part in model.pieces]
         weights = [sum(h.volume for h in part) for part in hulls]
         dirs = directions(hulls, args.directions)
         t = time.perf_counter()

@@ -8,7 +8,7 @@
 //! axes is the penetration depth.
 
 use super::convex::PointHull;
-use super::Vec3;
+use super::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
 
 /// A convex polytope as the test sees it: vertices, facet normals and edge
@@ -112,6 +112,47 @@ pub fn penetration_depth(moving: Polytope, staying: Polytope, parallel: f64, wit
         .max(0.0)
 }
 
+/// A convex piece swept along a translation `d`, as the test sees it: the piece's
+/// vertices and their translates, its facets and those spanned by one of its edges
+/// and `d` (facing either way), its edges and `d`. The hull of a long thin sweep is
+/// ill-conditioned, so it is never built.
+pub struct Swept {
+    vertices: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    edges: Vec<Vec3>,
+}
+
+impl Swept {
+    pub fn of(piece: &ConvexPiece, d: Vec3) -> Swept {
+        let vertices = piece.vertices().iter().flat_map(|v| [*v, *v + d]).collect();
+        let along = d.normalize();
+        let mut normals = piece.normals().to_vec();
+        normals.extend(
+            piece
+                .edges()
+                .iter()
+                .map(|e| e.cross(along))
+                .filter(|n| n.length() > PARALLEL)
+                .flat_map(|n| [n.normalize(), -n.normalize()]),
+        );
+        let mut edges = piece.edges().to_vec();
+        edges.push(along);
+        Swept {
+            vertices,
+            normals,
+            edges,
+        }
+    }
+
+    pub fn polytope(&self) -> Polytope<'_> {
+        Polytope {
+            vertices: &self.vertices,
+            normals: &self.normals,
+            edges: &self.edges,
+        }
+    }
+}
+
 /// The support of M along `n`.
 fn support(moving: Polytope, staying: Polytope, n: Vec3) -> f64 {
     let hi = staying.vertices.iter().map(|y| n.dot(*y));
@@ -136,7 +177,7 @@ fn gjk_direction(a: &[Vec3], b: &[Vec3], shift: Vec3) -> Option<Vec3> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::{uniform, ConvexPiece};
+    use crate::geom::uniform;
 
     /// Random hulls of 6–40 points on ellipsoids, near each other (apart, touching or
     /// overlapping): the depth with a bound `within` is the full test's wherever that
@@ -206,26 +247,8 @@ mod tests {
             (Vec3::new(-1.0, 1.0, 0.5), true),
             (Vec3::new(1.0, 1.0, 0.0), false),
         ] {
-            let moved: Vec<Vec3> = a
-                .vertices()
-                .iter()
-                .flat_map(|&v| [v, v + d * 3.0])
-                .collect();
-            let mut normals = a.normals().to_vec();
-            let along = d.normalize();
-            normals.extend(
-                a.edges()
-                    .iter()
-                    .filter_map(|e| e.cross(along).try_normalize())
-                    .flat_map(|n| [n, -n]),
-            );
-            let mut edges = a.edges().to_vec();
-            edges.push(along);
-            let swept = Polytope {
-                vertices: &moved,
-                normals: &normals,
-                edges: &edges,
-            };
+            let sweep = Swept::of(&a, d * 3.0);
+            let swept = sweep.polytope();
             let exact = penetration_depth(swept, b.polytope(), PARALLEL, f64::NEG_INFINITY);
             let depth = penetration_depth(swept, b.polytope(), PARALLEL, within);
             assert_eq!(exact <= within, apart, "{d:?}: {exact}");
