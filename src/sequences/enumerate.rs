@@ -5,7 +5,7 @@ use super::Split;
 use crate::blocking::Ndbg;
 use crate::error::{Error, Result};
 use crate::geom::{FastMap, Vec3};
-use crate::graph::{self, Rows};
+use crate::graph;
 use crate::model::{PartId, PartSet};
 use petgraph::algo::condensation;
 use petgraph::graph::{DiGraph, NodeIndex};
@@ -26,12 +26,20 @@ pub(super) struct Restricted {
     witness: Vec3,
 }
 
-/// Every DBG with a cell as bit rows both ways, with a witness direction, made once
-/// per AND/OR graph: most DBGs hold a node together (strongly connected within it),
-/// and the rows tell so in a few word operations, before any graph is built.
+/// Every DBG with a cell, with its arcs reversed (sorted) and a witness direction,
+/// made once per AND/OR graph: most DBGs hold a node together (strongly connected
+/// within it), which a search each way from one part tells before any graph is
+/// built.
 pub(super) struct Dbgs<'a> {
     ndbg: &'a Ndbg,
-    rows: Vec<(u32, Rows, Rows, Vec3)>,
+    dbgs: Vec<WithCell>,
+}
+
+/// A DBG with a cell: its index, its arcs reversed, and a direction of its cells.
+struct WithCell {
+    dbg: u32,
+    backward: Vec<(PartId, PartId)>,
+    witness: Vec3,
 }
 
 impl<'a> Dbgs<'a> {
@@ -40,18 +48,23 @@ impl<'a> Dbgs<'a> {
         for c in ndbg.cells() {
             witness[c.dbg() as usize].get_or_insert(c.site().point);
         }
-        let n = ndbg.part_count();
-        let rows = ndbg
+        let dbgs = ndbg
             .dbgs()
             .iter()
             .zip(witness)
             .enumerate()
             .filter_map(|(g, (dbg, w))| {
-                let back: Vec<(PartId, PartId)> = dbg.arcs().iter().map(|&(a, b)| (b, a)).collect();
-                w.map(|w| (g as u32, Rows::of(n, dbg.arcs()), Rows::of(n, &back), w))
+                let mut back: Vec<(PartId, PartId)> =
+                    dbg.arcs().iter().map(|&(a, b)| (b, a)).collect();
+                back.sort_unstable();
+                w.map(|witness| WithCell {
+                    dbg: g as u32,
+                    backward: back,
+                    witness,
+                })
             })
             .collect();
-        Dbgs { ndbg, rows }
+        Dbgs { ndbg, dbgs }
     }
 
     /// The DBGs restricted to `set` in which some part of it can leave, alike ones
@@ -60,12 +73,18 @@ impl<'a> Dbgs<'a> {
         let first = set.iter().next().expect("a node has parts");
         let mut out: Vec<Restricted> = Vec::new();
         let mut seen: FastMap<Vec<(PartId, PartId)>, usize> = FastMap::default();
-        for (g, forward, backward, witness) in &self.rows {
-            let whole = |rows: &Rows| rows.reached(set, first).len() == set.len();
-            if whole(forward) && whole(backward) {
+        for WithCell {
+            dbg: g,
+            backward,
+            witness,
+        } in &self.dbgs
+        {
+            let dbg = &self.ndbg.dbgs()[*g as usize];
+            let whole =
+                |arcs: &[(PartId, PartId)]| graph::reached(arcs, set, first).len() == set.len();
+            if whole(dbg.arcs()) && whole(backward) {
                 continue;
             }
-            let dbg = &self.ndbg.dbgs()[*g as usize];
             let arcs: Vec<(PartId, PartId)> = set
                 .iter()
                 .flat_map(|a| dbg.blockers_of(a).iter().filter(|x| set.contains(x.1)))
