@@ -2,7 +2,8 @@
 //! piece pair's blocking cone, the arrangement, the whole NDBG (cones, arrangement,
 //! DBGs), the exact DBG sweep over every cell, and planning; loading a generated
 //! 1M-triangle STL assembly; grids of n³ touching cubes for n = 4…10; and AND/OR graphs
-//! of the bundled products up to the 23-part gearbox.
+//! of the bundled products up to the 23-part gearbox; the nominal, strong and weak
+//! NDBGs of the toleranced examples.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ndbg::blocking::{walk, Ndbg};
@@ -218,5 +219,35 @@ fn and_or(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, grids, and_or);
+/// The toleranced stack's nominal, strong and weak NDBGs, and the strong one of the
+/// other toleranced examples.
+fn toleranced(c: &mut Criterion) {
+    use ndbg::blocking::{Motion, Pairs, Translation};
+    use ndbg::variation::{Strong, Weak};
+    use std::sync::Arc;
+    let mut g = c.benchmark_group("toleranced");
+    g.sample_size(20);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for m in [
+        "stack_toleranced/assembly.json",
+        "hole_clearance/assembly.json",
+        "slot2d.json",
+    ] {
+        let a = load(&root.join("meshes").join(m), &LoadOptions::default()).unwrap();
+        let name = m.split(['/', '.']).next().unwrap();
+        let motions: [(&str, Arc<dyn Motion>); 3] = [
+            ("nominal", Arc::new(Translation)),
+            ("strong", Arc::new(Strong::of(&a).unwrap())),
+            ("weak", Arc::new(Weak::of(&a).unwrap())),
+        ];
+        for (kind, motion) in motions {
+            g.bench_function(format!("{kind}/{name}"), |b| {
+                b.iter(|| Ndbg::build_with(&a, a.tolerance, Pairs::Lazy, motion.clone()).unwrap())
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, grids, and_or, toleranced);
 criterion_main!(benches);

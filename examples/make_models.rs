@@ -300,23 +300,12 @@ fn write(path: &Path, text: &str) {
 
 /// A model in its assembled pose: OBJ parts, manifest, and a URDF with fixed joints.
 fn write_model(root: &Path, m: &Model) {
-    let dir = root.join("meshes").join(m.name);
-    let mut manifest = format!(
-        "{{\n  \"name\": \"{}\",\n  \"about\": \"{}\",\n  \"parts\": [\n",
-        m.name, m.about
-    );
+    write_manifest(root, m, None);
     let mut urdf = format!(
         "<?xml version=\"1.0\"?>\n<!-- {} -->\n<robot name=\"{}\">\n",
         m.about, m.name
     );
-    for (k, (name, boxes)) in m.parts.iter().enumerate() {
-        write(&dir.join(format!("{name}.obj")), &obj(name, boxes));
-        let comma = if k + 1 < m.parts.len() { "," } else { "" };
-        writeln!(
-            manifest,
-            "    {{\"name\": \"{name}\", \"mesh\": \"{name}.obj\"}}{comma}"
-        )
-        .unwrap();
+    for (k, (name, _)) in m.parts.iter().enumerate() {
         writeln!(
             urdf,
             "  <link name=\"{name}\">\n    <collision>\n      <geometry><mesh filename=\"package://meshes/{}/{name}.obj\"/></geometry>\n    </collision>\n  </link>",
@@ -332,10 +321,36 @@ fn write_model(root: &Path, m: &Model) {
             .unwrap();
         }
     }
-    manifest.push_str("  ]\n}\n");
     urdf.push_str("</robot>\n");
-    write(&dir.join("assembly.json"), &manifest);
     write(&root.join("urdf").join(format!("{}.urdf", m.name)), &urdf);
+}
+
+/// A model's OBJ parts and its manifest, with `tolerances` if given.
+fn write_manifest(root: &Path, m: &Model, tolerances: Option<&serde_json::Value>) {
+    let dir = root.join("meshes").join(m.name);
+    let mut manifest = format!(
+        "{{\n  \"name\": \"{}\",\n  \"about\": \"{}\",\n  \"parts\": [\n",
+        m.name, m.about
+    );
+    for (k, (name, boxes)) in m.parts.iter().enumerate() {
+        write(&dir.join(format!("{name}.obj")), &obj(name, boxes));
+        let comma = if k + 1 < m.parts.len() { "," } else { "" };
+        writeln!(
+            manifest,
+            "    {{\"name\": \"{name}\", \"mesh\": \"{name}.obj\"}}{comma}"
+        )
+        .unwrap();
+    }
+    manifest.push_str(&closing(tolerances));
+    write(&dir.join("assembly.json"), &manifest);
+}
+
+/// The end of a generated JSON file after its parts: the tolerances, if any.
+fn closing(tolerances: Option<&serde_json::Value>) -> String {
+    match tolerances {
+        Some(t) => format!("  ],\n  \"tolerances\": {t}\n}}\n"),
+        None => "  ]\n}\n".into(),
+    }
 }
 
 /// A bolted stack in millimetres: a base plate, three plates, four bolts with heads and
@@ -409,8 +424,15 @@ fn write_stack(root: &Path) {
     write(&root.join("urdf").join("stack.urdf"), &urdf);
 }
 
-/// A 2D assembly file: parts as lists of convex polygons (rectangles here).
-fn write_planar(root: &Path, name: &str, about: &str, parts: &[(&str, Vec<[f64; 4]>)]) {
+/// A 2D assembly file: parts as lists of convex polygons (rectangles here), with
+/// `tolerances` if given.
+fn write_planar(
+    root: &Path,
+    name: &str,
+    about: &str,
+    parts: &[(&str, Vec<[f64; 4]>)],
+    tolerances: Option<&serde_json::Value>,
+) {
     let mut s = format!("{{\n  \"dimension\": 2,\n  \"name\": \"{name}\",\n  \"about\": \"{about}\",\n  \"parts\": [\n");
     for (k, (part, rects)) in parts.iter().enumerate() {
         let polys: Vec<String> = rects
@@ -430,7 +452,7 @@ fn write_planar(root: &Path, name: &str, about: &str, parts: &[(&str, Vec<[f64; 
         )
         .unwrap();
     }
-    s.push_str("  ]\n}\n");
+    s.push_str(&closing(tolerances));
     write(&root.join("meshes").join(format!("{name}.json")), &s);
 }
 
@@ -465,6 +487,7 @@ pub fn write_all(root: &Path) {
             ("peg", vec![[2.0, 1.0, 4.0, 4.0]]),
             ("cap", vec![[0.0, 4.0, 6.0, 5.0]]),
         ],
+        None,
     );
     // A block shut in a closed frame: no translation frees either.
     write_planar(
@@ -483,7 +506,9 @@ pub fn write_all(root: &Path) {
             ),
             ("block", vec![[2.0, 2.0, 3.0, 3.0]]),
         ],
+        None,
     );
+    write_toleranced(root);
 }
 
 #[allow(dead_code)] // a test includes this file for `write_all`
@@ -491,4 +516,265 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     write_all(root);
     println!("wrote meshes/ and urdf/ under {}", root.display());
+}
+
+/// A face named by its outer normal and a point it goes through.
+fn face(normal: [f64; 3], through: [f64; 3]) -> serde_json::Value {
+    serde_json::json!({"normal": normal, "through": through})
+}
+
+/// A 2D edge named by its outer normal and a point it goes through.
+fn edge(normal: [f64; 2], through: [f64; 2]) -> serde_json::Value {
+    serde_json::json!({"normal": normal, "through": through})
+}
+
+/// A 2D peg resting in the slot of a U-shaped frame with `gap` on each side, every
+/// edge toleranced by ±`zone`; the peg's place: its bottom on the slot's floor, its
+/// left side `gap` from the slot's left wall.
+fn slot2d(root: &Path, name: &str, about: &str, gap: f64, zone: f64) {
+    let (l, r) = (2.0 + gap, 4.0 - gap);
+    let tolerances = serde_json::json!({
+        "zone": [-zone, zone],
+        "relations": [{"parts": ["frame", "peg"], "constraints": [
+            [edge([0.0, 1.0], [3.0, 1.0]), edge([0.0, -1.0], [3.0, 1.0])],
+            [edge([1.0, 0.0], [2.0, 2.0]), edge([-1.0, 0.0], [l, 2.0])]]}]
+    });
+    write_planar(
+        root,
+        name,
+        about,
+        &[
+            (
+                "frame",
+                vec![
+                    [0.0, 0.0, 6.0, 1.0],
+                    [0.0, 1.0, 2.0, 4.0],
+                    [4.0, 1.0, 6.0, 4.0],
+                ],
+            ),
+            ("peg", vec![[l, 1.0, r, 3.0]]),
+        ],
+        Some(&tolerances),
+    );
+}
+
+/// A square peg standing in a blind square hole with `gap` on each side, every face
+/// toleranced by ±`zone`; the peg's place: its bottom on the hole's floor, its −x
+/// and −y sides `gap` from the hole's walls.
+fn hole3d(root: &Path, name: &'static str, about: &'static str, gap: f64, zone: f64) {
+    let mut block = plate_with_holes([-3.0, -3.0, 0.0, 3.0, 3.0, 4.0], &[[-1.0, -1.0, 1.0, 1.0]]);
+    block.push([-3.0, -3.0, -1.0, 3.0, 3.0, 0.0]);
+    let h = 1.0 - gap;
+    let m = Model {
+        name,
+        about,
+        parts: named(vec![
+            ("block", block),
+            ("peg", vec![[-h, -h, 0.0, h, h, 6.0]]),
+        ]),
+    };
+    let tolerances = serde_json::json!({
+        "zone": [-zone, zone],
+        "relations": [{"parts": ["block", "peg"], "constraints": [
+            [face([0.0, 0.0, 1.0], [0.0, 0.0, 0.0]), face([0.0, 0.0, -1.0], [0.0, 0.0, 0.0])],
+            [face([1.0, 0.0, 0.0], [-1.0, 0.0, 2.0]), face([-1.0, 0.0, 0.0], [-h, 0.0, 2.0])],
+            [face([0.0, 1.0, 0.0], [0.0, -1.0, 2.0]), face([0.0, -1.0, 0.0], [0.0, -h, 2.0])]]}]
+    });
+    write_manifest(root, &m, Some(&tolerances));
+}
+
+/// The bolted stack (its meshes, in millimetres) as a manifest with tolerances: plate
+/// thicknesses, bolt heads and nuts ±0.05 mm, holes only larger (up to 0.1 mm) and
+/// shanks only thinner, each part placed by its untoleranced outer faces (so holes
+/// stay aligned), nuts on the base's underside. Every instance comes apart as the
+/// nominal one does. With `offset`, the plates are placed by outer faces toleranced
+/// ±0.2 mm as well: their holes may then misalign with the bolts.
+fn stack_toleranced(root: &Path, name: &str, about: &str, offset: bool) {
+    let holes = [[20.0, 20.0], [80.0, 20.0], [20.0, 80.0], [80.0, 80.0]];
+    let mut parts = vec![serde_json::json!({"name": "base", "mesh": "../stack/base.obj"})];
+    for k in 0..3 {
+        parts.push(
+            serde_json::json!({"name": format!("plate{}", k + 1), "mesh": "../stack/plate.obj",
+            "pose": {"translation": [0.0, 0.0, 15.0 + 10.0 * k as f64]}}),
+        );
+    }
+    let quarter = std::f64::consts::FRAC_1_SQRT_2;
+    for (k, [x, y]) in holes.iter().enumerate() {
+        parts.push(
+            serde_json::json!({"name": format!("bolt{}", k + 1), "mesh": "../stack/bolt.obj",
+            "pose": {"translation": [x, y, -8.0]}}),
+        );
+        parts.push(
+            serde_json::json!({"name": format!("nut{}", k + 1), "mesh": "../stack/nut.obj",
+            "pose": {"translation": [x, y, -8.0], "quaternion": [0.0, 0.0, quarter, quarter]}}),
+        );
+    }
+    let zero = [0.0, 0.0];
+    let thick = [-0.05, 0.05];
+    let outer = if offset { [-0.2, 0.2] } else { zero };
+    // Hole walls face into the hole: a larger hole moves them back.
+    let hole_walls = |z0: f64| -> Vec<serde_json::Value> {
+        let mut w = Vec::new();
+        for (n, c) in [
+            ([1.0, 0.0, 0.0], [15.0, 20.0]),
+            ([-1.0, 0.0, 0.0], [25.0, 20.0]),
+            ([0.0, 1.0, 0.0], [20.0, 15.0]),
+            ([0.0, -1.0, 0.0], [20.0, 25.0]),
+            ([1.0, 0.0, 0.0], [75.0, 20.0]),
+            ([-1.0, 0.0, 0.0], [85.0, 20.0]),
+            ([0.0, 1.0, 0.0], [20.0, 75.0]),
+            ([0.0, -1.0, 0.0], [20.0, 85.0]),
+        ] {
+            w.push(serde_json::json!({"face": face(n, [c[0], c[1], z0]), "zone": [-0.1, 0.0]}));
+        }
+        w
+    };
+    let sides = |z: f64, at: [f64; 2], half: f64, zone: [f64; 2]| -> Vec<serde_json::Value> {
+        [
+            ([1.0, 0.0, 0.0], [at[0] + half, at[1]]),
+            ([-1.0, 0.0, 0.0], [at[0] - half, at[1]]),
+            ([0.0, 1.0, 0.0], [at[0], at[1] + half]),
+            ([0.0, -1.0, 0.0], [at[0], at[1] - half]),
+        ]
+        .iter()
+        .map(|(n, c)| serde_json::json!({"face": face(*n, [c[0], c[1], z]), "zone": zone}))
+        .collect()
+    };
+    let mut specs = serde_json::Map::new();
+    specs.insert("base".into(), serde_json::json!({"faces": hole_walls(7.5)}));
+    for k in 0..3 {
+        let z0 = 15.0 + 10.0 * k as f64;
+        let mut faces = hole_walls(z0 + 5.0);
+        faces.extend([serde_json::json!({"face": face([0.0, 0.0, 1.0], [50.0, 5.0, z0 + 10.0]), "zone": thick}),
+                      serde_json::json!({"face": face([0.0, 0.0, -1.0], [50.0, 5.0, z0]), "zone": thick})]);
+        faces.extend(sides(z0 + 5.0, [50.0, 50.0], 50.0, outer));
+        specs.insert(
+            format!("plate{}", k + 1),
+            serde_json::json!({"faces": faces}),
+        );
+    }
+    for (k, [x, y]) in holes.iter().enumerate() {
+        let mut bolt = sides(20.0, [*x, *y], 5.0, [-0.1, 0.0]);
+        bolt.push(
+            serde_json::json!({"face": face([0.0, 0.0, 1.0], [*x, *y, 54.0]), "zone": thick}),
+        );
+        specs.insert(format!("bolt{}", k + 1), serde_json::json!({"faces": bolt}));
+        let mut nut = vec![
+            serde_json::json!({"face": face([0.0, 0.0, -1.0], [*x + 7.5, *y, -8.0]), "zone": thick}),
+        ];
+        // The nut's bore walls face into the bore.
+        nut.extend(
+            [([-1.0, 0.0, 0.0], [*x + 5.0, *y]), ([1.0, 0.0, 0.0], [*x - 5.0, *y]),
+             ([0.0, -1.0, 0.0], [*x, *y + 5.0]), ([0.0, 1.0, 0.0], [*x, *y - 5.0])]
+                .iter()
+                .map(|(n, c)| serde_json::json!({"face": face(*n, [c[0], c[1], -4.0]), "zone": [-0.1, 0.0]})),
+        );
+        specs.insert(format!("nut{}", k + 1), serde_json::json!({"faces": nut}));
+    }
+    let mut relations = Vec::new();
+    let mut below = ("base".to_string(), -10.0, 15.0);
+    for k in 0..3 {
+        let name = format!("plate{}", k + 1);
+        let z0 = 15.0 + 10.0 * k as f64;
+        let (lower, lower_x, top) = below.clone();
+        relations.push(serde_json::json!({"parts": [lower, name], "constraints": [
+            [face([-1.0, 0.0, 0.0], [lower_x, 50.0, top - 1.0]), face([-1.0, 0.0, 0.0], [0.0, 50.0, z0 + 5.0])],
+            [face([0.0, -1.0, 0.0], [50.0, lower_x, top - 1.0]), face([0.0, -1.0, 0.0], [50.0, 0.0, z0 + 5.0])],
+            [face([0.0, 0.0, 1.0], [50.0, 5.0, top]), face([0.0, 0.0, -1.0], [50.0, 5.0, z0])]]}));
+        below = (name, 0.0, z0 + 10.0);
+    }
+    for (k, [x, y]) in holes.iter().enumerate() {
+        relations.push(serde_json::json!({"parts": ["base", format!("bolt{}", k + 1)], "constraints": [
+            [face([-1.0, 0.0, 0.0], [-10.0, 50.0, 7.5]), face([-1.0, 0.0, 0.0], [x - 10.0, *y, 50.0])],
+            [face([0.0, -1.0, 0.0], [50.0, -10.0, 7.5]), face([0.0, -1.0, 0.0], [*x, y - 10.0, 50.0])],
+            [face([0.0, 0.0, -1.0], [50.0, 5.0, 0.0]), face([0.0, 0.0, -1.0], [*x, *y, -8.0])]]}));
+        relations.push(serde_json::json!({"parts": ["base", format!("nut{}", k + 1)], "constraints": [
+            [face([-1.0, 0.0, 0.0], [-10.0, 50.0, 7.5]), face([-1.0, 0.0, 0.0], [x - 10.0, *y, -4.0])],
+            [face([0.0, -1.0, 0.0], [50.0, -10.0, 7.5]), face([0.0, -1.0, 0.0], [*x, y - 10.0, -4.0])],
+            [face([0.0, 0.0, -1.0], [50.0, 5.0, 0.0]), face([0.0, 0.0, 1.0], [*x + 7.5, *y, 0.0])]]}));
+    }
+    let tolerances = serde_json::json!({"parts": specs, "relations": relations});
+    let mut s = format!("{{\n  \"name\": \"{name}\",\n  \"about\": \"{about}\",\n  \"units\": \"mm\",\n  \"parts\": [\n");
+    for (k, p) in parts.iter().enumerate() {
+        let comma = if k + 1 < parts.len() { "," } else { "" };
+        writeln!(s, "    {p}{comma}").unwrap();
+    }
+    s.push_str(&closing(Some(&tolerances)));
+    write(&root.join("meshes").join(name).join("assembly.json"), &s);
+}
+
+/// The toleranced examples (Latombe & Wilson 1995).
+fn write_toleranced(root: &Path) {
+    slot2d(
+        root,
+        "slot2d",
+        "2D toleranced: a peg in a slot with clearance 0.25, edges ±0.05: a guaranteed plan",
+        0.25,
+        0.05,
+    );
+    slot2d(root, "slot2d_tight", "2D toleranced: a peg in a slot with clearance 0.02, edges ±0.05: some instances interfere, a possible plan", 0.02, 0.05);
+    // A block shut in a closed frame: no instance comes apart.
+    let tolerances = serde_json::json!({
+        "zone": [-0.05, 0.05],
+        "relations": [{"parts": ["frame", "block"], "constraints": [
+            [edge([0.0, 1.0], [2.0, 1.0]), edge([0.0, -1.0], [2.0, 1.0])],
+            [edge([1.0, 0.0], [1.0, 2.0]), edge([-1.0, 0.0], [2.0, 1.5])]]}]
+    });
+    write_planar(
+        root,
+        "shut2d",
+        "2D toleranced: a block on the floor of a closed frame: never assemblable",
+        &[
+            (
+                "frame",
+                vec![
+                    [0.0, 0.0, 5.0, 1.0],
+                    [0.0, 4.0, 5.0, 5.0],
+                    [0.0, 1.0, 1.0, 4.0],
+                    [4.0, 1.0, 5.0, 4.0],
+                ],
+            ),
+            ("block", vec![[2.0, 1.0, 3.0, 2.0]]),
+        ],
+        Some(&tolerances),
+    );
+    // Latombe & Wilson's Fig. 8: the frame's lip ends where the peg's left side is;
+    // the peg's place comes through the spacer. The lip's end (d2) and the spacer's
+    // right side (d1) vary by ±0.1: the peg leaves straight up only where d2 <= d1.
+    let tolerances = serde_json::json!({
+        "parts": {
+            "frame": {"faces": [{"face": edge([1.0, 0.0], [2.0, 6.5]), "zone": [-0.1, 0.1]}]},
+            "spacer": {"faces": [{"face": edge([1.0, 0.0], [2.0, 3.0]), "zone": [-0.1, 0.1]}]}
+        },
+        "relations": [
+            {"parts": ["frame", "spacer"], "constraints": [
+                [edge([0.0, 1.0], [1.5, 1.0]), edge([0.0, -1.0], [1.5, 1.0])],
+                [edge([1.0, 0.0], [1.0, 3.0]), edge([-1.0, 0.0], [1.0, 3.0])]]},
+            {"parts": ["spacer", "peg"], "constraints": [
+                [edge([0.0, -1.0], [1.5, 1.0]), edge([0.0, -1.0], [2.5, 1.0])],
+                [edge([1.0, 0.0], [2.0, 3.0]), edge([-1.0, 0.0], [2.0, 3.0])]]}
+        ]
+    });
+    write_planar(
+        root,
+        "lip2d",
+        "2D toleranced, Latombe & Wilson Fig. 8: the peg leaves straight up only for some parameter values",
+        &[
+            (
+                "frame",
+                vec![
+                    [0.0, 0.0, 8.0, 1.0],
+                    [0.0, 1.0, 1.0, 7.0],
+                    [1.0, 6.0, 2.0, 7.0],
+                ],
+            ),
+            ("spacer", vec![[1.0, 1.0, 2.0, 6.0]]),
+            ("peg", vec![[2.0, 1.0, 3.0, 5.0]]),
+        ],
+        Some(&tolerances),
+    );
+    hole3d(root, "hole_clearance", "3D toleranced: a square peg in a blind hole with clearance 0.1, faces ±0.02: a guaranteed plan", 0.1, 0.02);
+    hole3d(root, "hole_tight", "3D toleranced: a square peg in a blind hole with clearance 0.01, faces ±0.02: a possible plan", 0.01, 0.02);
+    stack_toleranced(root, "stack_toleranced", "the bolted stack (12 parts, mm) with toleranced plates, holes, bolts and nuts: a guaranteed plan", false);
+    stack_toleranced(root, "stack_offset", "the bolted stack with the plates' places toleranced ±0.2 mm: holes may misalign with the bolts", true);
 }

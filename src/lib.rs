@@ -23,6 +23,7 @@ pub mod sequences;
 pub mod session;
 pub mod sphere;
 pub mod validate;
+pub mod variation;
 pub mod view;
 
 pub use blocking::Ndbg;

@@ -301,7 +301,7 @@ impl Distant {
                         _ => node.points().to_vec(),
                     }
                 });
-                Outline::of(points, tolerance.length())
+                Outline::of(points, tolerance.length() + motion.reach())
             })
             .collect();
         Distant {
@@ -339,7 +339,7 @@ impl Distant {
     /// The pairs of pieces of different parts whose bounding boxes come within the
     /// tolerance: all that can touch or interfere (sweep and prune along x).
     pub(super) fn near_pairs(&self) -> Vec<(u32, u32)> {
-        let tol = self.tolerance.contact();
+        let tol = self.tolerance.contact() + self.motion.reach();
         let boxes: Vec<(Vec3, Vec3)> = (0..self.piece_count as u32)
             .map(|k| self.piece(k).bounds())
             .collect();
@@ -409,6 +409,10 @@ impl Distant {
         let mut by_sum: FastMap<(PartPair, [i64; 3]), Vec<usize>> = FastMap::default();
         let mut contacts = HashSet::new();
         for (&pair, f) in pairs.iter().zip(found) {
+            // Asked, a pair is decided: its cone, or that it blocks nothing.
+            if !(contacts_only && matches!(f, Found::Apart)) {
+                self.included.insert(pair);
+            }
             let ((i, j), cone, touching) = match f {
                 Found::Blocks(parts, cone, touching) => (parts, Some(cone), touching),
                 Found::Touches(parts) => (parts, None, true),
@@ -417,7 +421,6 @@ impl Distant {
             if touching {
                 contacts.insert((i.min(j), i.max(j)));
             }
-            self.included.insert(pair);
             let Some(cone) = cone else {
                 continue;
             };
@@ -464,13 +467,14 @@ impl Distant {
         let (pa, pb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
         let separation = self.separation(a, b);
         let touching = matches!(separation, Separation::Near);
-        if contacts_only && !touching {
+        // Pieces that may come nearer than they lie are near where their boxes are.
+        if contacts_only && !touching && self.motion.reach() == 0.0 {
             return Ok(Found::Apart);
         }
         let t = &self.tolerance;
         match self
             .motion
-            .relation(self.piece(a), self.piece(b), t, separation)
+            .relation((a, b), self.piece(a), self.piece(b), t, separation)
         {
             Some(PairRelation::Blocks(cone)) => {
                 Ok(Found::Blocks((pa.part, pb.part), cone, touching))
@@ -650,7 +654,7 @@ impl Distant {
             return false;
         }
         let angle = self.tolerance.angle();
-        let reach = self.tolerance.contact_reach();
+        let reach = self.tolerance.contact_reach() + self.motion.reach();
         let sphere = |p: u32| self.roots[p as usize].map(|r| &self.nodes[r as usize]);
         let movers: Vec<u32> = moving.iter().collect();
         movers.par_iter().any(|&i| {
@@ -724,8 +728,9 @@ impl Distant {
         if !self.motion.reaches_apart() {
             return;
         }
-        let margin =
-            self.tolerance.contact_reach() + self.tolerance.angle() * self.tolerance.size();
+        let margin = self.tolerance.contact_reach()
+            + self.tolerance.angle() * self.tolerance.size()
+            + self.motion.reach();
         let (u, w) = crate::geom::basis(d);
         let mut axes = [d; ACROSS + 1];
         for (i, axis) in axes.iter_mut().take(ACROSS).enumerate() {
@@ -928,10 +933,13 @@ impl Distant {
             moved = self.piece(b0).moved(|v| v + shift);
             (&moved, self.separation_shifted(a0, b0, shift, &moved))
         };
-        match self
-            .motion
-            .relation(self.piece(a0), staying, &self.tolerance, separation)
-        {
+        match self.motion.relation(
+            (a0, b0),
+            self.piece(a0),
+            staying,
+            &self.tolerance,
+            separation,
+        ) {
             Some(PairRelation::Blocks(c)) => Some(c),
             _ => None,
         }
@@ -963,7 +971,7 @@ impl Distant {
     fn with_cone<R>(&self, m: u32, s: u32, f: impl FnOnce(Option<&Cone>, f64) -> R) -> R {
         let ((a, b), sign) = if m < s { ((m, s), 1.0) } else { ((s, m), -1.0) };
         let pieces = b < self.piece_count as u32;
-        let (key, stand_ins, shift) = if pieces {
+        let (key, stand_ins, shift) = if pieces && self.motion.shares_translates() {
             self.shapes.key(a, b)
         } else {
             (ConeKey::Nodes(a, b), (a, b), Vec3::ZERO)

@@ -12,9 +12,12 @@ use crate::model::Tolerance;
 /// A kind of motion of one subassembly relative to the rest.
 pub trait Motion: Send + Sync {
     /// What piece `moving` so moved meets of piece `staying`, the pieces lying as
-    /// `separation` says; `None` only for degenerate input.
+    /// `separation` says; `None` only for degenerate input. `pieces` are their
+    /// indices among the assembly's pieces (parts in order, each part's pieces in
+    /// order).
     fn relation(
         &self,
+        pieces: (u32, u32),
         moving: &ConvexPiece,
         staying: &ConvexPiece,
         tol: &Tolerance,
@@ -36,6 +39,19 @@ pub trait Motion: Send + Sync {
     /// Whether pieces apart (beyond the tolerance) can block each other: if not, the
     /// NDBG needs the contacts only.
     fn reaches_apart(&self) -> bool;
+
+    /// How much nearer than they lie pieces may come (model units): pieces within
+    /// the tolerance and this of each other are near, and every cull of pieces apart
+    /// allows for it. 0 for the loaded geometry.
+    fn reach(&self) -> f64 {
+        0.0
+    }
+
+    /// Whether translates of a piece pair block alike (so that one cone serves
+    /// them all): not where each piece varies in its own way.
+    fn shares_translates(&self) -> bool {
+        true
+    }
 }
 
 /// A translation to infinity along a direction: the piece is blocked along the cone
@@ -45,6 +61,7 @@ pub struct Translation;
 impl Motion for Translation {
     fn relation(
         &self,
+        _: (u32, u32),
         moving: &ConvexPiece,
         staying: &ConvexPiece,
         tol: &Tolerance,
@@ -77,6 +94,7 @@ pub struct Local;
 impl Motion for Local {
     fn relation(
         &self,
+        _: (u32, u32),
         moving: &ConvexPiece,
         staying: &ConvexPiece,
         tol: &Tolerance,

@@ -5,6 +5,7 @@ use ndbg::blocking::{Local, Motion, Translation};
 use ndbg::io::{load, LoadOptions};
 use ndbg::model::{Units, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::sequences::Weights;
+use ndbg::variation::{Strong, Weak};
 use ndbg::{Assembly, Error, Result, Strategy};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -29,6 +30,25 @@ pub enum Command {
         /// How to choose among the splits of a subassembly.
         #[arg(long, value_enum, default_value_t = StrategyArg::Single)]
         strategy: StrategyArg,
+        #[command(flatten)]
+        draw: DrawArgs,
+    },
+    /// One instance of a toleranced product (every face plane at one value of its
+    /// zone) written as an ordinary input (a 2D assembly, or a manifest with OBJ
+    /// parts), which any tool, `validate` among them, takes as it is.
+    Instance {
+        #[command(flatten)]
+        input: Input,
+        /// The parameter values (a JSON list, user units, in the order `plan --json`
+        /// lists the parameters).
+        #[arg(long, conflicts_with = "random", required_unless_present = "random")]
+        params: Option<PathBuf>,
+        /// Draw the values uniformly from their zones with this seed.
+        #[arg(long)]
+        random: Option<u64>,
+        /// The folder to write it to.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Every minimal subassembly that can be translated away from the rest.
     Partitions {
@@ -133,6 +153,7 @@ impl Command {
     pub fn input(&self) -> Option<&Input> {
         match self {
             Command::Plan { input, .. }
+            | Command::Instance { input, .. }
             | Command::Partitions { input, .. }
             | Command::Validate { input, .. }
             | Command::Andor { input, .. }
@@ -143,6 +164,27 @@ impl Command {
             | Command::Export { input, .. }
             | Command::Info { input } => Some(input),
             Command::Bench(_) => None,
+        }
+    }
+}
+
+/// How a toleranced product's plan is checked: on instances drawn uniformly from
+/// the zones.
+#[derive(Args, Clone, Copy)]
+pub struct DrawArgs {
+    /// Instances to replay the plan on (a toleranced input only).
+    #[arg(long, default_value_t = 200)]
+    pub samples: usize,
+    /// The seed of the draws.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+impl From<DrawArgs> for ndbg::variation::answer::Draw {
+    fn from(d: DrawArgs) -> Self {
+        ndbg::variation::answer::Draw {
+            samples: d.samples,
+            seed: d.seed,
         }
     }
 }
@@ -180,6 +222,13 @@ pub struct Bench {
 pub struct Input {
     /// A .urdf file, an assembly.json manifest, or a folder of .stl/.obj parts.
     pub input: PathBuf,
+    /// For a toleranced input, which NDBG answers: `nominal` (the loaded geometry),
+    /// `strong` (blocked in some instance: its plans work for every instance) or
+    /// `weak` (blocked in every instance: where it has no plan, no instance has
+    /// one). Default: `plan` weighs both and says what its plan is worth, every
+    /// other command answers for the nominal geometry.
+    #[arg(long, value_enum)]
+    pub ndbg: Option<NdbgArg>,
     /// Print JSON on stdout instead of a human summary.
     #[arg(long)]
     pub json: bool,
@@ -279,6 +328,31 @@ impl MotionArg {
             MotionArg::Translation => Arc::new(Translation),
             MotionArg::Local => Arc::new(Local),
         }
+    }
+}
+
+/// Which NDBG of a toleranced product answers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum NdbgArg {
+    Nominal,
+    Strong,
+    Weak,
+}
+
+impl Input {
+    /// The motion `--ndbg` asks for over `assembly` (translations to infinity).
+    pub fn translation(&self, assembly: &Assembly) -> Result<Arc<dyn Motion>> {
+        let missing = || {
+            Error::Usage(format!(
+                "--ndbg strong and weak need a toleranced input (a \"tolerances\" key); {} has none",
+                self.input.display()
+            ))
+        };
+        Ok(match self.ndbg {
+            None | Some(NdbgArg::Nominal) => Arc::new(Translation),
+            Some(NdbgArg::Strong) => Arc::new(Strong::of(assembly).ok_or_else(missing)?),
+            Some(NdbgArg::Weak) => Arc::new(Weak::of(assembly).ok_or_else(missing)?),
+        })
     }
 }
 

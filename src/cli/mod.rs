@@ -24,7 +24,17 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         }
     }
     match cli.command {
-        Command::Plan { input, strategy } => planning::plan(&input, strategy.into()),
+        Command::Plan {
+            input,
+            strategy,
+            draw,
+        } => planning::plan(&input, strategy.into(), draw.into()),
+        Command::Instance {
+            input,
+            params,
+            random,
+            out,
+        } => planning::instance(&input, params.as_deref(), random, &out),
         Command::Partitions { input, motion } => planning::partitions(&input, motion),
         Command::Validate { input, plan } => planning::validate(&input, &plan),
         Command::Andor {

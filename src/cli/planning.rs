@@ -7,12 +7,37 @@ use ndbg::blocking::Ndbg;
 use ndbg::plan::Plan;
 use ndbg::report::Validation;
 use ndbg::validate::Failure;
+use ndbg::variation::answer::{plan as toleranced_plan, Draw, Guarantee};
+use ndbg::variation::instance::{instance as instance_at, values_from_user, Draws};
+use ndbg::variation::Strong;
 use ndbg::{view, Error, PartSet, Result, Session, Strategy};
 use std::path::Path;
 use std::process::ExitCode;
+use std::sync::Arc;
 
-pub fn plan(input: &Input, strategy: Strategy) -> Result<ExitCode> {
-    let (plan, session) = input.load()?.session.plan(strategy)?;
+pub fn plan(input: &Input, strategy: Strategy, draw: Draw) -> Result<ExitCode> {
+    let (assembly, load_s) = input.loaded()?;
+    if let (Some(strong), None) = (Strong::of(&assembly), input.ndbg) {
+        let strong = input
+            .built(assembly.clone(), load_s, Arc::new(strong))
+            .map(|l| l.session);
+        let answer = toleranced_plan(&assembly, strong, strategy, draw)?;
+        if input.json {
+            print::json(&answer);
+        } else {
+            print::toleranced_plan(&answer);
+        }
+        let clean = answer.sampled.clean == answer.sampled.instances
+            && answer.sampled.extremes.iter().all(|&c| c);
+        return Ok(super::answer(
+            answer.guarantee == Guarantee::Guaranteed && clean,
+        ));
+    }
+    let motion = input.translation(&assembly)?;
+    let (plan, session) = input
+        .built(assembly, load_s, motion)?
+        .session
+        .plan(strategy)?;
     if input.json {
         print::json(&plan);
     } else {
@@ -23,7 +48,15 @@ pub fn plan(input: &Input, strategy: Strategy) -> Result<ExitCode> {
 }
 
 pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
-    let session = input.load_for(motion.motion())?.session;
+    let session = match motion {
+        MotionArg::Translation => input.load()?.session,
+        MotionArg::Local if input.ndbg.is_some() => {
+            return Err(Error::Usage(
+                "--ndbg applies to translations to infinity, not to --motion local".into(),
+            ))
+        }
+        MotionArg::Local => input.load_for(motion.motion())?.session,
+    };
     let translation = match motion {
         MotionArg::Local => Some(Ndbg::build(&session.assembly, session.assembly.tolerance)?),
         MotionArg::Translation => None,
@@ -38,6 +71,46 @@ pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
     Ok(answer(!report.partitions.is_empty()))
 }
 
+/// One instance of the toleranced input written into `out`.
+pub fn instance(
+    input: &Input,
+    params: Option<&Path>,
+    random: Option<u64>,
+    out: &Path,
+) -> Result<ExitCode> {
+    let assembly = input.assembly()?;
+    input.announce(&assembly);
+    let Some(v) = &assembly.variation else {
+        return Err(Error::input(
+            &input.input,
+            "the input has no tolerances (a \"tolerances\" key)",
+        ));
+    };
+    let values = match (params, random) {
+        (Some(path), _) => {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
+            let user: Vec<f64> = serde_json::from_str(&text)
+                .map_err(|e| Error::input(path, format!("expected a JSON list of numbers: {e}")))?;
+            values_from_user(&assembly, v, &user).map_err(|m| Error::input(path, m))?
+        }
+        (None, Some(seed)) => Draws::new(seed).values(v),
+        (None, None) => return Err(Error::Usage("give --params FILE or --random SEED".into())),
+    };
+    let one = instance_at(&assembly, v, &values)?;
+    let written = ndbg::io::write_assembly(&one, out)?;
+    if input.json {
+        let user: Vec<f64> = values
+            .iter()
+            .map(|&x| assembly.tolerance.to_user(x))
+            .collect();
+        print::json(&serde_json::json!({"input": written, "values": user}));
+    } else if !input.quiet {
+        eprintln!("wrote {}", written.display());
+    }
+    Ok(answer(true))
+}
+
 /// A plan file as a plan.
 fn read_plan(path: &Path) -> Result<Plan> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
@@ -47,7 +120,22 @@ fn read_plan(path: &Path) -> Result<Plan> {
 pub fn validate(input: &Input, plan: &Path) -> Result<ExitCode> {
     let assembly = input.assembly()?;
     input.announce(&assembly);
-    let report = Validation::of(&assembly, &read_plan(plan)?)?;
+    let plan_path = plan;
+    let plan = read_plan(plan)?;
+    // A plan for one instance of a toleranced product replays on that instance.
+    let assembly = match (&plan.instance, &assembly.variation) {
+        (Some(values), Some(v)) => {
+            let values = values_from_user(&assembly, v, values)
+                .map_err(|m| Error::input(plan_path, format!("\"instance\": {m}")))?;
+            instance_at(&assembly, v, &values)?
+        }
+        (Some(_), None) => return Err(Error::input(
+            plan_path,
+            "the plan is for an instance of a toleranced product, but the input has no tolerances",
+        )),
+        _ => assembly,
+    };
+    let report = Validation::of(&assembly, &plan)?;
     if input.json {
         print::json(&report);
     } else {

@@ -5,6 +5,7 @@ use ndbg::blocking::CellKind;
 use ndbg::plan::Plan;
 use ndbg::report::{Info, Partitions, Validation};
 use ndbg::sequences::{AndOrGraph, Precedence, MAX_STATES};
+use ndbg::variation::answer::{Guarantee, TolerancedPlan};
 
 /// A report as pretty JSON on stdout.
 pub fn json(value: &impl serde::Serialize) {
@@ -100,6 +101,53 @@ pub fn plan(plan: &Plan) {
             set(s)
         );
     }
+}
+
+pub fn toleranced_plan(t: &TolerancedPlan) {
+    let what = match t.guarantee {
+        Guarantee::Guaranteed => {
+            "GUARANTEED: this plan works for every instance the tolerances allow"
+        }
+        Guarantee::Possible => {
+            "POSSIBLE: no plan works for every instance; this one works for some"
+        }
+        Guarantee::Never => "NEVER: no instance can be taken apart",
+        Guarantee::Unknown => {
+            "UNKNOWN: no plan works for every instance, and no instance tried comes apart"
+        }
+    };
+    println!("{what}");
+    println!("  why: {}", t.reason);
+    println!("  {} toleranced faces", t.parameters.len());
+    match &t.plan.instance {
+        Some(values) if values.iter().all(|&x| x == 0.0) => {
+            println!("  for the nominal instance (the loaded geometry)")
+        }
+        Some(values) => println!(
+            "  for one instance: its {} parameter values are the \"instance\" of `plan --json`",
+            values.len()
+        ),
+        None => {}
+    }
+    let s = &t.sampled;
+    if s.instances > 0 {
+        println!(
+            "  replayed on {} instances drawn from the zones (seed {}): {} clean, rate {:.3} (95% interval {:.3}–{:.3}); extremes {}",
+            s.instances,
+            s.seed,
+            s.clean,
+            s.rate,
+            s.interval[0],
+            s.interval[1],
+            match s.extremes {
+                [true, true] => "both clean",
+                [false, false] => "both fail",
+                [true, false] => "lowest clean, highest fails",
+                [false, true] => "lowest fails, highest clean",
+            }
+        );
+    }
+    plan(&t.plan);
 }
 
 pub fn partitions(r: &Partitions) {

@@ -2,7 +2,7 @@
 
 use super::args::Input;
 use indicatif::{ProgressBar, ProgressStyle};
-use ndbg::blocking::{progress, Motion, Pairs, Translation};
+use ndbg::blocking::{progress, Motion, Pairs};
 use ndbg::{Assembly, Error, Result, Session};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -110,17 +110,36 @@ impl Input {
 
     /// The input loaded with its NDBG for translations to infinity.
     pub fn load(&self) -> Result<Loaded> {
-        self.load_for(Arc::new(Translation))
+        let (assembly, load_s) = self.loaded()?;
+        let motion = self.translation(&assembly)?;
+        self.built(assembly, load_s, motion)
     }
 
     /// The input loaded with its NDBG for `motion`.
     pub fn load_for(&self, motion: Arc<dyn Motion>) -> Result<Loaded> {
+        let (assembly, load_s) = self.loaded()?;
+        self.built(assembly, load_s, motion)
+    }
+
+    /// The assembly as loaded (with progress and notes), and how long it took.
+    pub fn loaded(&self) -> Result<(Assembly, f64)> {
         let bar = self.progress();
         enter(&bar, "loading", format!("loading {}", self.input.display()));
         let t = Instant::now();
         let assembly = self.assembly()?;
-        let load_s = t.elapsed().as_secs_f64();
-        bar.suspend(|| self.announce(&assembly));
+        bar.finish_and_clear();
+        self.announce(&assembly);
+        Ok((assembly, t.elapsed().as_secs_f64()))
+    }
+
+    /// `assembly` (loaded in `load_s`) with its NDBG for `motion`.
+    pub fn built(
+        &self,
+        assembly: Assembly,
+        load_s: f64,
+        motion: Arc<dyn Motion>,
+    ) -> Result<Loaded> {
+        let bar = self.progress();
         let detail = format!(
             "blocking cones and arrangement: {} parts, {} pieces, {} triangles",
             assembly.parts.len(),

@@ -135,6 +135,18 @@ impl ConvexPiece {
         }
     }
 
+    /// One point as a piece: the moving side when a Minkowski difference is given
+    /// whole (the difference of any piece and a point at the origin is the piece).
+    pub fn point(p: Vec3) -> ConvexPiece {
+        ConvexPiece {
+            neighbours: Default::default(),
+            vertices: vec![p],
+            triangles: Vec::new(),
+            normals: Vec::new(),
+            edges: Vec::new(),
+        }
+    }
+
     /// The piece moved by the rigid motion `f`: the same hull, its vertices moved and
     /// its directions turned (no new hull, which rounding could flatten).
     pub fn moved(&self, f: impl Fn(Vec3) -> Vec3) -> ConvexPiece {

@@ -16,8 +16,8 @@ pub use cone::Cone;
 pub use convex::ConvexPiece;
 pub use mesh::TriMesh;
 pub use pair::{
-    blocking_cone, blocking_cone_apart, enclosing_cone, separation, separation_by_axes,
-    PairRelation, Separation,
+    blocking_cone, blocking_cone_apart, difference_relation, enclosing_cone, separation,
+    separation_by_axes, PairRelation, Separation,
 };
 
 /// Vectors and points (f64), the type parry uses.

@@ -110,6 +110,14 @@ pub fn enclosing_cone(
         .then(|| pointed_cone(&moving, &staying, towards))
 }
 
+/// The relation of a point at the origin moving against `difference`, a Minkowski
+/// difference given whole (swept over a product's tolerances): where a pair whose
+/// differences all lie inside it can block.
+pub fn difference_relation(difference: &ConvexPiece, tol: &Tolerance) -> Option<PairRelation> {
+    let origin = ConvexPiece::point(Vec3::ZERO);
+    separating_axes(&origin, difference, &[], difference.edges(), tol)
+}
+
 /// The separation of two parry shapes, `a` (where it is) moving towards `b` moved
 /// by `shift`.
 pub fn separation(

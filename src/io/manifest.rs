@@ -24,13 +24,15 @@ struct Manifest {
     parts: Vec<ManifestPart>,
     /// The length unit of the coordinates (`mm`, `cm`, `m`, `in`).
     units: Option<String>,
+    /// The parts' tolerances ([`crate::variation::spec`]).
+    tolerances: Option<crate::variation::Spec>,
     /// Keys the reader does not know: provenance is welcome (and noted), a near-miss
     /// of a known key is a typo and an error.
     #[serde(flatten)]
     other: BTreeMap<String, serde_json::Value>,
 }
 
-const MANIFEST_KEYS: [&str; 3] = ["name", "parts", "units"];
+const MANIFEST_KEYS: [&str; 4] = ["name", "parts", "units", "tolerances"];
 
 #[derive(Deserialize)]
 struct ManifestPart {
@@ -189,5 +191,6 @@ pub(super) fn read_manifest(path: &Path) -> Result<Source> {
         parts,
         notes,
         units,
+        tolerances: manifest.tolerances,
     })
 }

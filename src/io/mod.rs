@@ -9,8 +9,10 @@ mod mesh_file;
 mod planar;
 pub mod primitives;
 mod urdf;
+mod write;
 
 pub use mesh_file::{read_mesh_file, MeshGroup};
+pub use write::write_assembly;
 
 use crate::error::{Error, Result};
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
@@ -132,6 +134,8 @@ struct Source {
     parts: Vec<RawPart>,
     notes: Vec<String>,
     units: Option<Units>,
+    /// The parts' tolerances, where the input gives them.
+    tolerances: Option<crate::variation::Spec>,
 }
 
 /// Loads an assembly from a URDF file, a folder of mesh files, or a manifest.
@@ -143,6 +147,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
             parts,
             notes,
             units: None,
+            tolerances: None,
         }
     } else if !path.exists() {
         return Err(Error::input(path, "no such file or folder"));
@@ -152,10 +157,10 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
             Some("json") => {
                 let text = std::fs::read_to_string(path).map_err(|e| Error::input(path, e.to_string()))?;
                 if planar::is_planar(&text) {
-                    let (name, parts) = planar::read_planar(path, &text)?;
+                    let (name, parts, tolerances) = planar::read_planar(path, &text)?;
                     let mut a = build_assembly(name, parts, Vec::new(), options)?;
                     a.planar = true;
-                    return Ok(a);
+                    return with_tolerances(a, tolerances, options, path);
                 }
                 manifest::read_manifest(path)?
             }
@@ -175,7 +180,22 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
             .or(source.units.filter(|_| options.scale == 1.0)),
         ..options.clone()
     };
-    build_assembly(source.name, source.parts, source.notes, &options)
+    let assembly = build_assembly(source.name, source.parts, source.notes, &options)?;
+    with_tolerances(assembly, source.tolerances, &options, path)
+}
+
+/// The assembly with its parts' tolerances resolved and checked.
+fn with_tolerances(
+    mut assembly: Assembly,
+    spec: Option<crate::variation::Spec>,
+    options: &LoadOptions,
+    path: &Path,
+) -> Result<Assembly> {
+    if let Some(spec) = spec {
+        let v = crate::variation::Variation::of(&assembly, &spec, options.scale, path)?;
+        assembly.variation = Some(v);
+    }
+    Ok(assembly)
 }
 
 /// A path's extension, lower-case.
@@ -313,6 +333,7 @@ pub fn build_assembly(
         planar: false,
         tolerance,
         frame,
+        variation: None,
     })
 }
 

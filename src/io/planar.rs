@@ -11,6 +11,7 @@
 use super::RawPart;
 use crate::error::{Error, Result};
 use crate::geom::{TriMesh, Vec3};
+use crate::variation::Spec;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -18,6 +19,9 @@ use std::path::Path;
 struct PlanarFile {
     name: Option<String>,
     parts: Vec<PlanarPart>,
+    /// The parts' tolerances ([`crate::variation::spec`]), edges and vertices also
+    /// named by polygon.
+    tolerances: Option<Spec>,
 }
 
 #[derive(Deserialize)]
@@ -34,9 +38,12 @@ pub fn is_planar(text: &str) -> bool {
         == Some(2)
 }
 
-pub fn read_planar(path: &Path, text: &str) -> Result<(String, Vec<RawPart>)> {
-    let file: PlanarFile = serde_json::from_str(text)
+pub fn read_planar(path: &Path, text: &str) -> Result<(String, Vec<RawPart>, Option<Spec>)> {
+    let mut file: PlanarFile = serde_json::from_str(text)
         .map_err(|e| Error::input(path, format!("malformed 2D assembly: {e}")))?;
+    if let Some(spec) = &mut file.tolerances {
+        named_by_polygon(spec, &file.parts).map_err(|m| Error::input(path, m))?;
+    }
     let all: Vec<[f64; 2]> = file
         .parts
         .iter()
@@ -90,7 +97,40 @@ pub fn read_planar(path: &Path, text: &str) -> Result<(String, Vec<RawPart>)> {
     Ok((
         file.name.unwrap_or_else(|| super::mesh_file::stem(path)),
         parts,
+        file.tolerances,
     ))
+}
+
+/// Edges and vertices named by polygon turned into normals and points, from the
+/// polygons as the file gives them.
+fn named_by_polygon(spec: &mut Spec, parts: &[PlanarPart]) -> std::result::Result<(), String> {
+    let polygons = |name: &str, at: &str| {
+        parts
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| &p.polygons)
+            .ok_or(format!("{at}: no part '{name}'"))
+    };
+    for (name, part) in &mut spec.parts {
+        let at = format!("tolerances of part '{name}'");
+        let rings = polygons(name, &at)?;
+        for (k, face) in part.faces.iter_mut().enumerate() {
+            face.face
+                .resolve_polygon(rings)
+                .map_err(|m| format!("{at}, face {}: {m}", k + 1))?;
+        }
+    }
+    for (r, relation) in spec.relations.iter_mut().enumerate() {
+        let at = format!("tolerances, relation {}", r + 1);
+        for (c, pair) in relation.constraints.iter_mut().enumerate() {
+            for (feature, name) in pair.iter_mut().zip(&relation.parts) {
+                feature
+                    .resolve_polygon(polygons(name, &at)?)
+                    .map_err(|m| format!("{at}, constraint {}: {m}", c + 1))?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The prism over a convex polygon (either orientation), `0 <= z <= height`.

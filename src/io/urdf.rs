@@ -69,6 +69,7 @@ pub(super) fn read_urdf(path: &Path, options: &LoadOptions) -> Result<Source> {
         notes,
         // URDF lengths are metres.
         units: Some(Units::M),
+        tolerances: None,
     })
 }
 

@@ -66,6 +66,8 @@ pub struct Assembly {
     pub tolerance: Tolerance,
     /// Model coordinates (every vertex here) from the user's.
     pub frame: Frame,
+    /// The parts' tolerances, where the input gives them.
+    pub variation: Option<crate::variation::Variation>,
 }
 
 impl Assembly {
@@ -145,6 +147,7 @@ impl Assembly {
 
     /// Applies a rigid motion to every vertex of every part and piece.
     pub fn map_vertices(&mut self, f: impl Fn(Vec3) -> Vec3 + Copy) {
+        self.variation = self.variation.as_ref().map(|v| v.moved(f));
         for part in &mut self.parts {
             part.mesh.map_vertices(f);
             for piece in &mut part.pieces {

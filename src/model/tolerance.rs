@@ -243,6 +243,22 @@ impl Tolerance {
         1e-3 * self.size
     }
 
+    /// A point a user types to name a face or vertex (rounded to a few digits)
+    /// names the feature within this much of it.
+    pub fn selection(&self) -> f64 {
+        1e-3 * self.size
+    }
+
+    /// A normal a user types names a face within this many radians of it.
+    pub fn selection_angle(&self) -> f64 {
+        1e-3
+    }
+
+    /// A model length from the user's units.
+    pub fn to_model(&self, length: f64) -> f64 {
+        length * self.unit
+    }
+
     /// Above 1e-3 of the model size, interference that deep counts as contact and
     /// parts pass through features that small: worth a warning.
     pub fn is_coarse(&self) -> bool {

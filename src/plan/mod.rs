@@ -60,6 +60,10 @@ pub struct Plan {
     pub steps: Vec<Step>,
     /// Subassemblies that no translation splits.
     pub stuck: Vec<Vec<String>>,
+    /// For a toleranced product, the instance the plan is for (one value per
+    /// parameter, user units); none: the loaded geometry, or every instance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub instance: Option<Vec<f64>>,
 }
 
 /// How the planner chooses among the splits of a subassembly.
@@ -234,6 +238,7 @@ impl Disassembly {
                 })
                 .collect(),
             stuck: self.stuck.iter().map(|s| ctx.names_of(s)).collect(),
+            instance: None,
         }
     }
 }

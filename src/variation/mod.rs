@@ -1,0 +1,680 @@
+//! Toleranced parts (Latombe & Wilson 1995): every face plane of a part may lie
+//! anywhere in its tolerance zone along its fixed outer normal, and parts are placed
+//! by relations whose features keep their distances, so that an instance of the
+//! product is one value of the variational parameters δ (one per toleranced plane).
+//!
+//! With all angles fixed, every vertex of a piece moves linearly with δ while the
+//! zones keep the piece's shape (its topology, checked here), and the relations
+//! give each part's position as a linear function of δ along the relation tree.
+//! [`swept`] sweeps a piece pair's Minkowski difference over the zones (the strong
+//! NDBG's cones), [`instance`] builds and samples single instances.
+
+pub mod answer;
+pub mod instance;
+mod linear;
+pub mod spec;
+pub mod swept;
+
+pub use linear::Linear;
+pub use spec::Spec;
+pub use swept::{Strong, Weak};
+
+use crate::error::{Error, Result};
+use crate::geom::{ConvexPiece, Vec3};
+use crate::model::tolerance::PARALLEL;
+use crate::model::{Assembly, Frame, PartId, Tolerance};
+use parry3d_f64::glamx::DMat3;
+use std::path::Path;
+
+/// The least |determinant| of three unit normals that fix a position: below it the
+/// constraints of a relation leave a direction free (to rounding).
+const INDEPENDENT: f64 = 1e-6;
+
+/// The range of a parameter: how far its plane may lie from nominal along its outer
+/// normal (model units, `lo <= 0 <= hi`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Zone {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// One variational parameter: a face plane of a part (on one or several pieces).
+#[derive(Clone, Debug)]
+pub struct Parameter {
+    pub part: PartId,
+    /// The outer normal, and a point of the nominal plane (model frame).
+    pub normal: Vec3,
+    pub point: Vec3,
+    pub zone: Zone,
+}
+
+/// A product's tolerances, resolved against its pieces: the parameters, which plane of
+/// which piece each moves, and how each vertex and each part moves with them.
+#[derive(Clone, Debug)]
+pub struct Variation {
+    pub parameters: Vec<Parameter>,
+    /// Per part, per piece, per plane (in the order of the piece's normals): its
+    /// parameter.
+    planes: Vec<Vec<Vec<Option<u32>>>>,
+    /// Per part, per piece, per vertex: how it moves within its part.
+    vertices: Vec<Vec<Vec<Linear>>>,
+    /// Per part, how it moves (the first part stays).
+    positions: Vec<Linear>,
+}
+
+/// A plane of a part: the planes of its pieces that coincide, with their face area.
+struct PartPlane {
+    normal: Vec3,
+    offset: f64,
+    area: f64,
+    members: Vec<(usize, usize)>,
+}
+
+impl Variation {
+    /// The tolerances `spec` (user units, multiplied by `scale`) over the loaded
+    /// `assembly`, checked: zones that keep every piece's shape, relations forming a
+    /// tree over all parts with independent constraints.
+    pub fn of(assembly: &Assembly, spec: &Spec, scale: f64, path: &Path) -> Result<Variation> {
+        let tol = &assembly.tolerance;
+        let input = |message: String| Error::input(path, message);
+        let zone_of = |z: [f64; 2], at: &str| -> Result<Zone> {
+            let [lo, hi] = z.map(|x| tol.to_model(x * scale));
+            if !(lo.is_finite() && hi.is_finite() && lo <= 0.0 && 0.0 <= hi) {
+                return Err(input(format!(
+                    "{at}: a zone [lo, hi] needs lo <= 0 <= hi (the loaded geometry is an instance), got {z:?}"
+                )));
+            }
+            Ok(Zone { lo, hi })
+        };
+        for name in spec.parts.keys() {
+            if !assembly.parts.iter().any(|p| &p.name == name) {
+                return Err(input(format!("tolerances: no part '{name}'")));
+            }
+        }
+        let global = spec.zone.map(|z| zone_of(z, "tolerances")).transpose()?;
+        let features = Features {
+            assembly,
+            frame: &assembly.frame,
+            scale,
+            path,
+        };
+        let mut parameters = Vec::new();
+        let mut planes = Vec::new();
+        for (i, part) in assembly.parts.iter().enumerate() {
+            let groups = part_planes(&part.pieces, tol);
+            let own = spec.parts.get(&part.name);
+            let default = match own.and_then(|o| o.zone) {
+                Some(z) => Some(zone_of(z, &format!("tolerances of part '{}'", part.name))?),
+                None => global,
+            };
+            // Faces where the part's pieces meet, and a 2D part's caps, do not vary.
+            let fixed = |g: &PartPlane| {
+                internal(g, &groups, tol) || (assembly.planar && g.normal.z.abs() > 0.5)
+            };
+            let mut zones: Vec<Option<Zone>> = groups
+                .iter()
+                .map(|g| if fixed(g) { None } else { default })
+                .collect();
+            for (k, face) in own.map_or(&[][..], |o| &o.faces).iter().enumerate() {
+                let at = format!("tolerances of part '{}', face {}", part.name, k + 1);
+                let g = features.plane(i, &groups, &face.face, &at)?;
+                if fixed(&groups[g]) {
+                    return Err(input(format!(
+                        "{at}: that face is inside the part (where its pieces meet) or a 2D part's cap, and has no tolerance"
+                    )));
+                }
+                zones[g] = Some(zone_of(face.zone, &at)?);
+            }
+            let mut by_piece: Vec<Vec<Option<u32>>> = part
+                .pieces
+                .iter()
+                .map(|p| vec![None; p.normals().len()])
+                .collect();
+            for (g, zone) in groups.iter().zip(zones) {
+                let Some(zone) = zone.filter(|z| z.hi > z.lo) else {
+                    continue;
+                };
+                let k = parameters.len() as u32;
+                let (piece, plane) = g.members[0];
+                let p = &part.pieces[piece];
+                parameters.push(Parameter {
+                    part: i as PartId,
+                    normal: g.normal,
+                    point: on_plane(p, plane, tol),
+                    zone,
+                });
+                for &(piece, plane) in &g.members {
+                    by_piece[piece][plane] = Some(k);
+                }
+            }
+            planes.push(by_piece);
+        }
+        let mut variation = Variation {
+            parameters,
+            vertices: Vec::new(),
+            planes,
+            positions: Vec::new(),
+        };
+        variation.vertices = assembly
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(i, part)| {
+                part.pieces
+                    .iter()
+                    .enumerate()
+                    .map(|(k, piece)| variation.piece_vertices(assembly, i, k, piece, path))
+                    .collect::<Result<Vec<_>>>()
+            })
+            .collect::<Result<Vec<_>>>()?;
+        variation.keep_shapes(assembly, path)?;
+        variation.positions = variation.place(assembly, spec, &features)?;
+        Ok(variation)
+    }
+
+    pub fn parameter_count(&self) -> usize {
+        self.parameters.len()
+    }
+
+    /// The parameter of plane `plane` of piece `piece` of `part`.
+    pub fn plane_parameter(&self, part: usize, piece: usize, plane: usize) -> Option<u32> {
+        self.planes[part][piece][plane]
+    }
+
+    /// How vertex `vertex` of piece `piece` of `part` moves within its part.
+    pub fn vertex(&self, part: usize, piece: usize, vertex: usize) -> &Linear {
+        &self.vertices[part][piece][vertex]
+    }
+
+    /// How `part` moves.
+    pub fn position(&self, part: usize) -> &Linear {
+        &self.positions[part]
+    }
+
+    /// The same variation for the assembly moved by the rigid motion `f`.
+    pub fn moved(&self, f: impl Fn(Vec3) -> Vec3 + Copy) -> Variation {
+        let o = f(Vec3::ZERO);
+        let turn = |d: Vec3| f(d) - o;
+        Variation {
+            parameters: self
+                .parameters
+                .iter()
+                .map(|p| Parameter {
+                    normal: turn(p.normal).normalize(),
+                    point: f(p.point),
+                    ..p.clone()
+                })
+                .collect(),
+            planes: self.planes.clone(),
+            vertices: self
+                .vertices
+                .iter()
+                .map(|part| {
+                    part.iter()
+                        .map(|piece| piece.iter().map(|l| l.turned(turn)).collect())
+                        .collect()
+                })
+                .collect(),
+            positions: self.positions.iter().map(|l| l.turned(turn)).collect(),
+        }
+    }
+
+    /// How each vertex of a piece moves: the solution of its three planes' equations,
+    /// each plane moved by its parameter. A vertex on more than three planes would
+    /// split as they move, so none of them may be toleranced.
+    fn piece_vertices(
+        &self,
+        assembly: &Assembly,
+        part: usize,
+        k: usize,
+        piece: &ConvexPiece,
+        path: &Path,
+    ) -> Result<Vec<Linear>> {
+        let tol = &assembly.tolerance;
+        let offsets = plane_offsets(piece);
+        piece
+            .vertices()
+            .iter()
+            .map(|v| {
+                let through: Vec<usize> = (0..offsets.len())
+                    .filter(|&f| offsets[f] - piece.normals()[f].dot(*v) <= tol.length())
+                    .collect();
+                let moving: Vec<usize> = through
+                    .iter()
+                    .copied()
+                    .filter(|&f| self.planes[part][k][f].is_some())
+                    .collect();
+                if moving.is_empty() {
+                    return Ok(Linear::default());
+                }
+                let rows = match through[..] {
+                    [a, b, c] => [a, b, c].map(|f| piece.normals()[f]),
+                    _ => {
+                        let user = assembly.frame.to_user(*v);
+                        return Err(Error::input(
+                            path,
+                            format!(
+                                "part '{}', piece {}: the vertex at {} lies on {} faces, so toleranced faces there would change the piece's shape; keep their zones at zero",
+                                assembly.parts[part].name,
+                                k + 1,
+                                show_point(user),
+                                through.len()
+                            ),
+                        ));
+                    }
+                };
+                let inverse = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose().inverse();
+                Ok(Linear::of(moving.iter().map(|&f| {
+                    let row = through.iter().position(|&g| g == f).expect("a plane through");
+                    let mut e = Vec3::ZERO;
+                    e[row] = 1.0;
+                    (self.planes[part][k][f].expect("toleranced"), inverse * e)
+                })))
+            })
+            .collect()
+    }
+
+    /// Checks that in every instance each vertex stays strictly inside every plane of
+    /// its piece not through it (the paper's condition: no vertex in more than its own
+    /// planes' stripes), so every instance has the nominal shape.
+    fn keep_shapes(&self, assembly: &Assembly, path: &Path) -> Result<()> {
+        let tol = &assembly.tolerance;
+        for (i, part) in assembly.parts.iter().enumerate() {
+            for (k, piece) in part.pieces.iter().enumerate() {
+                let offsets = plane_offsets(piece);
+                for (v, moves) in piece.vertices().iter().zip(&self.vertices[i][k]) {
+                    for (f, n) in piece.normals().iter().enumerate() {
+                        let slack = offsets[f] - n.dot(*v);
+                        if slack <= tol.length() {
+                            continue;
+                        }
+                        let own = self.planes[i][k][f];
+                        let mut coefficients: Vec<(u32, f64)> = moves
+                            .columns()
+                            .iter()
+                            .map(|&(p, c)| (p, -n.dot(c)))
+                            .collect();
+                        if let Some(p) = own {
+                            coefficients.push((p, 1.0));
+                        }
+                        let least = slack
+                            + coefficients
+                                .iter()
+                                .map(|&(p, c)| {
+                                    let z = self.parameters[p as usize].zone;
+                                    (c * z.lo).min(c * z.hi)
+                                })
+                                .sum::<f64>();
+                        if least <= tol.length() {
+                            return Err(Error::input(
+                                path,
+                                format!(
+                                    "part '{}', piece {}: the zones let the face with normal {} reach the vertex at {}; narrow them so that every instance keeps the nominal shape",
+                                    part.name,
+                                    k + 1,
+                                    show_point(*n),
+                                    show_point(assembly.frame.to_user(*v))
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Each part's position from the relation tree (the first part stays).
+    fn place(&self, assembly: &Assembly, spec: &Spec, features: &Features) -> Result<Vec<Linear>> {
+        let n = assembly.parts.len();
+        let input = |m: String| Error::input(features.path, m);
+        let index = |name: &str, at: &str| {
+            assembly
+                .parts
+                .iter()
+                .position(|p| p.name == name)
+                .ok_or_else(|| input(format!("{at}: no part '{name}'")))
+        };
+        let mut moves: Vec<Vec<(usize, Linear)>> = vec![Vec::new(); n];
+        let mut component: Vec<usize> = (0..n).collect();
+        fn root(c: &mut [usize], mut i: usize) -> usize {
+            while c[i] != i {
+                c[i] = c[c[i]];
+                i = c[i];
+            }
+            i
+        }
+        let groups: Vec<Vec<PartPlane>> = assembly
+            .parts
+            .iter()
+            .map(|p| part_planes(&p.pieces, &assembly.tolerance))
+            .collect();
+        for (r, relation) in spec.relations.iter().enumerate() {
+            let at = format!("tolerances, relation {}", r + 1);
+            let (i, j) = (
+                index(&relation.parts[0], &at)?,
+                index(&relation.parts[1], &at)?,
+            );
+            if i == j {
+                return Err(input(format!(
+                    "{at}: relates part '{}' to itself",
+                    relation.parts[0]
+                )));
+            }
+            let (ri, rj) = (root(&mut component, i), root(&mut component, j));
+            if ri == rj {
+                return Err(input(format!(
+                    "{at}: parts '{}' and '{}' are already related through other relations; the relations must form a tree",
+                    relation.parts[0], relation.parts[1]
+                )));
+            }
+            component[ri] = rj;
+            let delta = self.relative_move(assembly, (i, j), &groups, relation, features, &at)?;
+            moves[i].push((j, delta.clone()));
+            moves[j].push((i, delta.scaled(-1.0)));
+        }
+        let unplaced: Vec<&str> = (1..n)
+            .filter(|&k| root(&mut component, k) != root(&mut component, 0))
+            .map(|k| assembly.parts[k].name.as_str())
+            .collect();
+        if !unplaced.is_empty() && (!spec.relations.is_empty() || self.parameter_count() > 0) {
+            return Err(input(format!(
+                "tolerances: parts {} are not related to part '{}'; the relations must form a tree over all parts",
+                unplaced.iter().map(|p| format!("'{p}'")).collect::<Vec<_>>().join(", "),
+                assembly.parts[0].name
+            )));
+        }
+        let mut positions: Vec<Option<Linear>> = vec![None; n];
+        positions[0] = Some(Linear::default());
+        let mut stack = vec![0];
+        while let Some(i) = stack.pop() {
+            let here = positions[i].clone().expect("placed");
+            for (j, delta) in &moves[i] {
+                if positions[*j].is_none() {
+                    positions[*j] = Some(here.plus(delta));
+                    stack.push(*j);
+                }
+            }
+        }
+        Ok(positions
+            .into_iter()
+            .map(|p| p.unwrap_or_default())
+            .collect())
+    }
+
+    /// How part `j` moves relative to part `i` under `relation`'s constraints.
+    fn relative_move(
+        &self,
+        assembly: &Assembly,
+        (i, j): (usize, usize),
+        groups: &[Vec<PartPlane>],
+        relation: &spec::RelationSpec,
+        features: &Features,
+        at: &str,
+    ) -> Result<Linear> {
+        let input = |m: String| Error::input(features.path, m);
+        let dimension = if assembly.planar { 2 } else { 3 };
+        if relation.constraints.len() != dimension {
+            return Err(input(format!(
+                "{at}: a relation needs {dimension} constraints in {dimension}D, got {}",
+                relation.constraints.len()
+            )));
+        }
+        // Rows n·(τj − τi) = Σ c δ.
+        let mut rows: Vec<(Vec3, Vec<(u32, f64)>)> = Vec::new();
+        let plane_param = |part: usize, g: usize| {
+            let (piece, plane) = groups[part][g].members[0];
+            self.planes[part][piece][plane]
+        };
+        for (c, [a, b]) in relation.constraints.iter().enumerate() {
+            let at = format!("{at}, constraint {}", c + 1);
+            let mut coefficients = Vec::new();
+            let normal = match (a.is_vertex(), b.is_vertex()) {
+                (false, false) => {
+                    let f = features.plane(i, &groups[i], a, &at)?;
+                    let g = features.plane(j, &groups[j], b, &at)?;
+                    let (n, m) = (groups[i][f].normal, groups[j][g].normal);
+                    let s = n.dot(m);
+                    if s.abs() < 1.0 - PARALLEL.sqrt() {
+                        return Err(input(format!("{at}: the two faces are not parallel")));
+                    }
+                    coefficients.extend(plane_param(i, f).map(|p| (p, 1.0)));
+                    coefficients.extend(plane_param(j, g).map(|p| (p, -s.signum())));
+                    n
+                }
+                (true, false) => {
+                    let (piece, v) = features.vertex(i, a, &at)?;
+                    let g = features.plane(j, &groups[j], b, &at)?;
+                    let n = groups[j][g].normal;
+                    let moves = &self.vertices[i][piece][v];
+                    coefficients.extend(moves.columns().iter().map(|&(p, d)| (p, n.dot(d))));
+                    coefficients.extend(plane_param(j, g).map(|p| (p, -1.0)));
+                    n
+                }
+                (false, true) => {
+                    let f = features.plane(i, &groups[i], a, &at)?;
+                    let (piece, v) = features.vertex(j, b, &at)?;
+                    let n = groups[i][f].normal;
+                    coefficients.extend(plane_param(i, f).map(|p| (p, 1.0)));
+                    let moves = &self.vertices[j][piece][v];
+                    coefficients.extend(moves.columns().iter().map(|&(p, d)| (p, -n.dot(d))));
+                    n
+                }
+                (true, true) => {
+                    return Err(input(format!(
+                        "{at}: a constraint relates two faces, or a vertex and a face"
+                    )))
+                }
+            };
+            rows.push((normal, coefficients));
+        }
+        if assembly.planar {
+            rows.push((Vec3::Z, Vec::new()));
+        }
+        let matrix = DMat3::from_cols(rows[0].0, rows[1].0, rows[2].0).transpose();
+        if matrix.determinant().abs() < INDEPENDENT {
+            return Err(input(format!(
+                "{at}: the constraints' normals are not independent, so they leave the parts free to slide"
+            )));
+        }
+        let inverse = matrix.inverse();
+        let mut columns: Vec<(u32, Vec3)> = Vec::new();
+        for (row, (_, coefficients)) in rows.iter().enumerate() {
+            for &(p, c) in coefficients {
+                let mut e = Vec3::ZERO;
+                e[row] = c;
+                columns.push((p, inverse * e));
+            }
+        }
+        Ok(Linear::of(columns))
+    }
+}
+
+/// Names features in the user's terms, resolved to a part's planes and vertices.
+struct Features<'a> {
+    assembly: &'a Assembly,
+    frame: &'a Frame,
+    scale: f64,
+    path: &'a Path,
+}
+
+impl Features<'_> {
+    fn point(&self, p: &[f64], at: &str) -> Result<Vec3> {
+        let dimension = if self.assembly.planar { 2 } else { 3 };
+        if p.len() != dimension || p.iter().any(|x| !x.is_finite()) {
+            return Err(Error::input(
+                self.path,
+                format!("{at}: expected {dimension} finite coordinates, got {p:?}"),
+            ));
+        }
+        Ok(Vec3::new(p[0], p[1], p.get(2).copied().unwrap_or(0.0)) * self.scale)
+    }
+
+    /// The plane of `part` that `feature` names.
+    fn plane(
+        &self,
+        part: usize,
+        groups: &[PartPlane],
+        feature: &spec::Feature,
+        at: &str,
+    ) -> Result<usize> {
+        let tol = &self.assembly.tolerance;
+        let name = &self.assembly.parts[part].name;
+        let Some(normal) = &feature.normal else {
+            return Err(Error::input(
+                self.path,
+                format!("{at}: a face of part '{name}' is named by its \"normal\""),
+            ));
+        };
+        let n = self.point(normal, at)?.normalize_or_zero();
+        let through = feature
+            .through
+            .as_ref()
+            .map(|p| self.point(p, at).map(|p| self.frame.to_model(p)))
+            .transpose()?;
+        let candidates: Vec<usize> = (0..groups.len())
+            .filter(|&g| (groups[g].normal - n).length() <= tol.selection_angle())
+            .filter(|&g| {
+                through.is_none_or(|p| {
+                    (groups[g].normal.dot(p) - groups[g].offset).abs() <= tol.selection()
+                })
+            })
+            .collect();
+        match candidates[..] {
+            [g] => Ok(g),
+            [] => Err(Error::input(
+                self.path,
+                format!("{at}: part '{name}' has no face with outer normal {}{}", show_point(n), through.map_or(String::new(), |p| format!(" through {}", show_point(self.frame.to_user(p))))),
+            )),
+            _ => Err(Error::input(
+                self.path,
+                format!(
+                    "{at}: part '{name}' has {} faces with outer normal {}; name one by a point it goes \"through\"",
+                    candidates.len(),
+                    show_point(n)
+                ),
+            )),
+        }
+    }
+
+    /// The piece vertex of `part` that `feature` names (the first piece's, where
+    /// pieces share it).
+    fn vertex(&self, part: usize, feature: &spec::Feature, at: &str) -> Result<(usize, usize)> {
+        let tol = &self.assembly.tolerance;
+        let p = &self.assembly.parts[part];
+        let Some(point) = &feature.at else {
+            return Err(Error::input(
+                self.path,
+                format!(
+                    "{at}: a vertex of part '{}' is named by the point it is \"at\"",
+                    p.name
+                ),
+            ));
+        };
+        let q = self.frame.to_model(self.point(point, at)?);
+        p.pieces
+            .iter()
+            .enumerate()
+            .find_map(|(k, piece)| {
+                piece
+                    .vertices()
+                    .iter()
+                    .position(|v| (*v - q).length() <= tol.selection())
+                    .map(|v| (k, v))
+            })
+            .ok_or_else(|| {
+                Error::input(
+                    self.path,
+                    format!(
+                        "{at}: part '{}' has no vertex at {}",
+                        p.name,
+                        show_point(self.frame.to_user(q))
+                    ),
+                )
+            })
+    }
+}
+
+/// Per plane of `piece` (the order of its normals), the plane's offset.
+fn plane_offsets(piece: &ConvexPiece) -> Vec<f64> {
+    piece
+        .normals()
+        .iter()
+        .map(|n| {
+            piece
+                .vertices()
+                .iter()
+                .map(|v| n.dot(*v))
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect()
+}
+
+/// A vertex of `piece` on its plane `plane`.
+fn on_plane(piece: &ConvexPiece, plane: usize, tol: &Tolerance) -> Vec3 {
+    let n = piece.normals()[plane];
+    let h = plane_offsets(piece)[plane];
+    let on: Vec<Vec3> = piece
+        .vertices()
+        .iter()
+        .copied()
+        .filter(|v| h - n.dot(*v) <= tol.length())
+        .collect();
+    on.iter().sum::<Vec3>() / on.len().max(1) as f64
+}
+
+/// The distinct planes of a part's pieces, with the area of the faces on each.
+fn part_planes(pieces: &[ConvexPiece], tol: &Tolerance) -> Vec<PartPlane> {
+    let mut groups: Vec<PartPlane> = Vec::new();
+    for (k, piece) in pieces.iter().enumerate() {
+        let offsets = plane_offsets(piece);
+        let mut areas = vec![0.0; offsets.len()];
+        for t in piece.triangles() {
+            let [a, b, c] = t.map(|i| piece.vertices()[i as usize]);
+            let cross = (b - a).cross(c - a);
+            let Some(n) = cross.try_normalize() else {
+                continue;
+            };
+            let best = (0..offsets.len()).max_by(|&f, &g| {
+                piece.normals()[f]
+                    .dot(n)
+                    .total_cmp(&piece.normals()[g].dot(n))
+            });
+            if let Some(f) = best {
+                areas[f] += cross.length() / 2.0;
+            }
+        }
+        for (f, (&n, &h)) in piece.normals().iter().zip(&offsets).enumerate() {
+            let same = groups.iter().position(|g| {
+                (g.normal - n).length() <= tol.angle() && (g.offset - h).abs() <= tol.length()
+            });
+            match same {
+                Some(g) => {
+                    groups[g].members.push((k, f));
+                    groups[g].area += areas[f];
+                }
+                None => groups.push(PartPlane {
+                    normal: n,
+                    offset: h,
+                    area: areas[f],
+                    members: vec![(k, f)],
+                }),
+            }
+        }
+    }
+    groups
+}
+
+/// Whether the faces on plane `g` lie where the part's pieces meet: the part has the
+/// opposite plane with at least as much face area on it.
+fn internal(g: &PartPlane, groups: &[PartPlane], tol: &Tolerance) -> bool {
+    groups.iter().any(|h| {
+        (h.normal + g.normal).length() <= tol.angle()
+            && (h.offset + g.offset).abs() <= tol.length()
+            && g.area <= h.area * (1.0 + PARALLEL.sqrt())
+    })
+}
+
+fn show_point(p: Vec3) -> String {
+    format!("({:.6}, {:.6}, {:.6})", p.x, p.y, p.z)
+}

@@ -1,0 +1,367 @@
+//! Blocking over all instances: the strong NDBG's (Latombe & Wilson §4–§5), where a
+//! piece pair blocks along every direction in which it blocks in some instance, and
+//! the weak NDBG's (§6), where it blocks only where it blocks in every instance.
+//!
+//! Strong: the cone over the region the pair's Minkowski difference sweeps as the
+//! parameters span their zones.
+//! For pieces `a` (moving, of part i) and `b` (of part j), the difference is
+//! `b(δ) + τj(δ) − a(δ) − τi(δ)`, every vertex of it linear in δ. The parameters
+//! split three ways: those of the pieces' own planes that do not move the parts
+//! (J: each piece grows with them, so their largest values hold every instance),
+//! those that only move the parts (K: the difference sweeps along a zonotope), and
+//! those that do both (L, coupled: the region is the hull over their extreme
+//! values, since each vertex's positions are convex combinations of its positions
+//! there). So the swept region is `hull(∪_L-corners D(c)) ⊕ W_K`, exactly where
+//! the union is convex, and a region holding it always.
+
+use super::{Linear, Variation};
+use crate::blocking::Motion;
+use crate::geom::{
+    difference_relation, enclosing_cone, Cone, ConvexPiece, PairRelation, Separation, Vec3,
+};
+use crate::model::{Assembly, Tolerance};
+use std::sync::Arc;
+
+/// Coupled parameters beyond this many are taken as if uncoupled (both shape at its
+/// largest and position over its zone): a larger region, still holding every
+/// instance's, of 2^this corners at most.
+const COUPLED: usize = 10;
+
+/// A product's pieces with their variation, as the motions over its instances ask.
+struct Instances {
+    variation: Arc<Variation>,
+    /// Per piece of the assembly, its part and its index there.
+    owners: Vec<(usize, usize)>,
+    /// How much nearer than nominal any two pieces' points come in any instance.
+    reach: f64,
+}
+
+impl Instances {
+    fn of(assembly: &Assembly) -> Option<Instances> {
+        let variation = Arc::new(assembly.variation.clone()?);
+        let owners = assembly
+            .parts
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| (0..p.pieces.len()).map(move |k| (i, k)))
+            .collect();
+        let zones: Vec<f64> = variation
+            .parameters
+            .iter()
+            .map(|p| p.zone.lo.abs().max(p.zone.hi.abs()))
+            .collect();
+        let farthest = |l: &Linear| -> f64 {
+            l.columns()
+                .iter()
+                .map(|&(p, c)| c.length() * zones[p as usize])
+                .sum()
+        };
+        let mut vertex: f64 = 0.0;
+        for (i, part) in assembly.parts.iter().enumerate() {
+            for (k, piece) in part.pieces.iter().enumerate() {
+                for v in 0..piece.vertices().len() {
+                    vertex = vertex.max(farthest(variation.vertex(i, k, v)));
+                }
+            }
+        }
+        let position = (0..assembly.parts.len())
+            .map(|i| farthest(variation.position(i)))
+            .fold(0.0, f64::max);
+        Some(Instances {
+            variation,
+            owners,
+            reach: 2.0 * (vertex + position),
+        })
+    }
+
+    /// How part `b` moves relative to part `a`.
+    fn relative(&self, a: usize, b: usize) -> Linear {
+        let v = &self.variation;
+        v.position(b).plus(&v.position(a).scaled(-1.0))
+    }
+}
+
+/// Translations to infinity blocked in some instance a product's tolerances allow.
+pub struct Strong(Instances);
+
+impl Strong {
+    /// The strong blocking of `assembly`'s instances (`None` without tolerances).
+    pub fn of(assembly: &Assembly) -> Option<Strong> {
+        Instances::of(assembly).map(Strong)
+    }
+
+    /// Points whose hull holds every instance's Minkowski difference of piece
+    /// `moving` (at `a`) and piece `staying` (at `b`).
+    pub fn swept_difference(
+        &self,
+        (a, moving): ((usize, usize), &ConvexPiece),
+        (b, staying): ((usize, usize), &ConvexPiece),
+    ) -> Vec<Vec3> {
+        let v = &self.0.variation;
+        let zone = |p: u32| v.parameters[p as usize].zone;
+        let shape = |(part, piece): (usize, usize), c: &ConvexPiece| -> Vec<u32> {
+            let mut s: Vec<u32> = (0..c.normals().len())
+                .filter_map(|f| v.plane_parameter(part, piece, f))
+                .collect();
+            s.sort_unstable();
+            s
+        };
+        let mut own = shape(a, moving);
+        own.extend(shape(b, staying));
+        own.sort_unstable();
+        own.dedup();
+        let delta = self.0.relative(a.0, b.0);
+        let moves = |p: u32| delta.columns().iter().any(|c| c.0 == p);
+        let (mut coupled, grown): (Vec<u32>, Vec<u32>) = own.iter().partition(|&&p| moves(p));
+        let mut sliding: Vec<u32> = delta
+            .columns()
+            .iter()
+            .map(|c| c.0)
+            .filter(|p| own.binary_search(p).is_err())
+            .collect();
+        let mut grown = grown;
+        if coupled.len() > COUPLED {
+            for p in coupled.split_off(COUPLED) {
+                grown.push(p);
+                sliding.push(p);
+            }
+        }
+        let mut values = vec![0.0; v.parameter_count()];
+        for &p in &grown {
+            values[p as usize] = zone(p).hi;
+        }
+        let coupled_delta = Linear::of(
+            delta
+                .columns()
+                .iter()
+                .copied()
+                .filter(|c| coupled.contains(&c.0)),
+        );
+        let mut points: Vec<Vec3> = Vec::new();
+        for corner in 0..1usize << coupled.len() {
+            for (k, &p) in coupled.iter().enumerate() {
+                let z = zone(p);
+                values[p as usize] = if corner >> k & 1 == 1 { z.hi } else { z.lo };
+            }
+            let at = |(part, piece): (usize, usize), c: &ConvexPiece| -> Vec<Vec3> {
+                c.vertices()
+                    .iter()
+                    .enumerate()
+                    .map(|(k, x)| *x + v.vertex(part, piece, k).at(&values))
+                    .collect()
+            };
+            let shift = coupled_delta.at(&values);
+            let (va, vb) = (at(a, moving), at(b, staying));
+            points.extend(
+                vb.iter()
+                    .flat_map(|y| va.iter().map(move |x| *y - *x + shift)),
+            );
+            points = hull_points(points);
+        }
+        for p in sliding {
+            let Some(&(_, column)) = delta.columns().iter().find(|c| c.0 == p) else {
+                continue;
+            };
+            let z = zone(p);
+            let (lo, hi) = (column * z.lo, column * z.hi);
+            let mut swept: Vec<Vec3> = points.iter().map(|x| *x + lo).collect();
+            swept.extend(points.iter().map(|x| *x + hi));
+            points = hull_points(swept);
+        }
+        points
+    }
+}
+
+/// The vertices of the hull of `points` (the points themselves where they span no
+/// volume).
+fn hull_points(points: Vec<Vec3>) -> Vec<Vec3> {
+    match ConvexPiece::hull(&points) {
+        Some(h) => h.vertices().to_vec(),
+        None => points,
+    }
+}
+
+impl Motion for Strong {
+    fn relation(
+        &self,
+        (a, b): (u32, u32),
+        moving: &ConvexPiece,
+        staying: &ConvexPiece,
+        tol: &Tolerance,
+        _: Separation,
+    ) -> Option<PairRelation> {
+        let points = self.swept_difference(
+            (self.0.owners[a as usize], moving),
+            (self.0.owners[b as usize], staying),
+        );
+        difference_relation(&ConvexPiece::hull(&points)?, tol)
+    }
+
+    /// The nominal bound with the staying points widened by the reach every way (a
+    /// cube holding the ball of that radius): every instance's difference lies in it.
+    fn bound(
+        &self,
+        moving: &[Vec3],
+        staying: &[Vec3],
+        tol: &Tolerance,
+        towards: Vec3,
+    ) -> Option<Cone> {
+        let r = self.0.reach;
+        let widened: Vec<Vec3> = staying
+            .iter()
+            .flat_map(|p| {
+                (0..8).map(move |k| *p + Vec3::new(corner(k, 1), corner(k, 2), corner(k, 4)) * r)
+            })
+            .collect();
+        enclosing_cone(moving, &widened, tol, towards)
+    }
+
+    fn reaches_apart(&self) -> bool {
+        true
+    }
+
+    fn reach(&self) -> f64 {
+        self.0.reach
+    }
+
+    fn shares_translates(&self) -> bool {
+        false
+    }
+}
+
+/// ±1 by bit `bit` of `k`.
+fn corner(k: usize, bit: usize) -> f64 {
+    if k & bit == 0 {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// Translations to infinity blocked in every instance: a piece pair blocks only along
+/// the cone over the part of its Minkowski difference that every instance holds.
+/// With the pieces' shapes kept, the difference keeps its facet normals and each
+/// facet's support is linear in δ, so that part is the difference with every facet
+/// at its least support over the zones. Where several pieces of a part block in
+/// different instances and none in all, the weak blocking has no arc (fewer arcs
+/// than the paper's weak NDBG): a plan of every instance is still a plan of it, so
+/// where it has none, no instance can be taken apart.
+pub struct Weak(Instances);
+
+impl Weak {
+    /// The weak blocking of `assembly`'s instances (`None` without tolerances).
+    pub fn of(assembly: &Assembly) -> Option<Weak> {
+        Instances::of(assembly).map(Weak)
+    }
+
+    /// The vertices of what every instance's Minkowski difference of piece `moving`
+    /// (at `a`) and piece `staying` (at `b`) holds (none where that has no volume).
+    pub fn common_difference(
+        &self,
+        (a, moving): ((usize, usize), &ConvexPiece),
+        (b, staying): ((usize, usize), &ConvexPiece),
+        tol: &Tolerance,
+    ) -> Vec<Vec3> {
+        let v = &self.0.variation;
+        let points: Vec<Vec3> = staying
+            .vertices()
+            .iter()
+            .flat_map(|y| moving.vertices().iter().map(move |x| *y - *x))
+            .collect();
+        let Some(nominal) = ConvexPiece::hull(&points) else {
+            return Vec::new();
+        };
+        let delta = self.0.relative(a.0, b.0);
+        let farthest = |c: &ConvexPiece, n: Vec3| {
+            (0..c.vertices().len())
+                .max_by(|&i, &j| n.dot(c.vertices()[i]).total_cmp(&n.dot(c.vertices()[j])))
+                .expect("a piece has vertices")
+        };
+        let planes: Vec<(Vec3, f64)> = nominal
+            .normals()
+            .iter()
+            .map(|&n| {
+                let (y, x) = (farthest(staying, n), farthest(moving, -n));
+                let h = n.dot(staying.vertices()[y] - moving.vertices()[x]);
+                let motion = v
+                    .vertex(b.0, b.1, y)
+                    .plus(&delta)
+                    .plus(&v.vertex(a.0, a.1, x).scaled(-1.0));
+                let least: f64 = motion
+                    .columns()
+                    .iter()
+                    .map(|&(p, c)| {
+                        let z = v.parameters[p as usize].zone;
+                        (n.dot(c) * z.lo).min(n.dot(c) * z.hi)
+                    })
+                    .sum();
+                (n, h + least)
+            })
+            .collect();
+        vertices_of(&planes, tol)
+    }
+}
+
+/// The vertices of `{x : n·x <= h}` over `planes` (bounded), from every three planes
+/// meeting in one point inside the others.
+fn vertices_of(planes: &[(Vec3, f64)], tol: &Tolerance) -> Vec<Vec3> {
+    let mut out = Vec::new();
+    let k = planes.len();
+    for i in 0..k {
+        for j in i + 1..k {
+            for l in j + 1..k {
+                let [(a, ha), (b, hb), (c, hc)] = [planes[i], planes[j], planes[l]];
+                let m = parry3d_f64::glamx::DMat3::from_cols(a, b, c).transpose();
+                if m.determinant().abs() < super::INDEPENDENT {
+                    continue;
+                }
+                let x = m.inverse() * Vec3::new(ha, hb, hc);
+                if planes.iter().all(|(n, h)| n.dot(x) <= h + tol.length()) {
+                    out.push(x);
+                }
+            }
+        }
+    }
+    out
+}
+
+impl Motion for Weak {
+    fn relation(
+        &self,
+        (a, b): (u32, u32),
+        moving: &ConvexPiece,
+        staying: &ConvexPiece,
+        tol: &Tolerance,
+        _: Separation,
+    ) -> Option<PairRelation> {
+        let points = self.common_difference(
+            (self.0.owners[a as usize], moving),
+            (self.0.owners[b as usize], staying),
+            tol,
+        );
+        match ConvexPiece::hull(&points) {
+            Some(common) => difference_relation(&common, tol),
+            // No instance-wide volume: nothing blocks in every instance.
+            None => Some(PairRelation::Free),
+        }
+    }
+
+    /// What blocks in every instance blocks in the nominal one: its bound holds.
+    fn bound(
+        &self,
+        moving: &[Vec3],
+        staying: &[Vec3],
+        tol: &Tolerance,
+        towards: Vec3,
+    ) -> Option<Cone> {
+        enclosing_cone(moving, staying, tol, towards)
+    }
+
+    fn reaches_apart(&self) -> bool {
+        true
+    }
+
+    fn shares_translates(&self) -> bool {
+        false
+    }
+}
