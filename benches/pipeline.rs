@@ -223,7 +223,7 @@ fn and_or(c: &mut Criterion) {
 /// other toleranced examples.
 fn toleranced(c: &mut Criterion) {
     use ndbg::blocking::{Motion, Pairs, Translation};
-    use ndbg::variation::{Strong, Weak};
+    use ndbg::variation::Toleranced;
     use std::sync::Arc;
     let mut g = c.benchmark_group("toleranced");
     g.sample_size(20);
@@ -237,8 +237,8 @@ fn toleranced(c: &mut Criterion) {
         let name = m.split(['/', '.']).next().unwrap();
         let motions: [(&str, Arc<dyn Motion>); 3] = [
             ("nominal", Arc::new(Translation)),
-            ("strong", Arc::new(Strong::of(&a).unwrap())),
-            ("weak", Arc::new(Weak::of(&a).unwrap())),
+            ("strong", Arc::new(Toleranced::strong(&a).unwrap())),
+            ("weak", Arc::new(Toleranced::weak(&a).unwrap())),
         ];
         for (kind, motion) in motions {
             g.bench_function(format!("{kind}/{name}"), |b| {

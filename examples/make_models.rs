@@ -456,6 +456,16 @@ fn write_planar(
     write(&root.join("meshes").join(format!("{name}.json")), &s);
 }
 
+/// A closed 2D frame around the square [1, 4]²: floor, ceiling and two walls.
+fn closed_frame() -> Vec<[f64; 4]> {
+    vec![
+        [0.0, 0.0, 5.0, 1.0],
+        [0.0, 4.0, 5.0, 5.0],
+        [0.0, 1.0, 1.0, 4.0],
+        [4.0, 1.0, 5.0, 4.0],
+    ]
+}
+
 /// Writes every bundled model under `root` (its `meshes/` and `urdf/`).
 pub fn write_all(root: &Path) {
     for m in [
@@ -495,15 +505,7 @@ pub fn write_all(root: &Path) {
         "enclosed2d",
         "2D: a block inside a closed frame, no plan exists",
         &[
-            (
-                "frame",
-                vec![
-                    [0.0, 0.0, 5.0, 1.0],
-                    [0.0, 4.0, 5.0, 5.0],
-                    [0.0, 1.0, 1.0, 4.0],
-                    [4.0, 1.0, 5.0, 4.0],
-                ],
-            ),
+            ("frame", closed_frame()),
             ("block", vec![[2.0, 2.0, 3.0, 3.0]]),
         ],
         None,
@@ -530,14 +532,19 @@ fn edge(normal: [f64; 2], through: [f64; 2]) -> serde_json::Value {
 
 /// A 2D peg resting in the slot of a U-shaped frame with `gap` on each side, every
 /// edge toleranced by ±`zone`; the peg's place: its bottom on the slot's floor, its
-/// left side `gap` from the slot's left wall.
-fn slot2d(root: &Path, name: &str, about: &str, gap: f64, zone: f64) {
+/// left side `gap` from the slot's left wall (give or take `float`, if any).
+fn slot2d(root: &Path, name: &str, about: &str, gap: f64, zone: f64, float: Option<f64>) {
     let (l, r) = (2.0 + gap, 4.0 - gap);
+    let wall = serde_json::json!([edge([1.0, 0.0], [2.0, 2.0]), edge([-1.0, 0.0], [l, 2.0])]);
+    let wall = match float {
+        Some(f) => serde_json::json!({"between": wall, "zone": [-f, f]}),
+        None => wall,
+    };
     let tolerances = serde_json::json!({
         "zone": [-zone, zone],
         "relations": [{"parts": ["frame", "peg"], "constraints": [
             [edge([0.0, 1.0], [3.0, 1.0]), edge([0.0, -1.0], [3.0, 1.0])],
-            [edge([1.0, 0.0], [2.0, 2.0]), edge([-1.0, 0.0], [l, 2.0])]]}]
+            wall]}]
     });
     write_planar(
         root,
@@ -711,8 +718,17 @@ fn write_toleranced(root: &Path) {
         "2D toleranced: a peg in a slot with clearance 0.25, edges ±0.05: a guaranteed plan",
         0.25,
         0.05,
+        None,
     );
-    slot2d(root, "slot2d_tight", "2D toleranced: a peg in a slot with clearance 0.02, edges ±0.05: some instances interfere, a possible plan", 0.02, 0.05);
+    slot2d(
+        root,
+        "slot2d_floating",
+        "2D toleranced: the slot2d peg placed only within ±0.04 of its distance from the wall (a floating assembly): a guaranteed plan",
+        0.25,
+        0.05,
+        Some(0.04),
+    );
+    slot2d(root, "slot2d_tight", "2D toleranced: a peg in a slot with clearance 0.02, edges ±0.05: some instances interfere, a possible plan", 0.02, 0.05, None);
     // A block shut in a closed frame: no instance comes apart.
     let tolerances = serde_json::json!({
         "zone": [-0.05, 0.05],
@@ -725,15 +741,7 @@ fn write_toleranced(root: &Path) {
         "shut2d",
         "2D toleranced: a block on the floor of a closed frame: never assemblable",
         &[
-            (
-                "frame",
-                vec![
-                    [0.0, 0.0, 5.0, 1.0],
-                    [0.0, 4.0, 5.0, 5.0],
-                    [0.0, 1.0, 1.0, 4.0],
-                    [4.0, 1.0, 5.0, 4.0],
-                ],
-            ),
+            ("frame", closed_frame()),
             ("block", vec![[2.0, 1.0, 3.0, 2.0]]),
         ],
         Some(&tolerances),

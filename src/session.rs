@@ -4,7 +4,7 @@
 
 use crate::blocking::{Motion, Ndbg, Pairs, Translation};
 use crate::error::Result;
-use crate::model::{Assembly, PartSet};
+use crate::model::{Assembly, PartId, PartSet};
 use crate::plan::{self, Context, Plan};
 use crate::report::{Blocking, Connections, Partitions};
 use crate::sequences::{self, AndOrGraph, Weights};
@@ -18,6 +18,8 @@ pub struct Session {
     pub ndbg: Ndbg,
     names: Vec<String>,
     weights: Vec<f64>,
+    /// A toleranced product's relations, which make its floats.
+    relations: Vec<(PartId, PartId)>,
 }
 
 impl Session {
@@ -36,9 +38,19 @@ impl Session {
         Ok(Session {
             names: assembly.part_names(),
             weights: assembly.part_volumes(),
+            relations: assembly
+                .variation
+                .as_ref()
+                .map_or(Vec::new(), |v| v.relations().to_vec()),
             assembly,
             ndbg,
         })
+    }
+
+    /// The same session for a product placed by `relations` (an instance of a
+    /// toleranced one, whose floats they make).
+    pub fn with_relations(self, relations: Vec<(PartId, PartId)>) -> Session {
+        Session { relations, ..self }
     }
 
     pub fn names(&self) -> &[String] {
@@ -46,7 +58,7 @@ impl Session {
     }
 
     pub fn context(&self) -> Context<'_> {
-        Context::new(&self.ndbg, &self.names, &self.weights)
+        Context::new(&self.ndbg, &self.names, &self.weights).with_relations(&self.relations)
     }
 
     /// `query`'s answer once the NDBG is refined for the subassemblies it names.
@@ -59,14 +71,17 @@ impl Session {
             ndbg,
             names,
             weights,
+            relations,
         } = self;
-        let (answer, ndbg) =
-            ndbg.settle(&assembly, |n| query(&Context::new(n, &names, &weights)))?;
+        let (answer, ndbg) = ndbg.settle(&assembly, |n| {
+            query(&Context::new(n, &names, &weights).with_relations(&relations))
+        })?;
         let session = Session {
             assembly,
             ndbg,
             names,
             weights,
+            relations,
         };
         Ok((answer, session))
     }

@@ -10,13 +10,14 @@ use ndbg::geom::{PairRelation, Vec3};
 use ndbg::io::{load, LoadOptions};
 use ndbg::variation::answer::{plan, Draw, Guarantee, TolerancedPlan};
 use ndbg::variation::instance::{instance, Draws};
-use ndbg::variation::{Strong, Weak};
+use ndbg::variation::Toleranced;
 use ndbg::{Assembly, Session, Strategy};
 use std::path::Path;
 use std::sync::Arc;
 
-const MODELS: [&str; 8] = [
+const MODELS: [&str; 9] = [
     "meshes/slot2d.json",
+    "meshes/slot2d_floating.json",
     "meshes/slot2d_tight.json",
     "meshes/shut2d.json",
     "meshes/lip2d.json",
@@ -35,7 +36,11 @@ fn loaded(path: &str, scale: f64) -> Assembly {
 }
 
 fn answer(a: &Assembly, samples: usize) -> TolerancedPlan {
-    let strong = Session::build_with(a.clone(), Pairs::All, Arc::new(Strong::of(a).unwrap()));
+    let strong = Session::build_with(
+        a.clone(),
+        Pairs::All,
+        Arc::new(Toleranced::strong(a).unwrap()),
+    );
     plan(a, strong, Strategy::Single, Draw { samples, seed: 7 }).unwrap()
 }
 
@@ -114,6 +119,7 @@ fn blocking_along(a: &Assembly, directions: &[Vec3]) -> Option<Vec<Vec<(u32, u32
 fn guaranteed_plans_replay_clean_on_200_drawn_instances_and_on_random_corners() {
     for path in [
         "meshes/slot2d.json",
+        "meshes/slot2d_floating.json",
         "meshes/lip2d.json",
         "meshes/hole_clearance/assembly.json",
         "meshes/stack_toleranced/assembly.json",
@@ -141,16 +147,16 @@ fn every_drawn_instance_blocks_within_the_strong_ndbg_and_beyond_the_weak_one() 
     for path in MODELS {
         let a = loaded(path, 1.0);
         let v = a.variation.as_ref().unwrap();
-        let strong = ndbg_of(&a, Arc::new(Strong::of(&a).unwrap()));
-        let weak = ndbg_of(&a, Arc::new(Weak::of(&a).unwrap()));
+        let strong = ndbg_of(&a, Arc::new(Toleranced::strong(&a).unwrap()));
+        let weak = ndbg_of(&a, Arc::new(Toleranced::weak(&a).unwrap()));
         let mut draws = Draws::new(11);
         // The lazy NDBGs answer as the full arrangements do.
         for (lazy, motion) in [
             (
                 &strong,
-                Arc::new(Strong::of(&a).unwrap()) as Arc<dyn Motion>,
+                Arc::new(Toleranced::strong(&a).unwrap()) as Arc<dyn Motion>,
             ),
-            (&weak, Arc::new(Weak::of(&a).unwrap())),
+            (&weak, Arc::new(Toleranced::weak(&a).unwrap())),
         ] {
             let full = Ndbg::build_with(&a, a.tolerance, Pairs::All, motion).ok();
             assert_eq!(lazy.is_some(), full.is_some(), "{path}");
@@ -309,8 +315,8 @@ fn latombe_wilson_fig_8_the_peg_leaves_straight_up_only_for_some_parameter_value
         !blocked_up(true, false),
         "d1 greatest and d2 least: the peg leaves straight up"
     );
-    let strong = ndbg_of(&a, Arc::new(Strong::of(&a).unwrap())).unwrap();
-    let weak = ndbg_of(&a, Arc::new(Weak::of(&a).unwrap())).unwrap();
+    let strong = ndbg_of(&a, Arc::new(Toleranced::strong(&a).unwrap())).unwrap();
+    let weak = ndbg_of(&a, Arc::new(Toleranced::weak(&a).unwrap())).unwrap();
     assert!(
         strong.dbg_at(up).has(peg, frame),
         "the strong DBG blocks it"
@@ -541,4 +547,104 @@ fn the_command_line_plans_validates_and_writes_instances() {
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("no tolerances"), "{err}");
+}
+
+#[test]
+fn floats_are_counted_per_step_and_the_minimally_handed_plan_holds_fewest() {
+    let a = loaded("meshes/stack_toleranced/assembly.json", 1.0);
+    let relations = a.variation.as_ref().unwrap().relations().to_vec();
+    let index = |n: &String| a.parts.iter().position(|p| &p.name == n).unwrap() as u32;
+    // The floats of a side: its parts less the relations inside it (a forest).
+    let floats = |side: &[u32]| {
+        side.len()
+            - relations
+                .iter()
+                .filter(|(i, j)| side.contains(i) && side.contains(j))
+                .count()
+    };
+    let hands = |strategy: Strategy| {
+        let strong = Session::build_with(
+            a.clone(),
+            Pairs::Lazy,
+            Arc::new(Toleranced::strong(&a).unwrap()),
+        );
+        let t = plan(
+            &a,
+            strong,
+            strategy,
+            Draw {
+                samples: 5,
+                seed: 3,
+            },
+        )
+        .unwrap();
+        assert_eq!(t.guarantee, Guarantee::Guaranteed);
+        for s in &t.plan.steps {
+            let moving: Vec<u32> = s.moving.iter().map(index).collect();
+            let rest: Vec<u32> = s
+                .from
+                .iter()
+                .filter(|p| !s.moving.contains(p))
+                .map(index)
+                .collect();
+            assert_eq!(
+                s.floats,
+                Some([floats(&moving), floats(&rest)]),
+                "{:?}",
+                s.moving
+            );
+        }
+        t.hands
+    };
+    let fewest = hands(Strategy::MinFloats);
+    assert_eq!(
+        fewest, 2,
+        "every operation of the stack can join two placed subassemblies"
+    );
+    for s in [Strategy::Single, Strategy::MinMoving, Strategy::Balanced] {
+        assert!(hands(s) >= fewest, "{s:?}");
+    }
+    assert!(
+        hands(Strategy::Balanced) > fewest,
+        "an even split of the stack leaves floats"
+    );
+}
+
+#[test]
+fn a_floating_distance_moves_the_part_it_places_by_its_value() {
+    let a = loaded("meshes/slot2d_floating.json", 1.0);
+    let v = a.variation.as_ref().unwrap();
+    let k = v
+        .parameters
+        .iter()
+        .position(|p| p.relation.is_some())
+        .unwrap();
+    assert_eq!(
+        v.parameters.iter().filter(|p| p.relation.is_some()).count(),
+        1
+    );
+    let peg = a.parts.iter().position(|p| p.name == "peg").unwrap();
+    let lowest_x = |a: &Assembly| {
+        a.parts[peg].pieces[0]
+            .vertices()
+            .iter()
+            .map(|p| p.x)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut values = vec![0.0; v.parameter_count()];
+    values[k] = v.parameters[k].zone.hi;
+    let moved = instance(&a, v, &values).unwrap();
+    // The distance of the peg's left side from the wall, along the wall's normal
+    // (+x), grows by the zone's top: 0.04 in the file's units.
+    let shift = a.tolerance.to_user(lowest_x(&moved) - lowest_x(&a));
+    assert!((shift - 0.04).abs() < 1e-9, "moved by {shift}");
+    let t = answer(&a, 50);
+    assert_eq!(t.guarantee, Guarantee::Guaranteed, "{}", t.reason);
+    assert_eq!(
+        t.parameters
+            .iter()
+            .filter(|p| p.relation == Some(1))
+            .count(),
+        1
+    );
 }

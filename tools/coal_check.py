@@ -17,7 +17,10 @@ which coal has no convex hull.
 With --original, a folder input's plan is also replayed against its mesh files' own
 triangles as trimesh reads them (no welding, no repair, one flat piece per triangle).
 
-Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT] [--original]
+With --plan FILE, that plan (e.g. a toleranced product's guaranteed one) is replayed
+on every input (e.g. instances written by `ndbg instance`) instead of each input's own.
+
+Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT] [--original] [--plan FILE]
 Prints one line per model and orientation, then 'N passed, M failed'.
 """
 
@@ -192,10 +195,10 @@ def fibonacci(k):
     return np.vstack([dirs, axes])
 
 
-def check(binary, path, rotate, k, options, original):
+def check(binary, path, rotate, k, options, original, given):
     extra = (["--rotate", ",".join(map(str, rotate))] if rotate else []) + options
     model = Model(ndbg(binary, ["pieces", path, *extra]))
-    plan = ndbg(binary, ["plan", path, "--json", *extra])
+    plan = given if given is not None else ndbg(binary, ["plan", path, "--json", *extra])
     failures = []
     if original:
         # The same plan against the files' own triangles (as given: no welding or
@@ -242,7 +245,14 @@ def main():
     ap.add_argument("--directions", type=int, default=48, help="sampled directions for the agreement check; 0: replay only")
     ap.add_argument("--ndbg-option", action="append", default=[], help="passed to every ndbg command, e.g. --ndbg-option=--tolerance=3e-6")
     ap.add_argument("--original", action="store_true", help="folder inputs: also replay against the mesh files' own triangles, read by trimesh")
+    ap.add_argument("--plan", help="replay this plan (JSON from ndbg plan) on every input instead of planning each")
     args = ap.parse_args()
+    given = None
+    if args.plan:
+        if args.rotations:
+            ap.error("--plan replays one plan as it is: give --rotations 0")
+        with open(args.plan) as f:
+            given = json.load(f)
     rng = np.random.default_rng(7)
     passed = failed = 0
     for path in args.inputs:
@@ -251,7 +261,7 @@ def main():
             label = f"{path}" + (f" rotated {rot}" if rot else "")
             try:
                 original = args.original and rot is None and os.path.isdir(path)
-                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions, args.ndbg_option, original)
+                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions, args.ndbg_option, original, given)
             except Exception as e:  # a crash of ndbg or coal is a failure of this model
                 plan, compared, agreed, failures = None, 0, 0, [f"error: {e}"]
             if failures:

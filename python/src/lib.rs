@@ -97,7 +97,7 @@ fn options(
 /// Where an [`Assembly`] stands: loaded, with its NDBG built at the first question,
 /// or lost to an error inside a question that consumed it.
 enum State {
-    Loaded(ndbg::Assembly),
+    Loaded(Box<ndbg::Assembly>),
     Built(Box<Session>),
     Lost(String),
 }
@@ -121,7 +121,7 @@ impl Assembly {
         }
         let pairs = if all_pairs { Pairs::All } else { Pairs::Lazy };
         Ok(Assembly {
-            state: State::Loaded(assembly),
+            state: State::Loaded(Box::new(assembly)),
             pairs,
         })
     }
@@ -137,7 +137,7 @@ impl Assembly {
     /// The session, its NDBG built now if not yet (the assembly kept if that fails).
     fn session(&mut self) -> ndbg::Result<&Session> {
         if let State::Loaded(a) = &self.state {
-            let session = Session::build_with(a.clone(), self.pairs, Arc::new(Translation))?;
+            let session = Session::build_with(*a.clone(), self.pairs, Arc::new(Translation))?;
             self.state = State::Built(Box::new(session));
         }
         match &self.state {
@@ -237,16 +237,18 @@ impl Assembly {
     }
 
     /// A complete disassembly plan (read backwards: an assembly sequence), as
-    /// `ndbg plan --json` prints it. `strategy`: "single", "min-moving" or "balanced".
+    /// `ndbg plan --json` prints it. `strategy`: "single", "min-moving", "balanced" or
+    /// "min-floats".
     #[pyo3(signature = (strategy = "single"))]
     fn plan(&mut self, py: Python<'_>, strategy: &str) -> PyResult<Py<PyAny>> {
         let strategy = match strategy {
             "single" => Strategy::Single,
             "min-moving" => Strategy::MinMoving,
             "balanced" => Strategy::Balanced,
+            "min-floats" => Strategy::MinFloats,
             other => {
                 let e = usage(format!(
-                    "strategy must be 'single', 'min-moving' or 'balanced', got '{other}'"
+                    "strategy must be 'single', 'min-moving', 'balanced' or 'min-floats', got '{other}'"
                 ));
                 return Err(raised(py, e));
             }

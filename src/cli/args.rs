@@ -5,7 +5,7 @@ use ndbg::blocking::{Local, Motion, Translation};
 use ndbg::io::{load, LoadOptions};
 use ndbg::model::{Units, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::sequences::Weights;
-use ndbg::variation::{Strong, Weak};
+use ndbg::variation::Toleranced;
 use ndbg::{Assembly, Error, Result, Strategy};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -350,8 +350,8 @@ impl Input {
         };
         Ok(match self.ndbg {
             None | Some(NdbgArg::Nominal) => Arc::new(Translation),
-            Some(NdbgArg::Strong) => Arc::new(Strong::of(assembly).ok_or_else(missing)?),
-            Some(NdbgArg::Weak) => Arc::new(Weak::of(assembly).ok_or_else(missing)?),
+            Some(NdbgArg::Strong) => Arc::new(Toleranced::strong(assembly).ok_or_else(missing)?),
+            Some(NdbgArg::Weak) => Arc::new(Toleranced::weak(assembly).ok_or_else(missing)?),
         })
     }
 }
@@ -365,6 +365,9 @@ pub enum StrategyArg {
     MinMoving,
     /// The most even split, for the least deep plan.
     Balanced,
+    /// The split into the fewest floats (a toleranced product's parts not placed by
+    /// relations among themselves): the fewest hands per assembly operation.
+    MinFloats,
 }
 
 impl From<StrategyArg> for Strategy {
@@ -373,6 +376,7 @@ impl From<StrategyArg> for Strategy {
             StrategyArg::Single => Strategy::Single,
             StrategyArg::MinMoving => Strategy::MinMoving,
             StrategyArg::Balanced => Strategy::Balanced,
+            StrategyArg::MinFloats => Strategy::MinFloats,
         }
     }
 }

@@ -9,7 +9,7 @@ use ndbg::report::Validation;
 use ndbg::validate::Failure;
 use ndbg::variation::answer::{plan as toleranced_plan, Draw, Guarantee};
 use ndbg::variation::instance::{instance as instance_at, values_from_user, Draws};
-use ndbg::variation::Strong;
+use ndbg::variation::Toleranced;
 use ndbg::{view, Error, PartSet, Result, Session, Strategy};
 use std::path::Path;
 use std::process::ExitCode;
@@ -17,7 +17,7 @@ use std::sync::Arc;
 
 pub fn plan(input: &Input, strategy: Strategy, draw: Draw) -> Result<ExitCode> {
     let (assembly, load_s) = input.loaded()?;
-    if let (Some(strong), None) = (Strong::of(&assembly), input.ndbg) {
+    if let (Some(strong), None) = (Toleranced::strong(&assembly), input.ndbg) {
         let strong = input
             .built(assembly.clone(), load_s, Arc::new(strong))
             .map(|l| l.session);

@@ -86,8 +86,11 @@ pub fn plan(plan: &Plan) {
         } else {
             set(&s.from)
         };
+        let floats = s
+            .floats
+            .map_or(String::new(), |[m, r]| format!("; floats {m} + {r}"));
         println!(
-            "  {:>3}. split {from}: move {} along {} ({}), leaving {}",
+            "  {:>3}. split {from}: move {} along {} ({}), leaving {}{floats}",
             k + 1,
             set(&s.moving),
             direction(s.direction),
@@ -118,7 +121,15 @@ pub fn toleranced_plan(t: &TolerancedPlan) {
     };
     println!("{what}");
     println!("  why: {}", t.reason);
-    println!("  {} toleranced faces", t.parameters.len());
+    let hands = if t.plan.steps.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; assembled backwards, an operation holds at most {} floats",
+            t.hands
+        )
+    };
+    println!("  {} parameters{hands}", t.parameters.len());
     match &t.plan.instance {
         Some(values) if values.iter().all(|&x| x == 0.0) => {
             println!("  for the nominal instance (the loaded geometry)")

@@ -122,8 +122,8 @@ fn named_by_polygon(spec: &mut Spec, parts: &[PlanarPart]) -> std::result::Resul
     }
     for (r, relation) in spec.relations.iter_mut().enumerate() {
         let at = format!("tolerances, relation {}", r + 1);
-        for (c, pair) in relation.constraints.iter_mut().enumerate() {
-            for (feature, name) in pair.iter_mut().zip(&relation.parts) {
+        for (c, constraint) in relation.constraints.iter_mut().enumerate() {
+            for (feature, name) in constraint.features_mut().iter_mut().zip(&relation.parts) {
                 feature
                     .resolve_polygon(polygons(name, &at)?)
                     .map_err(|m| format!("{at}, constraint {}: {m}", c + 1))?;

@@ -39,6 +39,10 @@ pub struct Step {
     pub direction: [f64; 3],
     #[serde(default = "face")]
     pub cell: CellKind,
+    /// For a toleranced product, the floats of the moving side and of the rest: read
+    /// backwards, the operation merging them holds that many pieces in hand.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floats: Option<[usize; 2]>,
 }
 
 fn face() -> CellKind {
@@ -75,6 +79,10 @@ pub enum Strategy {
     MinMoving,
     /// The most even split, for the least deep plan.
     Balanced,
+    /// The split into the fewest floats (Latombe & Wilson §7: parts of a side not
+    /// placed by relations among themselves), so that read backwards each assembly
+    /// operation needs the fewest hands; then the smaller moving side.
+    MinFloats,
 }
 
 /// What the planner needs besides the NDBG: part names (for reports) and weights
@@ -83,6 +91,8 @@ pub struct Context<'a> {
     ndbg: &'a Ndbg,
     names: &'a [String],
     weights: &'a [f64],
+    /// A toleranced product's relations (pairs of parts), which make its floats.
+    relations: &'a [(PartId, PartId)],
 }
 
 impl<'a> Context<'a> {
@@ -94,7 +104,34 @@ impl<'a> Context<'a> {
             ndbg,
             names,
             weights,
+            relations: &[],
         }
+    }
+
+    /// The same context for a product whose parts `relations` place.
+    pub fn with_relations(self, relations: &'a [(PartId, PartId)]) -> Context<'a> {
+        Context { relations, ..self }
+    }
+
+    /// The floats of `set`: the connected parts of the relation graph restricted
+    /// to it (each part alone where there are no relations).
+    pub fn floats(&self, set: &PartSet) -> usize {
+        let mut within: Vec<(PartId, PartId)> = self
+            .relations
+            .iter()
+            .filter(|(a, b)| set.contains(*a) && set.contains(*b))
+            .flat_map(|&(a, b)| [(a, b), (b, a)])
+            .collect();
+        within.sort_unstable();
+        let mut left = set.clone();
+        let mut floats = 0;
+        loop {
+            let Some(p) = left.iter().next() else { break };
+            let float = graph::reached(&within, &left, p);
+            left = left.minus(&float);
+            floats += 1;
+        }
+        floats
     }
 
     pub fn ndbg(&self) -> &'a Ndbg {
@@ -235,6 +272,8 @@ impl Disassembly {
                     moving: ctx.names_of(moving),
                     direction: d.to_array(),
                     cell: *cell,
+                    floats: (!ctx.relations.is_empty())
+                        .then(|| [ctx.floats(moving), ctx.floats(&from.minus(moving))]),
                 })
                 .collect(),
             stuck: self.stuck.iter().map(|s| ctx.names_of(s)).collect(),
@@ -272,8 +311,9 @@ pub fn disassemble(ctx: &Context, strategy: Strategy) -> Disassembly {
                 .collect::<BTreeSet<_>>()
                 .into_iter()
                 .min_by_key(|m| match strategy {
-                    Strategy::Single | Strategy::MinMoving => m.len(),
-                    Strategy::Balanced => set.len() - m.len().min(set.len() - m.len()),
+                    Strategy::Single | Strategy::MinMoving => (0, m.len()),
+                    Strategy::Balanced => (0, set.len() - m.len().min(set.len() - m.len())),
+                    Strategy::MinFloats => (ctx.floats(m) + ctx.floats(&set.minus(m)), m.len()),
                 })
         } else {
             // The least part free alone that is not the one staying (sets order as

@@ -5,7 +5,7 @@
 //! uniformly drawn instances), else `unknown`: neither side proven.
 
 use super::instance::{instance, wilson_interval, Draws};
-use super::{Variation, Weak};
+use super::{Toleranced, Variation};
 use crate::blocking::Pairs;
 use crate::error::{Error, Result};
 use crate::geom::Vec3;
@@ -29,9 +29,13 @@ pub enum Guarantee {
     Unknown,
 }
 
-/// A parameter as the user reads it: which face of which part, and its zone.
+/// A parameter as the user reads it: which face of which part (or, for a distance a
+/// relation lets vary, the relation, 1-based, its second part, the constraint's
+/// normal and a point of its first feature), and its zone.
 #[derive(Clone, Debug, Serialize)]
 pub struct ParameterReport {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relation: Option<usize>,
     pub part: String,
     pub normal: [f64; 3],
     pub through: [f64; 3],
@@ -62,6 +66,9 @@ pub struct TolerancedPlan {
     pub plan: Plan,
     pub parameters: Vec<ParameterReport>,
     pub sampled: Sampling,
+    /// The most floats an assembly operation of the plan holds at once (§7: the
+    /// hands it needs).
+    pub hands: usize,
 }
 
 /// How many instances to draw and from which seed.
@@ -112,7 +119,7 @@ pub fn plan(
         ),
         Err(e) => return Err(e),
     };
-    let weak = Weak::of(assembly).expect("toleranced");
+    let weak = Toleranced::weak(assembly).expect("toleranced");
     let never = match Session::build_with(assembly.clone(), Pairs::Lazy, Arc::new(weak)) {
         Ok(session) => {
             let (plan, _) = session.plan(strategy)?;
@@ -170,7 +177,8 @@ pub fn plan(
     let tried = candidates.len();
     for values in candidates {
         let one = instance(assembly, variation, &values)?;
-        let (mut plan, _) = Session::new(one.clone())?.plan(strategy)?;
+        let session = Session::new(one.clone())?.with_relations(variation.relations().to_vec());
+        let (mut plan, _) = session.plan(strategy)?;
         if plan.feasible && replay(&one, &plan)?.is_empty() {
             plan.instance = Some(
                 values
@@ -268,6 +276,12 @@ fn report(
     TolerancedPlan {
         guarantee,
         reason,
+        hands: plan
+            .steps
+            .iter()
+            .filter_map(|s| s.floats.map(|[m, r]| m + r))
+            .max()
+            .unwrap_or(0),
         plan,
         parameters: variation
             .parameters
@@ -278,6 +292,7 @@ fn report(
                     through.z = 0.0;
                 }
                 ParameterReport {
+                    relation: p.relation.map(|r| r + 1),
                     part: assembly.parts[p.part as usize].name.clone(),
                     // Adding zero turns a negative zero positive.
                     normal: (p.normal + Vec3::ZERO).to_array(),

@@ -17,7 +17,7 @@ pub mod swept;
 
 pub use linear::Linear;
 pub use spec::Spec;
-pub use swept::{Strong, Weak};
+pub use swept::{Over, Toleranced};
 
 use crate::error::{Error, Result};
 use crate::geom::{ConvexPiece, Vec3};
@@ -38,14 +38,19 @@ pub struct Zone {
     pub hi: f64,
 }
 
-/// One variational parameter: a face plane of a part (on one or several pieces).
+/// One variational parameter: a face plane of a part (on one or several pieces), or
+/// the distance a relation's constraint keeps (§8: a "floating" assembly).
 #[derive(Clone, Debug)]
 pub struct Parameter {
+    /// The part whose face it is, or for a distance the relation's second part.
     pub part: PartId,
-    /// The outer normal, and a point of the nominal plane (model frame).
+    /// The outer normal and a point of the nominal plane (model frame); for a
+    /// distance, the constraint's normal and a point of its first feature.
     pub normal: Vec3,
     pub point: Vec3,
     pub zone: Zone,
+    /// For a distance, its relation's index (0-based) in the file.
+    pub relation: Option<usize>,
 }
 
 /// A product's tolerances, resolved against its pieces: the parameters, which plane of
@@ -60,6 +65,8 @@ pub struct Variation {
     vertices: Vec<Vec<Vec<Linear>>>,
     /// Per part, how it moves (the first part stays).
     positions: Vec<Linear>,
+    /// The relation tree's edges (pairs of parts).
+    relations: Vec<(PartId, PartId)>,
 }
 
 /// A plane of a part: the planes of its pieces that coincide, with their face area.
@@ -142,6 +149,7 @@ impl Variation {
                     normal: g.normal,
                     point: on_plane(p, plane, tol),
                     zone,
+                    relation: None,
                 });
                 for &(piece, plane) in &g.members {
                     by_piece[piece][plane] = Some(k);
@@ -154,6 +162,7 @@ impl Variation {
             vertices: Vec::new(),
             planes,
             positions: Vec::new(),
+            relations: Vec::new(),
         };
         variation.vertices = assembly
             .parts
@@ -168,7 +177,16 @@ impl Variation {
             })
             .collect::<Result<Vec<_>>>()?;
         variation.keep_shapes(assembly, path)?;
-        variation.positions = variation.place(assembly, spec, &features)?;
+        variation.positions = variation.place(assembly, spec, &features, &zone_of)?;
+        variation.relations = spec
+            .relations
+            .iter()
+            .map(|r| {
+                let index = |name: &str| assembly.parts.iter().position(|p| p.name == name);
+                let (i, j) = (index(&r.parts[0]), index(&r.parts[1]));
+                (i.expect("checked") as PartId, j.expect("checked") as PartId)
+            })
+            .collect();
         Ok(variation)
     }
 
@@ -189,6 +207,11 @@ impl Variation {
     /// How `part` moves.
     pub fn position(&self, part: usize) -> &Linear {
         &self.positions[part]
+    }
+
+    /// The relation tree's edges (pairs of parts).
+    pub fn relations(&self) -> &[(PartId, PartId)] {
+        &self.relations
     }
 
     /// The same variation for the assembly moved by the rigid motion `f`.
@@ -216,6 +239,7 @@ impl Variation {
                 })
                 .collect(),
             positions: self.positions.iter().map(|l| l.turned(turn)).collect(),
+            relations: self.relations.clone(),
         }
     }
 
@@ -231,6 +255,15 @@ impl Variation {
         path: &Path,
     ) -> Result<Vec<Linear>> {
         let tol = &assembly.tolerance;
+        if piece.is_flat() && self.planes[part][k].iter().any(Option::is_some) {
+            return Err(Error::input(
+                path,
+                format!(
+                    "part '{}' is a surface (its faces are its pieces), whose faces take no tolerance",
+                    assembly.parts[part].name
+                ),
+            ));
+        }
         let offsets = plane_offsets(piece);
         piece
             .vertices()
@@ -325,7 +358,15 @@ impl Variation {
     }
 
     /// Each part's position from the relation tree (the first part stays).
-    fn place(&self, assembly: &Assembly, spec: &Spec, features: &Features) -> Result<Vec<Linear>> {
+    /// Each part's position from the relation tree (the first part stays); the
+    /// distances with zones become parameters (`zone_of` reads a zone).
+    fn place(
+        &mut self,
+        assembly: &Assembly,
+        spec: &Spec,
+        features: &Features,
+        zone_of: &dyn Fn([f64; 2], &str) -> Result<Zone>,
+    ) -> Result<Vec<Linear>> {
         let n = assembly.parts.len();
         let input = |m: String| Error::input(features.path, m);
         let index = |name: &str, at: &str| {
@@ -369,7 +410,9 @@ impl Variation {
                 )));
             }
             component[ri] = rj;
-            let delta = self.relative_move(assembly, (i, j), &groups, relation, features, &at)?;
+            let (delta, distances) =
+                self.relative_move(assembly, (r, i, j), &groups, relation, features, zone_of)?;
+            self.parameters.extend(distances);
             moves[i].push((j, delta.clone()));
             moves[j].push((i, delta.scaled(-1.0)));
         }
@@ -402,17 +445,20 @@ impl Variation {
             .collect())
     }
 
-    /// How part `j` moves relative to part `i` under `relation`'s constraints.
+    /// How part `j` moves relative to part `i` under relation `r`'s constraints,
+    /// and the parameters of the distances it lets vary.
     fn relative_move(
         &self,
         assembly: &Assembly,
-        (i, j): (usize, usize),
+        (r, i, j): (usize, usize, usize),
         groups: &[Vec<PartPlane>],
         relation: &spec::RelationSpec,
         features: &Features,
-        at: &str,
-    ) -> Result<Linear> {
+        zone_of: &dyn Fn([f64; 2], &str) -> Result<Zone>,
+    ) -> Result<(Linear, Vec<Parameter>)> {
+        let at = format!("tolerances, relation {}", r + 1);
         let input = |m: String| Error::input(features.path, m);
+        let mut distances = Vec::new();
         let dimension = if assembly.planar { 2 } else { 3 };
         if relation.constraints.len() != dimension {
             return Err(input(format!(
@@ -426,10 +472,13 @@ impl Variation {
             let (piece, plane) = groups[part][g].members[0];
             self.planes[part][piece][plane]
         };
-        for (c, [a, b]) in relation.constraints.iter().enumerate() {
+        for (c, constraint) in relation.constraints.iter().enumerate() {
+            let [a, b] = constraint.features();
             let at = format!("{at}, constraint {}", c + 1);
             let mut coefficients = Vec::new();
-            let normal = match (a.is_vertex(), b.is_vertex()) {
+            // The row's normal, the sign a longer distance moves part j with along
+            // it, and a point of the first feature.
+            let (normal, sign, point) = match (a.is_vertex(), b.is_vertex()) {
                 (false, false) => {
                     let f = features.plane(i, &groups[i], a, &at)?;
                     let g = features.plane(j, &groups[j], b, &at)?;
@@ -440,7 +489,15 @@ impl Variation {
                     }
                     coefficients.extend(plane_param(i, f).map(|p| (p, 1.0)));
                     coefficients.extend(plane_param(j, g).map(|p| (p, -s.signum())));
-                    n
+                    (
+                        n,
+                        1.0,
+                        plane_point(
+                            &assembly.parts[i].pieces,
+                            &groups[i][f],
+                            &assembly.tolerance,
+                        ),
+                    )
                 }
                 (true, false) => {
                     let (piece, v) = features.vertex(i, a, &at)?;
@@ -449,7 +506,7 @@ impl Variation {
                     let moves = &self.vertices[i][piece][v];
                     coefficients.extend(moves.columns().iter().map(|&(p, d)| (p, n.dot(d))));
                     coefficients.extend(plane_param(j, g).map(|p| (p, -1.0)));
-                    n
+                    (n, -1.0, assembly.parts[i].pieces[piece].vertices()[v])
                 }
                 (false, true) => {
                     let f = features.plane(i, &groups[i], a, &at)?;
@@ -458,7 +515,15 @@ impl Variation {
                     coefficients.extend(plane_param(i, f).map(|p| (p, 1.0)));
                     let moves = &self.vertices[j][piece][v];
                     coefficients.extend(moves.columns().iter().map(|&(p, d)| (p, -n.dot(d))));
-                    n
+                    (
+                        n,
+                        1.0,
+                        plane_point(
+                            &assembly.parts[i].pieces,
+                            &groups[i][f],
+                            &assembly.tolerance,
+                        ),
+                    )
                 }
                 (true, true) => {
                     return Err(input(format!(
@@ -466,6 +531,20 @@ impl Variation {
                     )))
                 }
             };
+            if let Some(zone) = constraint.zone() {
+                let zone = zone_of(zone, &at)?;
+                if zone.hi > zone.lo {
+                    let k = (self.parameters.len() + distances.len()) as u32;
+                    coefficients.push((k, sign));
+                    distances.push(Parameter {
+                        part: j as PartId,
+                        normal,
+                        point,
+                        zone,
+                        relation: Some(r),
+                    });
+                }
+            }
             rows.push((normal, coefficients));
         }
         if assembly.planar {
@@ -486,8 +565,14 @@ impl Variation {
                 columns.push((p, inverse * e));
             }
         }
-        Ok(Linear::of(columns))
+        Ok((Linear::of(columns), distances))
     }
+}
+
+/// A point of a part's plane `g`.
+fn plane_point(pieces: &[ConvexPiece], g: &PartPlane, tol: &Tolerance) -> Vec3 {
+    let (piece, plane) = g.members[0];
+    on_plane(&pieces[piece], plane, tol)
 }
 
 /// Names features in the user's terms, resolved to a part's planes and vertices.

@@ -14,7 +14,8 @@
 //! `zone` sets it for every face of every part, a part's `zone` for its faces, and
 //! `faces` for single faces. A constraint names two features, the first of the
 //! relation's first part, the second of its second: two parallel faces keep their
-//! distance, or a vertex keeps its distance from a face. A face is named by its outer
+//! distance, or a vertex keeps its distance from a face; written
+//! `{"between": [a, b], "zone": [lo, hi]}`, the distance may vary that much. A face is named by its outer
 //! `normal` (and, where several faces share it, a point it goes `through`) or, in 2D,
 //! by `polygon` and `edge` (1-based, the edge from that vertex to the next); a vertex
 //! by the point it is `at` or, in 2D, by `polygon` and `vertex`.
@@ -51,7 +52,47 @@ pub struct FaceZone {
 #[serde(deny_unknown_fields)]
 pub struct RelationSpec {
     pub parts: [String; 2],
-    pub constraints: Vec<[Feature; 2]>,
+    pub constraints: Vec<Constraint>,
+}
+
+/// Two features keeping their distance: exactly (`[a, b]`), or within a zone
+/// (`{"between": [a, b], "zone": [lo, hi]}`, a "floating" assembly).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum Constraint {
+    Fixed([Feature; 2]),
+    Spaced(Spaced),
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spaced {
+    pub between: [Feature; 2],
+    pub zone: [f64; 2],
+}
+
+impl Constraint {
+    pub fn features(&self) -> &[Feature; 2] {
+        match self {
+            Constraint::Fixed(f) | Constraint::Spaced(Spaced { between: f, .. }) => f,
+        }
+    }
+
+    pub fn features_mut(&mut self) -> &mut [Feature; 2] {
+        match self {
+            Constraint::Fixed(f) | Constraint::Spaced(Spaced { between: f, .. }) => f,
+        }
+    }
+
+    /// How far the distance may differ from nominal: for a vertex and a face, the
+    /// vertex's distance out along the face's normal; for two faces, the second's
+    /// from the first along the first's normal.
+    pub fn zone(&self) -> Option<[f64; 2]> {
+        match self {
+            Constraint::Fixed(_) => None,
+            Constraint::Spaced(s) => Some(s.zone),
+        }
+    }
 }
 
 /// A face or a vertex of a part, as a user names it.

@@ -16,9 +16,11 @@
 
 use super::{Linear, Variation};
 use crate::blocking::Motion;
+use crate::geom::convex::convex_hull;
 use crate::geom::{
     difference_relation, enclosing_cone, Cone, ConvexPiece, PairRelation, Separation, Vec3,
 };
+use crate::model::tolerance::PARALLEL;
 use crate::model::{Assembly, Tolerance};
 use std::sync::Arc;
 
@@ -26,6 +28,10 @@ use std::sync::Arc;
 /// largest and position over its zone): a larger region, still holding every
 /// instance's, of 2^this corners at most.
 const COUPLED: usize = 10;
+
+/// Up to this many points, a swept difference is kept as points (support queries
+/// scan them); beyond, as its hull's vertices.
+const HULLED_BEYOND: usize = 256;
 
 /// A product's pieces with their variation, as the motions over its instances ask.
 struct Instances {
@@ -81,13 +87,36 @@ impl Instances {
     }
 }
 
-/// Translations to infinity blocked in some instance a product's tolerances allow.
-pub struct Strong(Instances);
+/// Which instances a piece pair must block in to block.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Over {
+    /// Some instance: the strong NDBG, whose plans work for every instance.
+    Some,
+    /// Every instance: the weak NDBG, where no plan means no instance comes apart.
+    Every,
+}
 
-impl Strong {
-    /// The strong blocking of `assembly`'s instances (`None` without tolerances).
-    pub fn of(assembly: &Assembly) -> Option<Strong> {
-        Instances::of(assembly).map(Strong)
+/// Translations to infinity over the instances a product's tolerances allow.
+pub struct Toleranced {
+    instances: Instances,
+    over: Over,
+}
+
+impl Toleranced {
+    /// The blocking of `assembly`'s instances `over` some or every instance (`None`
+    /// without tolerances).
+    pub fn of(assembly: &Assembly, over: Over) -> Option<Toleranced> {
+        Instances::of(assembly).map(|instances| Toleranced { instances, over })
+    }
+
+    /// The strong NDBG's motion ([`Over::Some`]).
+    pub fn strong(assembly: &Assembly) -> Option<Toleranced> {
+        Toleranced::of(assembly, Over::Some)
+    }
+
+    /// The weak NDBG's motion ([`Over::Every`]).
+    pub fn weak(assembly: &Assembly) -> Option<Toleranced> {
+        Toleranced::of(assembly, Over::Every)
     }
 
     /// Points whose hull holds every instance's Minkowski difference of piece
@@ -97,7 +126,7 @@ impl Strong {
         (a, moving): ((usize, usize), &ConvexPiece),
         (b, staying): ((usize, usize), &ConvexPiece),
     ) -> Vec<Vec3> {
-        let v = &self.0.variation;
+        let v = &self.instances.variation;
         let zone = |p: u32| v.parameters[p as usize].zone;
         let shape = |(part, piece): (usize, usize), c: &ConvexPiece| -> Vec<u32> {
             let mut s: Vec<u32> = (0..c.normals().len())
@@ -110,7 +139,7 @@ impl Strong {
         own.extend(shape(b, staying));
         own.sort_unstable();
         own.dedup();
-        let delta = self.0.relative(a.0, b.0);
+        let delta = self.instances.relative(a.0, b.0);
         let moves = |p: u32| delta.columns().iter().any(|c| c.0 == p);
         let (mut coupled, grown): (Vec<u32>, Vec<u32>) = own.iter().partition(|&&p| moves(p));
         let mut sliding: Vec<u32> = delta
@@ -156,76 +185,44 @@ impl Strong {
                 vb.iter()
                     .flat_map(|y| va.iter().map(move |x| *y - *x + shift)),
             );
-            points = hull_points(points);
         }
+        points = hull_points(points);
+        // The zonotope, its parallel segments (a stack's thicknesses) summed into one.
+        let mut segments: Vec<(Vec3, f64, f64)> = Vec::new();
         for p in sliding {
             let Some(&(_, column)) = delta.columns().iter().find(|c| c.0 == p) else {
                 continue;
             };
+            let length = column.length();
+            let mut u = column / length;
+            if u.x < 0.0 || (u.x == 0.0 && (u.y < 0.0 || (u.y == 0.0 && u.z < 0.0))) {
+                u = -u;
+            }
             let z = zone(p);
-            let (lo, hi) = (column * z.lo, column * z.hi);
-            let mut swept: Vec<Vec3> = points.iter().map(|x| *x + lo).collect();
-            swept.extend(points.iter().map(|x| *x + hi));
+            let (t0, t1) = (column.dot(u) * z.lo, column.dot(u) * z.hi);
+            match segments.iter_mut().find(|s| (s.0 - u).length() <= PARALLEL) {
+                Some(s) => (s.1, s.2) = (s.1 + t0.min(t1), s.2 + t0.max(t1)),
+                None => segments.push((u, t0.min(t1), t0.max(t1))),
+            }
+        }
+        for (u, lo, hi) in segments {
+            let mut swept: Vec<Vec3> = points.iter().map(|x| *x + u * lo).collect();
+            swept.extend(points.iter().map(|x| *x + u * hi));
             points = hull_points(swept);
         }
         points
     }
 }
 
-/// The vertices of the hull of `points` (the points themselves where they span no
-/// volume).
+/// Points whose hull is that of `points`: its vertices where there are many (the
+/// points themselves where they span no volume).
 fn hull_points(points: Vec<Vec3>) -> Vec<Vec3> {
-    match ConvexPiece::hull(&points) {
-        Some(h) => h.vertices().to_vec(),
+    if points.len() <= HULLED_BEYOND {
+        return points;
+    }
+    match convex_hull(&points) {
+        Some((vertices, _)) => vertices,
         None => points,
-    }
-}
-
-impl Motion for Strong {
-    fn relation(
-        &self,
-        (a, b): (u32, u32),
-        moving: &ConvexPiece,
-        staying: &ConvexPiece,
-        tol: &Tolerance,
-        _: Separation,
-    ) -> Option<PairRelation> {
-        let points = self.swept_difference(
-            (self.0.owners[a as usize], moving),
-            (self.0.owners[b as usize], staying),
-        );
-        difference_relation(&ConvexPiece::hull(&points)?, tol)
-    }
-
-    /// The nominal bound with the staying points widened by the reach every way (a
-    /// cube holding the ball of that radius): every instance's difference lies in it.
-    fn bound(
-        &self,
-        moving: &[Vec3],
-        staying: &[Vec3],
-        tol: &Tolerance,
-        towards: Vec3,
-    ) -> Option<Cone> {
-        let r = self.0.reach;
-        let widened: Vec<Vec3> = staying
-            .iter()
-            .flat_map(|p| {
-                (0..8).map(move |k| *p + Vec3::new(corner(k, 1), corner(k, 2), corner(k, 4)) * r)
-            })
-            .collect();
-        enclosing_cone(moving, &widened, tol, towards)
-    }
-
-    fn reaches_apart(&self) -> bool {
-        true
-    }
-
-    fn reach(&self) -> f64 {
-        self.0.reach
-    }
-
-    fn shares_translates(&self) -> bool {
-        false
     }
 }
 
@@ -238,31 +235,22 @@ fn corner(k: usize, bit: usize) -> f64 {
     }
 }
 
-/// Translations to infinity blocked in every instance: a piece pair blocks only along
-/// the cone over the part of its Minkowski difference that every instance holds.
-/// With the pieces' shapes kept, the difference keeps its facet normals and each
-/// facet's support is linear in δ, so that part is the difference with every facet
-/// at its least support over the zones. Where several pieces of a part block in
-/// different instances and none in all, the weak blocking has no arc (fewer arcs
-/// than the paper's weak NDBG): a plan of every instance is still a plan of it, so
-/// where it has none, no instance can be taken apart.
-pub struct Weak(Instances);
-
-impl Weak {
-    /// The weak blocking of `assembly`'s instances (`None` without tolerances).
-    pub fn of(assembly: &Assembly) -> Option<Weak> {
-        Instances::of(assembly).map(Weak)
-    }
-
+impl Toleranced {
     /// The vertices of what every instance's Minkowski difference of piece `moving`
     /// (at `a`) and piece `staying` (at `b`) holds (none where that has no volume).
+    /// With the pieces' shapes kept, the difference keeps its facet normals and each
+    /// facet's support is linear in δ, so that region is the difference with every
+    /// facet at its least support over the zones. Where several pieces of a part
+    /// block in different instances and none in all, the weak blocking has no arc
+    /// (fewer arcs than the paper's weak NDBG): a plan of every instance is still a
+    /// plan of it, so where it has none, no instance can be taken apart.
     pub fn common_difference(
         &self,
         (a, moving): ((usize, usize), &ConvexPiece),
         (b, staying): ((usize, usize), &ConvexPiece),
         tol: &Tolerance,
     ) -> Vec<Vec3> {
-        let v = &self.0.variation;
+        let v = &self.instances.variation;
         let points: Vec<Vec3> = staying
             .vertices()
             .iter()
@@ -271,7 +259,7 @@ impl Weak {
         let Some(nominal) = ConvexPiece::hull(&points) else {
             return Vec::new();
         };
-        let delta = self.0.relative(a.0, b.0);
+        let delta = self.instances.relative(a.0, b.0);
         let farthest = |c: &ConvexPiece, n: Vec3| {
             (0..c.vertices().len())
                 .max_by(|&i, &j| n.dot(c.vertices()[i]).total_cmp(&n.dot(c.vertices()[j])))
@@ -325,28 +313,45 @@ fn vertices_of(planes: &[(Vec3, f64)], tol: &Tolerance) -> Vec<Vec3> {
     out
 }
 
-impl Motion for Weak {
+impl Motion for Toleranced {
+    /// Strong: the cone over the swept difference (from support queries alone where
+    /// the pieces lie apart along the nominal gap's direction in every instance).
+    /// Weak: the cone over the common difference (none where it has no volume).
     fn relation(
         &self,
         (a, b): (u32, u32),
         moving: &ConvexPiece,
         staying: &ConvexPiece,
         tol: &Tolerance,
-        _: Separation,
+        separation: Separation,
     ) -> Option<PairRelation> {
-        let points = self.common_difference(
-            (self.0.owners[a as usize], moving),
-            (self.0.owners[b as usize], staying),
-            tol,
+        let pieces = (
+            (self.instances.owners[a as usize], moving),
+            (self.instances.owners[b as usize], staying),
         );
-        match ConvexPiece::hull(&points) {
-            Some(common) => difference_relation(&common, tol),
-            // No instance-wide volume: nothing blocks in every instance.
-            None => Some(PairRelation::Free),
+        match self.over {
+            Over::Some => {
+                let points = self.swept_difference(pieces.0, pieces.1);
+                if let Separation::Apart(s) = separation {
+                    if let Some(cone) = enclosing_cone(&[Vec3::ZERO], &points, tol, s) {
+                        return Some(PairRelation::Blocks(cone));
+                    }
+                }
+                difference_relation(&ConvexPiece::hull(&points)?, tol)
+            }
+            Over::Every => {
+                match ConvexPiece::hull(&self.common_difference(pieces.0, pieces.1, tol)) {
+                    Some(common) => difference_relation(&common, tol),
+                    None => Some(PairRelation::Free),
+                }
+            }
         }
     }
 
-    /// What blocks in every instance blocks in the nominal one: its bound holds.
+    /// Strong: the nominal bound with the staying points widened by the reach every
+    /// way (a cube holding the ball of that radius), which holds every instance's
+    /// difference. Weak: the nominal bound (what blocks in every instance blocks in
+    /// the nominal one).
     fn bound(
         &self,
         moving: &[Vec3],
@@ -354,11 +359,25 @@ impl Motion for Weak {
         tol: &Tolerance,
         towards: Vec3,
     ) -> Option<Cone> {
-        enclosing_cone(moving, staying, tol, towards)
+        let r = self.reach();
+        let widened: Vec<Vec3> = staying
+            .iter()
+            .flat_map(|p| {
+                (0..8).map(move |k| *p + Vec3::new(corner(k, 1), corner(k, 2), corner(k, 4)) * r)
+            })
+            .collect();
+        enclosing_cone(moving, &widened, tol, towards)
     }
 
     fn reaches_apart(&self) -> bool {
         true
+    }
+
+    fn reach(&self) -> f64 {
+        match self.over {
+            Over::Some => self.instances.reach,
+            Over::Every => 0.0,
+        }
     }
 
     fn shares_translates(&self) -> bool {
