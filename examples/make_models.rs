@@ -729,6 +729,38 @@ fn write_toleranced(root: &Path) {
         Some(0.04),
     );
     slot2d(root, "slot2d_tight", "2D toleranced: a peg in a slot with clearance 0.02, edges ±0.05: some instances interfere, a possible plan", 0.02, 0.05, None);
+    // Latombe & Wilson's Fig. 7: the slot2d peg placed by faces that do not vary, so
+    // its parameters only shape the parts: the strong blocking is the maximal
+    // material instance's, the weak one the least material instance's.
+    let fixed =
+        |n: [f64; 2], p: [f64; 2]| serde_json::json!({"face": edge(n, p), "zone": [0.0, 0.0]});
+    let tolerances = serde_json::json!({
+        "zone": [-0.05, 0.05],
+        "parts": {
+            "frame": {"faces": [fixed([-1.0, 0.0], [0.0, 2.0]), fixed([0.0, 1.0], [3.0, 1.0])]},
+            "peg": {"faces": [fixed([-1.0, 0.0], [2.25, 2.0]), fixed([0.0, -1.0], [3.0, 1.0])]}
+        },
+        "relations": [{"parts": ["frame", "peg"], "constraints": [
+            [edge([0.0, 1.0], [3.0, 1.0]), edge([0.0, -1.0], [3.0, 1.0])],
+            [edge([-1.0, 0.0], [0.0, 2.0]), edge([-1.0, 0.0], [2.25, 2.0])]]}]
+    });
+    write_planar(
+        root,
+        "fig7_2d",
+        "2D toleranced, Latombe & Wilson Fig. 7: the small and large cones come from the maximal and least material parts",
+        &[
+            (
+                "frame",
+                vec![
+                    [0.0, 0.0, 6.0, 1.0],
+                    [0.0, 1.0, 2.0, 4.0],
+                    [4.0, 1.0, 6.0, 4.0],
+                ],
+            ),
+            ("peg", vec![[2.25, 1.0, 3.75, 3.0]]),
+        ],
+        Some(&tolerances),
+    );
     // A block shut in a closed frame: no instance comes apart.
     let tolerances = serde_json::json!({
         "zone": [-0.05, 0.05],

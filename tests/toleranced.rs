@@ -15,7 +15,8 @@ use ndbg::{Assembly, Session, Strategy};
 use std::path::Path;
 use std::sync::Arc;
 
-const MODELS: [&str; 9] = [
+const MODELS: [&str; 10] = [
+    "meshes/fig7_2d.json",
     "meshes/slot2d.json",
     "meshes/slot2d_floating.json",
     "meshes/slot2d_tight.json",
@@ -646,5 +647,34 @@ fn a_floating_distance_moves_the_part_it_places_by_its_value() {
             .filter(|p| p.relation == Some(1))
             .count(),
         1
+    );
+}
+
+#[test]
+fn latombe_wilson_fig_7_the_small_and_large_cones_come_from_the_maximal_and_least_material_parts() {
+    let a = loaded("meshes/fig7_2d.json", 1.0);
+    let v = a.variation.as_ref().unwrap();
+    let extreme = |high: bool| {
+        let values: Vec<f64> = v
+            .parameters
+            .iter()
+            .map(|p| if high { p.zone.hi } else { p.zone.lo })
+            .collect();
+        let one = instance(&a, v, &values).unwrap();
+        Ndbg::build(&one, one.tolerance).unwrap()
+    };
+    let (most, least) = (extreme(true), extreme(false));
+    let strong = ndbg_of(&a, Arc::new(Toleranced::strong(&a).unwrap())).unwrap();
+    let weak = ndbg_of(&a, Arc::new(Toleranced::weak(&a).unwrap())).unwrap();
+    let mut draws = Draws::new(17);
+    let mut differ = 0;
+    for d in directions(&a, 400, &mut draws) {
+        assert_eq!(strong.dbg_at(d).arcs(), most.dbg_at(d).arcs(), "along {d}");
+        assert_eq!(weak.dbg_at(d).arcs(), least.dbg_at(d).arcs(), "along {d}");
+        differ += usize::from(most.dbg_at(d).arcs() != least.dbg_at(d).arcs());
+    }
+    assert!(
+        differ > 0,
+        "the two extremes block alike everywhere: no test of either"
     );
 }

@@ -9,6 +9,8 @@ use ndbg::io::{build_assembly, load as load_path, LoadOptions, RawPart};
 use ndbg::model::{Units, DEFAULT_RELATIVE_TOLERANCE};
 use ndbg::report::{Pieces, Validation};
 use ndbg::sequences::Weights;
+use ndbg::variation::answer::{plan as toleranced_plan, Draw};
+use ndbg::variation::Toleranced;
 use ndbg::{Plan, Session, Strategy};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2};
 use pyo3::create_exception;
@@ -38,6 +40,21 @@ fn raised(py: Python<'_>, e: ndbg::Error) -> PyErr {
 
 fn usage(message: String) -> ndbg::Error {
     ndbg::Error::Usage(message)
+}
+
+/// The planner's strategy as Python spells it.
+fn strategy_of(name: &str) -> ndbg::Result<Strategy> {
+    Ok(match name {
+        "single" => Strategy::Single,
+        "min-moving" => Strategy::MinMoving,
+        "balanced" => Strategy::Balanced,
+        "min-floats" => Strategy::MinFloats,
+        other => {
+            return Err(usage(format!(
+                "strategy must be 'single', 'min-moving', 'balanced' or 'min-floats', got '{other}'"
+            )))
+        }
+    })
 }
 
 /// A report as the Python value of its JSON.
@@ -241,22 +258,38 @@ impl Assembly {
     /// "min-floats".
     #[pyo3(signature = (strategy = "single"))]
     fn plan(&mut self, py: Python<'_>, strategy: &str) -> PyResult<Py<PyAny>> {
-        let strategy = match strategy {
-            "single" => Strategy::Single,
-            "min-moving" => Strategy::MinMoving,
-            "balanced" => Strategy::Balanced,
-            "min-floats" => Strategy::MinFloats,
-            other => {
-                let e = usage(format!(
-                    "strategy must be 'single', 'min-moving', 'balanced' or 'min-floats', got '{other}'"
-                ));
-                return Err(raised(py, e));
-            }
-        };
+        let strategy = strategy_of(strategy).map_err(|e| raised(py, e))?;
         let plan = py
             .detach(|| self.settle(|s| s.plan(strategy)))
             .map_err(|e| raised(py, e))?;
         to_python(py, &plan)
+    }
+
+    /// A toleranced product's plan and what it is worth, as `ndbg plan --json` prints
+    /// it for a toleranced input: `guarantee` ("guaranteed", "possible", "never" or
+    /// "unknown"), `reason`, the plan, `parameters`, `sampled` (the plan replayed on
+    /// `samples` instances drawn with `seed`) and `hands`.
+    #[pyo3(signature = (strategy = "single", samples = 200, seed = 1))]
+    fn guarantee(
+        &mut self,
+        py: Python<'_>,
+        strategy: &str,
+        samples: usize,
+        seed: u64,
+    ) -> PyResult<Py<PyAny>> {
+        let strategy = strategy_of(strategy).map_err(|e| raised(py, e))?;
+        let assembly = self.assembly().map_err(|e| raised(py, e))?.clone();
+        let pairs = self.pairs;
+        let answer = py
+            .detach(|| {
+                let strong = Toleranced::strong(&assembly).ok_or_else(|| {
+                    usage("the assembly has no tolerances (a \"tolerances\" key)".into())
+                })?;
+                let session = Session::build_with(assembly.clone(), pairs, Arc::new(strong));
+                toleranced_plan(&assembly, session, strategy, Draw { samples, seed })
+            })
+            .map_err(|e| raised(py, e))?;
+        to_python(py, &answer)
     }
 
     /// Every minimal subassembly that can leave, as `ndbg partitions --json` prints

@@ -215,3 +215,20 @@ def test_pictures_of_a_plan_are_written_and_read_back(tmp_path):
     bad = json.loads(json.dumps(plan))
     bad["steps"][0]["direction"] = [-x for x in bad["steps"][0]["direction"]]
     assert a.view(tmp_path / "bad.html", bad)["failures"]
+
+
+@pytest.mark.parametrize("model", ["meshes/slot2d.json", "meshes/slot2d_tight.json", "meshes/shut2d.json"])
+def test_toleranced_products_answer_as_the_command_line_does(model):
+    path = str(REPO / model)
+    ours = ndbg.load(path).guarantee(samples=20, seed=4)
+    theirs = cli("plan", path, "--json", "--samples", "20", "--seed", "4")
+    assert ours == theirs
+    assert ours["guarantee"] in ("guaranteed", "possible", "never")
+    assert ours["sampled"]["instances"] == (0 if ours["guarantee"] == "never" else 20)
+
+
+def test_a_product_without_tolerances_has_no_guarantee_to_give():
+    with pytest.raises(ndbg.Error) as e:
+        ndbg.load(str(REPO / "meshes/puzzle2d.json")).guarantee()
+    assert e.value.kind == "usage"
+    assert "no tolerances" in str(e.value)
