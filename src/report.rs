@@ -142,6 +142,10 @@ impl Blocking {
 pub struct Validation {
     pub steps: usize,
     pub failures: Vec<Failure>,
+    /// For a toleranced product and a plan for every instance: the plan replayed on
+    /// instances drawn from the zones as well.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sampled: Option<crate::variation::answer::Sampling>,
 }
 
 impl Validation {
@@ -150,7 +154,13 @@ impl Validation {
         Ok(Validation {
             steps: plan.steps.len(),
             failures: crate::validate::replay(assembly, plan)?,
+            sampled: None,
         })
+    }
+
+    /// Whether the plan replayed clean everywhere it was replayed.
+    pub fn clean(&self) -> bool {
+        self.failures.is_empty() && self.sampled.as_ref().is_none_or(|s| s.clean())
     }
 }
 

@@ -492,6 +492,45 @@ fn the_command_line_plans_validates_and_writes_instances() {
         plan_file.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{out}{err}");
+    // Taken for every instance, it fails on some: validate names one, and that
+    // instance, written out, is one the plan does not replay on.
+    let mut every = answer.clone();
+    every.as_object_mut().unwrap().remove("instance");
+    let every_file = dir.join("every.json");
+    std::fs::write(&every_file, every.to_string()).unwrap();
+    let (code, out, _) = ndbg(&[
+        "validate",
+        tight.to_str().unwrap(),
+        every_file.to_str().unwrap(),
+        "--json",
+        "--samples",
+        "30",
+    ]);
+    assert_eq!(code, 2);
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(
+        report["failures"].as_array().unwrap().is_empty(),
+        "the nominal instance replays clean"
+    );
+    let params = dir.join("failed.json");
+    std::fs::write(&params, report["sampled"]["failed"].to_string()).unwrap();
+    let bad = dir.join("bad");
+    let (code, _, err) = ndbg(&[
+        "instance",
+        tight.to_str().unwrap(),
+        "--params",
+        params.to_str().unwrap(),
+        "--out",
+        bad.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, _) = ndbg(&[
+        "validate",
+        bad.join("assembly.json").to_str().unwrap(),
+        every_file.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "the failing instance replays clean");
     // An instance written out is an ordinary input; the guaranteed plan replays on it.
     let slot = repo("meshes/slot2d.json");
     let (code, out, _) = ndbg(&[

@@ -61,11 +61,16 @@ pub enum Command {
         motion: MotionArg,
     },
     /// Replays a plan (JSON from `ndbg plan --json`) and reports any interpenetration.
+    /// On a toleranced input, a plan for every instance is replayed on the nominal
+    /// one, both extremes and `--samples` drawn instances; a plan for one instance
+    /// (an "instance" key) on that one.
     Validate {
         #[command(flatten)]
         input: Input,
         /// The plan to replay.
         plan: PathBuf,
+        #[command(flatten)]
+        draw: DrawArgs,
     },
     /// The AND/OR graph of all feasible assembly sequences, with counts.
     Andor {

@@ -36,7 +36,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             out,
         } => planning::instance(&input, params.as_deref(), random, &out),
         Command::Partitions { input, motion } => planning::partitions(&input, motion),
-        Command::Validate { input, plan } => planning::validate(&input, &plan),
+        Command::Validate { input, plan, draw } => planning::validate(&input, &plan, draw.into()),
         Command::Andor {
             input,
             allow_disconnected,

@@ -7,7 +7,7 @@ use ndbg::blocking::Ndbg;
 use ndbg::plan::Plan;
 use ndbg::report::Validation;
 use ndbg::validate::Failure;
-use ndbg::variation::answer::{plan as toleranced_plan, Draw, Guarantee};
+use ndbg::variation::answer::{plan as toleranced_plan, sample, Draw, Guarantee};
 use ndbg::variation::instance::{instance as instance_at, values_from_user, Draws};
 use ndbg::variation::Toleranced;
 use ndbg::{view, Error, PartSet, Result, Session, Strategy};
@@ -27,10 +27,8 @@ pub fn plan(input: &Input, strategy: Strategy, draw: Draw) -> Result<ExitCode> {
         } else {
             print::toleranced_plan(&answer);
         }
-        let clean = answer.sampled.clean == answer.sampled.instances
-            && answer.sampled.extremes.iter().all(|&c| c);
         return Ok(super::answer(
-            answer.guarantee == Guarantee::Guaranteed && clean,
+            answer.guarantee == Guarantee::Guaranteed && answer.sampled.clean(),
         ));
     }
     let motion = input.translation(&assembly)?;
@@ -117,31 +115,34 @@ fn read_plan(path: &Path) -> Result<Plan> {
     serde_json::from_str(&text).map_err(|e| Error::input(path, format!("not a plan: {e}")))
 }
 
-pub fn validate(input: &Input, plan: &Path) -> Result<ExitCode> {
+pub fn validate(input: &Input, plan_path: &Path, draw: Draw) -> Result<ExitCode> {
     let assembly = input.assembly()?;
     input.announce(&assembly);
-    let plan_path = plan;
-    let plan = read_plan(plan)?;
-    // A plan for one instance of a toleranced product replays on that instance.
-    let assembly = match (&plan.instance, &assembly.variation) {
+    let plan = read_plan(plan_path)?;
+    let report = match (&plan.instance, &assembly.variation) {
+        // A plan for one instance of a toleranced product replays on that instance.
         (Some(values), Some(v)) => {
             let values = values_from_user(&assembly, v, values)
                 .map_err(|m| Error::input(plan_path, format!("\"instance\": {m}")))?;
-            instance_at(&assembly, v, &values)?
+            Validation::of(&instance_at(&assembly, v, &values)?, &plan)?
         }
         (Some(_), None) => return Err(Error::input(
             plan_path,
             "the plan is for an instance of a toleranced product, but the input has no tolerances",
         )),
-        _ => assembly,
+        // A plan for every instance replays on drawn ones too.
+        (None, Some(v)) => Validation {
+            sampled: Some(sample(&assembly, v, &plan, draw)?),
+            ..Validation::of(&assembly, &plan)?
+        },
+        (None, None) => Validation::of(&assembly, &plan)?,
     };
-    let report = Validation::of(&assembly, &plan)?;
     if input.json {
         print::json(&report);
     } else {
         print::validation(&report);
     }
-    Ok(answer(report.failures.is_empty()))
+    Ok(answer(report.clean()))
 }
 
 /// `plan` (or the plan made now) over the input with its NDBG, and its replay's

@@ -5,7 +5,7 @@ use ndbg::blocking::CellKind;
 use ndbg::plan::Plan;
 use ndbg::report::{Info, Partitions, Validation};
 use ndbg::sequences::{AndOrGraph, Precedence, MAX_STATES};
-use ndbg::variation::answer::{Guarantee, TolerancedPlan};
+use ndbg::variation::answer::{Guarantee, Sampling, TolerancedPlan};
 
 /// A report as pretty JSON on stdout.
 pub fn json(value: &impl serde::Serialize) {
@@ -140,24 +140,7 @@ pub fn toleranced_plan(t: &TolerancedPlan) {
         ),
         None => {}
     }
-    let s = &t.sampled;
-    if s.instances > 0 {
-        println!(
-            "  replayed on {} instances drawn from the zones (seed {}): {} clean, rate {:.3} (95% interval {:.3}–{:.3}); extremes {}",
-            s.instances,
-            s.seed,
-            s.clean,
-            s.rate,
-            s.interval[0],
-            s.interval[1],
-            match s.extremes {
-                [true, true] => "both clean",
-                [false, false] => "both fail",
-                [true, false] => "lowest clean, highest fails",
-                [false, true] => "lowest fails, highest clean",
-            }
-        );
-    }
+    sampling(&t.sampled);
     plan(&t.plan);
 }
 
@@ -199,6 +182,37 @@ pub fn validation(v: &Validation) {
     for f in &v.failures {
         println!("{f}");
     }
+    if let Some(s) = &v.sampled {
+        sampling(s);
+        if let Some(values) = &s.failed {
+            println!(
+                "  first failing instance: {} parameter values in --json (\"sampled\": \"failed\"), for `ndbg instance --params`",
+                values.len()
+            );
+        }
+    }
+}
+
+/// A plan's replays on a toleranced product's drawn instances.
+fn sampling(s: &Sampling) {
+    if s.instances == 0 {
+        return;
+    }
+    println!(
+        "  replayed on {} instances drawn from the zones (seed {}): {} clean, rate {:.3} (95% interval {:.3}–{:.3}); extremes {}",
+        s.instances,
+        s.seed,
+        s.clean,
+        s.rate,
+        s.interval[0],
+        s.interval[1],
+        match s.extremes {
+            [true, true] => "both clean",
+            [false, false] => "both fail",
+            [true, false] => "lowest clean, highest fails",
+            [false, true] => "lowest fails, highest clean",
+        }
+    );
 }
 
 pub fn connections(pairs: &[[String; 2]]) {

@@ -54,6 +54,17 @@ pub struct Sampling {
     /// Whether the replay is clean on the instances with every parameter at its
     /// lowest, and at its highest.
     pub extremes: [bool; 2],
+    /// The first instance (of the extremes, then the drawn ones) whose replay
+    /// fails, as parameter values in user units: `ndbg instance --params` writes it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failed: Option<Vec<f64>>,
+}
+
+impl Sampling {
+    /// Every replay was clean.
+    pub fn clean(&self) -> bool {
+        self.failed.is_none()
+    }
 }
 
 /// A toleranced product's plan and what it is worth.
@@ -222,6 +233,7 @@ fn unsampled(draw: Draw) -> Sampling {
         rate: 0.0,
         interval: [0.0, 1.0],
         extremes: [false, false],
+        failed: None,
     }
 }
 
@@ -235,18 +247,33 @@ fn extreme(variation: &Variation, high: bool) -> Vec<f64> {
 }
 
 /// `plan` replayed on the extremes and on `draw.samples` drawn instances.
-fn sample(assembly: &Assembly, variation: &Variation, plan: &Plan, draw: Draw) -> Result<Sampling> {
-    let clean = |values: &[f64]| -> Result<bool> {
-        Ok(replay(&instance(assembly, variation, values)?, plan)?.is_empty())
+pub fn sample(
+    assembly: &Assembly,
+    variation: &Variation,
+    plan: &Plan,
+    draw: Draw,
+) -> Result<Sampling> {
+    let mut failed = None;
+    let mut clean = |values: Vec<f64>| -> Result<bool> {
+        let ok = replay(&instance(assembly, variation, &values)?, plan)?.is_empty();
+        if !ok && failed.is_none() {
+            failed = Some(
+                values
+                    .iter()
+                    .map(|&x| assembly.tolerance.to_user(x))
+                    .collect(),
+            );
+        }
+        Ok(ok)
     };
     let extremes = [
-        clean(&extreme(variation, false))?,
-        clean(&extreme(variation, true))?,
+        clean(extreme(variation, false))?,
+        clean(extreme(variation, true))?,
     ];
     let mut draws = Draws::new(draw.seed);
     let mut ok = 0;
     for _ in 0..draw.samples {
-        if clean(&draws.values(variation))? {
+        if clean(draws.values(variation))? {
             ok += 1;
         }
     }
@@ -261,6 +288,7 @@ fn sample(assembly: &Assembly, variation: &Variation, plan: &Plan, draw: Draw) -
         },
         interval: wilson_interval(ok, draw.samples),
         extremes,
+        failed,
     })
 }
 
