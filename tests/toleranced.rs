@@ -449,6 +449,11 @@ fn bad_tolerances_are_errors_naming_the_file_and_the_problem() {
             serde_json::json!({"parts": {"peg": {"faces": [{"face": {"polygon": 2, "edge": 1}, "zone": [-0.1, 0.1]}]}}}),
             "no polygon 2",
         ),
+        (
+            "piece",
+            serde_json::json!({"parts": {"peg": {"faces": [{"face": {"piece": 3, "normal": [1, 0]}, "zone": [-0.1, 0.1]}]}}}),
+            "part 'peg' has no piece 3",
+        ),
     ];
     for (name, tolerances, expected) in cases {
         let path = slot_with(name, tolerances);
@@ -715,5 +720,47 @@ fn latombe_wilson_fig_7_the_small_and_large_cones_come_from_the_maximal_and_leas
     assert!(
         differ > 0,
         "the two extremes block alike everywhere: no test of either"
+    );
+}
+
+#[test]
+fn a_face_named_by_piece_and_normal_is_the_face_named_by_a_point() {
+    let wall = |face: serde_json::Value| {
+        let floor = serde_json::json!([{"normal": [0, 1], "through": [3, 1]}, {"normal": [0, -1]}]);
+        let side = serde_json::json!([{"normal": [1, 0], "through": [2, 2]}, {"normal": [-1, 0]}]);
+        serde_json::json!({"zone": [-0.01, 0.01],
+            "parts": {"frame": {"faces": [{"face": face, "zone": [-0.03, 0.02]}]}},
+            "relations": [{"parts": ["frame", "peg"], "constraints": [floor, side]}]})
+    };
+    let zones = |path: &Path| -> Vec<[f64; 2]> {
+        let a = load(path, &LoadOptions::default()).unwrap();
+        let t = &a.tolerance;
+        a.variation
+            .unwrap()
+            .parameters
+            .iter()
+            .map(|p| [t.to_user(p.zone.lo), t.to_user(p.zone.hi)])
+            .collect()
+    };
+    let by_point = zones(&slot_with(
+        "by-point",
+        wall(serde_json::json!({"normal": [1, 0], "through": [2, 3]})),
+    ));
+    let by_piece = zones(&slot_with(
+        "by-piece",
+        wall(serde_json::json!({"piece": 2, "normal": [1, 0]})),
+    ));
+    let by_edge = zones(&slot_with(
+        "by-edge",
+        wall(serde_json::json!({"polygon": 2, "edge": 2})),
+    ));
+    assert_eq!(by_point, by_piece);
+    assert_eq!(by_point, by_edge);
+    assert_eq!(
+        by_point
+            .iter()
+            .filter(|z| (z[0] + 0.03).abs() < 1e-12)
+            .count(),
+        1
     );
 }

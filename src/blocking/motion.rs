@@ -14,7 +14,8 @@ pub trait Motion: Send + Sync {
     /// What piece `moving` so moved meets of piece `staying`, the pieces lying as
     /// `separation` says; `None` only for degenerate input. `pieces` are their
     /// indices among the assembly's pieces (parts in order, each part's pieces in
-    /// order).
+    /// order; for translates, where [`Motion::shares_translates`], the pieces they
+    /// stand for).
     fn relation(
         &self,
         pieces: (u32, u32),

@@ -617,7 +617,9 @@ impl Features<'_> {
             .as_ref()
             .map(|p| self.point(p, at).map(|p| self.frame.to_model(p)))
             .transpose()?;
+        let piece = self.piece(part, feature, at)?;
         let candidates: Vec<usize> = (0..groups.len())
+            .filter(|&g| piece.is_none_or(|k| groups[g].members.iter().any(|m| m.0 == k)))
             .filter(|&g| (groups[g].normal - n).length() <= tol.selection_angle())
             .filter(|&g| {
                 through.is_none_or(|p| {
@@ -642,6 +644,25 @@ impl Features<'_> {
         }
     }
 
+    /// The piece (0-based) of `part` that `feature` narrows to, if any.
+    fn piece(&self, part: usize, feature: &spec::Feature, at: &str) -> Result<Option<usize>> {
+        let count = self.assembly.parts[part].pieces.len();
+        feature
+            .piece
+            .map(|k| {
+                k.checked_sub(1).filter(|&k| k < count).ok_or_else(|| {
+                    Error::input(
+                        self.path,
+                        format!(
+                            "{at}: part '{}' has no piece {k} (it has {count})",
+                            self.assembly.parts[part].name
+                        ),
+                    )
+                })
+            })
+            .transpose()
+    }
+
     /// The piece vertex of `part` that `feature` names (the first piece's, where
     /// pieces share it).
     fn vertex(&self, part: usize, feature: &spec::Feature, at: &str) -> Result<(usize, usize)> {
@@ -657,9 +678,11 @@ impl Features<'_> {
             ));
         };
         let q = self.frame.to_model(self.point(point, at)?);
+        let only = self.piece(part, feature, at)?;
         p.pieces
             .iter()
             .enumerate()
+            .filter(|(k, _)| only.is_none_or(|o| o == *k))
             .find_map(|(k, piece)| {
                 piece
                     .vertices()

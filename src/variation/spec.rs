@@ -18,7 +18,8 @@
 //! `{"between": [a, b], "zone": [lo, hi]}`, the distance may vary that much. A face is named by its outer
 //! `normal` (and, where several faces share it, a point it goes `through`) or, in 2D,
 //! by `polygon` and `edge` (1-based, the edge from that vertex to the next); a vertex
-//! by the point it is `at` or, in 2D, by `polygon` and `vertex`.
+//! by the point it is `at` or, in 2D, by `polygon` and `vertex`. `piece` (1-based)
+//! narrows either to one convex piece of the part.
 
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -99,6 +100,9 @@ impl Constraint {
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Feature {
+    /// The part's piece (1-based, in the order the input gives them) the feature is
+    /// on, where naming it narrows the choice.
+    pub piece: Option<usize>,
     pub normal: Option<Vec<f64>>,
     pub through: Option<Vec<f64>>,
     pub at: Option<Vec<f64>>,
@@ -151,6 +155,7 @@ impl Feature {
             (None, Some(v)) => self.at = Some(ring[index(v, "vertex")?].to_vec()),
             _ => return Err("a polygon names either an \"edge\" or a \"vertex\"".into()),
         }
+        self.piece = Some(k);
         self.polygon = None;
         self.edge = None;
         self.vertex = None;
