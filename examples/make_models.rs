@@ -591,7 +591,7 @@ fn hole3d(root: &Path, name: &'static str, about: &'static str, gap: f64, zone: 
 }
 
 /// The bolted stack (its meshes, in millimetres) as a manifest with tolerances: plate
-/// thicknesses, bolt heads and nuts ±0.05 mm, holes only larger (up to 0.1 mm) and
+/// thicknesses (from each plate's bottom face), bolt heads and nuts ±0.05 mm, holes only larger (up to 0.1 mm) and
 /// shanks only thinner, each part placed by its untoleranced outer faces (so holes
 /// stay aligned), nuts on the base's underside. Every instance comes apart as the
 /// nominal one does. With `offset`, the plates are placed by outer faces toleranced
@@ -652,8 +652,10 @@ fn stack_toleranced(root: &Path, name: &str, about: &str, offset: bool) {
     for k in 0..3 {
         let z0 = 15.0 + 10.0 * k as f64;
         let mut faces = hole_walls(z0 + 5.0);
-        faces.extend([serde_json::json!({"face": face([0.0, 0.0, 1.0], [50.0, 5.0, z0 + 10.0]), "zone": thick}),
-                      serde_json::json!({"face": face([0.0, 0.0, -1.0], [50.0, 5.0, z0]), "zone": thick})]);
+        // The thickness from the bottom face, the datum (§8).
+        let bottom = face([0.0, 0.0, -1.0], [50.0, 5.0, z0]);
+        faces.extend([serde_json::json!({"face": face([0.0, 0.0, 1.0], [50.0, 5.0, z0 + 10.0]), "zone": thick, "from": bottom}),
+                      serde_json::json!({"face": bottom, "zone": thick})]);
         faces.extend(sides(z0 + 5.0, [50.0, 50.0], 50.0, outer));
         specs.insert(
             format!("plate{}", k + 1),

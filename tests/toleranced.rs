@@ -764,3 +764,73 @@ fn a_face_named_by_piece_and_normal_is_the_face_named_by_a_point() {
         1
     );
 }
+
+#[test]
+fn a_face_measured_from_a_datum_moves_with_it() {
+    let floor = serde_json::json!([{"normal": [0, 1], "through": [3, 1]}, {"normal": [0, -1]}]);
+    let side = serde_json::json!([{"normal": [1, 0], "through": [2, 2]}, {"normal": [-1, 0]}]);
+    let with = |peg: serde_json::Value| {
+        serde_json::json!({"parts": {"peg": {"faces": peg}},
+            "relations": [{"parts": ["frame", "peg"], "constraints": [floor, side]}]})
+    };
+    let bottom = serde_json::json!({"normal": [0, -1]});
+    let top = serde_json::json!({"normal": [0, 1]});
+    let path = slot_with(
+        "datum",
+        with(serde_json::json!([
+        {"face": bottom, "zone": [-0.05, 0.05]},
+        {"face": top, "zone": [-0.01, 0.01], "from": bottom}])),
+    );
+    let a = loaded(path.to_str().unwrap(), 1.0);
+    let v = a.variation.as_ref().unwrap();
+    let peg = a.parts.iter().position(|p| p.name == "peg").unwrap();
+    let height = |values: &[f64]| {
+        let one = instance(&a, v, values).unwrap();
+        let ys: Vec<f64> = one.parts[peg].pieces[0]
+            .vertices()
+            .iter()
+            .map(|p| p.y)
+            .collect();
+        one.tolerance.to_user(
+            ys.iter().fold(f64::NEG_INFINITY, |m, &y| m.max(y))
+                - ys.iter().fold(f64::INFINITY, |m, &y| m.min(y)),
+        )
+    };
+    let bottom_param = v.parameters.iter().position(|p| p.normal.y < -0.5).unwrap();
+    let top_param = v.parameters.iter().position(|p| p.normal.y > 0.5).unwrap();
+    let mut values = vec![0.0; v.parameter_count()];
+    values[bottom_param] = v.parameters[bottom_param].zone.hi;
+    assert!(
+        (height(&values) - 2.0).abs() < 1e-9,
+        "the top follows its datum: height {}",
+        height(&values)
+    );
+    values[top_param] = v.parameters[top_param].zone.hi;
+    assert!(
+        (height(&values) - 2.01).abs() < 1e-9,
+        "and moves by its own zone beyond: height {}",
+        height(&values)
+    );
+    // A cycle of datums, and a datum across, are refused.
+    let cycle = slot_with(
+        "datum-cycle",
+        with(serde_json::json!([
+        {"face": bottom, "zone": [-0.05, 0.05], "from": top},
+        {"face": top, "zone": [-0.01, 0.01], "from": bottom}])),
+    );
+    assert!(
+        load_error(&cycle).contains("in a cycle"),
+        "{}",
+        load_error(&cycle)
+    );
+    let across = slot_with(
+        "datum-across",
+        with(serde_json::json!([
+        {"face": top, "zone": [-0.01, 0.01], "from": {"normal": [1, 0]}}])),
+    );
+    assert!(
+        load_error(&across).contains("parallel to it"),
+        "{}",
+        load_error(&across)
+    );
+}

@@ -58,9 +58,10 @@ pub struct Parameter {
 #[derive(Clone, Debug)]
 pub struct Variation {
     pub parameters: Vec<Parameter>,
-    /// Per part, per piece, per plane (in the order of the piece's normals): its
-    /// parameter.
-    planes: Vec<Vec<Vec<Option<u32>>>>,
+    /// Per part, per piece, per plane (in the order of the piece's normals): how far
+    /// it lies out from nominal, a linear form in the parameters (its own, and its
+    /// datum's where it is measured from one).
+    planes: Vec<Vec<Vec<Form>>>,
     /// Per part, per piece, per vertex: how it moves within its part.
     vertices: Vec<Vec<Vec<Linear>>>,
     /// Per part, how it moves (the first part stays).
@@ -122,6 +123,9 @@ impl Variation {
                 .iter()
                 .map(|g| if fixed(g) { None } else { default })
                 .collect();
+            // Per plane, the datum it is measured from and the sign that turns the
+            // datum's outward move into its own.
+            let mut datums: Vec<Option<(usize, f64)>> = vec![None; groups.len()];
             for (k, face) in own.map_or(&[][..], |o| &o.faces).iter().enumerate() {
                 let at = format!("tolerances of part '{}', face {}", part.name, k + 1);
                 let g = features.plane(i, &groups, &face.face, &at)?;
@@ -131,28 +135,57 @@ impl Variation {
                     )));
                 }
                 zones[g] = Some(zone_of(face.zone, &at)?);
+                if let Some(from) = &face.from {
+                    let d = features.plane(i, &groups, from, &at)?;
+                    let s = groups[g].normal.dot(groups[d].normal);
+                    if d == g || s.abs() < 1.0 - PARALLEL.sqrt() {
+                        return Err(input(format!(
+                            "{at}: a face is measured from another face of its part, parallel to it"
+                        )));
+                    }
+                    datums[g] = Some((d, s.signum()));
+                }
             }
-            let mut by_piece: Vec<Vec<Option<u32>>> = part
-                .pieces
-                .iter()
-                .map(|p| vec![None; p.normals().len()])
-                .collect();
-            for (g, zone) in groups.iter().zip(zones) {
+            let mut own_params: Vec<Option<u32>> = vec![None; groups.len()];
+            for (g, zone) in zones.into_iter().enumerate() {
                 let Some(zone) = zone.filter(|z| z.hi > z.lo) else {
                     continue;
                 };
-                let k = parameters.len() as u32;
-                let (piece, plane) = g.members[0];
-                let p = &part.pieces[piece];
+                own_params[g] = Some(parameters.len() as u32);
+                let (piece, plane) = groups[g].members[0];
                 parameters.push(Parameter {
                     part: i as PartId,
-                    normal: g.normal,
-                    point: on_plane(p, plane, tol),
+                    normal: groups[g].normal,
+                    point: on_plane(&part.pieces[piece], plane, tol),
                     zone,
                     relation: None,
                 });
+            }
+            // A plane's form: its own parameter, and its datum's form turned by the
+            // sign; a chain of datums longer than the planes is a cycle.
+            let form_of = |g: usize| -> Result<Form> {
+                let (mut form, mut at, mut sign) = (Vec::new(), g, 1.0);
+                for _ in 0..=groups.len() {
+                    form.extend(own_params[at].map(|p| (p, sign)));
+                    match datums[at] {
+                        Some((d, s)) => (at, sign) = (d, sign * s),
+                        None => return Ok(merged(form)),
+                    }
+                }
+                Err(input(format!(
+                    "tolerances of part '{}': faces are measured from each other in a cycle",
+                    part.name
+                )))
+            };
+            let forms: Vec<Form> = (0..groups.len()).map(form_of).collect::<Result<_>>()?;
+            let mut by_piece: Vec<Vec<Form>> = part
+                .pieces
+                .iter()
+                .map(|p| vec![Vec::new(); p.normals().len()])
+                .collect();
+            for (g, form) in groups.iter().zip(forms) {
                 for &(piece, plane) in &g.members {
-                    by_piece[piece][plane] = Some(k);
+                    by_piece[piece][plane] = form.clone();
                 }
             }
             planes.push(by_piece);
@@ -194,9 +227,10 @@ impl Variation {
         self.parameters.len()
     }
 
-    /// The parameter of plane `plane` of piece `piece` of `part`.
-    pub fn plane_parameter(&self, part: usize, piece: usize, plane: usize) -> Option<u32> {
-        self.planes[part][piece][plane]
+    /// How far plane `plane` of piece `piece` of `part` lies out from nominal: a
+    /// linear form in the parameters.
+    pub fn plane_form(&self, part: usize, piece: usize, plane: usize) -> &[(u32, f64)] {
+        &self.planes[part][piece][plane]
     }
 
     /// How vertex `vertex` of piece `piece` of `part` moves within its part.
@@ -255,7 +289,7 @@ impl Variation {
         path: &Path,
     ) -> Result<Vec<Linear>> {
         let tol = &assembly.tolerance;
-        if piece.is_flat() && self.planes[part][k].iter().any(Option::is_some) {
+        if piece.is_flat() && self.planes[part][k].iter().any(|f| !f.is_empty()) {
             return Err(Error::input(
                 path,
                 format!(
@@ -275,7 +309,7 @@ impl Variation {
                 let moving: Vec<usize> = through
                     .iter()
                     .copied()
-                    .filter(|&f| self.planes[part][k][f].is_some())
+                    .filter(|&f| !self.planes[part][k][f].is_empty())
                     .collect();
                 if moving.is_empty() {
                     return Ok(Linear::default());
@@ -297,11 +331,13 @@ impl Variation {
                     }
                 };
                 let inverse = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose().inverse();
-                Ok(Linear::of(moving.iter().map(|&f| {
+                Ok(Linear::of(moving.iter().flat_map(|&f| {
                     let row = through.iter().position(|&g| g == f).expect("a plane through");
-                    let mut e = Vec3::ZERO;
-                    e[row] = 1.0;
-                    (self.planes[part][k][f].expect("toleranced"), inverse * e)
+                    self.planes[part][k][f].iter().map(move |&(p, c)| {
+                        let mut e = Vec3::ZERO;
+                        e[row] = c;
+                        (p, inverse * e)
+                    })
                 })))
             })
             .collect()
@@ -321,15 +357,14 @@ impl Variation {
                         if slack <= tol.length() {
                             continue;
                         }
-                        let own = self.planes[i][k][f];
-                        let mut coefficients: Vec<(u32, f64)> = moves
-                            .columns()
-                            .iter()
-                            .map(|&(p, c)| (p, -n.dot(c)))
-                            .collect();
-                        if let Some(p) = own {
-                            coefficients.push((p, 1.0));
-                        }
+                        let coefficients = merged(
+                            moves
+                                .columns()
+                                .iter()
+                                .map(|&(p, c)| (p, -n.dot(c)))
+                                .chain(self.planes[i][k][f].iter().copied())
+                                .collect(),
+                        );
                         let least = slack
                             + coefficients
                                 .iter()
@@ -468,9 +503,11 @@ impl Variation {
         }
         // Rows n·(τj − τi) = Σ c δ.
         let mut rows: Vec<(Vec3, Vec<(u32, f64)>)> = Vec::new();
-        let plane_param = |part: usize, g: usize| {
+        let plane_form = |part: usize, g: usize, sign: f64| {
             let (piece, plane) = groups[part][g].members[0];
             self.planes[part][piece][plane]
+                .iter()
+                .map(move |&(p, c)| (p, c * sign))
         };
         for (c, constraint) in relation.constraints.iter().enumerate() {
             let [a, b] = constraint.features();
@@ -487,8 +524,8 @@ impl Variation {
                     if s.abs() < 1.0 - PARALLEL.sqrt() {
                         return Err(input(format!("{at}: the two faces are not parallel")));
                     }
-                    coefficients.extend(plane_param(i, f).map(|p| (p, 1.0)));
-                    coefficients.extend(plane_param(j, g).map(|p| (p, -s.signum())));
+                    coefficients.extend(plane_form(i, f, 1.0));
+                    coefficients.extend(plane_form(j, g, -s.signum()));
                     (
                         n,
                         1.0,
@@ -505,14 +542,14 @@ impl Variation {
                     let n = groups[j][g].normal;
                     let moves = &self.vertices[i][piece][v];
                     coefficients.extend(moves.columns().iter().map(|&(p, d)| (p, n.dot(d))));
-                    coefficients.extend(plane_param(j, g).map(|p| (p, -1.0)));
+                    coefficients.extend(plane_form(j, g, -1.0));
                     (n, -1.0, assembly.parts[i].pieces[piece].vertices()[v])
                 }
                 (false, true) => {
                     let f = features.plane(i, &groups[i], a, &at)?;
                     let (piece, v) = features.vertex(j, b, &at)?;
                     let n = groups[i][f].normal;
-                    coefficients.extend(plane_param(i, f).map(|p| (p, 1.0)));
+                    coefficients.extend(plane_form(i, f, 1.0));
                     let moves = &self.vertices[j][piece][v];
                     coefficients.extend(moves.columns().iter().map(|&(p, d)| (p, -n.dot(d))));
                     (
@@ -701,6 +738,23 @@ impl Features<'_> {
                 )
             })
     }
+}
+
+/// A linear form in the parameters: coefficients by parameter.
+type Form = Vec<(u32, f64)>;
+
+/// `form` with each parameter once (coefficients summed), in parameter order.
+fn merged(mut form: Form) -> Form {
+    form.sort_by_key(|x| x.0);
+    let mut out: Form = Vec::with_capacity(form.len());
+    for (p, c) in form {
+        match out.last_mut() {
+            Some(last) if last.0 == p => last.1 += c,
+            _ => out.push((p, c)),
+        }
+    }
+    out.retain(|x| x.1 != 0.0);
+    out
 }
 
 /// Per plane of `piece` (the order of its normals), the plane's offset.

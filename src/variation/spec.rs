@@ -12,7 +12,9 @@
 //! A zone `[lo, hi]` is how far a face plane may lie from its nominal place along its
 //! outer normal (user units, `lo <= 0 <= hi`: the loaded geometry is an instance).
 //! `zone` sets it for every face of every part, a part's `zone` for its faces, and
-//! `faces` for single faces. A constraint names two features, the first of the
+//! `faces` for single faces, each measured from the face's nominal place or `from` a
+//! parallel datum face of the part (then it moves with the datum, and by its zone
+//! beyond). A constraint names two features, the first of the
 //! relation's first part, the second of its second: two parallel faces keep their
 //! distance, or a vertex keeps its distance from a face; written
 //! `{"between": [a, b], "zone": [lo, hi]}`, the distance may vary that much. A face is named by its outer
@@ -47,6 +49,10 @@ pub struct PartSpec {
 pub struct FaceZone {
     pub face: Feature,
     pub zone: [f64; 2],
+    /// A parallel face of the same part the zone is measured from (a datum, §8:
+    /// several coordinate systems per part): the face moves with it, and by its
+    /// own zone beyond.
+    pub from: Option<Feature>,
 }
 
 #[derive(Clone, Debug, Deserialize)]

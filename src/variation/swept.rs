@@ -130,7 +130,7 @@ impl Toleranced {
         let zone = |p: u32| v.parameters[p as usize].zone;
         let shape = |(part, piece): (usize, usize), c: &ConvexPiece| -> Vec<u32> {
             let mut s: Vec<u32> = (0..c.normals().len())
-                .filter_map(|f| v.plane_parameter(part, piece, f))
+                .flat_map(|f| v.plane_form(part, piece, f).iter().map(|x| x.0))
                 .collect();
             s.sort_unstable();
             s
