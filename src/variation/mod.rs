@@ -330,7 +330,19 @@ impl Variation {
                         ));
                     }
                 };
-                let inverse = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose().inverse();
+                let matrix = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose();
+                if matrix.determinant().abs() < INDEPENDENT {
+                    return Err(Error::input(
+                        path,
+                        format!(
+                            "part '{}', piece {}: the faces at the vertex at {} are nearly parallel, so how it moves with them is not defined; keep their zones at zero",
+                            assembly.parts[part].name,
+                            k + 1,
+                            show_point(assembly.frame.to_user(*v))
+                        ),
+                    ));
+                }
+                let inverse = matrix.inverse();
                 Ok(Linear::of(moving.iter().flat_map(|&f| {
                     let row = through.iter().position(|&g| g == f).expect("a plane through");
                     self.planes[part][k][f].iter().map(move |&(p, c)| {
