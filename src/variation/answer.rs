@@ -117,11 +117,7 @@ pub fn plan(
             }
             format!(
                 "no plan works for every instance: in some instance {} cannot be taken apart",
-                plan.stuck
-                    .iter()
-                    .map(|s| format!("{{{}}}", s.join(", ")))
-                    .collect::<Vec<_>>()
-                    .join(" and ")
+                sets(&plan.stuck)
             )
         }
         Err(Error::Overlap { overlaps, .. }) => format!(
@@ -138,11 +134,7 @@ pub fn plan(
                 (
                     format!(
                         "in no instance can {} be taken apart (weak NDBG)",
-                        plan.stuck
-                            .iter()
-                            .map(|s| format!("{{{}}}", s.join(", ")))
-                            .collect::<Vec<_>>()
-                            .join(" and ")
+                        sets(&plan.stuck)
                     ),
                     plan,
                 )
@@ -235,6 +227,14 @@ fn unsampled(draw: Draw) -> Sampling {
         extremes: [false, false],
         failed: None,
     }
+}
+
+/// Subassemblies in words: `{a, b} and {c, d}`.
+fn sets(sets: &[Vec<String>]) -> String {
+    sets.iter()
+        .map(|s| format!("{{{}}}", s.join(", ")))
+        .collect::<Vec<_>>()
+        .join(" and ")
 }
 
 /// Every parameter at its lowest (or highest) value.
