@@ -33,6 +33,7 @@ fn loaded(path: &str, scale: f64) -> Assembly {
         scale,
         ..LoadOptions::default()
     };
+    // `repo` of an absolute path is that path.
     load(&repo(path), &options).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
@@ -145,7 +146,21 @@ fn guaranteed_plans_replay_clean_on_200_drawn_instances_and_on_random_corners() 
 
 #[test]
 fn every_drawn_instance_blocks_within_the_strong_ndbg_and_beyond_the_weak_one() {
-    for path in MODELS {
+    // Fig. 7 with the slot's width measured from its left wall: the right wall moves
+    // inward as the left one moves out, a parameter that does not only grow a part.
+    let text = std::fs::read_to_string(repo("meshes/fig7_2d.json")).unwrap();
+    let mut file: serde_json::Value = serde_json::from_str(&text).unwrap();
+    file["tolerances"]["parts"]["frame"]["faces"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({"face": {"normal": [-1, 0], "through": [4, 2]}, "zone": [-0.02, 0.02],
+            "from": {"normal": [1, 0], "through": [2, 2]}}));
+    let dir = std::env::temp_dir().join(format!("ndbg-datum-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let datum = dir.join("fig7_datum.json");
+    std::fs::write(&datum, file.to_string()).unwrap();
+    let datum = datum.to_str().unwrap().to_string();
+    for path in MODELS.iter().copied().chain([datum.as_str()]) {
         let a = loaded(path, 1.0);
         let v = a.variation.as_ref().unwrap();
         let strong = ndbg_of(&a, Arc::new(Toleranced::strong(&a).unwrap()));

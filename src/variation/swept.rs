@@ -6,10 +6,11 @@
 //! parameters span their zones.
 //! For pieces `a` (moving, of part i) and `b` (of part j), the difference is
 //! `b(δ) + τj(δ) − a(δ) − τi(δ)`, every vertex of it linear in δ. The parameters
-//! split three ways: those of the pieces' own planes that do not move the parts
-//! (J: each piece grows with them, so their largest values hold every instance),
+//! split three ways: those of the pieces' own planes that do not move the parts and
+//! only grow them (J: their largest values hold every instance),
 //! those that only move the parts (K: the difference sweeps along a zonotope), and
-//! those that do both (L, coupled: the region is the hull over their extreme
+//! the others, which move the parts or move a plane inward (a datum's opposite face)
+//! (L, coupled: the region is the hull over their extreme
 //! values, since each vertex's positions are convex combinations of its positions
 //! there). So the swept region is `hull(∪_L-corners D(c)) ⊕ W_K`, exactly where
 //! the union is convex, and a region holding it always.
@@ -24,9 +25,9 @@ use crate::model::tolerance::PARALLEL;
 use crate::model::{Assembly, Tolerance};
 use std::sync::Arc;
 
-/// Coupled parameters beyond this many are taken as if uncoupled (both shape at its
-/// largest and position over its zone): a larger region, still holding every
-/// instance's, of 2^this corners at most.
+/// Coupled parameters beyond this many are taken as if uncoupled (each vertex within a
+/// cube as wide as its moves, the part over its zone): a larger region, still holding
+/// every instance's, of 2^this corners at most.
 const COUPLED: usize = 10;
 
 /// Up to this many points, a swept difference is kept as points (support queries
@@ -128,33 +129,59 @@ impl Toleranced {
     ) -> Vec<Vec3> {
         let v = &self.instances.variation;
         let zone = |p: u32| v.parameters[p as usize].zone;
-        let shape = |(part, piece): (usize, usize), c: &ConvexPiece| -> Vec<u32> {
-            let mut s: Vec<u32> = (0..c.normals().len())
-                .flat_map(|f| v.plane_form(part, piece, f).iter().map(|x| x.0))
-                .collect();
-            s.sort_unstable();
-            s
-        };
-        let mut own = shape(a, moving);
-        own.extend(shape(b, staying));
+        // Per parameter of the two pieces' planes, whether it only grows them (no
+        // plane moves inward with it: a datum's opposite face does).
+        let mut own: Vec<(u32, bool)> = [(a, moving), (b, staying)]
+            .iter()
+            .flat_map(|&((part, piece), c)| {
+                (0..c.normals().len()).flat_map(move |f| {
+                    v.plane_form(part, piece, f)
+                        .iter()
+                        .map(|&(p, k)| (p, k > 0.0))
+                })
+            })
+            .collect();
         own.sort_unstable();
-        own.dedup();
+        own.dedup_by(|x, y| {
+            x.0 == y.0 && {
+                y.1 &= x.1;
+                true
+            }
+        });
         let delta = self.instances.relative(a.0, b.0);
         let moves = |p: u32| delta.columns().iter().any(|c| c.0 == p);
-        let (mut coupled, grown): (Vec<u32>, Vec<u32>) = own.iter().partition(|&&p| moves(p));
+        let (mut coupled, grown): (Vec<(u32, bool)>, Vec<(u32, bool)>) =
+            own.iter().partition(|&&(p, grows)| moves(p) || !grows);
+        let grown: Vec<u32> = grown.into_iter().map(|x| x.0).collect();
         let mut sliding: Vec<u32> = delta
             .columns()
             .iter()
             .map(|c| c.0)
-            .filter(|p| own.binary_search(p).is_err())
+            .filter(|p| own.binary_search_by_key(p, |x| x.0).is_err())
             .collect();
-        let mut grown = grown;
+        // Beyond the corners' budget, a parameter's vertex moves sweep a cube each way
+        // (as far as any vertex of either piece moves with it), its part's along its
+        // column.
+        let mut widen = 0.0;
         if coupled.len() > COUPLED {
-            for p in coupled.split_off(COUPLED) {
-                grown.push(p);
+            for (p, _) in coupled.split_off(COUPLED) {
+                let z = zone(p);
+                let reach = |(part, piece): (usize, usize), c: &ConvexPiece| {
+                    (0..c.vertices().len())
+                        .flat_map(|k| {
+                            v.vertex(part, piece, k)
+                                .columns()
+                                .iter()
+                                .filter(|x| x.0 == p)
+                                .map(|x| x.1.length())
+                        })
+                        .fold(0.0, f64::max)
+                };
+                widen += (reach(a, moving) + reach(b, staying)) * z.lo.abs().max(z.hi.abs());
                 sliding.push(p);
             }
         }
+        let coupled: Vec<u32> = coupled.into_iter().map(|x| x.0).collect();
         let mut values = vec![0.0; v.parameter_count()];
         for &p in &grown {
             values[p as usize] = zone(p).hi;
@@ -203,6 +230,11 @@ impl Toleranced {
             match segments.iter_mut().find(|s| (s.0 - u).length() <= PARALLEL) {
                 Some(s) => (s.1, s.2) = (s.1 + t0.min(t1), s.2 + t0.max(t1)),
                 None => segments.push((u, t0.min(t1), t0.max(t1))),
+            }
+        }
+        for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
+            if widen > 0.0 {
+                segments.push((axis, -widen, widen));
             }
         }
         for (u, lo, hi) in segments {
