@@ -187,7 +187,9 @@ fn every_drawn_instance_blocks_within_the_strong_ndbg_and_beyond_the_weak_one() 
             }
         }
         // Directions where each instance is compared, with the strong and weak DBGs.
-        let along: Vec<_> = directions(&a, 12, &mut draws)
+        // Many on the circle (cheap, and boundaries of 2D cones are near few of them).
+        let count = if a.planar { 360 } else { 12 };
+        let along: Vec<_> = directions(&a, count, &mut draws)
             .into_iter()
             .map(|d| {
                 (
