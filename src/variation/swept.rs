@@ -150,9 +150,13 @@ impl Toleranced {
         });
         let delta = self.instances.relative(a.0, b.0);
         let moves = |p: u32| delta.columns().iter().any(|c| c.0 == p);
-        let (mut coupled, grown): (Vec<(u32, bool)>, Vec<(u32, bool)>) =
-            own.iter().partition(|&&(p, grows)| moves(p) || !grows);
-        let grown: Vec<u32> = grown.into_iter().map(|x| x.0).collect();
+        let coupled_here = |&(p, grows): &(u32, bool)| moves(p) || !grows;
+        let mut coupled: Vec<(u32, bool)> = own.iter().copied().filter(coupled_here).collect();
+        let grown: Vec<u32> = own
+            .iter()
+            .filter(|x| !coupled_here(x))
+            .map(|x| x.0)
+            .collect();
         let mut sliding: Vec<u32> = delta
             .columns()
             .iter()
