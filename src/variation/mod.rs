@@ -22,7 +22,7 @@ pub use swept::{Over, Toleranced};
 use crate::error::{Error, Result};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
-use crate::model::{Assembly, Frame, PartId, Tolerance};
+use crate::model::{Assembly, PartId, Tolerance};
 use parry3d_f64::glamx::DMat3;
 use std::path::Path;
 
@@ -102,14 +102,18 @@ impl Variation {
         let global = spec.zone.map(|z| zone_of(z, "tolerances")).transpose()?;
         let features = Features {
             assembly,
-            frame: &assembly.frame,
             scale,
             path,
         };
+        let all_groups: Vec<Vec<PartPlane>> = assembly
+            .parts
+            .iter()
+            .map(|p| part_planes(&p.pieces, tol))
+            .collect();
         let mut parameters = Vec::new();
         let mut planes = Vec::new();
         for (i, part) in assembly.parts.iter().enumerate() {
-            let groups = part_planes(&part.pieces, tol);
+            let groups = &all_groups[i];
             let own = spec.parts.get(&part.name);
             let default = match own.and_then(|o| o.zone) {
                 Some(z) => Some(zone_of(z, &format!("tolerances of part '{}'", part.name))?),
@@ -117,7 +121,7 @@ impl Variation {
             };
             // Faces where the part's pieces meet, and a 2D part's caps, do not vary.
             let fixed = |g: &PartPlane| {
-                internal(g, &groups, tol) || (assembly.planar && g.normal.z.abs() > 0.5)
+                internal(g, groups, tol) || (assembly.planar && g.normal.z.abs() > 0.5)
             };
             let mut zones: Vec<Option<Zone>> = groups
                 .iter()
@@ -128,7 +132,7 @@ impl Variation {
             let mut datums: Vec<Option<(usize, f64)>> = vec![None; groups.len()];
             for (k, face) in own.map_or(&[][..], |o| &o.faces).iter().enumerate() {
                 let at = format!("tolerances of part '{}', face {}", part.name, k + 1);
-                let g = features.plane(i, &groups, &face.face, &at)?;
+                let g = features.plane(i, groups, &face.face, &at)?;
                 if fixed(&groups[g]) {
                     return Err(input(format!(
                         "{at}: that face is inside the part (where its pieces meet) or a 2D part's cap, and has no tolerance"
@@ -136,7 +140,7 @@ impl Variation {
                 }
                 zones[g] = Some(zone_of(face.zone, &at)?);
                 if let Some(from) = &face.from {
-                    let d = features.plane(i, &groups, from, &at)?;
+                    let d = features.plane(i, groups, from, &at)?;
                     let s = groups[g].normal.dot(groups[d].normal);
                     if d == g || s.abs() < 1.0 - PARALLEL.sqrt() {
                         return Err(input(format!(
@@ -210,16 +214,7 @@ impl Variation {
             })
             .collect::<Result<Vec<_>>>()?;
         variation.keep_shapes(assembly, path)?;
-        variation.positions = variation.place(assembly, spec, &features, &zone_of)?;
-        variation.relations = spec
-            .relations
-            .iter()
-            .map(|r| {
-                let index = |name: &str| assembly.parts.iter().position(|p| p.name == name);
-                let (i, j) = (index(&r.parts[0]), index(&r.parts[1]));
-                (i.expect("checked") as PartId, j.expect("checked") as PartId)
-            })
-            .collect();
+        variation.positions = variation.place(assembly, spec, &all_groups, &features, &zone_of)?;
         Ok(variation)
     }
 
@@ -411,6 +406,7 @@ impl Variation {
         &mut self,
         assembly: &Assembly,
         spec: &Spec,
+        groups: &[Vec<PartPlane>],
         features: &Features,
         zone_of: &dyn Fn([f64; 2], &str) -> Result<Zone>,
     ) -> Result<Vec<Linear>> {
@@ -432,11 +428,6 @@ impl Variation {
             }
             i
         }
-        let groups: Vec<Vec<PartPlane>> = assembly
-            .parts
-            .iter()
-            .map(|p| part_planes(&p.pieces, &assembly.tolerance))
-            .collect();
         for (r, relation) in spec.relations.iter().enumerate() {
             let at = format!("tolerances, relation {}", r + 1);
             let (i, j) = (
@@ -457,8 +448,9 @@ impl Variation {
                 )));
             }
             component[ri] = rj;
+            self.relations.push((i as PartId, j as PartId));
             let (delta, distances) =
-                self.relative_move(assembly, (r, i, j), &groups, relation, features, zone_of)?;
+                self.relative_move(assembly, (r, i, j), groups, relation, features, zone_of)?;
             self.parameters.extend(distances);
             moves[i].push((j, delta.clone()));
             moves[j].push((i, delta.scaled(-1.0)));
@@ -627,7 +619,6 @@ fn plane_point(pieces: &[ConvexPiece], g: &PartPlane, tol: &Tolerance) -> Vec3 {
 /// Names features in the user's terms, resolved to a part's planes and vertices.
 struct Features<'a> {
     assembly: &'a Assembly,
-    frame: &'a Frame,
     scale: f64,
     path: &'a Path,
 }
@@ -664,7 +655,7 @@ impl Features<'_> {
         let through = feature
             .through
             .as_ref()
-            .map(|p| self.point(p, at).map(|p| self.frame.to_model(p)))
+            .map(|p| self.point(p, at).map(|p| self.assembly.frame.to_model(p)))
             .transpose()?;
         let piece = self.piece(part, feature, at)?;
         let candidates: Vec<usize> = (0..groups.len())
@@ -680,7 +671,7 @@ impl Features<'_> {
             [g] => Ok(g),
             [] => Err(Error::input(
                 self.path,
-                format!("{at}: part '{name}' has no face with outer normal {}{}", show_point(n), through.map_or(String::new(), |p| format!(" through {}", show_point(self.frame.to_user(p))))),
+                format!("{at}: part '{name}' has no face with outer normal {}{}", show_point(n), through.map_or(String::new(), |p| format!(" through {}", show_point(self.assembly.frame.to_user(p))))),
             )),
             _ => Err(Error::input(
                 self.path,
@@ -726,7 +717,7 @@ impl Features<'_> {
                 ),
             ));
         };
-        let q = self.frame.to_model(self.point(point, at)?);
+        let q = self.assembly.frame.to_model(self.point(point, at)?);
         let only = self.piece(part, feature, at)?;
         p.pieces
             .iter()
@@ -745,7 +736,7 @@ impl Features<'_> {
                     format!(
                         "{at}: part '{}' has no vertex at {}",
                         p.name,
-                        show_point(self.frame.to_user(q))
+                        show_point(self.assembly.frame.to_user(q))
                     ),
                 )
             })
