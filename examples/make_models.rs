@@ -293,6 +293,30 @@ fn rings() -> Model {
     }
 }
 
+fn drawer() -> Model {
+    // A drawer in a cabinet behind a lip at its front, under the cabinet's top: no
+    // one translation frees it (up meets the top, out the lip, every other way a
+    // wall), but up (the one direction its contacts leave) and then out does.
+    Model {
+        name: "drawer",
+        about: "drawer behind a front lip: up, then out (two translations)",
+        parts: named(vec![
+            (
+                "cabinet",
+                vec![
+                    [0.0, 0.0, 0.0, 10.0, 6.0, 1.0],
+                    [0.0, 0.0, 1.0, 1.0, 6.0, 6.0],
+                    [1.0, 0.0, 1.0, 10.0, 1.0, 6.0],
+                    [1.0, 5.0, 1.0, 10.0, 6.0, 6.0],
+                    [0.0, 0.0, 6.0, 10.0, 6.0, 7.0],
+                    [9.0, 1.0, 1.0, 10.0, 5.0, 2.0],
+                ],
+            ),
+            ("drawer", vec![[1.0, 1.0, 1.0, 9.0, 5.0, 4.0]]),
+        ]),
+    }
+}
+
 fn write(path: &Path, text: &str) {
     fs::create_dir_all(path.parent().unwrap()).unwrap();
     fs::write(path, text).unwrap();
@@ -475,6 +499,7 @@ pub fn write_all(root: &Path) {
         peg_in_hole(),
         t_peg(),
         rings(),
+        drawer(),
     ] {
         write_model(root, &m);
     }
@@ -507,6 +532,28 @@ pub fn write_all(root: &Path) {
         &[
             ("frame", closed_frame()),
             ("block", vec![[2.0, 2.0, 3.0, 3.0]]),
+        ],
+        None,
+    );
+    // A box in a shelf under a ceiling, behind a low stop, with a lid on top of the
+    // box: the lid leaves sideways, then the box goes up (the one way its contacts
+    // leave) and out over the stop.
+    write_planar(
+        root,
+        "shelf2d",
+        "2D: a box behind a stop under a ceiling, a lid on it: up, then out",
+        &[
+            (
+                "shelf",
+                vec![
+                    [0.0, 0.0, 8.0, 1.0],
+                    [0.0, 1.0, 1.0, 5.0],
+                    [0.0, 5.0, 8.0, 6.0],
+                    [7.0, 1.0, 8.0, 1.5],
+                ],
+            ),
+            ("box", vec![[1.0, 1.0, 7.0, 3.0]]),
+            ("lid", vec![[1.0, 3.0, 7.0, 3.5]]),
         ],
         None,
     );

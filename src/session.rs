@@ -5,7 +5,7 @@
 use crate::blocking::{Motion, Ndbg, Pairs, Translation};
 use crate::error::Result;
 use crate::model::{Assembly, PartId, PartSet};
-use crate::plan::{self, Context, Plan};
+use crate::plan::{self, Context, Plan, TwoStep};
 use crate::report::{Blocking, Connections, Partitions};
 use crate::sequences::{self, AndOrGraph, Weights};
 use crate::validate::unit_direction;
@@ -61,10 +61,11 @@ impl Session {
         Context::new(&self.ndbg, &self.names, &self.weights).with_relations(&self.relations)
     }
 
-    /// `query`'s answer once the NDBG is refined for the subassemblies it names.
+    /// `query`'s answer (from the context and the assembly) once the NDBG is refined
+    /// for the subassemblies it names.
     pub fn settle<T>(
         self,
-        mut query: impl FnMut(&Context) -> Result<(T, Vec<PartSet>)>,
+        mut query: impl FnMut(&Context, &Assembly) -> Result<(T, Vec<PartSet>)>,
     ) -> Result<(T, Session)> {
         let Session {
             assembly,
@@ -74,7 +75,10 @@ impl Session {
             relations,
         } = self;
         let (answer, ndbg) = ndbg.settle(&assembly, |n| {
-            query(&Context::new(n, &names, &weights).with_relations(&relations))
+            query(
+                &Context::new(n, &names, &weights).with_relations(&relations),
+                &assembly,
+            )
         })?;
         let session = Session {
             assembly,
@@ -86,12 +90,14 @@ impl Session {
         Ok((answer, session))
     }
 
-    /// A complete disassembly plan; subassemblies found stuck are re-checked in a
-    /// refined NDBG (a stuck one may only look stuck in a lazy cell).
-    pub fn plan(self, strategy: Strategy) -> Result<(Plan, Session)> {
-        self.settle(|ctx| {
-            let found = plan::disassemble(ctx, strategy);
-            Ok((found.report(ctx), found.stuck))
+    /// A complete disassembly plan; subassemblies no translation to infinity splits
+    /// are re-checked in a refined NDBG (one may only look unsplit in a lazy cell),
+    /// and with `two_step` split by two translations where they can be.
+    pub fn plan(self, strategy: Strategy, two_step: bool) -> Result<(Plan, Session)> {
+        let two_step = two_step.then(|| TwoStep::new(&self.assembly)).transpose()?;
+        self.settle(|ctx, assembly| {
+            let found = plan::disassemble(ctx, strategy, two_step.as_ref().map(|t| (t, assembly)));
+            Ok((found.report(ctx), found.unsplit))
         })
     }
 
@@ -102,7 +108,7 @@ impl Session {
         max_nodes: usize,
         weights: Weights,
     ) -> Result<(AndOrGraph, Session)> {
-        self.settle(|ctx| sequences::and_or_graph(ctx, allow_disconnected, max_nodes, weights))
+        self.settle(|ctx, _| sequences::and_or_graph(ctx, allow_disconnected, max_nodes, weights))
     }
 
     /// Every minimal subassembly that can leave; with `translation`, the translation

@@ -10,7 +10,7 @@ use crate::geom::sat::{penetration_depth, Swept};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
 use crate::model::{show_length, Assembly, Units};
-use crate::plan::Plan;
+use crate::plan::{MotionKind, Plan, Step};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{BTreeSet, HashMap};
@@ -96,8 +96,8 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
     let tolerance = assembly.tolerance;
     let collisions: Vec<Option<Failure>> = checks
         .par_iter()
-        .map(|&(step, m, s, d)| {
-            let depth = part_sweep_depth(assembly, m, s, d, tolerance.contact());
+        .map(|&(step, m, s, start, d)| {
+            let depth = part_sweep_depth(assembly, m, s, start, d, tolerance.contact());
             (depth > tolerance.contact()).then(|| Failure::Collision {
                 step,
                 moving: assembly.parts[m].name.clone(),
@@ -142,8 +142,9 @@ fn foreign_parts(plan: &Plan, index: &HashMap<&str, usize>) -> Option<Failure> {
     ))
 }
 
-/// A sweep to check: step (from 1), moving part, staying part, translation.
-type Sweep = (usize, usize, usize, Vec3);
+/// A sweep to check: step (from 1), moving part, staying part, where the moving part
+/// starts (a shift from its place) and the translation from there.
+type Sweep = (usize, usize, usize, Vec3, Vec3);
 
 /// Part names as a set of indices, or what is wrong with them.
 type SetOf<'a> = dyn Fn(&[String]) -> std::result::Result<BTreeSet<usize>, String> + 'a;
@@ -156,7 +157,6 @@ fn motions(
     set_of: &SetOf,
     failures: &mut Vec<Failure>,
 ) -> (Vec<Sweep>, Vec<BTreeSet<usize>>) {
-    let reach = assembly.tolerance.sweep_length();
     let mut current: Vec<BTreeSet<usize>> = vec![(0..assembly.parts.len()).collect()];
     let mut checks = Vec::new();
     for (k, step) in plan.steps.iter().enumerate() {
@@ -183,18 +183,17 @@ fn motions(
             ));
             continue;
         }
-        let Some(d) = unit_direction(step.direction) else {
-            let [x, y, z] = step.direction;
-            failures.push(invalid(
-                number,
-                format!("direction [{x}, {y}, {z}] is not a finite non-zero vector"),
-            ));
-            continue;
+        let legs = match legs(assembly, step) {
+            Ok(legs) => legs,
+            Err(reason) => {
+                failures.push(invalid(number, reason));
+                continue;
+            }
         };
         let staying: BTreeSet<usize> = from.difference(&moving).copied().collect();
         for &m in &moving {
             for &s in &staying {
-                checks.push((k + 1, m, s, d * reach));
+                checks.extend(legs.iter().map(|&(start, d)| (k + 1, m, s, start, d)));
             }
         }
         current.swap_remove(at);
@@ -202,6 +201,41 @@ fn motions(
         current.push(staying);
     }
     (checks, current)
+}
+
+/// The sweeps of a step's motion, each a start (a shift from the parts' places) and a
+/// translation from there (the last one far past everything), or what is wrong with
+/// the step's motion.
+fn legs(assembly: &Assembly, step: &Step) -> std::result::Result<Vec<(Vec3, Vec3)>, String> {
+    let tolerance = assembly.tolerance;
+    let unit = |d: [f64; 3], what: &str| {
+        unit_direction(d).ok_or_else(|| {
+            let [x, y, z] = d;
+            format!("{what}direction [{x}, {y}, {z}] is not a finite non-zero vector")
+        })
+    };
+    let last = unit(step.direction, "")? * tolerance.sweep_length();
+    match (step.motion, step.first) {
+        (MotionKind::Translate, None) => Ok(vec![(Vec3::ZERO, last)]),
+        (MotionKind::TranslateTranslate, Some(first)) => {
+            let d = unit(first.direction, "the first leg's ")?;
+            let distance = tolerance.to_model(first.distance);
+            if !(distance > 0.0 && distance <= tolerance.sweep_length()) {
+                return Err(format!(
+                    "the first leg's distance {} is not positive and within three model sizes",
+                    first.distance
+                ));
+            }
+            let shift = d * distance;
+            Ok(vec![(Vec3::ZERO, shift), (shift, last)])
+        }
+        (MotionKind::Translate, Some(_)) => {
+            Err("a 'first' leg is given, but the motion is 'translate'".into())
+        }
+        (MotionKind::TranslateTranslate, None) => {
+            Err("motion 'translate-translate' needs a 'first' leg".into())
+        }
+    }
 }
 
 /// Failures for subassemblies the plan leaves together without listing them stuck,
@@ -241,13 +275,15 @@ pub fn unit_direction(d: [f64; 3]) -> Option<Vec3> {
     (d.is_finite() && big > 0.0).then(|| (d / big).normalize())
 }
 
-/// The deepest penetration of part `moving` swept by `d` (a translation vector) into
-/// part `staying`, over all their piece pairs: exactly where it is more than
-/// `within`, and where it is not, perhaps a bound between the depth and `within`.
+/// The deepest penetration of part `moving`, shifted by `start` and swept from there
+/// by `d` (a translation vector), into part `staying`, over all their piece pairs:
+/// exactly where it is more than `within`, and where it is not, perhaps a bound
+/// between the depth and `within`.
 pub fn part_sweep_depth(
     assembly: &Assembly,
     moving: usize,
     staying: usize,
+    start: Vec3,
     d: Vec3,
     within: f64,
 ) -> f64 {
@@ -255,10 +291,15 @@ pub fn part_sweep_depth(
         .pieces
         .iter()
         .flat_map(|a| {
+            let a = if start == Vec3::ZERO {
+                std::borrow::Cow::Borrowed(a)
+            } else {
+                std::borrow::Cow::Owned(a.moved(|v| v + start))
+            };
             assembly.parts[staying]
                 .pieces
                 .iter()
-                .map(move |b| sweep_depth(a, d, b, within))
+                .map(move |b| sweep_depth(&a, d, b, within))
         })
         .fold(0.0, f64::max)
 }

@@ -71,7 +71,8 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
                     }
                     let within = 2.0 * tol.length();
                     let swept =
-                        ndbg::validate::part_sweep_depth(&a, i, j, d * reach, within) > within;
+                        ndbg::validate::part_sweep_depth(&a, i, j, Vec3::ZERO, d * reach, within)
+                            > within;
                     let arc = dbg.arcs().binary_search(&(i as u32, j as u32)).is_ok();
                     assert_eq!(
                         arc, swept,

@@ -293,7 +293,10 @@ fn a_never_product_has_no_drawn_instance_that_comes_apart() {
     let mut draws = Draws::new(5);
     for k in 0..200 {
         let one = instance(&a, v, &draws.values(v)).unwrap();
-        let (p, _) = Session::new(one).unwrap().plan(Strategy::Single).unwrap();
+        let (p, _) = Session::new(one)
+            .unwrap()
+            .plan(Strategy::Single, false)
+            .unwrap();
         assert!(!p.feasible, "instance {k} comes apart");
     }
 }

@@ -4,7 +4,9 @@
 For every INPUT (any form ndbg loads) and each orientation (as given, then rotated):
   * replay: every step of `ndbg plan` is replayed; each moving convex piece is swept
     (the hull of the piece and its translate by 3x the model size along the
-    step's direction) against every staying piece with coal's signed distance;
+    step's direction; for a two-step motion, first the hull of the piece and its
+    translate by the first leg, then from there) against every staying piece with
+    coal's signed distance;
     penetration deeper than the tolerance fails, naming the step, parts and depth;
   * agreement: at sampled directions (a Fibonacci sphere, the axes) at least 1e-3 rad
     from every cone boundary, ndbg's blocking relation must equal coal's sweep test
@@ -20,7 +22,7 @@ triangles as trimesh reads them (no welding, no repair, one flat piece per trian
 With --plan FILE, that plan (e.g. a toleranced product's guaranteed one) is replayed
 on every input (e.g. instances written by `ndbg instance`) instead of each input's own.
 
-Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT] [--original] [--plan FILE]
+Usage: coal_check.py NDBG_BINARY INPUT... [--rotations N] [--directions K] [--ndbg-option OPT] [--plan-option OPT] [--original] [--plan FILE]
 Prints one line per model and orientation, then 'N passed, M failed'.
 """
 
@@ -142,12 +144,17 @@ class Model:
         self.request.enable_signed_distance = True
         self.identity = coal.Transform3s()
 
-    def depth(self, moving, d, staying):
-        """Deepest penetration of part `moving` swept by vector d into part `staying`."""
+    def depth(self, moving, d, staying, start=np.zeros(3)):
+        """Deepest penetration of part `moving`, shifted by `start`, swept by vector d
+        into part `staying`."""
         d = np.asarray(d, dtype=float) * self.unit
+        start = np.asarray(start, dtype=float) * self.unit
         thickness = self.tol * self.unit
         worst = 0.0
         for a, ha in zip(self.pieces[moving], self.hulls[moving]):
+            a = a + start
+            if start.any():
+                ha = None if ha is None else coal_hull(a)
             swept = np.vstack([a, a + d])
             lo, hi = swept.min(0), swept.max(0)
             sweep_hull = None
@@ -168,21 +175,33 @@ class Model:
         return worst / self.unit
 
 
+def legs(step, reach):
+    """The sweeps of a step's motion: (start shift, translation) each; a two-step
+    motion goes its first leg, then from there to infinity."""
+    d = np.asarray(step["direction"], dtype=float)
+    last = d / np.linalg.norm(d) * reach
+    if step.get("motion", "translate") == "translate":
+        return [(np.zeros(3), last)]
+    first = step["first"]
+    f = np.asarray(first["direction"], dtype=float)
+    shift = f / np.linalg.norm(f) * first["distance"]
+    return [(np.zeros(3), shift), (shift, last)]
+
+
 def replay(model, plan):
     """Every step of the plan swept against what stays: the failures."""
     index = {n: i for i, n in enumerate(model.names)}
     reach = 3.0 * model.size
     failures = []
     for s, step in enumerate(plan["steps"]):
-        d = np.asarray(step["direction"], dtype=float)
-        d = d / np.linalg.norm(d) * reach
         moving = [index[n] for n in step["moving"]]
         staying = [index[n] for n in step["from"] if n not in step["moving"]]
-        for m in moving:
-            for st in staying:
-                depth = model.depth(m, d, st)
-                if depth > model.tol:
-                    failures.append(f"step {s + 1}: {model.names[m]} penetrates {model.names[st]} by {depth:.3e}")
+        for start, d in legs(step, reach):
+            for m in moving:
+                for st in staying:
+                    depth = model.depth(m, d, st, start)
+                    if depth > model.tol:
+                        failures.append(f"step {s + 1}: {model.names[m]} penetrates {model.names[st]} by {depth:.3e}")
     return failures
 
 
@@ -195,10 +214,10 @@ def fibonacci(k):
     return np.vstack([dirs, axes])
 
 
-def check(binary, path, rotate, k, options, original, given):
+def check(binary, path, rotate, k, options, plan_options, original, given):
     extra = (["--rotate", ",".join(map(str, rotate))] if rotate else []) + options
     model = Model(ndbg(binary, ["pieces", path, *extra]))
-    plan = given if given is not None else ndbg(binary, ["plan", path, "--json", *extra])
+    plan = given if given is not None else ndbg(binary, ["plan", path, "--json", *extra, *plan_options])
     failures = []
     if original:
         # The same plan against the files' own triangles (as given: no welding or
@@ -244,6 +263,7 @@ def main():
     ap.add_argument("--rotations", type=int, default=2, help="random rotations per input besides the original")
     ap.add_argument("--directions", type=int, default=48, help="sampled directions for the agreement check; 0: replay only")
     ap.add_argument("--ndbg-option", action="append", default=[], help="passed to every ndbg command, e.g. --ndbg-option=--tolerance=3e-6")
+    ap.add_argument("--plan-option", action="append", default=[], help="passed to ndbg plan only, e.g. --plan-option=--two-step")
     ap.add_argument("--original", action="store_true", help="folder inputs: also replay against the mesh files' own triangles, read by trimesh")
     ap.add_argument("--plan", help="replay this plan (JSON from ndbg plan) on every input instead of planning each")
     args = ap.parse_args()
@@ -261,7 +281,7 @@ def main():
             label = f"{path}" + (f" rotated {rot}" if rot else "")
             try:
                 original = args.original and rot is None and os.path.isdir(path)
-                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions, args.ndbg_option, original, given)
+                plan, compared, agreed, failures = check(args.binary, path, rot, args.directions, args.ndbg_option, args.plan_option, original, given)
             except Exception as e:  # a crash of ndbg or coal is a failure of this model
                 plan, compared, agreed, failures = None, 0, 0, [f"error: {e}"]
             if failures:

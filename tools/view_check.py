@@ -5,14 +5,17 @@ For every INPUT: the page written by `ndbg view INPUT` loads with WebGL ("ready"
 its screenshot is not blank; with flat probe colours and every step done, each part
 is drawn; the first step's sphere of directions is shown; moving the slider from 0
 to 1 moves the first step's moving parts on the screen and no other part, and
-changes the picture. Screenshots are kept in OUTDIR.
+changes the picture; where the first step is a two-step motion, its first half
+goes another way than its second. Screenshots are kept in OUTDIR.
 
-Usage: view_check.py NDBG_BINARY OUTDIR INPUT...
+Usage: view_check.py NDBG_BINARY OUTDIR INPUT... [--view-option=OPT ...]
+(each OPT passed to `ndbg view`, e.g. --view-option=--two-step)
 Prints one line per model, then 'N passed, M failed'.
 """
 
 import html
 import json
+import math
 import os
 import re
 import subprocess
@@ -56,10 +59,10 @@ def screenshot(page, fragment, path):
     return np.asarray(Image.open(path).convert("RGB"), dtype=int)
 
 
-def check(binary, outdir, path):
+def check(binary, outdir, path, options):
     stem = re.sub(r"[^A-Za-z0-9]+", "_", path).strip("_")
     page = os.path.abspath(os.path.join(outdir, f"{stem}.html"))
-    run = subprocess.run([binary, "view", path, "--out", page, "--quiet"], capture_output=True, text=True)
+    run = subprocess.run([binary, "view", path, "--out", page, "--quiet", *options], capture_output=True, text=True)
     if run.returncode != 0:
         return [f"ndbg view: exit {run.returncode}: {run.stderr.strip()}"]
     model = json.loads(re.search(r'<script type="application/json" id="model">(.*?)</script>', open(page).read(), re.S).group(1))
@@ -93,6 +96,16 @@ def check(binary, outdir, path):
                 failures.append(f"slider: {name} moves in step 1 but moved {moved:.1f} px")
             if name not in steps[0]["moving"] and moved > 0.5:
                 failures.append(f"slider: {name} stays in step 1 but moved {moved:.1f} px")
+        if steps[0].get("first"):
+            # A two-step motion turns a corner: its first half goes another way.
+            _, half = status(page, "t=0.5")
+            half = json.loads(half["parts"])
+            for name in steps[0]["moving"]:
+                a = np.subtract(half[name], before[name])
+                b = np.subtract(after[name], half[name])
+                turn = math.degrees(math.acos(np.clip(np.dot(a, b) / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-9), -1, 1)))
+                if np.linalg.norm(a) < 5 or turn < 10:
+                    failures.append(f"slider: {name}'s two-step motion does not turn ({np.linalg.norm(a):.1f} px first, {turn:.0f} degrees)")
         changed = np.any(shot1 != shot0, axis=2).mean()
         if changed < 0.001:
             failures.append(f"slider: the picture did not change ({changed:.3%} of pixels)")
@@ -102,12 +115,14 @@ def check(binary, outdir, path):
 def main():
     if len(sys.argv) < 4:
         sys.exit(__doc__)
-    binary, outdir, inputs = sys.argv[1], sys.argv[2], sys.argv[3:]
+    binary, outdir = sys.argv[1], sys.argv[2]
+    inputs = [a for a in sys.argv[3:] if not a.startswith("--view-option=")]
+    options = [a.split("=", 1)[1] for a in sys.argv[3:] if a.startswith("--view-option=")]
     os.makedirs(outdir, exist_ok=True)
     passed = failed = 0
     for path in inputs:
         try:
-            failures = check(binary, outdir, path)
+            failures = check(binary, outdir, path, options)
         except Exception as e:  # a crash of the browser or the page is a failure
             failures = [f"{type(e).__name__}: {e}"]
         print(("ok  " if not failures else "FAIL") + f" {path}")

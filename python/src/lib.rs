@@ -202,7 +202,7 @@ impl Assembly {
             .detach(|| -> ndbg::Result<Validation> {
                 let plan = match given {
                     Some(p) => p,
-                    None => self.settle(|s| s.plan(Strategy::Single))?,
+                    None => self.settle(|s| s.plan(Strategy::Single, false))?,
                 };
                 let session = self.session()?;
                 let report = Validation::of(&session.assembly, &plan)?;
@@ -255,12 +255,13 @@ impl Assembly {
 
     /// A complete disassembly plan (read backwards: an assembly sequence), as
     /// `ndbg plan --json` prints it. `strategy`: "single", "min-moving", "balanced" or
-    /// "min-floats".
-    #[pyo3(signature = (strategy = "single"))]
-    fn plan(&mut self, py: Python<'_>, strategy: &str) -> PyResult<Py<PyAny>> {
+    /// "min-floats"; `two_step`: split what no translation to infinity splits by two
+    /// translations where possible (`ndbg plan --two-step`).
+    #[pyo3(signature = (strategy = "single", two_step = false))]
+    fn plan(&mut self, py: Python<'_>, strategy: &str, two_step: bool) -> PyResult<Py<PyAny>> {
         let strategy = strategy_of(strategy).map_err(|e| raised(py, e))?;
         let plan = py
-            .detach(|| self.settle(|s| s.plan(strategy)))
+            .detach(|| self.settle(|s| s.plan(strategy, two_step)))
             .map_err(|e| raised(py, e))?;
         to_python(py, &plan)
     }

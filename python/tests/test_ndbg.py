@@ -85,6 +85,16 @@ def test_options_reach_the_loader_as_on_the_command_line():
     assert a.validate(b) == {"steps": len(b["steps"]), "failures": []}
 
 
+def test_two_step_plans_are_the_command_line_s_and_replay_clean():
+    path = str(REPO / "urdf/drawer.urdf")
+    a = ndbg.load(path)
+    assert not a.plan()["feasible"]
+    plan = a.plan(two_step=True)
+    assert plan == cli("plan", path, "--json", "--two-step")
+    assert plan["feasible"] and plan["steps"][0]["motion"] == "translate-translate"
+    assert a.validate(plan) == {"steps": 1, "failures": []}
+
+
 def test_a_plan_that_moves_through_a_part_fails_validation():
     a = ndbg.load(str(REPO / "urdf/peg_in_hole.urdf"))
     plan = a.plan()

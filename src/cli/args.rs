@@ -30,6 +30,11 @@ pub enum Command {
         /// How to choose among the splits of a subassembly.
         #[arg(long, value_enum, default_value_t = StrategyArg::Single)]
         strategy: StrategyArg,
+        /// Where no translation to infinity splits a subassembly, try two: a bounded
+        /// one first (along a direction the contacts leave free, as far as the side
+        /// can go or half as far), then one to infinity.
+        #[arg(long)]
+        two_step: bool,
         #[command(flatten)]
         draw: DrawArgs,
     },
@@ -115,6 +120,9 @@ pub enum Command {
         /// The plan to show (JSON from `ndbg plan --json`); default: plan it now.
         #[arg(long)]
         plan: Option<PathBuf>,
+        /// Plan it now with two-step motions where needed (as `plan --two-step`).
+        #[arg(long, conflicts_with = "plan")]
+        two_step: bool,
         /// Where to write the page.
         #[arg(long, required_unless_present = "svg")]
         out: Option<PathBuf>,
@@ -135,6 +143,9 @@ pub enum Command {
         /// The plan to show (JSON from `ndbg plan --json`); default: plan it now.
         #[arg(long)]
         plan: Option<PathBuf>,
+        /// Plan it now with two-step motions where needed (as `plan --two-step`).
+        #[arg(long, conflicts_with = "plan")]
+        two_step: bool,
         /// Where to write the .glb file.
         #[arg(long)]
         gltf: PathBuf,

@@ -27,8 +27,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Plan {
             input,
             strategy,
+            two_step,
             draw,
-        } => planning::plan(&input, strategy.into(), draw.into()),
+        } => planning::plan(&input, strategy.into(), two_step, draw.into()),
         Command::Instance {
             input,
             params,
@@ -49,17 +50,23 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::View {
             input,
             plan,
+            two_step,
             out,
             svg,
             moving,
         } => planning::view(
             &input,
-            plan.as_deref(),
+            (plan.as_deref(), two_step),
             out.as_deref(),
             svg.as_deref(),
             &moving,
         ),
-        Command::Export { input, plan, gltf } => planning::export(&input, plan.as_deref(), &gltf),
+        Command::Export {
+            input,
+            plan,
+            two_step,
+            gltf,
+        } => planning::export(&input, plan.as_deref(), two_step, &gltf),
         Command::Info { input } => inspect::info(&input),
         Command::Bench(options) => bench::bench(&options),
     }

@@ -15,8 +15,13 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 
-pub fn plan(input: &Input, strategy: Strategy, draw: Draw) -> Result<ExitCode> {
+pub fn plan(input: &Input, strategy: Strategy, two_step: bool, draw: Draw) -> Result<ExitCode> {
     let (assembly, load_s) = input.loaded()?;
+    if two_step && (assembly.variation.is_some() || input.ndbg.is_some()) {
+        return Err(Error::Usage(
+            "--two-step plans the loaded geometry only: an input with tolerances takes no --two-step (plan an instance of it)".into(),
+        ));
+    }
     if let (Some(strong), None) = (Toleranced::strong(&assembly), input.ndbg) {
         let strong = input
             .built(assembly.clone(), load_s, Arc::new(strong))
@@ -35,7 +40,7 @@ pub fn plan(input: &Input, strategy: Strategy, draw: Draw) -> Result<ExitCode> {
     let (plan, session) = input
         .built(assembly, load_s, motion)?
         .session
-        .plan(strategy)?;
+        .plan(strategy, two_step)?;
     if input.json {
         print::json(&plan);
     } else {
@@ -145,13 +150,18 @@ pub fn validate(input: &Input, plan_path: &Path, draw: Draw) -> Result<ExitCode>
     Ok(answer(report.clean()))
 }
 
-/// `plan` (or the plan made now) over the input with its NDBG, and its replay's
-/// failures (on stderr as warnings): what `view` and `export` show.
-fn shown(input: &Input, plan: Option<&Path>) -> Result<(Plan, Session, Vec<Failure>)> {
+/// `plan` (or the plan made now, with two-step motions if asked) over the input with
+/// its NDBG, and its replay's failures (on stderr as warnings): what `view` and
+/// `export` show.
+fn shown(
+    input: &Input,
+    plan: Option<&Path>,
+    two_step: bool,
+) -> Result<(Plan, Session, Vec<Failure>)> {
     let session = input.load()?.session;
     let (plan, session) = match plan {
         Some(path) => (read_plan(path)?, session),
-        None => session.plan(Strategy::Single)?,
+        None => session.plan(Strategy::Single, two_step)?,
     };
     let failures = Validation::of(&session.assembly, &plan)?.failures;
     for f in &failures {
@@ -174,12 +184,12 @@ fn write(input: &Input, out: &Path, bytes: &[u8], what: &str) -> Result<()> {
 /// `moving` (default: the first step's) into `svg`.
 pub fn view(
     input: &Input,
-    plan: Option<&Path>,
+    (plan, two_step): (Option<&Path>, bool),
     out: Option<&Path>,
     svg: Option<&Path>,
     moving: &[String],
 ) -> Result<ExitCode> {
-    let (plan, session, failures) = shown(input, plan)?;
+    let (plan, session, failures) = shown(input, plan, two_step)?;
     let a = &session.assembly;
     if let Some(svg) = svg {
         let (moving, within, marked) = match plan.steps.first() {
@@ -191,7 +201,7 @@ pub fn view(
             Some(step) => (
                 view::part_set(a, &step.moving)?,
                 view::part_set(a, &step.from)?,
-                Some(step.direction.into()),
+                step.first.is_none().then(|| step.direction.into()),
             ),
             None => {
                 return Err(Error::Usage(
@@ -222,8 +232,8 @@ pub fn view(
 }
 
 /// The plan's exploded view over the input as binary glTF in `out`.
-pub fn export(input: &Input, plan: Option<&Path>, out: &Path) -> Result<ExitCode> {
-    let (plan, session, failures) = shown(input, plan)?;
+pub fn export(input: &Input, plan: Option<&Path>, two_step: bool, out: &Path) -> Result<ExitCode> {
+    let (plan, session, failures) = shown(input, plan, two_step)?;
     let glb = view::gltf::glb(&session.assembly, &plan)?;
     write(input, out, &glb, &format!("{} steps", plan.steps.len()))?;
     leave(session);

@@ -89,8 +89,12 @@ pub fn plan(plan: &Plan) {
         let floats = s
             .floats
             .map_or(String::new(), |[m, r]| format!("; floats {m} + {r}"));
+        let first = s.first.map_or(String::new(), |f| {
+            let by = ndbg::model::show_length(f.distance, None);
+            format!("by {by} along {}, then ", direction(f.direction))
+        });
         println!(
-            "  {:>3}. split {from}: move {} along {} ({}), leaving {}{floats}",
+            "  {:>3}. split {from}: move {} {first}along {} ({}), leaving {}{floats}",
             k + 1,
             set(&s.moving),
             direction(s.direction),

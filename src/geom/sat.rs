@@ -62,6 +62,34 @@ pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<
         .collect()
 }
 
+/// How far `moving` can translate along the unit direction `d` before it penetrates
+/// `staying` by more than `within`: infinite where it never does. Every candidate
+/// axis bounds M (n·x ≤ h), so the translate t·d penetrates deeper than `within`
+/// exactly where t·(n·d) < h − within along every axis: the least such t is where
+/// the interval of all of them starts. Axes lost to `parallel` only make M larger,
+/// and the travel shorter.
+pub fn free_travel(moving: Polytope, staying: Polytope, d: Vec3, within: f64) -> f64 {
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for a in axis_supports(moving, staying, PARALLEL) {
+        let (rate, room) = (a.normal.dot(d), a.support - within);
+        if rate > 0.0 {
+            hi = hi.min(room / rate);
+        } else if rate < 0.0 {
+            lo = lo.max(room / rate);
+        } else if room <= 0.0 {
+            return f64::INFINITY;
+        }
+        if lo >= hi {
+            return f64::INFINITY;
+        }
+    }
+    if hi <= 0.0 {
+        f64::INFINITY
+    } else {
+        lo.max(0.0)
+    }
+}
+
 /// How many times GJK is asked again, the moving polytope moved by `within` along
 /// the best direction so far.
 const REFINEMENTS: usize = 3;

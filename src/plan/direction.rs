@@ -27,41 +27,71 @@ impl Context<'_> {
     /// The direction with the widest angular margin along which `moving` leaves `set`.
     pub fn free_direction(&self, set: &PartSet, moving: &PartSet) -> Option<(Vec3, CellKind)> {
         let stay = set.minus(moving);
-        let tolerance = self.ndbg.tolerance();
-        let tol = tolerance.angle();
-        let mut scored: Vec<(f64, Vec3, CellKind)> = self
-            .free_sites(moving, &stay)
-            .into_iter()
-            .flat_map(|(k, s)| s.witnesses(tolerance).into_iter().map(move |d| (d, k)))
-            .map(|(d, k)| (self.ndbg.clearance(d, moving, &stay), d, k))
-            .filter(|(m, _, _)| *m >= -tol)
-            .collect();
-        // The widest margin within the first kind (faces, then edges, then vertices)
-        // where the set is free at all: a face, however thin, is a region of freedom,
-        // a vertex only an exact fit. Margins count the arrangement's regions only, so
-        // the chosen direction is confirmed against every piece pair.
-        scored.sort_by(|a, b| rank(a.2).cmp(&rank(b.2)).then(b.0.total_cmp(&a.0)));
-        // A face's witness must be free with a margin (off the boundary of every cone
-        // that could block it): a point that only a vertex or an edge frees would be
-        // an exact fit reported as loose.
-        let inside = tolerance.free_margin();
-        let passes = |(m, d, k): &(f64, Vec3, CellKind)| {
-            (*k != CellKind::Face || *m > inside) && !self.ndbg.blocks(*d, moving, &stay)
-        };
-        let first = scored.iter().position(passes)?;
+        let scored = self.ranked_witnesses(moving, &stay);
+        let passes = |w: &&(f64, Vec3, CellKind)| self.confirmed(w, moving, &stay);
+        let first = scored.iter().position(|w| passes(&w))?;
         // Margins within the tolerance of the best tie, and ties go to the least
         // direction (coordinates to [`PARALLEL`]), so that rounding (of a scale, say)
         // does not pick another of two symmetric directions.
+        let tol = self.ndbg.tolerance().angle();
         let (best, kind) = (scored[first].0, scored[first].2);
         let ties = scored[first + 1..]
             .iter()
             .take_while(|(m, _, k)| *k == kind && *m >= best - tol)
-            .filter(|x| passes(x));
+            .filter(passes);
         std::iter::once(&scored[first])
             .chain(ties)
             .min_by_key(|(_, d, _)| key(d))
             // Adding +0 turns negative zeros positive: one spelling per direction.
             .map(|(_, d, k)| (*d + Vec3::ZERO, *k))
+    }
+
+    /// Up to `limit` distinct directions along which `moving` leaves `set`, in the
+    /// order [`Context::free_direction`] weighs them (widest kind, then margin).
+    pub fn free_directions(&self, set: &PartSet, moving: &PartSet, limit: usize) -> Vec<Vec3> {
+        let stay = set.minus(moving);
+        let mut seen = std::collections::BTreeSet::new();
+        self.ranked_witnesses(moving, &stay)
+            .iter()
+            .filter(|w| self.confirmed(w, moving, &stay))
+            .map(|(_, d, _)| *d + Vec3::ZERO)
+            .filter(|d| seen.insert(key(d)))
+            .take(limit)
+            .collect()
+    }
+
+    /// The witnesses of the cells where `moving` leaves `stay`, each with its margin
+    /// and its cell's kind, at least within the angle tolerance of free: the first
+    /// kind (faces, then edges, then vertices) first, where a face, however thin, is
+    /// a region of freedom, a vertex only an exact fit; within a kind the widest
+    /// margin first. Margins count the arrangement's regions only, so a direction is
+    /// confirmed against every piece pair ([`Context::confirmed`]).
+    fn ranked_witnesses(&self, moving: &PartSet, stay: &PartSet) -> Vec<(f64, Vec3, CellKind)> {
+        let tolerance = self.ndbg.tolerance();
+        let tol = tolerance.angle();
+        let mut scored: Vec<(f64, Vec3, CellKind)> = self
+            .free_sites(moving, stay)
+            .into_iter()
+            .flat_map(|(k, s)| s.witnesses(tolerance).into_iter().map(move |d| (d, k)))
+            .map(|(d, k)| (self.ndbg.clearance(d, moving, stay), d, k))
+            .filter(|(m, _, _)| *m >= -tol)
+            .collect();
+        scored.sort_by(|a, b| rank(a.2).cmp(&rank(b.2)).then(b.0.total_cmp(&a.0)));
+        scored
+    }
+
+    /// Whether a ranked witness frees `moving` from `stay` against every piece pair. A
+    /// face's witness must be free with a margin (off the boundary of every cone that
+    /// could block it): a point that only a vertex or an edge frees would be an exact
+    /// fit reported as loose.
+    fn confirmed(
+        &self,
+        (m, d, k): &(f64, Vec3, CellKind),
+        moving: &PartSet,
+        stay: &PartSet,
+    ) -> bool {
+        (*k != CellKind::Face || *m > self.ndbg.tolerance().free_margin())
+            && !self.ndbg.blocks(*d, moving, stay)
     }
 
     /// A sample of at most about 256 of the sites of the cells whose DBG lets

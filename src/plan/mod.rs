@@ -7,14 +7,16 @@
 
 mod direction;
 mod lone;
+mod two_step;
 
 use lone::LoneFreedom;
+pub use two_step::{Leg, TwoStep};
 
 use crate::blocking::{CellKind, Ndbg};
 use crate::geom::Vec3;
 use crate::graph;
 use crate::model::tolerance::COORDINATE_ROUNDING;
-use crate::model::{PartId, PartSet};
+use crate::model::{Assembly, PartId, PartSet};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -31,11 +33,17 @@ pub struct Partition {
     pub globally_free: Option<bool>,
 }
 
-/// One step of a disassembly: `moving` leaves `from` along `direction`.
+/// One step of a disassembly: `moving` leaves `from` along `direction`, first going
+/// `first` where the motion is two translations.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Step {
     pub from: Vec<String>,
     pub moving: Vec<String>,
+    #[serde(default)]
+    pub motion: MotionKind,
+    /// For a two-step motion, the bounded translation before the one to infinity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first: Option<FirstLeg>,
     pub direction: [f64; 3],
     #[serde(default = "face")]
     pub cell: CellKind,
@@ -47,6 +55,25 @@ pub struct Step {
 
 fn face() -> CellKind {
     CellKind::Face
+}
+
+/// How a step's moving side leaves.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MotionKind {
+    /// One translation to infinity along the step's direction.
+    #[default]
+    Translate,
+    /// A translation by a bounded distance (the step's `first`), then one to
+    /// infinity along its direction.
+    TranslateTranslate,
+}
+
+/// A step's first, bounded translation: a direction and how far (the user's units).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct FirstLeg {
+    pub direction: [f64; 3],
+    pub distance: f64,
 }
 
 /// A disassembly plan; read backwards it is an assembly sequence.
@@ -248,11 +275,23 @@ fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
         .collect()
 }
 
-/// A disassembly as found, parts by index: each step's subassembly, the side that
-/// moves, the direction and its cell kind; and the subassemblies left stuck.
+/// A step as found, parts by index: the subassembly, the side that moves, the
+/// direction and its cell kind, and a first leg for a two-step motion.
+pub struct Split {
+    pub from: PartSet,
+    pub moving: PartSet,
+    pub direction: Vec3,
+    pub cell: CellKind,
+    pub first: Option<Leg>,
+}
+
+/// A disassembly as found: its steps, the subassemblies left stuck, and those no
+/// translation to infinity splits (the stuck ones and those two translations split),
+/// for which a lazy NDBG is refined.
 pub struct Disassembly {
-    pub steps: Vec<(PartSet, PartSet, Vec3, CellKind)>,
+    pub steps: Vec<Split>,
     pub stuck: Vec<PartSet>,
+    pub unsplit: Vec<PartSet>,
 }
 
 impl Disassembly {
@@ -267,13 +306,21 @@ impl Disassembly {
             steps: self
                 .steps
                 .iter()
-                .map(|(from, moving, d, cell)| Step {
-                    from: ctx.names_of(from),
-                    moving: ctx.names_of(moving),
-                    direction: d.to_array(),
-                    cell: *cell,
+                .map(|s| Step {
+                    from: ctx.names_of(&s.from),
+                    moving: ctx.names_of(&s.moving),
+                    motion: match s.first {
+                        None => MotionKind::Translate,
+                        Some(_) => MotionKind::TranslateTranslate,
+                    },
+                    first: s.first.map(|l| FirstLeg {
+                        direction: l.direction.to_array(),
+                        distance: ndbg.tolerance().to_user(l.distance),
+                    }),
+                    direction: s.direction.to_array(),
+                    cell: s.cell,
                     floats: (!ctx.relations.is_empty())
-                        .then(|| [ctx.floats(moving), ctx.floats(&from.minus(moving))]),
+                        .then(|| [ctx.floats(&s.moving), ctx.floats(&s.from.minus(&s.moving))]),
                 })
                 .collect(),
             stuck: self.stuck.iter().map(|s| ctx.names_of(s)).collect(),
@@ -282,19 +329,25 @@ impl Disassembly {
     }
 }
 
-/// A complete disassembly plan ([`disassemble`], reported).
+/// A complete disassembly plan ([`disassemble`] by translations to infinity, reported).
 pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
-    disassemble(ctx, strategy).report(ctx)
+    disassemble(ctx, strategy, None).report(ctx)
 }
 
 /// A complete disassembly, splitting every subassembly until all are single parts or
-/// stuck.
-pub fn disassemble(ctx: &Context, strategy: Strategy) -> Disassembly {
+/// stuck; with `two_step`, a subassembly no translation to infinity splits is split by
+/// two translations where it can be.
+pub fn disassemble(
+    ctx: &Context,
+    strategy: Strategy,
+    two_step: Option<(&TwoStep, &Assembly)>,
+) -> Disassembly {
     let mut todo = vec![ctx.all()];
     // One part at a time needs only the parts free alone, not every closure.
     let mut lone = (strategy == Strategy::Single).then(|| LoneFreedom::new(ctx.ndbg));
     let mut steps = Vec::new();
     let mut stuck = Vec::new();
+    let mut unsplit = Vec::new();
     while let Some(set) = todo.pop() {
         if set.len() < 2 {
             continue;
@@ -324,16 +377,33 @@ pub fn disassemble(ctx: &Context, strategy: Strategy) -> Disassembly {
                 None => set.minus(&one(stays)),
             })
         };
-        let choice = moving.and_then(|m| Some((ctx.free_direction(&set, &m)?, m)));
-        match choice {
-            Some(((d, cell), moving)) => {
-                let rest = set.minus(&moving);
-                steps.push((set, moving.clone(), d, cell));
-                todo.push(rest);
-                todo.push(moving);
+        let one = moving.and_then(|m| {
+            let (direction, cell) = ctx.free_direction(&set, &m)?;
+            Some(Split {
+                from: set.clone(),
+                moving: m,
+                direction,
+                cell,
+                first: None,
+            })
+        });
+        let split = one.or_else(|| {
+            unsplit.push(set.clone());
+            let (search, assembly) = two_step?;
+            search.split(ctx, assembly, &set)
+        });
+        match split {
+            Some(split) => {
+                todo.push(set.minus(&split.moving));
+                todo.push(split.moving.clone());
+                steps.push(split);
             }
             None => stuck.push(set),
         }
     }
-    Disassembly { steps, stuck }
+    Disassembly {
+        steps,
+        stuck,
+        unsplit,
+    }
 }

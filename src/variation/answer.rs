@@ -103,7 +103,7 @@ pub fn plan(
         .ok_or_else(|| Error::Usage("the input has no tolerances".into()))?;
     let stuck_reason = match strong {
         Ok(session) => {
-            let (plan, _) = session.plan(strategy)?;
+            let (plan, _) = session.plan(strategy, false)?;
             if plan.feasible {
                 let sampled = sample(assembly, variation, &plan, draw)?;
                 return Ok(report(
@@ -129,7 +129,7 @@ pub fn plan(
     let weak = Toleranced::weak(assembly).expect("toleranced");
     let never = match Session::build_with(assembly.clone(), Pairs::Lazy, Arc::new(weak)) {
         Ok(session) => {
-            let (plan, _) = session.plan(strategy)?;
+            let (plan, _) = session.plan(strategy, false)?;
             (!plan.feasible).then(|| {
                 (
                     format!(
@@ -181,7 +181,7 @@ pub fn plan(
     for values in candidates {
         let one = instance(assembly, variation, &values)?;
         let session = Session::new(one.clone())?.with_relations(variation.relations().to_vec());
-        let (mut plan, _) = session.plan(strategy)?;
+        let (mut plan, _) = session.plan(strategy, false)?;
         if plan.feasible && replay(&one, &plan)?.is_empty() {
             plan.instance = Some(
                 values
@@ -205,7 +205,7 @@ pub fn plan(
         variation,
         &vec![0.0; variation.parameter_count()],
     )?)?
-    .plan(strategy)?;
+    .plan(strategy, false)?;
     Ok(report(
         assembly,
         variation,

@@ -4,7 +4,7 @@
 //! animation of the whole plan, a second per step. Lengths are the input's; glTF's
 //! y is up, so the root node turns the input's z up.
 
-use super::{colour, offsets};
+use super::{colour, Keyframes};
 use crate::error::{Error, Result};
 use crate::model::Assembly;
 use crate::plan::Plan;
@@ -227,31 +227,47 @@ pub fn glb(assembly: &Assembly, plan: &Plan) -> Result<Vec<u8>> {
     });
     w.root.scene = Some(json::Index::new(0));
 
-    let offsets: Vec<Vec<[f32; 3]>> = offsets(assembly, plan)
+    let frames = Keyframes::of(assembly, plan);
+    let offsets: Vec<Vec<[f32; 3]>> = frames
+        .offsets
         .iter()
         .map(|at| at.iter().map(|v| user(*v)).collect())
         .collect();
-    let track = |k: usize, steps: std::ops::RangeInclusive<usize>| -> Vec<[f32; 3]> {
-        steps.map(|s| offsets[s][k]).collect()
+    let track = |k: usize, frames: std::ops::Range<usize>| -> Vec<[f32; 3]> {
+        frames.map(|f| offsets[f][k]).collect()
     };
     let n = plan.steps.len();
     if n > 0 {
-        let whole: Vec<f32> = (0..=n).map(|s| s as f32).collect();
-        let times = w.accessor(Data::Times(&whole), None);
+        let last = offsets.len();
+        let times = w.accessor(Data::Times(&frames.times), None);
         let moved: Vec<_> = (0..nodes.len())
-            .filter(|&k| (0..n).any(|s| offsets[s][k] != offsets[s + 1][k]))
-            .map(|k| (nodes[k], track(k, 0..=n)))
+            .filter(|&k| (1..last).any(|f| offsets[f - 1][k] != offsets[f][k]))
+            .map(|k| (nodes[k], track(k, 0..last)))
             .collect();
         w.animation("disassembly".into(), times, &moved);
-        let one = w.accessor(Data::Times(&[0.0, 1.0]), None);
+        // Steps share their times' accessor: [0, 1], or [0, 0.5, 1] for two legs.
+        let mut shared: Vec<(Vec<f32>, json::Index<json::Accessor>)> = Vec::new();
         for (s, step) in plan.steps.iter().enumerate() {
+            let span = frames.starts[s]..frames.starts.get(s + 1).map_or(last, |e| e + 1);
+            let local: Vec<f32> = frames.times[span.clone()]
+                .iter()
+                .map(|t| t - s as f32)
+                .collect();
+            let times = match shared.iter().find(|(t, _)| *t == local) {
+                Some((_, index)) => *index,
+                None => {
+                    let index = w.accessor(Data::Times(&local), None);
+                    shared.push((local, index));
+                    index
+                }
+            };
             let moving: Vec<_> = (0..nodes.len())
-                .filter(|&k| offsets[s][k] != offsets[s + 1][k])
-                .map(|k| (nodes[k], track(k, s..=s + 1)))
+                .filter(|&k| offsets[span.start][k] != offsets[span.end - 1][k])
+                .map(|k| (nodes[k], track(k, span.clone())))
                 .collect();
             w.animation(
                 format!("step {}: {}", s + 1, step.moving.join(", ")),
-                one,
+                times,
                 &moving,
             );
         }

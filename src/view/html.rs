@@ -33,6 +33,8 @@ struct Model<'a> {
     parts: Vec<PartMesh<'a>>,
     steps: &'a [crate::plan::Step],
     reach: Vec<f64>,
+    /// Per step, its first leg (model units) for a two-step motion.
+    first: Vec<Option<[f64; 3]>>,
     /// Per step (the first [`super::MAX_SPHERES`]), its sphere of directions (SVG).
     spheres: &'a [String],
     stuck: &'a [Vec<String>],
@@ -60,6 +62,10 @@ pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure], spheres: &[S
         parts,
         steps: &plan.steps,
         reach: super::reach(assembly, plan),
+        first: super::first_legs(assembly, plan)
+            .into_iter()
+            .map(|l| l.map(|v| v.to_array()))
+            .collect(),
         spheres,
         stuck: &plan.stuck,
         failures: failures.iter().map(|f| f.to_string()).collect(),

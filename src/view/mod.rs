@@ -33,27 +33,68 @@ pub fn reach(assembly: &Assembly, plan: &Plan) -> Vec<f64> {
         .collect()
 }
 
-/// Per step boundary k (0 before the first step, then after each), each part's
-/// offset from its assembled place, each step sliding by its [`reach`]; a part the
+/// Each step's first leg, for a two-step motion: the moving side's shift before it
+/// slides on (model units).
+pub fn first_legs(assembly: &Assembly, plan: &Plan) -> Vec<Option<Vec3>> {
+    plan.steps
+        .iter()
+        .map(|s| {
+            let f = s.first?;
+            let d = Vec3::from(f.direction).normalize_or_zero();
+            Some(d * assembly.tolerance.to_model(f.distance))
+        })
+        .collect()
+}
+
+/// The exploded view's keyframes: at each time (step k runs from k to k + 1), each
+/// part's offset from its assembled place. A step slides its side by its [`reach`];
+/// a two-step motion goes its first leg in the first half of its time. A part the
 /// plan names that the assembly lacks is left out (a plan for another assembly
 /// moves nothing here).
-pub fn offsets(assembly: &Assembly, plan: &Plan) -> Vec<Vec<Vec3>> {
-    let index: std::collections::HashMap<&str, usize> = assembly
-        .parts
-        .iter()
-        .enumerate()
-        .map(|(k, p)| (p.name.as_str(), k))
-        .collect();
-    let mut offsets = vec![vec![Vec3::ZERO; assembly.parts.len()]];
-    for (step, r) in plan.steps.iter().zip(reach(assembly, plan)) {
-        let mut next = offsets[offsets.len() - 1].clone();
-        let along = Vec3::from(step.direction).normalize_or_zero() * r;
-        for k in step.moving.iter().filter_map(|m| index.get(m.as_str())) {
-            next[*k] += along;
+pub struct Keyframes {
+    pub times: Vec<f32>,
+    pub offsets: Vec<Vec<Vec3>>,
+    /// Per step, the index of its first keyframe; its last is the next step's first.
+    pub starts: Vec<usize>,
+}
+
+impl Keyframes {
+    pub fn of(assembly: &Assembly, plan: &Plan) -> Keyframes {
+        let index: std::collections::HashMap<&str, usize> = assembly
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.name.as_str(), k))
+            .collect();
+        let mut frames = Keyframes {
+            times: vec![0.0],
+            offsets: vec![vec![Vec3::ZERO; assembly.parts.len()]],
+            starts: Vec::new(),
+        };
+        let legs = first_legs(assembly, plan);
+        for (k, (step, r)) in plan.steps.iter().zip(reach(assembly, plan)).enumerate() {
+            frames.starts.push(frames.times.len() - 1);
+            let moving: Vec<usize> = step
+                .moving
+                .iter()
+                .filter_map(|m| index.get(m.as_str()).copied())
+                .collect();
+            let along = Vec3::from(step.direction).normalize_or_zero() * r;
+            let mut push = |time: f32, by: Vec3| {
+                let mut next = frames.offsets[frames.offsets.len() - 1].clone();
+                for &p in &moving {
+                    next[p] += by;
+                }
+                frames.times.push(time);
+                frames.offsets.push(next);
+            };
+            if let Some(first) = legs[k] {
+                push(k as f32 + 0.5, first);
+            }
+            push(k as f32 + 1.0, along);
         }
-        offsets.push(next);
+        frames
     }
-    offsets
 }
 
 /// Part `k`'s colour as linear RGB (glTF's colour factors): hues a golden angle
@@ -114,14 +155,21 @@ pub fn step_spheres(ndbg: &Ndbg, assembly: &Assembly, plan: &Plan) -> Result<Vec
         .map(|(k, step)| {
             let moving = part_set(assembly, &step.moving)?;
             let from = part_set(assembly, &step.from)?;
-            let title = format!("step {}: where {} can leave", k + 1, step.moving.join(", "));
-            let d = Vec3::from(step.direction);
+            let mut title = format!("step {}: where {} can leave", k + 1, step.moving.join(", "));
+            // A two-step motion's direction is the end state's, not this sphere's.
+            let d = match step.first {
+                None => Some(Vec3::from(step.direction)),
+                Some(_) => {
+                    title.push_str(" at once (none: it goes two ways)");
+                    None
+                }
+            };
             Ok(sphere::svg(
                 ndbg,
                 assembly.planar,
                 &moving,
                 &from,
-                Some(d),
+                d,
                 &title,
             ))
         })

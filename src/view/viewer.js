@@ -59,19 +59,25 @@ const meshes = model.parts.map((p, k) => {
 });
 
 const index = new Map(model.parts.map((p, k) => [p.name, k]));
-const steps = model.steps.map((s) => ({
+const steps = model.steps.map((s, k) => ({
   ...s,
   parts: s.moving.map((n) => index.get(n)),
   along: new THREE.Vector3(...s.direction).normalize(),
+  leg: model.first[k] ? new THREE.Vector3(...model.first[k]) : null,
 }));
 
 // Each part's offset at slider value t: the steps it moved in, each by its reach
-// (ndbg's view::reach), the current one in part.
+// (ndbg's view::reach), the current one in part; a two-step motion goes its first
+// leg in the first half of its step.
 function place(t) {
   meshes.forEach((m) => m.position.set(0, 0, 0));
   steps.forEach((s, k) => {
     const f = Math.min(Math.max(t - k, 0), 1);
-    if (f > 0) s.parts.forEach((p) => meshes[p].position.addScaledVector(s.along, f * model.reach[k]));
+    const [first, rest] = s.leg ? [Math.min(2 * f, 1), Math.max(2 * f - 1, 0)] : [0, f];
+    s.parts.forEach((p) => {
+      if (s.leg) meshes[p].position.addScaledVector(s.leg, first);
+      meshes[p].position.addScaledVector(s.along, rest * model.reach[k]);
+    });
   });
 }
 
@@ -109,7 +115,8 @@ function describe(t) {
   const d = s.direction.map((x) => x.toFixed(3)).join(", ");
   const named = (names) => (names.length > 6 ? `${names.length} parts` : names.join(", "));
   const rest = s.from.filter((n) => !s.moving.includes(n));
-  return `Step ${Math.floor(t) + 1} of ${steps.length}: ${named(s.moving)} leaves ${named(rest)} along [${d}] (${s.cell} cell)`;
+  const first = s.first ? `by ${s.first.distance.toPrecision(4)} along [${s.first.direction.map((x) => x.toFixed(3)).join(", ")}], then ` : "";
+  return `Step ${Math.floor(t) + 1} of ${steps.length}: ${named(s.moving)} leaves ${named(rest)} ${first}along [${d}] (${s.cell} cell)`;
 }
 
 function draw() {

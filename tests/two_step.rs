@@ -1,0 +1,160 @@
+//! Two translations (`plan --two-step`, the 2-prismatic instructions of Wilson &
+//! Latombe §6): products no translation to infinity splits are split by a bounded
+//! translation and then one to infinity, in every pose and at scales 1e-6 to 1e6,
+//! and the replay checks each leg, so that leaving one out, or going too far, fails.
+
+mod common;
+
+use common::*;
+use ndbg::geom::Vec3;
+use ndbg::io::{load, LoadOptions};
+use ndbg::plan::{MotionKind, Plan, Strategy};
+use ndbg::validate::{replay, Failure};
+use ndbg::{Assembly, Session};
+use parry3d_f64::glamx::DQuat;
+
+fn planned(a: &Assembly, two_step: bool) -> Plan {
+    Session::new(a.clone())
+        .unwrap()
+        .plan(Strategy::Single, two_step)
+        .unwrap()
+        .0
+}
+
+fn collides(a: &Assembly, plan: &Plan) -> bool {
+    let failures = replay(a, plan).unwrap();
+    failures
+        .iter()
+        .any(|f| matches!(f, Failure::Collision { step: 1 | 2, .. }))
+}
+
+/// The drawer (3D) and the box on the shelf (2D, after its lid leaves) go up by the
+/// room under the top, 2 units, the one direction their contacts leave, and then
+/// out; no translation alone frees them.
+#[test]
+fn drawer_and_shelf_leave_by_two_translations_in_every_pose_and_scale() {
+    for (path, mover) in [
+        ("meshes/drawer/assembly.json", "drawer"),
+        ("meshes/shelf2d.json", "box"),
+    ] {
+        for scale in [1e-6, 1.0, 1e6] {
+            let options = LoadOptions {
+                scale,
+                ..LoadOptions::default()
+            };
+            let loaded = load(&repo(path), &options).unwrap();
+            for seed in 0..3u64 {
+                let q = match (seed, loaded.planar) {
+                    (0, _) => DQuat::IDENTITY,
+                    (_, true) => DQuat::from_rotation_z(seed as f64 * 1.3),
+                    (_, false) => rotation(seed),
+                };
+                let a = rotated(&loaded, q);
+                let label = format!("{path} at scale {scale}, rotation {seed}");
+                let one = planned(&a, false);
+                assert!(!one.feasible, "{label}: one translation frees it");
+                let two = planned(&a, true);
+                assert!(two.feasible, "{label}: {two:?}");
+                let k = two
+                    .steps
+                    .iter()
+                    .position(|s| s.motion == MotionKind::TranslateTranslate)
+                    .unwrap_or_else(|| panic!("{label}: no two-step motion"));
+                assert_eq!(
+                    two.steps.iter().filter(|s| s.first.is_some()).count(),
+                    1,
+                    "{label}"
+                );
+                let step = &two.steps[k];
+                assert_eq!(step.moving, [mover], "{label}");
+                let first = step.first.unwrap();
+                let up = if a.planar { Vec3::Y } else { Vec3::Z };
+                let along = Vec3::from(first.direction);
+                assert!((along - q * up).length() < 1e-9, "{label}: {along}");
+                // The room under the top, in the user's units, up to the tolerance.
+                let room = 2.0 * scale;
+                assert!(
+                    (first.distance - room).abs() < 1e-3 * room,
+                    "{label}: {}",
+                    first.distance
+                );
+                assert!(replay(&a, &two).unwrap().is_empty(), "{label}");
+                // Leaving out the first leg, or going 30 % too far, collides.
+                let mut skipped = two.clone();
+                skipped.steps[k].motion = MotionKind::Translate;
+                skipped.steps[k].first = None;
+                assert!(collides(&a, &skipped), "{label}: skipped first leg");
+                let mut far = two.clone();
+                far.steps[k].first.as_mut().unwrap().distance *= 1.3;
+                assert!(collides(&a, &far), "{label}: first leg too long");
+            }
+        }
+    }
+}
+
+/// Interlocked rings and a block shut in a frame stay stuck: no two translations
+/// free them. Where one translation does, the plans are the same with and without
+/// two-step motions.
+#[test]
+fn two_step_search_leaves_interlocked_products_stuck_and_others_as_they_were() {
+    let shut = [
+        load_path(&repo("meshes/rings/assembly.json")),
+        load_path(&repo("meshes/enclosed2d.json")),
+    ];
+    for a in &shut {
+        let plan = planned(a, true);
+        assert!(!plan.feasible && plan.steps.is_empty(), "{}", a.name);
+        assert_eq!(plan.stuck.len(), 1, "{}", a.name);
+    }
+    for (name, a) in bundled() {
+        let one = serde_json::to_value(planned(&a, false)).unwrap();
+        let two = serde_json::to_value(planned(&a, true)).unwrap();
+        assert_eq!(one, two, "{name}");
+    }
+}
+
+/// Through the command line: the plan, its replay, and the errors of a plan whose
+/// motion is not what it says.
+#[test]
+fn cli_plans_and_replays_two_steps_and_refuses_inconsistent_motions() {
+    let input = repo("urdf/drawer.urdf");
+    let input = input.to_str().unwrap();
+    let (code, _, _) = ndbg(&["plan", input, "--quiet"]);
+    assert_eq!(code, 2, "one translation frees nothing");
+    let (code, out, err) = ndbg(&["plan", input, "--two-step", "--json", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let plan: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(plan["steps"][0]["motion"], "translate-translate");
+    let dir = std::env::temp_dir().join(format!("ndbg-two-step-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, v: &serde_json::Value| {
+        let path = dir.join(name);
+        std::fs::write(&path, v.to_string()).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let good = write("good.json", &plan);
+    let (code, out, err) = ndbg(&["validate", input, &good]);
+    assert_eq!(code, 0, "{out}{err}");
+    let mut no_leg = plan.clone();
+    no_leg["steps"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("first")
+        .unwrap();
+    let (code, out, _) = ndbg(&["validate", input, &write("no_leg.json", &no_leg)]);
+    assert_eq!(code, 2);
+    assert!(
+        out.contains("step 1: motion 'translate-translate' needs a 'first' leg"),
+        "{out}"
+    );
+    let mut zero = plan.clone();
+    zero["steps"][0]["first"]["distance"] = 0.0.into();
+    let (code, out, _) = ndbg(&["validate", input, &write("zero.json", &zero)]);
+    assert_eq!(code, 2);
+    assert!(out.contains("step 1: the first leg's distance 0"), "{out}");
+    let toleranced = repo("meshes/slot2d.json");
+    let (code, _, err) = ndbg(&["plan", toleranced.to_str().unwrap(), "--two-step"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--two-step"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
