@@ -315,3 +315,110 @@ fn gearbox_comes_apart_as_designed() {
     assert_eq!(splits_of(stack_node), 16);
     assert_eq!(counts(&graph(&rotated(&a, rotation(5)))), counts(&g));
 }
+
+/// A stack (Wilson & Latombe §6: one acyclic DBG) comes apart one part at a time
+/// along its one direction, in the order given: replayed by the separating-axis
+/// sweeps, independent of the DBG. Products no one direction takes apart (the rings,
+/// the gearbox's shaft and gears, the drawer) are no stack.
+#[test]
+fn stacks_come_apart_along_their_one_direction() {
+    let mut stacks = 0;
+    let models = bundled().into_iter().chain(
+        [
+            "urdf/drawer.urdf",
+            "urdf/gearbox.urdf",
+            "meshes/puzzle2d.json",
+        ]
+        .iter()
+        .map(|m| (m.to_string(), load_path(&repo(m)))),
+    );
+    for (name, a) in models {
+        let g = graph(&a);
+        let Some(stack) = &g.measures.stack else {
+            assert!(
+                ["rings", "urdf/drawer.urdf", "urdf/gearbox.urdf"].contains(&name.as_str()),
+                "{name}: no stack"
+            );
+            continue;
+        };
+        stacks += 1;
+        assert_eq!(stack.order.len(), a.parts.len(), "{name}");
+        let mut left: Vec<String> = a.part_names();
+        let mut steps = Vec::new();
+        for p in &stack.order[..stack.order.len() - 1] {
+            steps.push(ndbg::plan::Step {
+                from: a
+                    .part_names()
+                    .into_iter()
+                    .filter(|n| left.contains(n))
+                    .collect(),
+                moving: vec![p.clone()],
+                motion: ndbg::plan::MotionKind::Translate,
+                first: None,
+                direction: stack.direction,
+                cell: stack.cell,
+                floats: None,
+            });
+            left.retain(|n| n != p);
+        }
+        let plan = ndbg::Plan {
+            approximate: false,
+            interference: None,
+            parts: a.part_names(),
+            feasible: true,
+            steps,
+            stuck: Vec::new(),
+            instance: None,
+        };
+        let failures = ndbg::validate::replay(&a, &plan).unwrap();
+        assert!(failures.is_empty(), "{name}: {failures:?}");
+    }
+    assert_eq!(stacks, 6);
+}
+
+/// The candidate sequences of infinitesimal translations (`andor --motion local`,
+/// §6) include every real one: wherever translations to infinity take a product
+/// apart, local motion does too, in no more depth. The drawer has candidates but no
+/// real sequence (it needs two translations), nor have the interlocked rings and a
+/// block shut in a frame, which touch nothing; SGAL's interlocked stick maze has no
+/// candidate at all: no sequence of translations takes it apart monotonically.
+#[test]
+fn local_candidates_bound_the_translation_sequences() {
+    let local = |a: &Assembly| {
+        let s = Session::build_with(
+            a.clone(),
+            ndbg::blocking::Pairs::Lazy,
+            std::sync::Arc::new(ndbg::blocking::Local),
+        )
+        .unwrap();
+        s.and_or(false, 100_000, Weights::default()).unwrap().0
+    };
+    let models = bundled().into_iter().chain(
+        [
+            "urdf/drawer.urdf",
+            "urdf/gearbox.urdf",
+            "meshes/enclosed2d.json",
+        ]
+        .iter()
+        .map(|m| (m.to_string(), load_path(&repo(m)))),
+    );
+    let mut compared = 0;
+    for (name, a) in models {
+        let (real, candidates) = (graph(&a).measures, local(&a).measures);
+        if real.feasible {
+            assert!(candidates.feasible, "{name}");
+            assert!(candidates.min_depth <= real.min_depth, "{name}");
+            compared += 1;
+        }
+        match name.as_str() {
+            "urdf/drawer.urdf" | "meshes/enclosed2d.json" | "rings" => {
+                assert!(!real.feasible && candidates.feasible, "{name}")
+            }
+            "sgal/stick_maze_4_interlocked/assembly.json" => {
+                assert!(!candidates.feasible, "{name}")
+            }
+            _ => assert!(real.feasible, "{name}"),
+        }
+    }
+    assert_eq!(compared, 6);
+}

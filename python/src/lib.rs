@@ -233,6 +233,17 @@ fn lost(why: &str) -> ndbg::Error {
     ))
 }
 
+/// The motion a Python caller names.
+fn motion_of(motion: &str) -> ndbg::Result<Arc<dyn Motion>> {
+    match motion {
+        "translation" => Ok(Arc::new(Translation)),
+        "local" => Ok(Arc::new(Local)),
+        other => Err(usage(format!(
+            "motion must be 'translation' or 'local', got '{other}'"
+        ))),
+    }
+}
+
 #[pymethods]
 impl Assembly {
     /// The part names, in the order of the input.
@@ -299,16 +310,7 @@ impl Assembly {
     /// frees it too).
     #[pyo3(signature = (motion = "translation"))]
     fn partitions(&mut self, py: Python<'_>, motion: &str) -> PyResult<Py<PyAny>> {
-        let motion: Arc<dyn Motion> = match motion {
-            "translation" => Arc::new(Translation),
-            "local" => Arc::new(Local),
-            other => {
-                let e = usage(format!(
-                    "motion must be 'translation' or 'local', got '{other}'"
-                ));
-                return Err(raised(py, e));
-            }
-        };
+        let motion = motion_of(motion).map_err(|e| raised(py, e))?;
         let pairs = self.pairs;
         let report = py
             .detach(|| -> ndbg::Result<_> {
@@ -325,15 +327,18 @@ impl Assembly {
 
     /// The AND/OR graph of every assembly sequence with its counts and measures, as
     /// `ndbg andor --json` prints it. `weights`: (k_D, k_C) of the weighted
-    /// evaluation.
-    #[pyo3(signature = (allow_disconnected = false, max_nodes = 100_000, weights = (1.0, 1.0)))]
+    /// evaluation; `motion`: "translation" (to infinity) or "local" (the candidate
+    /// sequences of infinitesimal translations).
+    #[pyo3(signature = (allow_disconnected = false, max_nodes = 100_000, weights = (1.0, 1.0), motion = "translation"))]
     fn andor(
         &mut self,
         py: Python<'_>,
         allow_disconnected: bool,
         max_nodes: usize,
         weights: (f64, f64),
+        motion: &str,
     ) -> PyResult<Py<PyAny>> {
+        let motion = motion_of(motion).map_err(|e| raised(py, e))?;
         let (freedom, complexity) = weights;
         if !([freedom, complexity]
             .iter()
@@ -348,8 +353,16 @@ impl Assembly {
             freedom,
             complexity,
         };
+        let pairs = self.pairs;
         let graph = py
-            .detach(|| self.settle(|s| s.and_or(allow_disconnected, max_nodes, weights)))
+            .detach(|| -> ndbg::Result<_> {
+                if motion.reaches_apart() {
+                    return self.settle(|s| s.and_or(allow_disconnected, max_nodes, weights));
+                }
+                let assembly = self.session()?.assembly.clone();
+                let local = Session::build_with(assembly, pairs, motion)?;
+                Ok(local.and_or(allow_disconnected, max_nodes, weights)?.0)
+            })
             .map_err(|e| raised(py, e))?;
         to_python(py, &graph)
     }

@@ -81,6 +81,13 @@ pub enum Command {
     Andor {
         #[command(flatten)]
         input: Input,
+        /// The motion parts leave by: `translation` (to infinity), or `local` (the
+        /// candidate sequences of infinitesimal translations, Wilson & Latombe §6:
+        /// none proves that no sequence of translations of any length per step
+        /// takes the product apart monotonically; their least depth bounds a real
+        /// plan's).
+        #[arg(long, value_enum, default_value_t = MotionArg::Translation)]
+        motion: MotionArg,
         /// Allow decompositions whose halves are not connected by contacts.
         #[arg(long)]
         allow_disconnected: bool,

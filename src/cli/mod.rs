@@ -40,10 +40,11 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Validate { input, plan, draw } => planning::validate(&input, &plan, draw.into()),
         Command::Andor {
             input,
+            motion,
             allow_disconnected,
             max_nodes,
             weights,
-        } => sequences::and_or(&input, allow_disconnected, max_nodes, weights),
+        } => sequences::and_or(&input, motion, allow_disconnected, max_nodes, weights),
         Command::Connections { input } => sequences::connections(&input),
         Command::Pieces { input } => inspect::pieces(&input),
         Command::Blocking { input, directions } => inspect::blocking(&input, &directions),

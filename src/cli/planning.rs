@@ -51,15 +51,7 @@ pub fn plan(input: &Input, strategy: Strategy, two_step: bool, draw: Draw) -> Re
 }
 
 pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
-    let session = match motion {
-        MotionArg::Translation => input.load()?.session,
-        MotionArg::Local if input.ndbg.is_some() => {
-            return Err(Error::Usage(
-                "--ndbg applies to translations to infinity, not to --motion local".into(),
-            ))
-        }
-        MotionArg::Local => input.load_for(motion.motion())?.session,
-    };
+    let session = input.load_with(motion)?.session;
     let translation = match motion {
         MotionArg::Local => Some(Ndbg::build(&session.assembly, session.assembly.tolerance)?),
         MotionArg::Translation => None,

@@ -287,6 +287,15 @@ pub fn and_or(g: &AndOrGraph) {
             .collect::<Vec<_>>()
             .join("; ")
     };
+    match &m.stack {
+        Some(s) => println!(
+            "stack product: every part leaves along {} ({}), in the order {}",
+            direction(s.direction),
+            kind(s.cell),
+            s.order.join(", ")
+        ),
+        None => println!("no stack product: no one direction takes it apart part by part"),
+    }
     if let Some(t) = &m.lightest {
         println!("lightest tree (W1 = {:.3}): {}", t.value, describe(&t.tree));
     }

@@ -1,6 +1,6 @@
 //! Loading an input as every command does: progress on stderr, notes, and the NDBG.
 
-use super::args::Input;
+use super::args::{Input, MotionArg};
 use indicatif::{ProgressBar, ProgressStyle};
 use ndbg::blocking::{progress, Motion, Pairs};
 use ndbg::{Assembly, Error, Result, Session};
@@ -113,6 +113,18 @@ impl Input {
         let (assembly, load_s) = self.loaded()?;
         let motion = self.translation(&assembly)?;
         self.built(assembly, load_s, motion)
+    }
+
+    /// The input loaded with its NDBG for the motion the command line names: `--ndbg`
+    /// chooses among translations to infinity, and local motion takes none.
+    pub fn load_with(&self, motion: MotionArg) -> Result<Loaded> {
+        match motion {
+            MotionArg::Translation => self.load(),
+            MotionArg::Local if self.ndbg.is_some() => Err(Error::Usage(
+                "--ndbg applies to translations to infinity, not to --motion local".into(),
+            )),
+            MotionArg::Local => self.load_for(motion.motion()),
+        }
     }
 
     /// The input loaded with its NDBG for `motion`.

@@ -200,7 +200,7 @@ impl<'a> Context<'a> {
     /// The part of `set` that stays put: the heaviest. Weights equal within a
     /// rounding (relative, [`COORDINATE_ROUNDING`]) tie, and the lowest index wins, so
     /// that rounding (of a rotation, say) cannot flip the choice.
-    fn heaviest(&self, set: &PartSet) -> PartId {
+    pub fn heaviest(&self, set: &PartSet) -> PartId {
         let weight = |p: PartId| self.weights[p as usize];
         let top = set.iter().map(weight).fold(f64::NEG_INFINITY, f64::max);
         set.iter()

@@ -2,7 +2,7 @@
 //! decompositions, then its counts, measures and precedence relations.
 
 use super::enumerate::{connected_decompositions, decompositions, Dbgs, MAX_IDEALS};
-use super::measures::{loosest, measures};
+use super::measures::{loosest, measures, stack};
 use super::precedence::{self, Precedence};
 use super::states::state_graph;
 use super::{binomial, AndOrGraph, Arc, Hyperarc, Weights};
@@ -29,7 +29,15 @@ pub fn and_or_graph(
     let (trees, sequences) = tree_counts(nodes, arcs, &order);
     let (states, state_edges) = state_graph(nodes, arcs).unzip();
     let complexity: Vec<u32> = arcs.iter().map(|a| a.2.complexity(&grown.widest)).collect();
-    let measures = measures(nodes, arcs, &order, &grown.freedom, &complexity, weights);
+    let measures = measures(
+        nodes,
+        arcs,
+        &order,
+        &grown.freedom,
+        &complexity,
+        weights,
+        stack(ctx),
+    );
     let precedence = if allow_disconnected {
         Precedence::Skipped {
             reason: "precedence relations assume connected subassemblies".into(),

@@ -3,9 +3,11 @@
 //! of direction.
 
 use super::enumerate::Restricted;
-use super::{binomial, Arc, ChosenTree, Measures, Weights};
+use super::{binomial, Arc, ChosenTree, Measures, Stack, Weights};
+use crate::blocking::CellKind;
 use crate::geom::FastMap;
-use crate::model::PartSet;
+use crate::model::{PartId, PartSet};
+use crate::plan::Context;
 
 /// D(n): the relative degrees of freedom of a node's loosest way apart, from the
 /// widest cell kind among the DBGs in which some part of it leaves (`graphs`): 0 when
@@ -46,6 +48,7 @@ pub(super) fn measures(
     freedom: &[u32],
     complexity: &[u32],
     weights: Weights,
+    stack: Option<Stack>,
 ) -> Measures {
     let n = nodes.len();
     let mut depth: Vec<Option<(u32, usize)>> = vec![None; n];
@@ -109,7 +112,83 @@ pub(super) fn measures(
             value,
             tree: tree(choices(&orders)),
         }),
+        stack,
     }
+}
+
+/// The product as a stack ([`Stack`]), if one of its DBGs is acyclic: a DBG whose
+/// order leaves the heaviest part last (the base the rest leaves) before one that
+/// does not, then the widest cell (faces, then edges, then vertices); its direction
+/// one where the DBG evaluated from scratch is acyclic too. Complete over a lazy
+/// NDBG: a direction in a cell is no freer than the cell's point.
+pub(super) fn stack(ctx: &Context) -> Option<Stack> {
+    let ndbg = ctx.ndbg();
+    let n = ndbg.part_count();
+    let base = ctx.heaviest(&PartSet::full(n));
+    let order_of = |arcs: &[(PartId, PartId)]| removal_order(arcs, n, base);
+    let orders: Vec<Option<bool>> = ndbg
+        .dbgs()
+        .iter()
+        .map(|g| order_of(g.arcs()).map(|o| o.last() == Some(&base)))
+        .collect();
+    let mut cells: Vec<_> = ndbg
+        .cells()
+        .iter()
+        .filter_map(|c| Some((!orders[c.dbg() as usize]?, c)))
+        .collect();
+    cells.sort_by_key(|(not_last, c)| {
+        let kind = match c.kind() {
+            CellKind::Face => 0,
+            CellKind::Edge => 1,
+            CellKind::Vertex => 2,
+        };
+        (*not_last, kind)
+    });
+    cells.iter().find_map(|(_, cell)| {
+        cell.sites().iter().find_map(|site| {
+            site.witnesses(ndbg.tolerance()).into_iter().find_map(|d| {
+                let order = order_of(ndbg.dbg_at(d).arcs())?;
+                Some(Stack {
+                    direction: (d + crate::geom::Vec3::ZERO).to_array(),
+                    cell: cell.kind(),
+                    order: order.into_iter().map(|p| ctx.name(p).to_string()).collect(),
+                })
+            })
+        })
+    })
+}
+
+/// The order in which parts leave one at a time along a DBG's direction, if it is
+/// acyclic: each once the parts blocking it have left, the least index first, `base`
+/// only when no other part can leave.
+fn removal_order(arcs: &[(PartId, PartId)], n: usize, base: PartId) -> Option<Vec<PartId>> {
+    let mut blockers = vec![0usize; n];
+    let mut blocked_by: Vec<Vec<PartId>> = vec![Vec::new(); n];
+    for &(a, b) in arcs {
+        blockers[a as usize] += 1;
+        blocked_by[b as usize].push(a);
+    }
+    let mut free: std::collections::BTreeSet<PartId> = (0..n as PartId)
+        .filter(|&p| blockers[p as usize] == 0)
+        .collect();
+    let mut order = Vec::with_capacity(n);
+    loop {
+        let next = free
+            .iter()
+            .copied()
+            .find(|&p| p != base)
+            .or(free.first().copied());
+        let Some(p) = next else { break };
+        free.remove(&p);
+        order.push(p);
+        for &a in &blocked_by[p as usize] {
+            blockers[a as usize] -= 1;
+            if blockers[a as usize] == 0 {
+                free.insert(a);
+            }
+        }
+    }
+    (order.len() == n).then_some(order)
 }
 
 /// The fewest changes of direction over the linear sequences (one part leaving at a

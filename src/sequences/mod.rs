@@ -83,6 +83,18 @@ pub struct Measures {
     pub lightest: Option<ChosenTree<f64>>,
     /// The tree whose tasks can run in the most orders (most flexible to schedule).
     pub most_orders: Option<ChosenTree<u128>>,
+    /// Whether it is a stack product, and how ([`Stack`]).
+    pub stack: Option<Stack>,
+}
+
+/// A stack product (Wilson & Latombe §6): one DBG is acyclic, so every part leaves
+/// the rest one at a time along one direction, in `order` (a part leaves once every
+/// part blocking it has).
+#[derive(Clone, Debug, Serialize)]
+pub struct Stack {
+    pub direction: [f64; 3],
+    pub cell: crate::blocking::CellKind,
+    pub order: Vec<String>,
 }
 
 /// A best tree for some evaluation, as hyperarc indices from the root down.
