@@ -3,7 +3,8 @@
 //! DBGs), the exact DBG sweep over every cell, and planning; loading a generated
 //! 1M-triangle STL assembly; grids of n³ touching cubes for n = 4…10; and AND/OR graphs
 //! of the bundled products up to the 23-part gearbox; the nominal, strong and weak
-//! NDBGs of the toleranced examples.
+//! NDBGs of the toleranced examples; the NDBG of infinitesimal translations, and
+//! plans by two translations.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ndbg::blocking::{walk, Ndbg};
@@ -249,5 +250,39 @@ fn toleranced(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, grids, and_or, toleranced);
+/// The NDBG of infinitesimal translations against that of translations to infinity
+/// on the bundled and SGAL models, and plans by two translations of the drawer and
+/// the 2D shelf against the translation-only plans that find them stuck.
+fn motions(c: &mut Criterion) {
+    use ndbg::blocking::{Local, Pairs};
+    use ndbg::Session;
+    use std::sync::Arc;
+    let mut g = c.benchmark_group("motions");
+    g.sample_size(10);
+    for (name, path) in inputs() {
+        let a = load(&path, &LoadOptions::default()).unwrap();
+        g.bench_function(format!("translation/{name}"), |b| {
+            b.iter(|| Ndbg::build(&a, a.tolerance).unwrap())
+        });
+        g.bench_function(format!("local/{name}"), |b| {
+            b.iter(|| Ndbg::build_with(&a, a.tolerance, Pairs::Lazy, Arc::new(Local)).unwrap())
+        });
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for m in ["drawer/assembly.json", "shelf2d.json"] {
+        let a = load(&root.join("meshes").join(m), &LoadOptions::default()).unwrap();
+        let name = m.split(['/', '.']).next().unwrap();
+        for (kind, two_step) in [("one", false), ("two", true)] {
+            g.bench_function(format!("plan-{kind}-step/{name}"), |b| {
+                b.iter(|| {
+                    let session = Session::new(a.clone()).unwrap();
+                    session.plan(Strategy::Single, two_step).unwrap()
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, grids, and_or, toleranced, motions);
 criterion_main!(benches);

@@ -94,7 +94,7 @@ impl Session {
     /// are re-checked in a refined NDBG (one may only look unsplit in a lazy cell),
     /// and with `two_step` split by two translations where they can be.
     pub fn plan(self, strategy: Strategy, two_step: bool) -> Result<(Plan, Session)> {
-        let two_step = two_step.then(|| TwoStep::new(&self.assembly)).transpose()?;
+        let two_step = two_step.then(TwoStep::default);
         self.settle(|ctx, assembly| {
             let found = plan::disassemble(ctx, strategy, two_step.as_ref().map(|t| (t, assembly)));
             Ok((found.report(ctx), found.unsplit))

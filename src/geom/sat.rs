@@ -62,15 +62,27 @@ pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<
         .collect()
 }
 
-/// How far `moving` can translate along the unit direction `d` before it penetrates
-/// `staying` by more than `within`: infinite where it never does. Every candidate
-/// axis bounds M (n·x ≤ h), so the translate t·d penetrates deeper than `within`
-/// exactly where t·(n·d) < h − within along every axis: the least such t is where
-/// the interval of all of them starts. Axes lost to `parallel` only make M larger,
-/// and the travel shorter.
-pub fn free_travel(moving: Polytope, staying: Polytope, d: Vec3, within: f64) -> f64 {
+/// How far `moving` can translate along the unit direction `d` while it penetrates
+/// `staying` by no more than `allowed`, stopping short of it by a margin: infinite
+/// where it never comes so deep. Every candidate axis bounds M (n·x ≤ h), so the
+/// translate t·d penetrates deeper than w exactly where t·(n·d) < h − w along every
+/// axis: the least such t is where the interval of all of them starts. The stop
+/// depth w is halfway from where the pair starts (the least support, 0 when apart)
+/// to `allowed`, and at least `allowed` / 2: the end state is within `allowed` with
+/// room to spare, a pair that starts interfering (accepted as contact) may move, and
+/// rounding cannot stop a slide along a face (a margin of 0 would make that a ratio
+/// of roundings). Axes lost to the parallel filter only make M larger, and the travel
+/// shorter.
+pub fn free_travel(moving: Polytope, staying: Polytope, d: Vec3, allowed: f64) -> f64 {
+    let axes = axis_supports(moving, staying, PARALLEL);
+    let start = axes
+        .iter()
+        .map(|a| a.support)
+        .fold(f64::INFINITY, f64::min)
+        .max(0.0);
+    let within = (allowed / 2.0).max((start + allowed) / 2.0);
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-    for a in axis_supports(moving, staying, PARALLEL) {
+    for a in axes {
         let (rate, room) = (a.normal.dot(d), a.support - within);
         if rate > 0.0 {
             hi = hi.min(room / rate);

@@ -277,6 +277,7 @@ fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
 
 /// A step as found, parts by index: the subassembly, the side that moves, the
 /// direction and its cell kind, and a first leg for a two-step motion.
+#[derive(Clone)]
 pub struct Split {
     pub from: PartSet,
     pub moving: PartSet,

@@ -6,11 +6,12 @@
 //!
 //! The search is bounded: per subassembly, at most [`MOVING_SETS`] moving sides (the
 //! smallest first), [`FIRST_DIRECTIONS`] first directions each and [`FRACTIONS`] of
-//! the free travel, so at most 128 end states, each the NDBG of two parts.
+//! the free travel, so at most 128 end states, each the NDBG of two parts; and the
+//! travels and end states are computed only until their pieces sum past
+//! [`PIECE_BUDGET`] (on surfaces of tens of thousands of faces, each costs seconds).
 
 use super::{mover, Context, Split};
 use crate::blocking::{Local, Ndbg, Pairs};
-use crate::error::Result;
 use crate::geom::sat::free_travel;
 use crate::geom::{TriMesh, Vec3};
 use crate::model::{Assembly, Intake, Part, PartSet};
@@ -22,6 +23,9 @@ const MOVING_SETS: usize = 16;
 const FIRST_DIRECTIONS: usize = 4;
 /// Where the first translation stops, as fractions of the free travel along it.
 const FRACTIONS: [f64; 2] = [1.0, 0.5];
+/// Travels and end states are computed per subassembly until their pieces sum past
+/// this, an end state's counted twice (an NDBG costs more than a travel).
+const PIECE_BUDGET: usize = 60_000;
 
 /// A first translation: `direction` (unit) by `distance` (model units).
 #[derive(Clone, Copy, Debug)]
@@ -30,24 +34,39 @@ pub struct Leg {
     pub distance: f64,
 }
 
-/// What the search needs: the geometry, and the NDBG of infinitesimal translations
-/// (contacts alone), which names the moving sides and their first directions.
+/// What the search keeps: the NDBG of infinitesimal translations (contacts alone),
+/// which names the moving sides and their first directions, built when first asked
+/// for (a plan that one translation at a time finishes never needs it).
+/// It keeps each subassembly's answer too: a lazy NDBG's refinement plans again,
+/// and the answer does not depend on it.
+#[derive(Default)]
 pub struct TwoStep {
-    local: Ndbg,
+    local: std::sync::OnceLock<Option<Ndbg>>,
+    found: std::sync::Mutex<std::collections::BTreeMap<PartSet, Option<Split>>>,
 }
 
 impl TwoStep {
-    pub fn new(assembly: &Assembly) -> Result<TwoStep> {
-        let local = Ndbg::build_with(assembly, assembly.tolerance, Pairs::All, Arc::new(Local))?;
-        Ok(TwoStep { local })
-    }
-
     /// A two-step split of `set`, the side without `ctx`'s heaviest part moving (its
     /// direction that of a cell of the end state's NDBG); none where no candidate
     /// within the bound works. With none locally free at all, no sequence of
     /// translations splits `set` (§6).
     pub fn split(&self, ctx: &Context, assembly: &Assembly, set: &PartSet) -> Option<Split> {
-        let local = Context::new(&self.local, ctx.names, ctx.weights);
+        let found = self.found.lock().expect("not poisoned").get(set).cloned();
+        found.unwrap_or_else(|| {
+            let split = self.search(ctx, assembly, set);
+            let mut found = self.found.lock().expect("not poisoned");
+            found.insert(set.clone(), split.clone());
+            split
+        })
+    }
+
+    fn search(&self, ctx: &Context, assembly: &Assembly, set: &PartSet) -> Option<Split> {
+        // It fails only where the translation NDBG of the same assembly did (an
+        // overlap), and then there is no plan to extend.
+        let local = self.local.get_or_init(|| {
+            Ndbg::build_with(assembly, assembly.tolerance, Pairs::Lazy, Arc::new(Local)).ok()
+        });
+        let local = Context::new(local.as_ref()?, ctx.names, ctx.weights);
         let stays = ctx.heaviest(set);
         let mut sides: Vec<PartSet> = local
             .splits(set)
@@ -57,32 +76,52 @@ impl TwoStep {
             .into_iter()
             .collect();
         sides.sort_by_key(|m| m.len());
-        sides.into_iter().take(MOVING_SETS).find_map(|moving| {
+        let pieces: usize = set
+            .iter()
+            .map(|p| assembly.parts[p as usize].pieces.len())
+            .sum();
+        let mut budget = PIECE_BUDGET;
+        for moving in sides.into_iter().take(MOVING_SETS) {
             let rest = set.minus(&moving);
-            local
-                .free_directions(set, &moving, FIRST_DIRECTIONS)
-                .into_iter()
-                .find_map(|d| after(assembly, set, &moving, &rest, d))
-        })
+            for d in local.free_directions(set, &moving, FIRST_DIRECTIONS) {
+                let found = after(assembly, set, &moving, &rest, d, |weight| {
+                    let go = budget > 0;
+                    budget = budget.saturating_sub(weight * pieces);
+                    go
+                });
+                if found.is_some() || budget == 0 {
+                    return found;
+                }
+            }
+        }
+        None
     }
 }
 
 /// The split that first translates `moving` along `d` (away from `rest`), if one
-/// of the stops leaves it free to go.
+/// of the stops leaves it free to go; `spend(weight)` says whether a pass over the
+/// pieces (a travel, weight 1, or an end state, 2) may still be made.
 fn after(
     assembly: &Assembly,
     set: &PartSet,
     moving: &PartSet,
     rest: &PartSet,
     d: Vec3,
+    mut spend: impl FnMut(usize) -> bool,
 ) -> Option<Split> {
     let tolerance = assembly.tolerance;
+    if !spend(1) {
+        return None;
+    }
     let travel = travel(assembly, moving, rest, d);
     // Free to infinity is a one-step motion, and no room is no motion.
     if !travel.is_finite() || travel <= tolerance.length() {
         return None;
     }
     FRACTIONS.iter().find_map(|f| {
+        if !spend(2) {
+            return None;
+        }
         let first = Leg {
             direction: d,
             distance: travel * f,
@@ -102,13 +141,12 @@ fn after(
     })
 }
 
-/// How far `moving` translates along `d` before it penetrates `rest` by more than
-/// half the contact tolerance (infinite where it never does): the least over piece
-/// pairs whose boxes the translation brings together. So far, the end state is a
-/// contact by the tolerance rule, not a borderline interference, and rounding cannot
-/// stop a slide along a face (a margin of 0 would make that a ratio of roundings).
+/// How far `moving` translates along `d` while it penetrates `rest` by no more than
+/// the contact tolerance, with room to spare ([`free_travel`]; infinite where it
+/// never does): the least over piece pairs whose boxes the translation brings
+/// together.
 fn travel(assembly: &Assembly, moving: &PartSet, rest: &PartSet, d: Vec3) -> f64 {
-    let within = assembly.tolerance.contact() / 2.0;
+    let within = assembly.tolerance.contact();
     let pieces = |set: &PartSet| {
         set.iter()
             .flat_map(|p| &assembly.parts[p as usize].pieces)
