@@ -158,3 +158,32 @@ fn cli_plans_and_replays_two_steps_and_refuses_inconsistent_motions() {
     assert!(err.contains("--two-step"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The free travel between two unit cubes: up to the other's face and half the
+/// allowed depth into it, never for a slide along a face or a motion away, and for
+/// a pair that starts interfering, halfway from its depth to the allowed one.
+#[test]
+fn free_travel_stops_halfway_into_the_allowed_depth() {
+    use ndbg::geom::sat::free_travel;
+    use ndbg::geom::ConvexPiece;
+    let cube = |x: f64, y: f64| {
+        let corners: Vec<Vec3> = (0..8)
+            .map(|k| Vec3::new(x + (k & 1) as f64, y + (k >> 1 & 1) as f64, (k >> 2) as f64))
+            .collect();
+        ConvexPiece::hull(&corners).unwrap()
+    };
+    let allowed = 1e-3;
+    let travel = |a: &ConvexPiece, b: &ConvexPiece, d: Vec3| {
+        free_travel(a.polytope(), b.polytope(), d, allowed)
+    };
+    let (a, apart, touching) = (cube(0.0, 0.0), cube(2.0, 0.0), cube(1.0, 0.0));
+    assert!((travel(&a, &apart, Vec3::X) - (1.0 + allowed / 2.0)).abs() < 1e-12);
+    assert!((travel(&a, &touching, Vec3::X) - allowed / 2.0).abs() < 1e-12);
+    assert_eq!(travel(&a, &touching, Vec3::Y), f64::INFINITY);
+    assert_eq!(travel(&a, &touching, -Vec3::X), f64::INFINITY);
+    assert_eq!(travel(&a, &apart, Vec3::Z), f64::INFINITY);
+    let interfering = cube(1.0 - 0.6 * allowed, 0.0);
+    let deeper = travel(&a, &interfering, Vec3::X);
+    assert!((deeper - 0.2 * allowed).abs() < 1e-12, "{deeper}");
+    assert_eq!(travel(&a, &interfering, -Vec3::X), f64::INFINITY);
+}
