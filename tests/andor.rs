@@ -316,6 +316,12 @@ fn gearbox_comes_apart_as_designed() {
     assert_eq!(counts(&graph(&rotated(&a, rotation(5)))), counts(&g));
 }
 
+/// The bundled models and `more` (repository paths, named by them).
+fn bundled_and(more: &[&str]) -> Vec<(String, Assembly)> {
+    let more = more.iter().map(|m| (m.to_string(), load_path(&repo(m))));
+    bundled().into_iter().chain(more).collect()
+}
+
 /// A stack (Wilson & Latombe §6: one acyclic DBG) comes apart one part at a time
 /// along its one direction, in the order given: replayed by the separating-axis
 /// sweeps, independent of the DBG. Products no one direction takes apart (the rings,
@@ -323,15 +329,11 @@ fn gearbox_comes_apart_as_designed() {
 #[test]
 fn stacks_come_apart_along_their_one_direction() {
     let mut stacks = 0;
-    let models = bundled().into_iter().chain(
-        [
-            "urdf/drawer.urdf",
-            "urdf/gearbox.urdf",
-            "meshes/puzzle2d.json",
-        ]
-        .iter()
-        .map(|m| (m.to_string(), load_path(&repo(m)))),
-    );
+    let models = bundled_and(&[
+        "urdf/drawer.urdf",
+        "urdf/gearbox.urdf",
+        "meshes/puzzle2d.json",
+    ]);
     for (name, a) in models {
         let g = graph(&a);
         let Some(stack) = &g.measures.stack else {
@@ -393,16 +395,19 @@ fn local_candidates_bound_the_translation_sequences() {
         .unwrap();
         s.and_or(false, 100_000, Weights::default()).unwrap().0
     };
-    let models = bundled().into_iter().chain(
-        [
-            "urdf/drawer.urdf",
-            "urdf/gearbox.urdf",
-            "meshes/enclosed2d.json",
-        ]
-        .iter()
-        .map(|m| (m.to_string(), load_path(&repo(m)))),
-    );
+    let maze = shared_data().map(|d| {
+        let m = "sgal/stick_maze_4_interlocked/assembly.json";
+        (m.to_string(), load_path(&d.join(m)))
+    });
+    let models = bundled_and(&[
+        "urdf/drawer.urdf",
+        "urdf/gearbox.urdf",
+        "meshes/enclosed2d.json",
+    ])
+    .into_iter()
+    .chain(maze);
     let mut compared = 0;
+    let mut proved = 0;
     for (name, a) in models {
         let (real, candidates) = (graph(&a).measures, local(&a).measures);
         if real.feasible {
@@ -415,10 +420,12 @@ fn local_candidates_bound_the_translation_sequences() {
                 assert!(!real.feasible && candidates.feasible, "{name}")
             }
             "sgal/stick_maze_4_interlocked/assembly.json" => {
-                assert!(!candidates.feasible, "{name}")
+                assert!(!candidates.feasible, "{name}");
+                proved += 1;
             }
             _ => assert!(real.feasible, "{name}"),
         }
     }
     assert_eq!(compared, 6);
+    assert_eq!(proved, usize::from(shared_data().is_some()));
 }
