@@ -464,6 +464,18 @@ impl Assembly {
         Ok(out)
     }
 
+    /// A prismatic form-closure grasp of order 1, as `ndbg grasp --json` prints it:
+    /// `fingers` (part, point, the face's outer normal) and `complete`.
+    fn grasp(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let assembly = self.assembly().map_err(|e| raised(py, e))?;
+        let report = py
+            .detach(|| {
+                ndbg::plan::grasp(assembly, &assembly.part_names(), &assembly.part_volumes())
+            })
+            .map_err(|e| raised(py, e))?;
+        to_python(py, &report)
+    }
+
     /// The convex pieces of every part in the input's coordinates, with the model
     /// size and tolerance, as `ndbg pieces` prints them: what an external checker
     /// (coal) replays a plan against.

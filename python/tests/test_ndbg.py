@@ -76,6 +76,7 @@ def test_and_or_graphs_and_local_partitions_match_the_command_line(model):
     assert a.andor(weights=(0.0, 2.0)) == cli("andor", path, "--json", "--weights", "0,2")
     assert a.partitions(motion="local") == cli("partitions", path, "--json", "--motion", "local")
     assert a.andor(motion="local") == cli("andor", path, "--json", "--motion", "local")
+    assert a.grasp() == cli("grasp", path, "--json")
 
 
 def test_options_reach_the_loader_as_on_the_command_line():

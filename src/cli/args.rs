@@ -163,6 +163,13 @@ pub enum Command {
         #[command(flatten)]
         input: Input,
     },
+    /// A prismatic form-closure grasp of order 1 (Wilson & Latombe §6): point-plane
+    /// fingers, locked together, after which no subassembly can translate at all
+    /// relative to the rest and the fingers; placed greedily, not minimal.
+    Grasp {
+        #[command(flatten)]
+        input: Input,
+    },
     /// One line per assembly and a summary: what the intake made of each part, the
     /// outcome, the replay and the timings (`ndbg info` for each, in its own process,
     /// so that memory is per model and a time limit stops it). `batch` is the same,
@@ -185,7 +192,8 @@ impl Command {
             | Command::Blocking { input, .. }
             | Command::View { input, .. }
             | Command::Export { input, .. }
-            | Command::Info { input } => Some(input),
+            | Command::Info { input }
+            | Command::Grasp { input } => Some(input),
             Command::Bench(_) => None,
         }
     }

@@ -32,6 +32,19 @@ pub fn blocking(input: &Input, directions: &Path) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The fingers of a prismatic form-closure grasp of order 1; exit 2 where they do
+/// not hold everything.
+pub fn grasp(input: &Input) -> Result<ExitCode> {
+    let (assembly, _) = input.loaded()?;
+    let report = ndbg::plan::grasp(&assembly, &assembly.part_names(), &assembly.part_volumes())?;
+    if input.json {
+        print::json(&report);
+    } else {
+        print::grasp(&report);
+    }
+    Ok(super::answer(report.complete))
+}
+
 pub fn info(input: &Input) -> Result<ExitCode> {
     let t = Instant::now();
     let Loaded {

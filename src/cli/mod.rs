@@ -69,6 +69,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             gltf,
         } => planning::export(&input, plan.as_deref(), two_step, &gltf),
         Command::Info { input } => inspect::info(&input),
+        Command::Grasp { input } => inspect::grasp(&input),
         Command::Bench(options) => bench::bench(&options),
     }
 }

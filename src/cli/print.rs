@@ -255,6 +255,27 @@ pub fn info(i: &Info) {
     );
 }
 
+pub fn grasp(g: &ndbg::plan::Grasp) {
+    println!(
+        "{}: {}",
+        if g.complete {
+            "form closure of order 1 (prismatic)"
+        } else {
+            "incomplete: some subassembly has no free face to hold it by"
+        },
+        count(g.fingers.len(), "finger")
+    );
+    for (k, f) in g.fingers.iter().enumerate() {
+        let [x, y, z] = f.point;
+        println!(
+            "  {:>3}. on {} at ({x:.4}, {y:.4}, {z:.4}), its face's normal {}",
+            k + 1,
+            f.part,
+            direction(f.normal)
+        );
+    }
+}
+
 pub fn and_or(g: &AndOrGraph) {
     let states = match (g.states, g.state_edges) {
         (Some(n), Some(e)) => format!("{n} nodes, {e} edges"),

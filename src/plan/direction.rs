@@ -19,7 +19,7 @@ fn rank(k: CellKind) -> u8 {
 }
 
 /// A direction's coordinates to [`PARALLEL`]: a key that rounding cannot reorder.
-fn key(d: &Vec3) -> [i64; 3] {
+pub(super) fn key(d: &Vec3) -> [i64; 3] {
     d.to_array().map(|x| (x / PARALLEL).round() as i64)
 }
 

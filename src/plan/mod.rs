@@ -6,9 +6,11 @@
 //! cells (the arrangement of all cones refines the arrangement of any subset).
 
 mod direction;
+mod grasp;
 mod lone;
 mod two_step;
 
+pub use grasp::{grasp, Finger, Grasp};
 use lone::LoneFreedom;
 pub use two_step::{Leg, TwoStep};
 
