@@ -187,3 +187,22 @@ fn free_travel_stops_halfway_into_the_allowed_depth() {
     assert!((deeper - 0.2 * allowed).abs() < 1e-12, "{deeper}");
     assert_eq!(travel(&a, &interfering, -Vec3::X), f64::INFINITY);
 }
+
+/// On SGAL's cage with every part on (stuck after its first part leaves), two
+/// translations take one more part out, and the plan replays clean.
+#[test]
+fn sgal_cage_gives_up_one_more_part_to_two_translations() {
+    let Some(data) = shared_data() else { return };
+    let a = load_path(&data.join("sgal/cage_all_on/assembly.json"));
+    let (one, two) = (planned(&a, false), planned(&a, true));
+    assert!(!two.feasible);
+    assert_eq!(two.steps.len(), one.steps.len() + 1);
+    assert_eq!(
+        two.steps
+            .iter()
+            .filter(|s| s.motion == MotionKind::TranslateTranslate)
+            .count(),
+        1
+    );
+    assert!(replay(&a, &two).unwrap().is_empty());
+}
