@@ -192,3 +192,13 @@ fn grasp_is_the_same_in_every_pose_and_scale() {
         assert_eq!(parts_of(&rotated(&a, rotation(5))), base, "{m} turned");
     }
 }
+
+/// One part alone is held too: 4 fingers at least against every translation of it.
+#[test]
+fn a_single_part_takes_fingers() {
+    let mut a = load_path(&repo("meshes/peg_in_hole/assembly.json"));
+    a.parts.retain(|p| p.name == "peg");
+    let g = grasp(&a, &a.part_names(), &a.part_volumes()).unwrap();
+    assert!(g.complete && g.fingers.len() >= 4, "{g:?}");
+    assert!(g.fingers.iter().all(|f| f.part == "peg"));
+}

@@ -88,8 +88,9 @@ pub fn grasp(assembly: &Assembly, names: &[String], weights: &[f64]) -> Result<G
 }
 
 /// A direction of a cell and the least set some part drags along it without
-/// reaching the gripper (a sink component), if any: the least such set over the
-/// cells, then the least direction (its rounded coordinates).
+/// reaching the gripper (a sink component; before the first finger, the whole
+/// product), if any: the least such set over the cells, then the least direction
+/// (its rounded coordinates).
 fn loose(ctx: &Context, parts: usize, gripper: PartId) -> Option<(Vec3, PartSet)> {
     let ndbg = ctx.ndbg();
     let all = PartSet::full(parts);
@@ -101,7 +102,7 @@ fn loose(ctx: &Context, parts: usize, gripper: PartId) -> Option<(Vec3, PartSet)
                 .iter()
                 .filter(|&p| p != gripper)
                 .map(|p| graph::reached(arcs, &all, p))
-                .filter(|r| !r.contains(gripper) && r.len() < parts)
+                .filter(|r| !r.contains(gripper))
                 .min_by_key(|r| (r.len(), r.to_vec()))?;
             let d = cell.sites()[0]
                 .witnesses(ndbg.tolerance())
