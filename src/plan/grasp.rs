@@ -119,19 +119,28 @@ fn loose(ctx: &Context, parts: usize, gripper: PartId) -> Option<(Vec3, PartSet)
 /// left out).
 fn free_faces(assembly: &Assembly) -> Vec<Face> {
     let near = 4.0 * assembly.tolerance.contact();
-    let solids: Vec<&ConvexPiece> = assembly
+    // Each solid piece's box and facet planes (unit normal, a point), found once.
+    let solids: Vec<((Vec3, Vec3), Vec<(Vec3, Vec3)>)> = assembly
         .parts
         .iter()
         .flat_map(|p| &p.pieces)
         .filter(|q| !q.is_flat())
+        .map(|q| {
+            let planes = q
+                .triangles()
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|i| q.vertices()[i as usize]);
+                    ((b - a).cross(c - a).normalize_or_zero(), a)
+                })
+                .collect();
+            (q.bounds(), planes)
+        })
         .collect();
     let covered = |x: Vec3| {
-        solids.iter().any(|q| {
-            q.triangles().iter().all(|t| {
-                let [a, b, c] = t.map(|i| q.vertices()[i as usize]);
-                let n = (b - a).cross(c - a).normalize_or_zero();
-                n.dot(x - a) < near
-            })
+        solids.iter().any(|((lo, hi), planes)| {
+            (lo - x).max(x - hi).max_element() < near
+                && planes.iter().all(|(n, a)| n.dot(x - *a) < near)
         })
     };
     let mut faces = Vec::new();
