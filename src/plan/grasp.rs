@@ -47,6 +47,13 @@ struct Face {
     corners: [Vec3; 3],
 }
 
+/// A solid piece as the free-face test sees it: its box, and its facet planes (unit
+/// normal, a point).
+struct Solid {
+    bounds: (Vec3, Vec3),
+    planes: Vec<(Vec3, Vec3)>,
+}
+
 /// The grasp of `assembly`, `names` and `weights` as the planner's context has them.
 pub fn grasp(assembly: &Assembly, names: &[String], weights: &[f64]) -> Result<Grasp> {
     let n = assembly.parts.len();
@@ -119,8 +126,7 @@ fn loose(ctx: &Context, parts: usize, gripper: PartId) -> Option<(Vec3, PartSet)
 /// left out).
 fn free_faces(assembly: &Assembly) -> Vec<Face> {
     let near = 4.0 * assembly.tolerance.contact();
-    // Each solid piece's box and facet planes (unit normal, a point), found once.
-    let solids: Vec<((Vec3, Vec3), Vec<(Vec3, Vec3)>)> = assembly
+    let solids: Vec<Solid> = assembly
         .parts
         .iter()
         .flat_map(|p| &p.pieces)
@@ -134,13 +140,17 @@ fn free_faces(assembly: &Assembly) -> Vec<Face> {
                     ((b - a).cross(c - a).normalize_or_zero(), a)
                 })
                 .collect();
-            (q.bounds(), planes)
+            Solid {
+                bounds: q.bounds(),
+                planes,
+            }
         })
         .collect();
     let covered = |x: Vec3| {
-        solids.iter().any(|((lo, hi), planes)| {
+        solids.iter().any(|q| {
+            let (lo, hi) = q.bounds;
             (lo - x).max(x - hi).max_element() < near
-                && planes.iter().all(|(n, a)| n.dot(x - *a) < near)
+                && q.planes.iter().all(|(n, a)| n.dot(x - *a) < near)
         })
     };
     let mut faces = Vec::new();
