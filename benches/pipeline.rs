@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use ndbg::blocking::{walk, Ndbg};
 use ndbg::geom::blocking_cone;
 use ndbg::io::{load, LoadOptions};
-use ndbg::plan::{plan, Context, Strategy};
+use ndbg::plan::{plan, Context, Motions, Strategy};
 use ndbg::sphere::{DirectionSpace, Sphere};
 use std::path::{Path, PathBuf};
 
@@ -269,17 +269,29 @@ fn motions(c: &mut Criterion) {
         });
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for m in ["drawer/assembly.json", "shelf2d.json"] {
+    let two_step = Motions {
+        two_step: true,
+        turn: false,
+    };
+    let turn = Motions {
+        two_step: false,
+        turn: true,
+    };
+    for (m, kind, motions) in [
+        ("drawer/assembly.json", "one-step", Motions::default()),
+        ("drawer/assembly.json", "two-step", two_step),
+        ("shelf2d.json", "one-step", Motions::default()),
+        ("shelf2d.json", "two-step", two_step),
+        ("bayonet/assembly.json", "turn", turn),
+    ] {
         let a = load(&root.join("meshes").join(m), &LoadOptions::default()).unwrap();
         let name = m.split(['/', '.']).next().unwrap();
-        for (kind, two_step) in [("one", false), ("two", true)] {
-            g.bench_function(format!("plan-{kind}-step/{name}"), |b| {
-                b.iter(|| {
-                    let session = Session::new(a.clone()).unwrap();
-                    session.plan(Strategy::Single, two_step).unwrap()
-                })
-            });
-        }
+        g.bench_function(format!("plan-{kind}/{name}"), |b| {
+            b.iter(|| {
+                let session = Session::new(a.clone()).unwrap();
+                session.plan(Strategy::Single, motions).unwrap()
+            })
+        });
     }
     g.finish();
 }

@@ -1,8 +1,9 @@
 //! Writes the bundled example assemblies into `meshes/` and `urdf/`.
 //!
 //! `cargo run --example make_models` regenerates them byte for byte. Every part is a
-//! union of axis-aligned boxes, written as one OBJ per part with one group per box
-//! (its convex pieces), plus an `assembly.json` manifest and a URDF per model.
+//! union of convex pieces (axis-aligned boxes, or prisms over convex polygons where
+//! a part is round), written as one OBJ per part with one group per piece, plus an
+//! `assembly.json` manifest and a URDF per model.
 
 use std::fmt::Write as _;
 use std::fs;
@@ -11,14 +12,121 @@ use std::path::Path;
 /// An axis-aligned box `[x0, y0, z0, x1, y1, z1]`.
 type Cuboid = [f64; 6];
 
+/// A model: its parts by name, each an OBJ file's text.
 struct Model {
     name: &'static str,
     about: &'static str,
-    parts: Vec<(String, Vec<Cuboid>)>,
+    parts: Vec<(String, String)>,
 }
 
-fn named(parts: Vec<(&str, Vec<Cuboid>)>) -> Vec<(String, Vec<Cuboid>)> {
-    parts.into_iter().map(|(n, b)| (n.to_string(), b)).collect()
+fn named(parts: Vec<(&str, Vec<Cuboid>)>) -> Vec<(String, String)> {
+    parts
+        .into_iter()
+        .map(|(n, b)| (n.to_string(), obj(n, &b)))
+        .collect()
+}
+
+/// A prism over a convex polygon (counter-clockwise in x, y) from z0 to z1.
+struct Prism {
+    polygon: Vec<[f64; 2]>,
+    z: [f64; 2],
+}
+
+/// A part's OBJ text, one group per prism.
+fn prisms_obj(name: &str, prisms: &[Prism]) -> String {
+    let mut s = format!(
+        "# ndbg example part '{name}': {} convex pieces, one group each\n",
+        prisms.len()
+    );
+    let mut base = 0;
+    for (k, p) in prisms.iter().enumerate() {
+        writeln!(s, "o {name}_{k}").unwrap();
+        for z in p.z {
+            for [x, y] in &p.polygon {
+                writeln!(s, "v {x:?} {y:?} {z:?}").unwrap();
+            }
+        }
+        let n = p.polygon.len();
+        let (bottom, top) = (|i: usize| base + i + 1, |i: usize| base + n + i + 1);
+        for i in 1..n - 1 {
+            writeln!(s, "f {} {} {}", bottom(0), bottom(i + 1), bottom(i)).unwrap();
+            writeln!(s, "f {} {} {}", top(0), top(i), top(i + 1)).unwrap();
+        }
+        for i in 0..n {
+            let j = (i + 1) % n;
+            writeln!(s, "f {} {} {}", bottom(i), bottom(j), top(j)).unwrap();
+            writeln!(s, "f {} {} {}", bottom(i), top(j), top(i)).unwrap();
+        }
+        base += 2 * n;
+    }
+    s
+}
+
+/// The point at `radius` and `degrees` about the z axis.
+fn polar(radius: f64, degrees: f64) -> [f64; 2] {
+    let (s, c) = degrees.to_radians().sin_cos();
+    [radius * c, radius * s]
+}
+
+/// A regular `sides`-gon of circumradius `radius` about the z axis.
+fn disk(sides: usize, radius: f64, z: [f64; 2]) -> Prism {
+    Prism {
+        polygon: (0..sides)
+            .map(|k| polar(radius, 360.0 * k as f64 / sides as f64))
+            .collect(),
+        z,
+    }
+}
+
+/// The ring between `radii` about the z axis in `sides` segments, the segments
+/// `gaps` lists (numbered from angle 0, counter-clockwise) left out.
+fn ring(sides: usize, radii: [f64; 2], z: [f64; 2], gaps: &[usize]) -> Vec<Prism> {
+    let at = |k: usize| 360.0 * k as f64 / sides as f64;
+    (0..sides)
+        .filter(|k| !gaps.contains(k))
+        .map(|k| Prism {
+            polygon: vec![
+                polar(radii[0], at(k)),
+                polar(radii[1], at(k)),
+                polar(radii[1], at(k + 1)),
+                polar(radii[0], at(k + 1)),
+            ],
+            z,
+        })
+        .collect()
+}
+
+fn bayonet() -> Model {
+    // A cap over a post, its inner lip under the post's two lugs: no translation
+    // frees it (up, the lip meets the lugs), but turned a quarter, the lip's two
+    // gaps are under the lugs, and it lifts off.
+    let lug = |degrees: f64| {
+        let (s, c) = degrees.to_radians().sin_cos();
+        let turn = |[x, y]: [f64; 2]| [x * c - y * s, x * s + y * c];
+        Prism {
+            polygon: [[2.9, -0.5], [4.0, -0.5], [4.0, 0.5], [2.9, 0.5]]
+                .into_iter()
+                .map(turn)
+                .collect(),
+            z: [4.0, 5.0],
+        }
+    };
+    let plate = Prism {
+        polygon: vec![[-7.0, -7.0], [7.0, -7.0], [7.0, 7.0], [-7.0, 7.0]],
+        z: [-1.0, 0.0],
+    };
+    let base = vec![plate, disk(24, 3.0, [0.0, 6.0]), lug(0.0), lug(180.0)];
+    let mut cap = vec![disk(24, 5.5, [6.0, 7.0])];
+    cap.extend(ring(24, [4.4, 5.5], [2.5, 6.0], &[]));
+    cap.extend(ring(24, [3.4, 4.4], [3.0, 3.8], &[5, 6, 17, 18]));
+    Model {
+        name: "bayonet",
+        about: "bayonet cap: a quarter turn about the post, then up",
+        parts: vec![
+            ("base".into(), prisms_obj("base", &base)),
+            ("cap".into(), prisms_obj("cap", &cap)),
+        ],
+    }
 }
 
 fn obj(name: &str, boxes: &[Cuboid]) -> String {
@@ -229,7 +337,13 @@ fn gearbox() -> Model {
     Model {
         name: "gearbox",
         about: "23-part gearbox: housing, cover, 4 bolts, shaft, 8 gears, 8 spacers (mm)",
-        parts,
+        parts: parts
+            .into_iter()
+            .map(|(n, b)| {
+                let text = obj(&n, &b);
+                (n, text)
+            })
+            .collect(),
     }
 }
 
@@ -356,8 +470,8 @@ fn write_manifest(root: &Path, m: &Model, tolerances: Option<&serde_json::Value>
         "{{\n  \"name\": \"{}\",\n  \"about\": \"{}\",\n  \"parts\": [\n",
         m.name, m.about
     );
-    for (k, (name, boxes)) in m.parts.iter().enumerate() {
-        write(&dir.join(format!("{name}.obj")), &obj(name, boxes));
+    for (k, (name, text)) in m.parts.iter().enumerate() {
+        write(&dir.join(format!("{name}.obj")), text);
         let comma = if k + 1 < m.parts.len() { "," } else { "" };
         writeln!(
             manifest,
@@ -500,6 +614,7 @@ pub fn write_all(root: &Path) {
         t_peg(),
         rings(),
         drawer(),
+        bayonet(),
     ] {
         write_model(root, &m);
     }

@@ -5,7 +5,7 @@
 use crate::blocking::{Motion, Ndbg, Pairs, Translation};
 use crate::error::Result;
 use crate::model::{Assembly, PartId, PartSet};
-use crate::plan::{self, Context, Plan, TwoStep};
+use crate::plan::{self, Context, Extended, Motions, Plan};
 use crate::report::{Blocking, Connections, Partitions};
 use crate::sequences::{self, AndOrGraph, Weights};
 use crate::validate::unit_direction;
@@ -92,11 +92,11 @@ impl Session {
 
     /// A complete disassembly plan; subassemblies no translation to infinity splits
     /// are re-checked in a refined NDBG (one may only look unsplit in a lazy cell),
-    /// and with `two_step` split by two translations where they can be.
-    pub fn plan(self, strategy: Strategy, two_step: bool) -> Result<(Plan, Session)> {
-        let two_step = two_step.then(TwoStep::default);
+    /// and split by the further `motions` where they can be.
+    pub fn plan(self, strategy: Strategy, motions: Motions) -> Result<(Plan, Session)> {
+        let extended = motions.any().then(|| Extended::new(motions));
         self.settle(|ctx, assembly| {
-            let found = plan::disassemble(ctx, strategy, two_step.as_ref().map(|t| (t, assembly)));
+            let found = plan::disassemble(ctx, strategy, extended.as_ref().map(|t| (t, assembly)));
             Ok((found.report(ctx), found.unsplit))
         })
     }

@@ -6,14 +6,17 @@
 //! tried first and reports 0 for long sweeps that do intersect.)
 
 use crate::error::Result;
+use crate::geom::axis::{Axis, TurnSweep};
 use crate::geom::sat::{penetration_depth, Swept};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
 use crate::model::{show_length, Assembly, Units};
 use crate::plan::{MotionKind, Plan, Step};
+use parry3d_f64::glamx::DAffine3;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{BTreeSet, HashMap};
+use std::f64::consts::TAU;
 
 /// What is wrong with a plan. Steps are numbered from 1, as `plan` prints them.
 #[derive(Clone, Debug, Serialize)]
@@ -96,8 +99,8 @@ pub fn replay(assembly: &Assembly, plan: &Plan) -> Result<Vec<Failure>> {
     let tolerance = assembly.tolerance;
     let collisions: Vec<Option<Failure>> = checks
         .par_iter()
-        .map(|&(step, m, s, start, d)| {
-            let depth = part_sweep_depth(assembly, m, s, start, d, tolerance.contact());
+        .map(|&(step, m, s, leg)| {
+            let depth = part_sweep_depth(assembly, m, s, leg, tolerance.contact());
             (depth > tolerance.contact()).then(|| Failure::Collision {
                 step,
                 moving: assembly.parts[m].name.clone(),
@@ -142,9 +145,17 @@ fn foreign_parts(plan: &Plan, index: &HashMap<&str, usize>) -> Option<Failure> {
     ))
 }
 
-/// A sweep to check: step (from 1), moving part, staying part, where the moving part
-/// starts (a shift from its place) and the translation from there.
-type Sweep = (usize, usize, usize, Vec3, Vec3);
+/// One leg of a step's motion, as replayed.
+#[derive(Clone, Copy, Debug)]
+pub enum Leg {
+    /// From `start` (a rigid motion from the parts' places), a translation by `by`.
+    Slide { start: DAffine3, by: Vec3 },
+    /// From the parts' places, a turn by `angle` radians about `axis`.
+    Turn { axis: Axis, angle: f64 },
+}
+
+/// A sweep to check: step (from 1), moving part, staying part, and the leg.
+type Sweep = (usize, usize, usize, Leg);
 
 /// Part names as a set of indices, or what is wrong with them.
 type SetOf<'a> = dyn Fn(&[String]) -> std::result::Result<BTreeSet<usize>, String> + 'a;
@@ -193,7 +204,7 @@ fn motions(
         let staying: BTreeSet<usize> = from.difference(&moving).copied().collect();
         for &m in &moving {
             for &s in &staying {
-                checks.extend(legs.iter().map(|&(start, d)| (k + 1, m, s, start, d)));
+                checks.extend(legs.iter().map(|&leg| (k + 1, m, s, leg)));
             }
         }
         current.swap_remove(at);
@@ -203,10 +214,9 @@ fn motions(
     (checks, current)
 }
 
-/// The sweeps of a step's motion, each a start (a shift from the parts' places) and a
-/// translation from there (the last one far past everything), or what is wrong with
-/// the step's motion.
-fn legs(assembly: &Assembly, step: &Step) -> std::result::Result<Vec<(Vec3, Vec3)>, String> {
+/// The legs of a step's motion (the last one far past everything), or what is
+/// wrong with the step's motion.
+fn legs(assembly: &Assembly, step: &Step) -> std::result::Result<Vec<Leg>, String> {
     let tolerance = assembly.tolerance;
     let unit = |d: [f64; 3], what: &str| {
         unit_direction(d).ok_or_else(|| {
@@ -215,9 +225,10 @@ fn legs(assembly: &Assembly, step: &Step) -> std::result::Result<Vec<(Vec3, Vec3
         })
     };
     let last = unit(step.direction, "")? * tolerance.sweep_length();
-    match (step.motion, step.first) {
-        (MotionKind::Translate, None) => Ok(vec![(Vec3::ZERO, last)]),
-        (MotionKind::TranslateTranslate, Some(first)) => {
+    let slide = |start: DAffine3| Leg::Slide { start, by: last };
+    match (step.motion, step.first, step.rotation) {
+        (MotionKind::Translate, None, None) => Ok(vec![slide(DAffine3::IDENTITY)]),
+        (MotionKind::TranslateTranslate, Some(first), None) => {
             let d = unit(first.direction, "the first leg's ")?;
             let distance = tolerance.to_model(first.distance);
             if !(distance > 0.0 && distance <= tolerance.sweep_length()) {
@@ -227,15 +238,61 @@ fn legs(assembly: &Assembly, step: &Step) -> std::result::Result<Vec<(Vec3, Vec3
                 ));
             }
             let shift = d * distance;
-            Ok(vec![(Vec3::ZERO, shift), (shift, last)])
+            Ok(vec![
+                Leg::Slide {
+                    start: DAffine3::IDENTITY,
+                    by: shift,
+                },
+                slide(DAffine3::from_translation(shift)),
+            ])
         }
-        (MotionKind::Translate, Some(_)) => {
-            Err("a 'first' leg is given, but the motion is 'translate'".into())
+        (MotionKind::RotateTranslate, None, Some(turn)) => {
+            let direction = unit(turn.axis, "the rotation's axis ")?;
+            let point = Vec3::from(turn.point);
+            if !point.is_finite() {
+                return Err("the rotation's point is not finite".into());
+            }
+            if !(turn.angle.is_finite() && turn.angle != 0.0 && turn.angle.abs() <= TAU) {
+                return Err(format!(
+                    "the rotation's angle {} is not a non-zero number of radians within a turn",
+                    turn.angle
+                ));
+            }
+            let axis = Axis {
+                point: assembly.frame.to_model(point),
+                direction,
+            };
+            Ok(vec![
+                Leg::Turn {
+                    axis,
+                    angle: turn.angle,
+                },
+                slide(axis.turn(turn.angle)),
+            ])
         }
-        (MotionKind::TranslateTranslate, None) => {
-            Err("motion 'translate-translate' needs a 'first' leg".into())
-        }
+        (motion, first, rotation) => Err(mismatch(motion, first.is_some(), rotation.is_some())),
     }
+}
+
+/// What is wrong with a step whose motion does not match the legs it gives.
+fn mismatch(motion: MotionKind, first: bool, rotation: bool) -> String {
+    let name = match motion {
+        MotionKind::Translate => "translate",
+        MotionKind::TranslateTranslate => "translate-translate",
+        MotionKind::RotateTranslate => "rotate-translate",
+    };
+    let needs = match motion {
+        MotionKind::Translate => "neither a 'first' leg nor a 'rotation'",
+        MotionKind::TranslateTranslate => "a 'first' leg and no 'rotation'",
+        MotionKind::RotateTranslate => "a 'rotation' and no 'first' leg",
+    };
+    let has = match (first, rotation) {
+        (false, false) => "neither",
+        (true, false) => "a 'first' leg",
+        (false, true) => "a 'rotation'",
+        (true, true) => "both",
+    };
+    format!("motion '{name}' needs {needs}, but the step gives {has}")
 }
 
 /// Failures for subassemblies the plan leaves together without listing them stuck,
@@ -275,33 +332,58 @@ pub fn unit_direction(d: [f64; 3]) -> Option<Vec3> {
     (d.is_finite() && big > 0.0).then(|| (d / big).normalize())
 }
 
-/// The deepest penetration of part `moving`, shifted by `start` and swept from there
-/// by `d` (a translation vector), into part `staying`, over all their piece pairs:
-/// exactly where it is more than `within`, and where it is not, perhaps a bound
-/// between the depth and `within`.
+/// The deepest penetration of part `moving`, moved along `leg`, into part
+/// `staying`, over all their piece pairs: exactly where it is more than `within` (for
+/// a turn, up to its steps' bulge), and where it is not, perhaps a bound between the
+/// depth and `within`. A turn is replayed in steps whose chord error is at most half
+/// the contact tolerance ([`TurnSweep`] bounds each step's sweep).
 pub fn part_sweep_depth(
     assembly: &Assembly,
     moving: usize,
     staying: usize,
-    start: Vec3,
-    d: Vec3,
+    leg: Leg,
     within: f64,
 ) -> f64 {
-    assembly.parts[moving]
-        .pieces
-        .iter()
-        .flat_map(|a| {
-            let a = if start == Vec3::ZERO {
-                std::borrow::Cow::Borrowed(a)
-            } else {
-                std::borrow::Cow::Owned(a.moved(|v| v + start))
-            };
-            assembly.parts[staying]
-                .pieces
+    let (pieces, others) = (
+        &assembly.parts[moving].pieces,
+        &assembly.parts[staying].pieces,
+    );
+    match leg {
+        Leg::Slide { start, by } => pieces
+            .iter()
+            .flat_map(|a| {
+                let a = if start == DAffine3::IDENTITY {
+                    std::borrow::Cow::Borrowed(a)
+                } else {
+                    std::borrow::Cow::Owned(a.moved(|v| start.transform_point3(v)))
+                };
+                others.iter().map(move |b| sweep_depth(&a, by, b, within))
+            })
+            .fold(0.0, f64::max),
+        Leg::Turn { axis, angle } => {
+            let radius = pieces
                 .iter()
-                .map(move |b| sweep_depth(&a, d, b, within))
-        })
-        .fold(0.0, f64::max)
+                .flat_map(|a| a.vertices())
+                .map(|&v| axis.distance(v))
+                .fold(0.0, f64::max);
+            // A chord of a circle of radius r over angle Δ is off it by r(1 − cos Δ/2).
+            let chord = assembly.tolerance.contact() / 2.0;
+            let step = 2.0 * (1.0 - chord / radius).max(-1.0).acos();
+            let steps = (angle.abs() / step).ceil().max(1.0) as usize;
+            let at = |k: usize| angle * k as f64 / steps as f64;
+            (0..steps)
+                .flat_map(|k| {
+                    pieces.iter().flat_map(move |a| {
+                        let sweep = TurnSweep::of(a, &axis, (at(k), at(k + 1)));
+                        others
+                            .iter()
+                            .map(|b| sweep.depth(b, within))
+                            .collect::<Vec<_>>()
+                    })
+                })
+                .fold(0.0, f64::max)
+        }
+    }
 }
 
 /// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart; exact

@@ -357,6 +357,7 @@ fn stacks_come_apart_along_their_one_direction() {
                 moving: vec![p.clone()],
                 motion: ndbg::plan::MotionKind::Translate,
                 first: None,
+                rotation: None,
                 direction: stack.direction,
                 cell: stack.cell,
                 floats: None,

@@ -70,9 +70,16 @@ fn dbg_agrees_with_swept_hull_penetration_away_from_boundaries() {
                         continue;
                     }
                     let within = 2.0 * tol.length();
-                    let swept =
-                        ndbg::validate::part_sweep_depth(&a, i, j, Vec3::ZERO, d * reach, within)
-                            > within;
+                    let swept = ndbg::validate::part_sweep_depth(
+                        &a,
+                        i,
+                        j,
+                        ndbg::validate::Leg::Slide {
+                            start: Default::default(),
+                            by: d * reach,
+                        },
+                        within,
+                    ) > within;
                     let arc = dbg.arcs().binary_search(&(i as u32, j as u32)).is_ok();
                     assert_eq!(
                         arc, swept,

@@ -295,7 +295,7 @@ fn a_never_product_has_no_drawn_instance_that_comes_apart() {
         let one = instance(&a, v, &draws.values(v)).unwrap();
         let (p, _) = Session::new(one)
             .unwrap()
-            .plan(Strategy::Single, false)
+            .plan(Strategy::Single, Default::default())
             .unwrap();
         assert!(!p.feasible, "instance {k} comes apart");
     }

@@ -8,18 +8,10 @@ mod common;
 use common::*;
 use ndbg::geom::Vec3;
 use ndbg::io::{load, LoadOptions};
-use ndbg::plan::{MotionKind, Plan, Strategy};
+use ndbg::plan::{MotionKind, Plan};
 use ndbg::validate::{replay, Failure};
-use ndbg::{Assembly, Session};
+use ndbg::Assembly;
 use parry3d_f64::glamx::DQuat;
-
-fn planned(a: &Assembly, two_step: bool) -> Plan {
-    Session::new(a.clone())
-        .unwrap()
-        .plan(Strategy::Single, two_step)
-        .unwrap()
-        .0
-}
 
 fn collides(a: &Assembly, plan: &Plan) -> bool {
     let failures = replay(a, plan).unwrap();
@@ -51,9 +43,9 @@ fn drawer_and_shelf_leave_by_two_translations_in_every_pose_and_scale() {
                 };
                 let a = rotated(&loaded, q);
                 let label = format!("{path} at scale {scale}, rotation {seed}");
-                let one = planned(&a, false);
+                let one = planned(&a, ONE);
                 assert!(!one.feasible, "{label}: one translation frees it");
-                let two = planned(&a, true);
+                let two = planned(&a, TWO_STEP);
                 assert!(two.feasible, "{label}: {two:?}");
                 let k = two
                     .steps
@@ -102,13 +94,13 @@ fn two_step_search_leaves_interlocked_products_stuck_and_others_as_they_were() {
         load_path(&repo("meshes/enclosed2d.json")),
     ];
     for a in &shut {
-        let plan = planned(a, true);
+        let plan = planned(a, TWO_STEP);
         assert!(!plan.feasible && plan.steps.is_empty(), "{}", a.name);
         assert_eq!(plan.stuck.len(), 1, "{}", a.name);
     }
     for (name, a) in bundled() {
-        let one = serde_json::to_value(planned(&a, false)).unwrap();
-        let two = serde_json::to_value(planned(&a, true)).unwrap();
+        let one = serde_json::to_value(planned(&a, ONE)).unwrap();
+        let two = serde_json::to_value(planned(&a, TWO_STEP)).unwrap();
         assert_eq!(one, two, "{name}");
     }
 }
@@ -194,7 +186,7 @@ fn free_travel_stops_halfway_into_the_allowed_depth() {
 fn sgal_cage_gives_up_one_more_part_to_two_translations() {
     let Some(data) = shared_data() else { return };
     let a = load_path(&data.join("sgal/cage_all_on/assembly.json"));
-    let (one, two) = (planned(&a, false), planned(&a, true));
+    let (one, two) = (planned(&a, ONE), planned(&a, TWO_STEP));
     assert!(!two.feasible);
     assert_eq!(two.steps.len(), one.steps.len() + 1);
     assert_eq!(

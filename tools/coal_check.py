@@ -5,8 +5,9 @@ For every INPUT (any form ndbg loads) and each orientation (as given, then rotat
   * replay: every step of `ndbg plan` is replayed; each moving convex piece is swept
     (the hull of the piece and its translate by 3x the model size along the
     step's direction; for a two-step motion, first the hull of the piece and its
-    translate by the first leg, then from there) against every staying piece with
-    coal's signed distance;
+    translate by the first leg, then from there; for a turning one, the turn in
+    steps of chord error at most half the tolerance, each the hull of its two poses,
+    then from there) against every staying piece with coal's signed distance;
     penetration deeper than the tolerance fails, naming the step, parts and depth;
   * agreement: at sampled directions (a Fibonacci sphere, the axes) at least 1e-3 rad
     from every cone boundary, ndbg's blocking relation must equal coal's sweep test
@@ -144,16 +145,16 @@ class Model:
         self.request.enable_signed_distance = True
         self.identity = coal.Transform3s()
 
-    def depth(self, moving, d, staying, start=np.zeros(3)):
-        """Deepest penetration of part `moving`, shifted by `start`, swept by vector d
-        into part `staying`."""
+    def depth(self, moving, d, staying, start=None):
+        """Deepest penetration of part `moving`, moved by the rigid motion `start`
+        (a rotation matrix and a translation, user units; none: where it is), swept
+        by vector d into part `staying`."""
         d = np.asarray(d, dtype=float) * self.unit
-        start = np.asarray(start, dtype=float) * self.unit
         thickness = self.tol * self.unit
         worst = 0.0
         for a, ha in zip(self.pieces[moving], self.hulls[moving]):
-            a = a + start
-            if start.any():
+            if start is not None:
+                a = a @ start[0].T + np.asarray(start[1], dtype=float) * self.unit
                 ha = None if ha is None else coal_hull(a)
             swept = np.vstack([a, a + d])
             lo, hi = swept.min(0), swept.max(0)
@@ -174,18 +175,70 @@ class Model:
                 worst = max(worst, depth)
         return worst / self.unit
 
+    def turn_depth(self, moving, staying, point, axis, angle):
+        """Deepest penetration of part `moving` turning by `angle` about the line
+        through `point` along `axis` into part `staying`, replayed in steps: each
+        step's sweep lies within the hull of its two poses grown by the chord error
+        s (each point moves on an arc), so the depth is that hull's plus s, and the
+        steps are small enough that s is at most half the tolerance."""
+        point = np.asarray(point, dtype=float) * self.unit
+        thickness = self.tol * self.unit
+        pieces = self.pieces[moving]
+        radius = max(np.linalg.norm(np.cross(q - point, axis), axis=1).max() for q in pieces)
+        chord = self.tol * self.unit / 2.0
+        step = 2.0 * math.acos(max(-1.0, 1.0 - chord / radius)) if radius > 0 else abs(angle)
+        steps = max(1, math.ceil(abs(angle) / step))
+        sagitta = radius * (1.0 - math.cos(abs(angle) / steps / 2.0))
+        worst = 0.0
+        for k in range(steps):
+            r0, r1 = turning(axis, angle * k / steps), turning(axis, angle * (k + 1) / steps)
+            for a in pieces:
+                two = np.vstack([(a - point) @ r0.T + point, (a - point) @ r1.T + point])
+                lo, hi = two.min(0) - sagitta, two.max(0) + sagitta
+                near = ~(np.any(self.lo[staying] > hi, axis=1) | np.any(self.hi[staying] < lo, axis=1))
+                hull = None
+                for j in np.flatnonzero(near):
+                    b, hb = self.pieces[staying][j], self.hulls[staying][j]
+                    if hb is None or flat_normal(two, thickness) is not None:
+                        depth = sat_depth(two, b, thickness=thickness)
+                    else:
+                        if hull is None:
+                            hull = coal_hull(two)
+                        res = coal.DistanceResult()
+                        depth = -coal.distance(hull, self.identity, hb, self.identity, self.request, res)
+                        if depth > self.size * self.unit or not math.isfinite(depth):
+                            depth = sat_depth(two, b, thickness=thickness)
+                    worst = max(worst, depth + sagitta)
+        return worst / self.unit
+
+
+def turning(axis, angle):
+    """The rotation matrix of `angle` radians about the unit `axis` (Rodrigues)."""
+    x, y, z = axis
+    k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * (k @ k)
+
 
 def legs(step, reach):
-    """The sweeps of a step's motion: (start shift, translation) each; a two-step
-    motion goes its first leg, then from there to infinity."""
+    """The legs of a step's motion: ("slide", start, translation), the start a rigid
+    motion (rotation, translation) or none, or ("turn", point, axis, angle); a
+    two-step motion goes its first leg, then from there to infinity, and a turning
+    one turns, then goes from there to infinity."""
     d = np.asarray(step["direction"], dtype=float)
     last = d / np.linalg.norm(d) * reach
-    if step.get("motion", "translate") == "translate":
-        return [(np.zeros(3), last)]
+    motion = step.get("motion", "translate")
+    if motion == "translate":
+        return [("slide", None, last)]
+    if motion == "rotate-translate":
+        r = step["rotation"]
+        point, axis = np.asarray(r["point"], dtype=float), np.asarray(r["axis"], dtype=float)
+        axis = axis / np.linalg.norm(axis)
+        turn = turning(axis, r["angle"])
+        return [("turn", point, axis, r["angle"]), ("slide", (turn, point - turn @ point), last)]
     first = step["first"]
     f = np.asarray(first["direction"], dtype=float)
     shift = f / np.linalg.norm(f) * first["distance"]
-    return [(np.zeros(3), shift), (shift, last)]
+    return [("slide", None, shift), ("slide", (np.eye(3), shift), last)]
 
 
 def replay(model, plan):
@@ -196,10 +249,13 @@ def replay(model, plan):
     for s, step in enumerate(plan["steps"]):
         moving = [index[n] for n in step["moving"]]
         staying = [index[n] for n in step["from"] if n not in step["moving"]]
-        for start, d in legs(step, reach):
+        for leg in legs(step, reach):
             for m in moving:
                 for st in staying:
-                    depth = model.depth(m, d, st, start)
+                    if leg[0] == "turn":
+                        depth = model.turn_depth(m, st, *leg[1:])
+                    else:
+                        depth = model.depth(m, leg[2], st, leg[1])
                     if depth > model.tol:
                         failures.append(f"step {s + 1}: {model.names[m]} penetrates {model.names[st]} by {depth:.3e}")
     return failures

@@ -6,7 +6,8 @@ its screenshot is not blank; with flat probe colours and every step done, each p
 is drawn; the first step's sphere of directions is shown; moving the slider from 0
 to 1 moves the first step's moving parts on the screen and no other part, and
 changes the picture; where the first step is a two-step motion, its first half
-goes another way than its second. Screenshots are kept in OUTDIR.
+goes another way than its second; where it turns, its moving parts (and no others)
+are turned by its angle at its half. Screenshots are kept in OUTDIR.
 
 Usage: view_check.py NDBG_BINARY OUTDIR INPUT... [--view-option=OPT ...]
 (each OPT passed to `ndbg view`, e.g. --view-option=--two-step)
@@ -106,6 +107,16 @@ def check(binary, outdir, path, options):
                 turn = math.degrees(math.acos(np.clip(np.dot(a, b) / max(np.linalg.norm(a) * np.linalg.norm(b), 1e-9), -1, 1)))
                 if np.linalg.norm(a) < 5 or turn < 10:
                     failures.append(f"slider: {name}'s two-step motion does not turn ({np.linalg.norm(a):.1f} px first, {turn:.0f} degrees)")
+        turn = steps[0].get("rotation")
+        if turn:
+            # A turning motion turns its side by the step's angle in the first half,
+            # and nothing else.
+            _, half = status(page, "t=0.5")
+            turned = json.loads(half["turns"])
+            for name, angle in turned.items():
+                want = abs(math.degrees(turn["angle"])) if name in steps[0]["moving"] else 0.0
+                if abs(angle - want) > 0.5:
+                    failures.append(f"slider: {name} is turned {angle:.1f} degrees at t=0.5, not {want:.1f}")
         changed = np.any(shot1 != shot0, axis=2).mean()
         if changed < 0.001:
             failures.append(f"slider: the picture did not change ({changed:.3%} of pixels)")

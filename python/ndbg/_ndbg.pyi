@@ -30,7 +30,10 @@ class Assembly:
     @staticmethod
     def from_meshes(meshes: Mapping[str, MeshLike], **options: Any) -> "Assembly": ...
     def plan(
-        self, strategy: Literal["single", "min-moving", "balanced", "min-floats"] = "single", two_step: bool = False
+        self,
+        strategy: Literal["single", "min-moving", "balanced", "min-floats"] = "single",
+        two_step: bool = False,
+        turn: bool = False,
     ) -> dict[str, Json]: ...
     def guarantee(
         self,

@@ -267,12 +267,20 @@ impl Assembly {
     /// A complete disassembly plan (read backwards: an assembly sequence), as
     /// `ndbg plan --json` prints it. `strategy`: "single", "min-moving", "balanced" or
     /// "min-floats"; `two_step`: split what no translation to infinity splits by two
-    /// translations where possible (`ndbg plan --two-step`).
-    #[pyo3(signature = (strategy = "single", two_step = false))]
-    fn plan(&mut self, py: Python<'_>, strategy: &str, two_step: bool) -> PyResult<Py<PyAny>> {
+    /// translations where possible (`ndbg plan --two-step`); `turn`: or by a turn
+    /// about a shared axis of revolution, then a translation (`ndbg plan --turn`).
+    #[pyo3(signature = (strategy = "single", two_step = false, turn = false))]
+    fn plan(
+        &mut self,
+        py: Python<'_>,
+        strategy: &str,
+        two_step: bool,
+        turn: bool,
+    ) -> PyResult<Py<PyAny>> {
         let strategy = strategy_of(strategy).map_err(|e| raised(py, e))?;
+        let motions = ndbg::plan::Motions { two_step, turn };
         let plan = py
-            .detach(|| self.settle(|s| s.plan(strategy, two_step)))
+            .detach(|| self.settle(|s| s.plan(strategy, motions)))
             .map_err(|e| raised(py, e))?;
         to_python(py, &plan)
     }

@@ -97,6 +97,20 @@ def test_two_step_plans_are_the_command_line_s_and_replay_clean():
     assert a.validate(plan) == {"steps": 1, "failures": []}
 
 
+def test_turning_plans_are_the_command_line_s_and_replay_clean():
+    path = str(REPO / "urdf/bayonet.urdf")
+    a = ndbg.load(path)
+    assert not a.plan(two_step=True)["feasible"]
+    plan = a.plan(turn=True)
+    assert plan == cli("plan", path, "--json", "--turn")
+    step = plan["steps"][0]
+    assert plan["feasible"] and step["motion"] == "rotate-translate"
+    assert a.validate(plan) == {"steps": 1, "failures": []}
+    # Half the turn leaves the lip under the lugs.
+    step["rotation"]["angle"] /= 2
+    assert a.validate(plan)["failures"]
+
+
 def test_a_plan_that_moves_through_a_part_fails_validation():
     a = ndbg.load(str(REPO / "urdf/peg_in_hole.urdf"))
     plan = a.plan()

@@ -22,7 +22,7 @@ pub use walk::{walk, Sampled};
 use crate::error::Result;
 use crate::geom::{Cone, FastMap, Vec3};
 use crate::graph;
-use crate::model::{Assembly, PartId, PartSet, Tolerance};
+use crate::model::{Assembly, Frame, PartId, PartSet, Tolerance};
 use crate::sphere::{Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
 use distant::Distant;
 use rayon::prelude::*;
@@ -155,6 +155,8 @@ pub struct Ndbg {
     /// The assembly's pieces are approximate ([`Assembly::approximate`]).
     approximate: bool,
     tolerance: Tolerance,
+    /// Where the assembly's model coordinates come from (for points users read).
+    frame: Frame,
     /// The regions the arrangement is built from (all of them for [`Pairs::All`]).
     regions: Vec<Region>,
     /// Per part, the regions in which it is the blocked one.
@@ -182,6 +184,11 @@ impl Ndbg {
 
     pub fn tolerance(&self) -> &Tolerance {
         &self.tolerance
+    }
+
+    /// Where the assembly's model coordinates come from.
+    pub fn frame(&self) -> &Frame {
+        &self.frame
     }
 
     /// The regions the arrangement is built from (all of them for [`Pairs::All`]).
@@ -287,6 +294,7 @@ impl Ndbg {
                 part_count: assembly.parts.len(),
                 approximate: assembly.approximate(),
                 tolerance,
+                frame: assembly.frame,
                 regions,
                 by_blocked,
                 arrangement,

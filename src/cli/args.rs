@@ -30,11 +30,8 @@ pub enum Command {
         /// How to choose among the splits of a subassembly.
         #[arg(long, value_enum, default_value_t = StrategyArg::Single)]
         strategy: StrategyArg,
-        /// Where no translation to infinity splits a subassembly, try two: a bounded
-        /// one first (along a direction the contacts leave free, as far as the side
-        /// can go or half as far), then one to infinity.
-        #[arg(long)]
-        two_step: bool,
+        #[command(flatten)]
+        motions: MotionsArgs,
         #[command(flatten)]
         draw: DrawArgs,
     },
@@ -124,12 +121,12 @@ pub enum Command {
     View {
         #[command(flatten)]
         input: Input,
-        /// The plan to show (JSON from `ndbg plan --json`); default: plan it now.
-        #[arg(long)]
+        /// The plan to show (JSON from `ndbg plan --json`); default: plan it now,
+        /// with the motions asked for (as `plan` takes them).
+        #[arg(long, conflicts_with_all = ["two_step", "turn"])]
         plan: Option<PathBuf>,
-        /// Plan it now with two-step motions where needed (as `plan --two-step`).
-        #[arg(long, conflicts_with = "plan")]
-        two_step: bool,
+        #[command(flatten)]
+        motions: MotionsArgs,
         /// Where to write the page.
         #[arg(long, required_unless_present = "svg")]
         out: Option<PathBuf>,
@@ -147,12 +144,12 @@ pub enum Command {
     Export {
         #[command(flatten)]
         input: Input,
-        /// The plan to show (JSON from `ndbg plan --json`); default: plan it now.
-        #[arg(long)]
+        /// The plan to show (JSON from `ndbg plan --json`); default: plan it now,
+        /// with the motions asked for (as `plan` takes them).
+        #[arg(long, conflicts_with_all = ["two_step", "turn"])]
         plan: Option<PathBuf>,
-        /// Plan it now with two-step motions where needed (as `plan --two-step`).
-        #[arg(long, conflicts_with = "plan")]
-        two_step: bool,
+        #[command(flatten)]
+        motions: MotionsArgs,
         /// Where to write the .glb file.
         #[arg(long)]
         gltf: PathBuf,
@@ -195,6 +192,30 @@ impl Command {
             | Command::Info { input }
             | Command::Grasp { input } => Some(input),
             Command::Bench(_) => None,
+        }
+    }
+}
+
+/// The motions a plan may use beyond one translation to infinity, tried where no
+/// such translation splits a subassembly.
+#[derive(Args, Clone, Copy)]
+pub struct MotionsArgs {
+    /// Two translations: a bounded one first (along a direction the contacts leave
+    /// free, as far as the side can go or half as far), then one to infinity.
+    #[arg(long)]
+    pub two_step: bool,
+    /// A turn about an axis of revolution the side shares with the rest (found from
+    /// the meshes' tessellated cylinders), either way until it can leave, then a
+    /// translation to infinity.
+    #[arg(long)]
+    pub turn: bool,
+}
+
+impl From<MotionsArgs> for ndbg::plan::Motions {
+    fn from(m: MotionsArgs) -> Self {
+        ndbg::plan::Motions {
+            two_step: m.two_step,
+            turn: m.turn,
         }
     }
 }

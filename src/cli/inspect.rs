@@ -52,7 +52,7 @@ pub fn info(input: &Input) -> Result<ExitCode> {
         load_s,
         ndbg_s,
     } = input.load()?;
-    let (plan, session) = session.plan(Strategy::Single, false)?;
+    let (plan, session) = session.plan(Strategy::Single, Default::default())?;
     let planned_s = t.elapsed().as_secs_f64();
     let replayed = ndbg::validate::replay(&session.assembly, &plan)?.is_empty();
     let seconds = Seconds {

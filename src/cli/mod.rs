@@ -27,9 +27,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Plan {
             input,
             strategy,
-            two_step,
+            motions,
             draw,
-        } => planning::plan(&input, strategy.into(), two_step, draw.into()),
+        } => planning::plan(&input, strategy.into(), motions.into(), draw.into()),
         Command::Instance {
             input,
             params,
@@ -51,13 +51,13 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::View {
             input,
             plan,
-            two_step,
+            motions,
             out,
             svg,
             moving,
         } => planning::view(
             &input,
-            (plan.as_deref(), two_step),
+            (plan.as_deref(), motions.into()),
             out.as_deref(),
             svg.as_deref(),
             &moving,
@@ -65,9 +65,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Export {
             input,
             plan,
-            two_step,
+            motions,
             gltf,
-        } => planning::export(&input, plan.as_deref(), two_step, &gltf),
+        } => planning::export(&input, plan.as_deref(), motions.into(), &gltf),
         Command::Info { input } => inspect::info(&input),
         Command::Grasp { input } => inspect::grasp(&input),
         Command::Bench(options) => bench::bench(&options),

@@ -4,7 +4,7 @@ use super::args::{Input, MotionArg};
 use super::session::leave;
 use super::{answer, print};
 use ndbg::blocking::Ndbg;
-use ndbg::plan::Plan;
+use ndbg::plan::{MotionKind, Motions, Plan};
 use ndbg::report::Validation;
 use ndbg::validate::Failure;
 use ndbg::variation::answer::{plan as toleranced_plan, sample, Draw, Guarantee};
@@ -15,11 +15,11 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Arc;
 
-pub fn plan(input: &Input, strategy: Strategy, two_step: bool, draw: Draw) -> Result<ExitCode> {
+pub fn plan(input: &Input, strategy: Strategy, motions: Motions, draw: Draw) -> Result<ExitCode> {
     let (assembly, load_s) = input.loaded()?;
-    if two_step && (assembly.variation.is_some() || input.ndbg.is_some()) {
+    if motions.any() && (assembly.variation.is_some() || input.ndbg.is_some()) {
         return Err(Error::Usage(
-            "--two-step plans the loaded geometry only: an input with tolerances takes no --two-step (plan an instance of it)".into(),
+            "--two-step and --turn plan the loaded geometry only: an input with tolerances takes neither (plan an instance of it)".into(),
         ));
     }
     if let (Some(strong), None) = (Toleranced::strong(&assembly), input.ndbg) {
@@ -40,7 +40,7 @@ pub fn plan(input: &Input, strategy: Strategy, two_step: bool, draw: Draw) -> Re
     let (plan, session) = input
         .built(assembly, load_s, motion)?
         .session
-        .plan(strategy, two_step)?;
+        .plan(strategy, motions)?;
     if input.json {
         print::json(&plan);
     } else {
@@ -142,18 +142,18 @@ pub fn validate(input: &Input, plan_path: &Path, draw: Draw) -> Result<ExitCode>
     Ok(answer(report.clean()))
 }
 
-/// `plan` (or the plan made now, with two-step motions if asked) over the input with
+/// `plan` (or the plan made now, with the further `motions` asked for) over the input with
 /// its NDBG, and its replay's failures (on stderr as warnings): what `view` and
 /// `export` show.
 fn shown(
     input: &Input,
     plan: Option<&Path>,
-    two_step: bool,
+    motions: Motions,
 ) -> Result<(Plan, Session, Vec<Failure>)> {
     let session = input.load()?.session;
     let (plan, session) = match plan {
         Some(path) => (read_plan(path)?, session),
-        None => session.plan(Strategy::Single, two_step)?,
+        None => session.plan(Strategy::Single, motions)?,
     };
     let failures = Validation::of(&session.assembly, &plan)?.failures;
     for f in &failures {
@@ -176,12 +176,12 @@ fn write(input: &Input, out: &Path, bytes: &[u8], what: &str) -> Result<()> {
 /// `moving` (default: the first step's) into `svg`.
 pub fn view(
     input: &Input,
-    (plan, two_step): (Option<&Path>, bool),
+    (plan, motions): (Option<&Path>, Motions),
     out: Option<&Path>,
     svg: Option<&Path>,
     moving: &[String],
 ) -> Result<ExitCode> {
-    let (plan, session, failures) = shown(input, plan, two_step)?;
+    let (plan, session, failures) = shown(input, plan, motions)?;
     let a = &session.assembly;
     if let Some(svg) = svg {
         let (moving, within, marked) = match plan.steps.first() {
@@ -193,7 +193,7 @@ pub fn view(
             Some(step) => (
                 view::part_set(a, &step.moving)?,
                 view::part_set(a, &step.from)?,
-                step.first.is_none().then(|| step.direction.into()),
+                (step.motion == MotionKind::Translate).then(|| step.direction.into()),
             ),
             None => {
                 return Err(Error::Usage(
@@ -224,8 +224,13 @@ pub fn view(
 }
 
 /// The plan's exploded view over the input as binary glTF in `out`.
-pub fn export(input: &Input, plan: Option<&Path>, two_step: bool, out: &Path) -> Result<ExitCode> {
-    let (plan, session, failures) = shown(input, plan, two_step)?;
+pub fn export(
+    input: &Input,
+    plan: Option<&Path>,
+    motions: Motions,
+    out: &Path,
+) -> Result<ExitCode> {
+    let (plan, session, failures) = shown(input, plan, motions)?;
     let glb = view::gltf::glb(&session.assembly, &plan)?;
     write(input, out, &glb, &format!("{} steps", plan.steps.len()))?;
     leave(session);

@@ -89,10 +89,19 @@ pub fn plan(plan: &Plan) {
         let floats = s
             .floats
             .map_or(String::new(), |[m, r]| format!("; floats {m} + {r}"));
-        let first = s.first.map_or(String::new(), |f| {
-            let by = ndbg::model::show_length(f.distance, None);
-            format!("by {by} along {}, then ", direction(f.direction))
-        });
+        let first = match (s.first, s.rotation) {
+            (Some(f), _) => {
+                let by = ndbg::model::show_length(f.distance, None);
+                format!("by {by} along {}, then ", direction(f.direction))
+            }
+            (None, Some(r)) => format!(
+                "turning {:.1}° about {} through {}, then ",
+                r.angle.to_degrees(),
+                direction(r.axis),
+                point(r.point)
+            ),
+            (None, None) => String::new(),
+        };
         println!(
             "  {:>3}. split {from}: move {} {first}along {} ({}), leaving {}{floats}",
             k + 1,
@@ -266,11 +275,11 @@ pub fn grasp(g: &ndbg::plan::Grasp) {
         count(g.fingers.len(), "finger")
     );
     for (k, f) in g.fingers.iter().enumerate() {
-        let [x, y, z] = f.point;
         println!(
-            "  {:>3}. on {} at ({x:.4}, {y:.4}, {z:.4}), its face's normal {}",
+            "  {:>3}. on {} at {}, its face's normal {}",
             k + 1,
             f.part,
+            point(f.point),
             direction(f.normal)
         );
     }
@@ -379,4 +388,21 @@ pub fn bench_summary(s: &Summary) {
         s.median_seconds,
         count(s.repairs as usize, "repair")
     );
+}
+
+/// A point in user coordinates, each to 5 significant digits (fixed where that
+/// reads well, in exponent form for very small or large values); a coordinate a
+/// billion times smaller than the largest is rounding, shown as 0.
+fn point(p: [f64; 3]) -> String {
+    let big = p.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let coordinate = |x: f64| {
+        let x = if x.abs() <= 1e-9 * big { 0.0 } else { x };
+        if x == 0.0 || (1e-3..1e5).contains(&x.abs()) {
+            format!("{x:.4}")
+        } else {
+            format!("{x:.4e}")
+        }
+    };
+    let [x, y, z] = p.map(coordinate);
+    format!("({x}, {y}, {z})")
 }

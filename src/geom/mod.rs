@@ -4,6 +4,7 @@
 //! [`pair::blocking_cone`] is the one geometric query the blocking graphs are built
 //! from; the tolerance it decides with is [`crate::model::Tolerance`].
 
+pub mod axis;
 pub mod cone;
 pub mod convex;
 pub mod decompose;

@@ -118,11 +118,25 @@ const REFINEMENTS: usize = 3;
 /// are as many as the edge counts multiplied, too many on curved pieces of thousands
 /// of edges).
 pub fn penetration_depth(moving: Polytope, staying: Polytope, parallel: f64, within: f64) -> f64 {
+    depth_bound(moving, staying, parallel, within, |_| 0.0)
+}
+
+/// [`penetration_depth`] of `moving` grown by a convex set whose support along a
+/// unit normal n is `grow(n)` (a turning piece's bulge, [`super::axis::TurnSweep`]):
+/// the least grown support over the same directions, so never less than the depth
+/// of the grown set, and exact for `grow` = 0.
+pub fn depth_bound(
+    moving: Polytope,
+    staying: Polytope,
+    parallel: f64,
+    within: f64,
+    grow: impl Fn(Vec3) -> f64,
+) -> f64 {
     // The least support found so far, and along which direction.
     let mut best = (f64::INFINITY, Vec3::ZERO);
     let bounded = |best: &mut (f64, Vec3), n: Vec3| {
         for n in [n, -n] {
-            let h = support(moving, staying, n);
+            let h = support(moving, staying, n) + grow(n);
             if h < best.0 {
                 *best = (h, n);
             }
@@ -147,7 +161,7 @@ pub fn penetration_depth(moving: Polytope, staying: Polytope, parallel: f64, wit
     }
     axis_supports(moving, staying, parallel)
         .into_iter()
-        .map(|a| a.support)
+        .map(|a| a.support + grow(a.normal))
         .fold(f64::INFINITY, f64::min)
         .max(0.0)
 }

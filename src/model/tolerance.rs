@@ -249,6 +249,13 @@ impl Tolerance {
         1e-3 * self.size
     }
 
+    /// Two axes of revolution this near (apart, or over the model size in angle) are
+    /// one line: two parts' tessellations of one cylinder agree far better, and a
+    /// product's distinct axes are farther apart.
+    pub fn coaxial(&self) -> f64 {
+        1e-3 * self.size
+    }
+
     /// A normal a user types names a face within this many radians of it.
     pub fn selection_angle(&self) -> f64 {
         1e-3

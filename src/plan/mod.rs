@@ -6,13 +6,15 @@
 //! cells (the arrangement of all cones refines the arrangement of any subset).
 
 mod direction;
+mod extended;
 mod grasp;
 mod lone;
+mod turn;
 mod two_step;
 
+pub use extended::{Extended, First, Motions};
 pub use grasp::{grasp, Finger, Grasp};
 use lone::LoneFreedom;
-pub use two_step::{Leg, TwoStep};
 
 use crate::blocking::{CellKind, Ndbg};
 use crate::geom::Vec3;
@@ -36,7 +38,8 @@ pub struct Partition {
 }
 
 /// One step of a disassembly: `moving` leaves `from` along `direction`, first going
-/// `first` where the motion is two translations.
+/// `first` where the motion is two translations, or turning `rotation` where it
+/// turns first.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Step {
     pub from: Vec<String>,
@@ -46,6 +49,9 @@ pub struct Step {
     /// For a two-step motion, the bounded translation before the one to infinity.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub first: Option<FirstLeg>,
+    /// For a turn-then-translate motion, the turn before the translation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation: Option<Rotation>,
     pub direction: [f64; 3],
     #[serde(default = "face")]
     pub cell: CellKind,
@@ -69,6 +75,9 @@ pub enum MotionKind {
     /// A translation by a bounded distance (the step's `first`), then one to
     /// infinity along its direction.
     TranslateTranslate,
+    /// A turn (the step's `rotation`), then a translation to infinity along its
+    /// direction.
+    RotateTranslate,
 }
 
 /// A step's first, bounded translation: a direction and how far (the user's units).
@@ -76,6 +85,15 @@ pub enum MotionKind {
 pub struct FirstLeg {
     pub direction: [f64; 3],
     pub distance: f64,
+}
+
+/// A step's turn: by `angle` radians, right-handed about the line through `point`
+/// (user coordinates) along the unit `axis`.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct Rotation {
+    pub point: [f64; 3],
+    pub axis: [f64; 3],
+    pub angle: f64,
 }
 
 /// A disassembly plan; read backwards it is an assembly sequence.
@@ -278,14 +296,14 @@ fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
 }
 
 /// A step as found, parts by index: the subassembly, the side that moves, the
-/// direction and its cell kind, and a first leg for a two-step motion.
+/// direction and its cell kind, and the motion before it, if any.
 #[derive(Clone)]
 pub struct Split {
     pub from: PartSet,
     pub moving: PartSet,
     pub direction: Vec3,
     pub cell: CellKind,
-    pub first: Option<Leg>,
+    pub first: Option<First>,
 }
 
 /// A disassembly as found: its steps, the subassemblies left stuck, and those no
@@ -298,9 +316,10 @@ pub struct Disassembly {
 }
 
 impl Disassembly {
-    /// The plan as reported, parts by name.
+    /// The plan as reported, parts by name, points in user coordinates.
     pub fn report(&self, ctx: &Context) -> Plan {
         let ndbg = ctx.ndbg;
+        let frame = ndbg.frame();
         Plan {
             approximate: ndbg.approximate(),
             interference: ndbg.tolerance().accepted_interference(),
@@ -314,12 +333,27 @@ impl Disassembly {
                     moving: ctx.names_of(&s.moving),
                     motion: match s.first {
                         None => MotionKind::Translate,
-                        Some(_) => MotionKind::TranslateTranslate,
+                        Some(First::Translate { .. }) => MotionKind::TranslateTranslate,
+                        Some(First::Turn { .. }) => MotionKind::RotateTranslate,
                     },
-                    first: s.first.map(|l| FirstLeg {
-                        direction: l.direction.to_array(),
-                        distance: ndbg.tolerance().to_user(l.distance),
-                    }),
+                    first: match s.first {
+                        Some(First::Translate {
+                            direction,
+                            distance,
+                        }) => Some(FirstLeg {
+                            direction: direction.to_array(),
+                            distance: ndbg.tolerance().to_user(distance),
+                        }),
+                        _ => None,
+                    },
+                    rotation: match s.first {
+                        Some(First::Turn { axis, angle }) => Some(Rotation {
+                            point: frame.to_user(axis.point).to_array(),
+                            axis: axis.direction.to_array(),
+                            angle,
+                        }),
+                        _ => None,
+                    },
                     direction: s.direction.to_array(),
                     cell: s.cell,
                     floats: (!ctx.relations.is_empty())
@@ -338,12 +372,12 @@ pub fn plan(ctx: &Context, strategy: Strategy) -> Plan {
 }
 
 /// A complete disassembly, splitting every subassembly until all are single parts or
-/// stuck; with `two_step`, a subassembly no translation to infinity splits is split by
-/// two translations where it can be.
+/// stuck; with `extended`, a subassembly no translation to infinity splits is split by
+/// its motions where it can be.
 pub fn disassemble(
     ctx: &Context,
     strategy: Strategy,
-    two_step: Option<(&TwoStep, &Assembly)>,
+    extended: Option<(&Extended, &Assembly)>,
 ) -> Disassembly {
     let mut todo = vec![ctx.all()];
     // One part at a time needs only the parts free alone, not every closure.
@@ -392,7 +426,7 @@ pub fn disassemble(
         });
         let split = one.or_else(|| {
             unsplit.push(set.clone());
-            let (search, assembly) = two_step?;
+            let (search, assembly) = extended?;
             search.split(ctx, assembly, &set)
         });
         match split {

@@ -10,7 +10,7 @@ use crate::blocking::Pairs;
 use crate::error::{Error, Result};
 use crate::geom::Vec3;
 use crate::model::Assembly;
-use crate::plan::Plan;
+use crate::plan::{Motions, Plan};
 use crate::session::Session;
 use crate::validate::replay;
 use crate::Strategy;
@@ -103,7 +103,7 @@ pub fn plan(
         .ok_or_else(|| Error::Usage("the input has no tolerances".into()))?;
     let stuck_reason = match strong {
         Ok(session) => {
-            let (plan, _) = session.plan(strategy, false)?;
+            let (plan, _) = session.plan(strategy, Motions::default())?;
             if plan.feasible {
                 let sampled = sample(assembly, variation, &plan, draw)?;
                 return Ok(report(
@@ -129,7 +129,7 @@ pub fn plan(
     let weak = Toleranced::weak(assembly).expect("toleranced");
     let never = match Session::build_with(assembly.clone(), Pairs::Lazy, Arc::new(weak)) {
         Ok(session) => {
-            let (plan, _) = session.plan(strategy, false)?;
+            let (plan, _) = session.plan(strategy, Motions::default())?;
             (!plan.feasible).then(|| {
                 (
                     format!(
@@ -181,7 +181,7 @@ pub fn plan(
     for values in candidates {
         let one = instance(assembly, variation, &values)?;
         let session = Session::new(one.clone())?.with_relations(variation.relations().to_vec());
-        let (mut plan, _) = session.plan(strategy, false)?;
+        let (mut plan, _) = session.plan(strategy, Motions::default())?;
         if plan.feasible && replay(&one, &plan)?.is_empty() {
             plan.instance = Some(
                 values
@@ -205,7 +205,7 @@ pub fn plan(
         variation,
         &vec![0.0; variation.parameter_count()],
     )?)?
-    .plan(strategy, false)?;
+    .plan(strategy, Motions::default())?;
     Ok(report(
         assembly,
         variation,

@@ -22,6 +22,7 @@ struct Writer {
 /// What an accessor holds.
 enum Data<'a> {
     Points(&'a [[f32; 3]]),
+    Rotations(&'a [[f32; 4]]),
     Indices(&'a [u32]),
     Times(&'a [f32]),
 }
@@ -60,6 +61,13 @@ impl Writer {
                     bounds,
                 )
             }
+            Data::Rotations(q) => (
+                q.iter().flatten().flat_map(|x| x.to_le_bytes()).collect(),
+                q.len(),
+                json::accessor::Type::Vec4,
+                json::accessor::ComponentType::F32,
+                None,
+            ),
             Data::Indices(i) => {
                 let bytes = i.iter().flat_map(|x| x.to_le_bytes()).collect();
                 (
@@ -115,35 +123,47 @@ impl Writer {
         })
     }
 
-    /// An animation of the parts `moving` (node, its translations at the `times`).
+    /// An animation of the parts `moving` (node, its translations at the `times`, and
+    /// its rotations where it turns).
     fn animation(
         &mut self,
         name: String,
         times: json::Index<json::Accessor>,
-        moving: &[(json::Index<json::Node>, Vec<[f32; 3]>)],
+        moving: &[(json::Index<json::Node>, Track)],
     ) {
         let mut channels = Vec::new();
         let mut samplers = Vec::new();
-        for (node, path) in moving {
-            let output = self.accessor(Data::Points(path), None);
-            channels.push(json::animation::Channel {
-                sampler: json::Index::new(samplers.len() as u32),
-                target: json::animation::Target {
+        for (node, track) in moving {
+            let mut outputs = vec![(
+                self.accessor(Data::Points(&track.translations), None),
+                json::animation::Property::Translation,
+            )];
+            if let Some(rotations) = &track.rotations {
+                outputs.push((
+                    self.accessor(Data::Rotations(rotations), None),
+                    json::animation::Property::Rotation,
+                ));
+            }
+            for (output, path) in outputs {
+                channels.push(json::animation::Channel {
+                    sampler: json::Index::new(samplers.len() as u32),
+                    target: json::animation::Target {
+                        extensions: None,
+                        extras: Default::default(),
+                        node: *node,
+                        path: Valid(path),
+                    },
                     extensions: None,
                     extras: Default::default(),
-                    node: *node,
-                    path: Valid(json::animation::Property::Translation),
-                },
-                extensions: None,
-                extras: Default::default(),
-            });
-            samplers.push(json::animation::Sampler {
-                extensions: None,
-                extras: Default::default(),
-                input: times,
-                interpolation: Valid(json::animation::Interpolation::Linear),
-                output,
-            });
+                });
+                samplers.push(json::animation::Sampler {
+                    extensions: None,
+                    extras: Default::default(),
+                    input: times,
+                    interpolation: Valid(json::animation::Interpolation::Linear),
+                    output,
+                });
+            }
         }
         self.root.push(json::Animation {
             extensions: None,
@@ -153,6 +173,12 @@ impl Writer {
             samplers,
         });
     }
+}
+
+/// One node's keyframes: translations, and rotations if it ever turns.
+struct Track {
+    translations: Vec<[f32; 3]>,
+    rotations: Option<Vec<[f32; 4]>>,
 }
 
 /// The binary glTF of `plan`'s exploded view over `assembly`.
@@ -228,20 +254,32 @@ pub fn glb(assembly: &Assembly, plan: &Plan) -> Result<Vec<u8>> {
     w.root.scene = Some(json::Index::new(0));
 
     let frames = Keyframes::of(assembly, plan);
-    let offsets: Vec<Vec<[f32; 3]>> = frames
-        .offsets
+    // Per keyframe and part: the translation (user units) and the rotation.
+    let poses: Vec<Vec<([f32; 3], [f32; 4])>> = frames
+        .poses
         .iter()
-        .map(|at| at.iter().map(|v| user(*v)).collect())
+        .map(|at| {
+            at.iter()
+                .map(|p| {
+                    let (_, q, t) = p.to_scale_rotation_translation();
+                    (user(t), q.to_array().map(|x| x as f32))
+                })
+                .collect()
+        })
         .collect();
-    let track = |k: usize, frames: std::ops::Range<usize>| -> Vec<[f32; 3]> {
-        frames.map(|f| offsets[f][k]).collect()
+    let turns: Vec<bool> = (0..nodes.len())
+        .map(|k| poses.iter().any(|at| at[k].1 != [0.0, 0.0, 0.0, 1.0]))
+        .collect();
+    let track = |k: usize, frames: std::ops::Range<usize>| Track {
+        translations: frames.clone().map(|f| poses[f][k].0).collect(),
+        rotations: turns[k].then(|| frames.map(|f| poses[f][k].1).collect()),
     };
     let n = plan.steps.len();
     if n > 0 {
-        let last = offsets.len();
+        let last = poses.len();
         let times = w.accessor(Data::Times(&frames.times), None);
         let moved: Vec<_> = (0..nodes.len())
-            .filter(|&k| (1..last).any(|f| offsets[f - 1][k] != offsets[f][k]))
+            .filter(|&k| (1..last).any(|f| poses[f - 1][k] != poses[f][k]))
             .map(|k| (nodes[k], track(k, 0..last)))
             .collect();
         w.animation("disassembly".into(), times, &moved);
@@ -262,7 +300,7 @@ pub fn glb(assembly: &Assembly, plan: &Plan) -> Result<Vec<u8>> {
                 }
             };
             let moving: Vec<_> = (0..nodes.len())
-                .filter(|&k| offsets[span.start][k] != offsets[span.end - 1][k])
+                .filter(|&k| poses[span.start][k] != poses[span.end - 1][k])
                 .map(|k| (nodes[k], track(k, span.clone())))
                 .collect();
             w.animation(

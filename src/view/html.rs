@@ -5,7 +5,7 @@
 //! in the page, so it opens with no network.
 
 use crate::model::Assembly;
-use crate::plan::Plan;
+use crate::plan::{First, Plan};
 use crate::validate::Failure;
 use base64::Engine;
 use serde::Serialize;
@@ -25,6 +25,35 @@ struct PartMesh<'a> {
     triangles: Vec<u32>,
 }
 
+/// A step's first leg as the page reads it: `{"shift": [x, y, z]}` or
+/// `{"turn": {"point", "axis", "angle"}}` (model units).
+#[derive(Serialize)]
+#[serde(rename_all = "lowercase")]
+enum FirstMotion {
+    Shift([f64; 3]),
+    Turn {
+        point: [f64; 3],
+        axis: [f64; 3],
+        angle: f64,
+    },
+}
+
+impl FirstMotion {
+    fn of(first: First) -> FirstMotion {
+        match first {
+            First::Translate {
+                direction,
+                distance,
+            } => FirstMotion::Shift((direction * distance).to_array()),
+            First::Turn { axis, angle } => FirstMotion::Turn {
+                point: axis.point.to_array(),
+                axis: axis.direction.to_array(),
+                angle,
+            },
+        }
+    }
+}
+
 /// What the page reads: the parts, the plan's steps with how far each slides, its
 /// stuck sets, and the replay's failures (a plan that does not replay clean is
 /// shown, and says so).
@@ -33,8 +62,8 @@ struct Model<'a> {
     parts: Vec<PartMesh<'a>>,
     steps: &'a [crate::plan::Step],
     reach: Vec<f64>,
-    /// Per step, its first leg (model units) for a two-step motion.
-    first: Vec<Option<[f64; 3]>>,
+    /// Per step, its motion before the last translation, if any (model units).
+    first: Vec<Option<FirstMotion>>,
     /// Per step (the first [`super::MAX_SPHERES`]), its sphere of directions (SVG).
     spheres: &'a [String],
     stuck: &'a [Vec<String>],
@@ -62,9 +91,9 @@ pub fn page(assembly: &Assembly, plan: &Plan, failures: &[Failure], spheres: &[S
         parts,
         steps: &plan.steps,
         reach: super::reach(assembly, plan),
-        first: super::first_legs(assembly, plan)
+        first: super::first_motions(assembly, plan)
             .into_iter()
-            .map(|l| l.map(|v| v.to_array()))
+            .map(|f| f.map(FirstMotion::of))
             .collect(),
         spheres,
         stuck: &plan.stuck,

@@ -1,7 +1,7 @@
 //! Pictures of a plan: an HTML page ([`html`], drawn by three.js in a browser) and a
 //! glTF 2.0 file ([`gltf`], for Blender or any glTF viewer), both the assembly as an
 //! exploded view that takes the plan's steps one after another. Both slide each
-//! step by its [`reach`], in model coordinates (centred, about unit size: the
+//! step by its [`reach`] (after its first leg or turn), in model coordinates (centred, about unit size: the
 //! single precision of browsers and glTF holds at any scale and any origin).
 
 pub mod gltf;
@@ -10,9 +10,11 @@ pub mod sphere;
 
 use crate::blocking::Ndbg;
 use crate::error::{Error, Result};
+use crate::geom::axis::Axis;
 use crate::geom::Vec3;
 use crate::model::{Assembly, PartSet};
-use crate::plan::Plan;
+use crate::plan::{First, MotionKind, Plan};
+use parry3d_f64::glamx::DAffine3;
 
 /// Per step of `plan`, the distance its subassembly slides (model units): past the
 /// whole assembly, the first step twice as far as the last, so that parts leaving
@@ -33,27 +35,42 @@ pub fn reach(assembly: &Assembly, plan: &Plan) -> Vec<f64> {
         .collect()
 }
 
-/// Each step's first leg, for a two-step motion: the moving side's shift before it
-/// slides on (model units).
-pub fn first_legs(assembly: &Assembly, plan: &Plan) -> Vec<Option<Vec3>> {
+/// Each step's motion before its last translation, where it has one, in model
+/// coordinates (as the plan gives it: a plan that does not replay is still shown).
+pub fn first_motions(assembly: &Assembly, plan: &Plan) -> Vec<Option<First>> {
+    let tolerance = assembly.tolerance;
     plan.steps
         .iter()
-        .map(|s| {
-            let f = s.first?;
-            let d = Vec3::from(f.direction).normalize_or_zero();
-            Some(d * assembly.tolerance.to_model(f.distance))
+        .map(|s| match (s.first, s.rotation) {
+            (Some(f), _) => Some(First::Translate {
+                direction: Vec3::from(f.direction).normalize_or_zero(),
+                distance: tolerance.to_model(f.distance),
+            }),
+            (None, Some(r)) => Some(First::Turn {
+                axis: Axis {
+                    point: assembly.frame.to_model(Vec3::from(r.point)),
+                    direction: Vec3::from(r.axis).normalize_or_zero(),
+                },
+                angle: r.angle,
+            }),
+            (None, None) => None,
         })
         .collect()
 }
 
+/// A turn is drawn in keyframes at most this far apart (10°), so that the glTF's
+/// linear interpolation of positions stays near the arc.
+const TURN_FRAME: f64 = std::f64::consts::PI / 18.0;
+
 /// The exploded view's keyframes: at each time (step k runs from k to k + 1), each
-/// part's offset from its assembled place. A step slides its side by its [`reach`];
-/// a two-step motion goes its first leg in the first half of its time. A part the
-/// plan names that the assembly lacks is left out (a plan for another assembly
-/// moves nothing here).
+/// part's pose, a rigid motion from its assembled place. A step moves its side
+/// within the subassembly it splits (whose parts share one pose) and slides it by
+/// its [`reach`]; a motion with a first leg (a translation or a turn) goes it in the
+/// first half of its time. A part the plan names that the assembly lacks is left
+/// out (a plan for another assembly moves nothing here).
 pub struct Keyframes {
     pub times: Vec<f32>,
-    pub offsets: Vec<Vec<Vec3>>,
+    pub poses: Vec<Vec<DAffine3>>,
     /// Per step, the index of its first keyframe; its last is the next step's first.
     pub starts: Vec<usize>,
 }
@@ -68,10 +85,10 @@ impl Keyframes {
             .collect();
         let mut frames = Keyframes {
             times: vec![0.0],
-            offsets: vec![vec![Vec3::ZERO; assembly.parts.len()]],
+            poses: vec![vec![DAffine3::IDENTITY; assembly.parts.len()]],
             starts: Vec::new(),
         };
-        let legs = first_legs(assembly, plan);
+        let firsts = first_motions(assembly, plan);
         for (k, (step, r)) in plan.steps.iter().zip(reach(assembly, plan)).enumerate() {
             frames.starts.push(frames.times.len() - 1);
             let moving: Vec<usize> = step
@@ -79,19 +96,30 @@ impl Keyframes {
                 .iter()
                 .filter_map(|m| index.get(m.as_str()).copied())
                 .collect();
-            let along = Vec3::from(step.direction).normalize_or_zero() * r;
-            let mut push = |time: f32, by: Vec3| {
-                let mut next = frames.offsets[frames.offsets.len() - 1].clone();
+            let before = frames.poses[frames.poses.len() - 1].clone();
+            let mut push = |time: f64, motion: DAffine3| {
+                let mut next = before.clone();
                 for &p in &moving {
-                    next[p] += by;
+                    next[p] = before[p] * motion;
                 }
-                frames.times.push(time);
-                frames.offsets.push(next);
+                frames.times.push(time as f32);
+                frames.poses.push(next);
             };
-            if let Some(first) = legs[k] {
-                push(k as f32 + 0.5, first);
+            let at = k as f64;
+            let first = firsts[k].map_or(DAffine3::IDENTITY, |f| f.pose());
+            match firsts[k] {
+                Some(First::Turn { axis, angle }) => {
+                    let count = (angle.abs() / TURN_FRAME).ceil().max(1.0);
+                    for j in 1..=count as usize {
+                        let f = j as f64 / count;
+                        push(at + 0.5 * f, axis.turn(angle * f));
+                    }
+                }
+                Some(First::Translate { .. }) => push(at + 0.5, first),
+                None => {}
             }
-            push(k as f32 + 1.0, along);
+            let along = Vec3::from(step.direction).normalize_or_zero() * r;
+            push(at + 1.0, DAffine3::from_translation(along) * first);
         }
         frames
     }
@@ -156,10 +184,10 @@ pub fn step_spheres(ndbg: &Ndbg, assembly: &Assembly, plan: &Plan) -> Result<Vec
             let moving = part_set(assembly, &step.moving)?;
             let from = part_set(assembly, &step.from)?;
             let mut title = format!("step {}: where {} can leave", k + 1, step.moving.join(", "));
-            // A two-step motion's direction is the end state's, not this sphere's.
-            let d = match step.first {
-                None => Some(Vec3::from(step.direction)),
-                Some(_) => {
+            // A two-leg motion's direction is the end state's, not this sphere's.
+            let d = match step.motion {
+                MotionKind::Translate => Some(Vec3::from(step.direction)),
+                _ => {
                     title.push_str(" at once (none: it goes two ways)");
                     None
                 }

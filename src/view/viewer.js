@@ -63,21 +63,37 @@ const steps = model.steps.map((s, k) => ({
   ...s,
   parts: s.moving.map((n) => index.get(n)),
   along: new THREE.Vector3(...s.direction).normalize(),
-  leg: model.first[k] ? new THREE.Vector3(...model.first[k]) : null,
+  leg: model.first[k],
 }));
 
-// Each part's offset at slider value t: the steps it moved in, each by its reach
-// (ndbg's view::reach), the current one in part; a two-step motion goes its first
-// leg in the first half of its step.
+// A step's motion at fraction f of it: its reach (ndbg's view::reach) along its
+// direction; a step with a first leg (a shift or a turn about a line) goes that in
+// the first half, then slides from where it ends.
+const translation = (v) => new THREE.Matrix4().makeTranslation(v.x, v.y, v.z);
+function motion(s, k, f) {
+  const [first, rest] = s.leg ? [Math.min(2 * f, 1), Math.max(2 * f - 1, 0)] : [0, f];
+  const slide = translation(s.along.clone().multiplyScalar(rest * model.reach[k]));
+  if (!s.leg) return slide;
+  if (s.leg.shift) return slide.multiply(translation(new THREE.Vector3(...s.leg.shift).multiplyScalar(first)));
+  const { point, axis, angle } = s.leg.turn;
+  const p = new THREE.Vector3(...point);
+  const turn = new THREE.Matrix4().makeRotationAxis(new THREE.Vector3(...axis).normalize(), angle * first);
+  return slide.multiply(translation(p)).multiply(turn).multiply(translation(p.clone().negate()));
+}
+
+// Each part's pose at slider value t: the steps it moved in, the current one in
+// part, each within the pose its subassembly had (as view::Keyframes composes them).
 function place(t) {
-  meshes.forEach((m) => m.position.set(0, 0, 0));
+  const poses = meshes.map(() => new THREE.Matrix4());
   steps.forEach((s, k) => {
     const f = Math.min(Math.max(t - k, 0), 1);
-    const [first, rest] = s.leg ? [Math.min(2 * f, 1), Math.max(2 * f - 1, 0)] : [0, f];
-    s.parts.forEach((p) => {
-      if (s.leg) meshes[p].position.addScaledVector(s.leg, first);
-      meshes[p].position.addScaledVector(s.along, rest * model.reach[k]);
-    });
+    if (f === 0) return;
+    const m = motion(s, k, f);
+    s.parts.forEach((p) => poses[p].multiply(m));
+  });
+  meshes.forEach((m, p) => {
+    poses[p].decompose(m.position, m.quaternion, m.scale);
+    m.updateMatrixWorld();
   });
 }
 
@@ -85,7 +101,7 @@ function place(t) {
 const extent = new THREE.Box3();
 meshes.forEach((m) => extent.union(m.geometry.boundingBox));
 place(steps.length);
-meshes.forEach((m) => extent.union(m.geometry.boundingBox.clone().translate(m.position)));
+meshes.forEach((m) => extent.union(m.geometry.boundingBox.clone().applyMatrix4(m.matrixWorld)));
 const sphere = extent.getBoundingSphere(new THREE.Sphere());
 const camera = new THREE.PerspectiveCamera(40, 1, sphere.radius * 1e-3, sphere.radius * 100);
 camera.up.set(0, 0, 1);
@@ -115,7 +131,11 @@ function describe(t) {
   const d = s.direction.map((x) => x.toFixed(3)).join(", ");
   const named = (names) => (names.length > 6 ? `${names.length} parts` : names.join(", "));
   const rest = s.from.filter((n) => !s.moving.includes(n));
-  const first = s.first ? `by ${s.first.distance.toPrecision(4)} along [${s.first.direction.map((x) => x.toFixed(3)).join(", ")}], then ` : "";
+  const first = s.first
+    ? `by ${s.first.distance.toPrecision(4)} along [${s.first.direction.map((x) => x.toFixed(3)).join(", ")}], then `
+    : s.rotation
+      ? `turning ${((s.rotation.angle * 180) / Math.PI).toFixed(1)}° about [${s.rotation.axis.map((x) => x.toFixed(3)).join(", ")}], then `
+      : "";
   return `Step ${Math.floor(t) + 1} of ${steps.length}: ${named(s.moving)} leaves ${named(rest)} ${first}along [${d}] (${s.cell} cell)`;
 }
 
@@ -144,10 +164,13 @@ function render() {
   renderer.render(scene, camera);
   const centres = {};
   meshes.forEach((m) => {
-    const c = m.geometry.boundingBox.getCenter(new THREE.Vector3()).add(m.position).project(camera);
+    const c = m.geometry.boundingBox.getCenter(new THREE.Vector3()).applyMatrix4(m.matrixWorld).project(camera);
     centres[m.userData.name] = [(c.x + 1) / 2 * view.clientWidth, (1 - c.y) / 2 * view.clientHeight];
   });
   status.dataset.parts = JSON.stringify(centres);
+  // How far each part is turned from its assembled pose (degrees).
+  const turns = Object.fromEntries(meshes.map((m) => [m.userData.name, THREE.MathUtils.radToDeg(2 * Math.acos(Math.min(1, Math.abs(m.quaternion.w))))]));
+  status.dataset.turns = JSON.stringify(turns);
 }
 
 slider.max = String(steps.length);

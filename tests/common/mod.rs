@@ -3,9 +3,33 @@
 
 use ndbg::geom::Vec3;
 use ndbg::io::{load, LoadOptions};
+use ndbg::plan::{Motions, Plan, Strategy};
 use ndbg::Assembly;
 use parry3d_f64::glamx::DQuat;
 use std::path::{Path, PathBuf};
+
+/// Translations to infinity only, and with each further motion.
+pub const ONE: Motions = Motions {
+    two_step: false,
+    turn: false,
+};
+pub const TWO_STEP: Motions = Motions {
+    two_step: true,
+    turn: false,
+};
+pub const TURN: Motions = Motions {
+    two_step: false,
+    turn: true,
+};
+
+/// The plan of `a` (one part at a time) with the further `motions`.
+pub fn planned(a: &Assembly, motions: Motions) -> Plan {
+    ndbg::Session::new(a.clone())
+        .unwrap()
+        .plan(Strategy::Single, motions)
+        .unwrap()
+        .0
+}
 
 pub fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)

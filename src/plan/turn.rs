@@ -1,0 +1,99 @@
+//! A turn, then a translation (Wilson & Latombe §5.2's suggested rotations, extended
+//! as the paper extends translations): a side that shares an axis of revolution with
+//! the rest (a cap on a post, a key in its cylinder) turns about it, either way, in
+//! steps the parts leave room for, until its end state has a translation to
+//! infinity; a bayonet cap leaves so: a turn until its lugs meet the gaps, then up.
+//!
+//! Each step of at most [`STEP`] is checked by the turning pieces' conservative
+//! sweeps ([`TurnSweep`]) and halved, at most [`HALVINGS`] times, where they would
+//! penetrate deeper than the contact tolerance; then the turn is blocked that way.
+//! A turn goes at most half a revolution each way. Where the end states of
+//! successive steps are free, the middle one of the first run of them (at most
+//! [`FREE_RUN`] long) is chosen, so that the translation after it has room on
+//! both sides.
+
+use super::extended::{leaves, First};
+use crate::blocking::CellKind;
+use crate::geom::axis::{Axis, TurnSweep};
+use crate::geom::{ConvexPiece, Vec3};
+use crate::model::{Assembly, PartSet};
+use std::f64::consts::PI;
+
+/// The largest step of a turn (3°): end states are tried after each.
+pub const STEP: f64 = PI / 60.0;
+/// A step halved this many times (to 0.003°) that still penetrates is blocked.
+const HALVINGS: u32 = 10;
+/// A turn goes at most this far each way (half a revolution).
+const MOST: f64 = PI;
+/// Free end states sampled in a run before its middle is taken.
+const FREE_RUN: usize = 7;
+
+/// The turn of `moving` about `axis` after which it leaves `rest` (of the way that
+/// frees it sooner), and the direction and cell it then leaves by; `spend(weight)` says
+/// whether a pass over the pieces (a step, weight 1, or an end state, 2) may still
+/// be made.
+pub(super) fn turned(
+    assembly: &Assembly,
+    moving: &PartSet,
+    rest: &PartSet,
+    axis: Axis,
+    spend: &mut impl FnMut(usize) -> bool,
+) -> Option<(First, (Vec3, CellKind))> {
+    let pieces = |set: &PartSet| -> Vec<&ConvexPiece> {
+        set.iter()
+            .flat_map(|p| &assembly.parts[p as usize].pieces)
+            .collect()
+    };
+    let (turning, staying) = (pieces(moving), pieces(rest));
+    let within = assembly.tolerance.contact();
+    let clear = |from: f64, to: f64| {
+        turning.iter().all(|a| {
+            let sweep = TurnSweep::of(a, &axis, (from, to));
+            staying.iter().all(|b| sweep.depth(b, within) <= within)
+        })
+    };
+    // The least turn that frees found so far (how far), and the motion chosen in
+    // its run and how it then leaves.
+    let mut best: Option<(f64, First, (Vec3, CellKind))> = None;
+    for sense in [1.0, -1.0] {
+        let mut angle = 0.0_f64;
+        let mut run: Vec<(f64, First, (Vec3, CellKind))> = Vec::new();
+        // The other way is only worth turning until it frees sooner.
+        let sooner = best.map_or(MOST, |b| b.0);
+        'turning: while angle < MOST && run.len() < FREE_RUN && (angle < sooner || !run.is_empty())
+        {
+            let mut step = STEP.min(MOST - angle);
+            loop {
+                if !spend(1) {
+                    break 'turning;
+                }
+                if clear(sense * angle, sense * (angle + step)) {
+                    break;
+                }
+                step /= 2.0;
+                if step < STEP / f64::from(1u32 << HALVINGS) {
+                    break 'turning;
+                }
+            }
+            angle += step;
+            if !spend(2) {
+                break;
+            }
+            let first = First::Turn {
+                axis,
+                angle: sense * angle,
+            };
+            match leaves(assembly, moving, rest, first.pose()) {
+                Some(last) => run.push((angle, first, last)),
+                None if !run.is_empty() => break,
+                None => {}
+            }
+        }
+        if let (Some(start), Some(&(_, first, last))) = (run.first(), run.get(run.len() / 2)) {
+            if best.is_none_or(|b| start.0 < b.0) {
+                best = Some((start.0, first, last));
+            }
+        }
+    }
+    best.map(|(_, first, last)| (first, last))
+}

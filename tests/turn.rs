@@ -1,0 +1,243 @@
+//! A turn, then a translation (`plan --turn`, Wilson & Latombe §5.2's suggested
+//! rotations): the bayonet cap, which no translation (nor two) frees, turns a
+//! quarter about the axis it shares with the post and lifts off, in every pose and
+//! at scales 1e-6 to 1e6; the replay checks the turn step by step, so that a turn
+//! too short, or none, fails; and a cap whose lip has no gaps turns but stays.
+
+mod common;
+
+use common::*;
+use ndbg::geom::axis::{cylinder_axes, Axis};
+use ndbg::geom::Vec3;
+use ndbg::io::{load, LoadOptions};
+use ndbg::plan::{MotionKind, Plan};
+use ndbg::validate::{replay, Failure};
+use ndbg::Assembly;
+use parry3d_f64::glamx::DQuat;
+
+fn collides(a: &Assembly, plan: &Plan) -> bool {
+    replay(a, plan)
+        .unwrap()
+        .iter()
+        .any(|f| matches!(f, Failure::Collision { step: 1, .. }))
+}
+
+/// The cap turns a quarter (the middle of the turns that free it, 84° to 96°,
+/// sampled every 3°) about the post's axis, either way, then leaves upwards.
+#[test]
+fn the_bayonet_cap_turns_a_quarter_then_lifts_in_every_pose_and_scale() {
+    for scale in [1e-6, 1.0, 1e6] {
+        let options = LoadOptions {
+            scale,
+            ..LoadOptions::default()
+        };
+        let loaded = load(&repo("meshes/bayonet/assembly.json"), &options).unwrap();
+        for seed in 0..3u64 {
+            let q = if seed == 0 {
+                DQuat::IDENTITY
+            } else {
+                rotation(seed)
+            };
+            let a = rotated(&loaded, q);
+            let label = format!("scale {scale}, rotation {seed}");
+            assert!(
+                !planned(&a, ONE).feasible,
+                "{label}: a translation frees it"
+            );
+            assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
+            let plan = planned(&a, TURN);
+            assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
+            let step = &plan.steps[0];
+            assert_eq!(step.motion, MotionKind::RotateTranslate, "{label}");
+            assert_eq!(step.moving, ["cap"], "{label}");
+            let turn = step.rotation.unwrap();
+            let axis = q * Vec3::Z;
+            assert!(
+                Vec3::from(turn.axis).cross(axis).length() < 1e-9,
+                "{label}: {:?}",
+                turn.axis
+            );
+            // The post's axis passes through the user's origin, turned as the model
+            // is (about its frame's origin).
+            let frame = a.frame;
+            let line = Axis {
+                point: frame.to_user(q * loaded.frame.to_model(Vec3::ZERO)),
+                direction: axis,
+            };
+            assert!(
+                line.distance(Vec3::from(turn.point)) < 1e-9 * scale,
+                "{label}: {:?}",
+                turn.point
+            );
+            assert!(
+                (turn.angle.abs().to_degrees() - 90.0).abs() < 1e-6,
+                "{label}: {}",
+                turn.angle.to_degrees()
+            );
+            // It leaves upwards, within the clearance of the lugs in the gaps.
+            assert!(
+                Vec3::from(step.direction).dot(axis) > 0.9,
+                "{label}: {:?}",
+                step.direction
+            );
+            assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
+            // Half the turn leaves the lip under the lugs; no turn at all too.
+            let mut short = plan.clone();
+            short.steps[0].rotation.as_mut().unwrap().angle /= 2.0;
+            assert!(collides(&a, &short), "{label}: half the turn");
+            let mut none = plan.clone();
+            none.steps[0].motion = MotionKind::Translate;
+            none.steps[0].rotation = None;
+            assert!(collides(&a, &none), "{label}: no turn");
+        }
+    }
+}
+
+/// The replay checks the turn itself: the drawer turned in its cabinet before it
+/// leaves by the one plan's way collides while turning, and a motion's fields must
+/// match it.
+#[test]
+fn a_turn_through_a_part_or_without_its_fields_fails_the_replay() {
+    let a = load_path(&repo("meshes/drawer/assembly.json"));
+    let mut plan = planned(&a, TWO_STEP);
+    let step = &mut plan.steps[0];
+    step.motion = MotionKind::RotateTranslate;
+    step.first = None;
+    step.rotation = Some(ndbg::plan::Rotation {
+        point: [5.0, 3.0, 2.5],
+        axis: [0.0, 0.0, 1.0],
+        angle: 0.3,
+    });
+    // Straight up (+z) would be free, were the turn not blocked by the walls.
+    step.direction = [0.0, 0.0, 1.0];
+    assert!(collides(&a, &plan));
+    for (angle, axis, wrong) in [
+        (0.0, [0.0, 0.0, 1.0], "angle"),
+        (f64::NAN, [0.0, 0.0, 1.0], "angle"),
+        (7.0, [0.0, 0.0, 1.0], "angle"),
+        (0.3, [0.0, 0.0, 0.0], "axis"),
+    ] {
+        let mut bad = plan.clone();
+        let r = bad.steps[0].rotation.as_mut().unwrap();
+        (r.angle, r.axis) = (angle, axis);
+        let failures = replay(&a, &bad).unwrap();
+        assert!(
+            failures.iter().any(|f| f.to_string().contains(wrong)),
+            "{angle} {axis:?}: {failures:?}"
+        );
+    }
+    let mut missing = plan.clone();
+    missing.steps[0].rotation = None;
+    let failures = replay(&a, &missing).unwrap();
+    assert!(
+        failures
+            .iter()
+            .any(|f| f.to_string().contains("needs a 'rotation'")),
+        "{failures:?}"
+    );
+}
+
+/// The post and the cap's wall, lip and top are tessellated about one axis, which
+/// both parts' detected axes are; the base's plate and lugs, and the drawer's boxes,
+/// are no cylinders.
+#[test]
+fn both_bayonet_parts_have_the_posts_axis_and_boxes_have_none() {
+    for seed in 0..3u64 {
+        let q = rotation(seed + 10);
+        let loaded = load_path(&repo("meshes/bayonet/assembly.json"));
+        let a = rotated(&loaded, q);
+        let line = Axis {
+            point: q * loaded.frame.to_model(Vec3::ZERO),
+            direction: q * Vec3::Z,
+        };
+        for part in &a.parts {
+            let axes = cylinder_axes(&part.mesh, &a.tolerance, Vec3::ZERO);
+            assert_eq!(axes.len(), 1, "{}: {axes:?}", part.name);
+            assert!(axes[0].coincides(&line, &a.tolerance), "{}", part.name);
+        }
+    }
+    let drawer = load_path(&repo("meshes/drawer/assembly.json"));
+    for part in &drawer.parts {
+        let axes = cylinder_axes(&part.mesh, &drawer.tolerance, Vec3::ZERO);
+        assert!(axes.is_empty(), "{}: {axes:?}", part.name);
+    }
+}
+
+/// With the lip's gaps filled (its segments turned a quarter, added to it), the cap
+/// turns freely but never leaves: the search turns half a revolution each way and
+/// stops, and the product is stuck. Where one translation suffices (the cap turned
+/// a quarter in the model, its gaps over the lugs), the plan is the same with turns.
+#[test]
+fn a_cap_without_gaps_stays_stuck_and_a_free_one_needs_no_turn() {
+    let mut shut = load_path(&repo("meshes/bayonet/assembly.json"));
+    let up = shut.frame.to_model(Vec3::new(0.0, 0.0, 3.4));
+    let cap = shut.parts.iter_mut().find(|p| p.name == "cap").unwrap();
+    let quarter = Axis {
+        point: up,
+        direction: Vec3::Z,
+    }
+    .turn(std::f64::consts::FRAC_PI_2);
+    let lip: Vec<_> = cap
+        .pieces
+        .iter()
+        .filter(|q| q.vertices().iter().all(|v| (v.z - up.z).abs() < 0.05))
+        .map(|q| q.moved(|v| quarter.transform_point3(v)))
+        .collect();
+    assert_eq!(lip.len(), 20, "the lip's segments");
+    cap.pieces.extend(lip);
+    let plan = planned(&shut, TURN);
+    assert!(!plan.feasible && plan.steps.is_empty(), "{plan:?}");
+
+    let mut open = load_path(&repo("meshes/bayonet/assembly.json"));
+    let cap = open.parts.iter_mut().find(|p| p.name == "cap").unwrap();
+    for q in cap.pieces.iter_mut() {
+        *q = q.moved(|v| quarter.transform_point3(v));
+    }
+    cap.mesh.map_vertices(|v| quarter.transform_point3(v));
+    let one = planned(&open, ONE);
+    assert!(one.feasible, "{one:?}");
+    assert_eq!(
+        serde_json::to_value(&one).unwrap(),
+        serde_json::to_value(planned(&open, TURN)).unwrap()
+    );
+}
+
+/// `export --turn` animates the turn: the cap's node turns a quarter about the
+/// post's axis (glTF's rotation channel) before it slides.
+#[test]
+fn export_animates_the_turn_as_rotation_keyframes() {
+    let input = repo("urdf/bayonet.urdf");
+    let glb = std::env::temp_dir().join(format!("ndbg-turn-{}.glb", std::process::id()));
+    let (code, _, err) = ndbg(&[
+        "export",
+        input.to_str().unwrap(),
+        "--turn",
+        "--gltf",
+        glb.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let g = gltf::Gltf::from_slice(&std::fs::read(&glb).unwrap()).unwrap();
+    std::fs::remove_file(&glb).unwrap();
+    let step = g.animations().nth(1).unwrap();
+    let mut turned = None;
+    for c in step.channels() {
+        assert_eq!(c.target().node().name(), Some("cap"));
+        if let Some(gltf::animation::util::ReadOutputs::Rotations(r)) =
+            c.reader(|_| g.blob.as_deref()).read_outputs()
+        {
+            turned = Some(r.into_f32().collect::<Vec<_>>());
+        }
+    }
+    let turned = turned.expect("a rotation channel");
+    // From none to a quarter turn about z in the middle, held while it slides.
+    let angle = |q: [f32; 4]| 2.0 * (q[3].abs().min(1.0) as f64).acos();
+    assert!(angle(turned[0]) < 1e-6);
+    let last = turned[turned.len() - 1];
+    assert!(
+        (angle(last) - std::f64::consts::FRAC_PI_2).abs() < 1e-4,
+        "{last:?}"
+    );
+    assert!(last[0].abs() < 1e-6 && last[1].abs() < 1e-6, "{last:?}");
+    assert!(turned.len() >= 10, "{} keyframes", turned.len());
+}
