@@ -166,6 +166,7 @@ fn cube_grid(n: usize) -> ndbg::Assembly {
                 mesh: m,
                 pieces: Vec::new(),
                 pieces_from_groups: false,
+                axes: Vec::new(),
             }
         })
         .collect();

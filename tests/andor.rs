@@ -203,6 +203,7 @@ fn linear_stacks_match_the_closed_forms() {
                     mesh: m,
                     pieces: Vec::new(),
                     pieces_from_groups: false,
+                    axes: Vec::new(),
                 }
             })
             .collect();

@@ -48,6 +48,7 @@ fn held(a: &Assembly, g: &Grasp) -> Assembly {
         pieces,
         intake: Intake::Given,
         repairs: 0,
+        axes: Vec::new(),
     });
     b
 }

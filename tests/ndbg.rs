@@ -167,6 +167,7 @@ fn a_block_in_a_slot_slides_along_an_arc() {
             mesh,
             pieces: slot,
             pieces_from_groups: false,
+            axes: Vec::new(),
         },
         RawPart {
             name: "block".into(),
@@ -174,6 +175,7 @@ fn a_block_in_a_slot_slides_along_an_arc() {
             mesh: block,
             pieces: Vec::new(),
             pieces_from_groups: false,
+            axes: Vec::new(),
         },
     ];
     let a = build_assembly("slot".into(), raw, Vec::new(), &LoadOptions::default()).unwrap();

@@ -241,3 +241,109 @@ fn export_animates_the_turn_as_rotation_keyframes() {
     assert!(last[0].abs() < 1e-6 && last[1].abs() < 1e-6, "{last:?}");
     assert!(turned.len() >= 10, "{} keyframes", turned.len());
 }
+
+/// The base's post made a hexagonal prism (no cylinder to find) turns nothing; with
+/// the post's axis listed for it, the cap turns about it as before.
+#[test]
+fn a_listed_axis_turns_what_no_tessellated_cylinder_shows() {
+    let mut a = load_path(&repo("meshes/bayonet/assembly.json"));
+    let frame = a.frame;
+    let base = a.parts.iter_mut().find(|p| p.name == "base").unwrap();
+    let post = base
+        .pieces
+        .iter()
+        .position(|q| q.vertices().len() == 48)
+        .expect("the 24-gon post");
+    let hexagon: Vec<Vec3> = (0..12)
+        .map(|k| {
+            let t = std::f64::consts::TAU * (k % 6) as f64 / 6.0;
+            let z = if k < 6 { 0.0 } else { 6.0 };
+            frame.to_model(Vec3::new(3.0 * t.cos(), 3.0 * t.sin(), z))
+        })
+        .collect();
+    base.pieces[post] = ndbg::geom::ConvexPiece::hull(&hexagon).unwrap();
+    base.mesh = Default::default();
+    for q in &base.pieces {
+        base.mesh.append(&q.as_mesh());
+    }
+    assert!(!planned(&a, TURN).feasible, "a hexagonal post has no axis");
+    let base = a.parts.iter_mut().find(|p| p.name == "base").unwrap();
+    base.axes.push(Axis {
+        point: frame.to_model(Vec3::ZERO),
+        direction: Vec3::Z,
+    });
+    let plan = planned(&a, TURN);
+    assert!(plan.feasible, "{plan:?}");
+    let turn = plan.steps[0].rotation.unwrap();
+    assert!(
+        (turn.angle.abs().to_degrees() - 90.0).abs() < 1e-6,
+        "{turn:?}"
+    );
+    assert!(replay(&a, &plan).unwrap().is_empty());
+}
+
+/// A manifest's `axes` are in the mesh's coordinates and move with the part's pose;
+/// a bad one is an error naming the file, the part and the axis.
+#[test]
+fn manifest_axes_move_with_the_pose_and_bad_ones_are_errors() {
+    let dir = std::env::temp_dir().join(format!("ndbg-axes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mesh = |name: &str| {
+        repo(&format!("meshes/bayonet/{name}.obj"))
+            .display()
+            .to_string()
+    };
+    let manifest = |axis: &str| {
+        format!(
+            r#"{{"parts": [
+  {{"name": "base", "mesh": "{}", "pose": {{"translation": [1, 2, 3], "quaternion": [0.7071067811865476, 0, 0, 0.7071067811865476]}}, "axes": [{axis}]}},
+  {{"name": "cap", "mesh": "{}", "pose": {{"translation": [1, 2, 3], "quaternion": [0.7071067811865476, 0, 0, 0.7071067811865476]}}}}]}}"#,
+            mesh("base"),
+            mesh("cap")
+        )
+    };
+    let path = dir.join("assembly.json");
+    std::fs::write(
+        &path,
+        manifest(r#"{"point": [0, 0, 5], "direction": [0, 0, 2]}"#),
+    )
+    .unwrap();
+    let a = load_path(&path);
+    let axis = a.parts[0].axes[0];
+    // A quarter turn about x takes z to −y; the point (0, 0, 5) to (1, −3, 3).
+    assert!(
+        (axis.direction - Vec3::new(0.0, -1.0, 0.0)).length() < 1e-12,
+        "{axis:?}"
+    );
+    let point = a.frame.to_user(axis.point);
+    let line = Axis {
+        point: Vec3::new(1.0, 2.0, 3.0),
+        direction: Vec3::new(0.0, -1.0, 0.0),
+    };
+    assert!(line.distance(point) < 1e-9, "{point:?}");
+    assert!(planned(&a, TURN).feasible);
+    for (axis, says) in [
+        (r#"{"point": [0, 0, 5], "direction": [0, 0, 0]}"#, "axis 1"),
+        (
+            r#"{"point": [0, 0, NaN], "direction": [0, 0, 1]}"#,
+            "malformed",
+        ),
+        (
+            r#"{"point": [0, 0, 5], "direction": [0, 0, 1], "pitch": 1}"#,
+            "pitch",
+        ),
+    ] {
+        std::fs::write(&path, manifest(axis)).unwrap();
+        let err = load(&path, &LoadOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(says) && err.contains("assembly.json"),
+            "{axis}: {err}"
+        );
+        if says == "axis 1" {
+            assert!(err.contains("'base'"), "{err}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

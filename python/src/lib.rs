@@ -202,7 +202,7 @@ impl Assembly {
             .detach(|| -> ndbg::Result<Validation> {
                 let plan = match given {
                     Some(p) => p,
-                    None => self.settle(|s| s.plan(Strategy::Single, false))?,
+                    None => self.settle(|s| s.plan(Strategy::Single, Default::default()))?,
                 };
                 let session = self.session()?;
                 let report = Validation::of(&session.assembly, &plan)?;
@@ -620,6 +620,7 @@ fn from_meshes(
             mesh,
             pieces: Vec::new(),
             pieces_from_groups: false,
+            axes: Vec::new(),
         });
     }
     py.detach(|| {

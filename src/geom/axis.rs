@@ -45,6 +45,15 @@ impl Axis {
         DAffine3::from_rotation_translation(q, self.point - q * self.point)
     }
 
+    /// The line moved by the rigid motion (or uniform scaling) `f`.
+    pub fn moved(&self, f: impl Fn(Vec3) -> Vec3) -> Axis {
+        let point = f(self.point);
+        Axis {
+            point,
+            direction: (f(self.point + self.direction) - point).normalize(),
+        }
+    }
+
     /// How far `p` is from the line.
     pub fn distance(&self, p: Vec3) -> f64 {
         let r = p - self.point;
@@ -61,7 +70,7 @@ impl Axis {
 
     /// The same line with its point the foot of `p` on it and its direction with a
     /// positive largest component: one form for one line, whoever detected it.
-    fn canonical(&self, p: Vec3) -> Axis {
+    pub fn canonical(&self, p: Vec3) -> Axis {
         let d = self.direction;
         let big = d.abs().max_element();
         let sign = if d.to_array().iter().find(|x| x.abs() == big) > Some(&0.0) {

@@ -1,16 +1,21 @@
 //! `assembly.json` manifests: a name and a list of parts, each with a mesh, optional
-//! convex pieces and an optional pose. Paths are relative to the manifest.
+//! convex pieces, an optional pose and optional axes of revolution. Paths are
+//! relative to the manifest.
 //!
 //! ```json
 //! {"name": "demo", "parts": [
 //!   {"name": "base", "mesh": "base.obj"},
 //!   {"name": "peg", "mesh": "peg.stl", "convex_pieces": ["peg_0.obj", "peg_1.obj"],
-//!    "pose": {"translation": [0, 0, 1], "quaternion": [0, 0, 0, 1]}}]}
+//!    "pose": {"translation": [0, 0, 1], "quaternion": [0, 0, 0, 1]},
+//!    "axes": [{"point": [0, 0, 0], "direction": [0, 0, 1]}]}]}
 //! ```
-//! The quaternion is `[x, y, z, w]`; the pose maps the mesh into the assembled pose.
+//! The quaternion is `[x, y, z, w]`; the pose maps the mesh (and the axes, given in
+//! the mesh's coordinates) into the assembled pose. An axis is a line the part may
+//! turn about (`plan --turn`), beside those found in its mesh.
 
 use super::{read_mesh_file, RawPart, Source};
 use crate::error::{Error, Result};
+use crate::geom::axis::Axis;
 use crate::geom::{TriMesh, Vec3};
 use crate::model::Units;
 use parry3d_f64::glamx::{DAffine3, DQuat};
@@ -41,11 +46,22 @@ struct ManifestPart {
     #[serde(default)]
     convex_pieces: Vec<String>,
     pose: Option<ManifestPose>,
+    #[serde(default)]
+    axes: Vec<ManifestAxis>,
     #[serde(flatten)]
     other: BTreeMap<String, serde_json::Value>,
 }
 
-const PART_KEYS: [&str; 4] = ["name", "mesh", "convex_pieces", "pose"];
+const PART_KEYS: [&str; 5] = ["name", "mesh", "convex_pieces", "pose", "axes"];
+
+/// A line a part may turn about: a point on it and its direction (the mesh's
+/// coordinates).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ManifestAxis {
+    point: [f64; 3],
+    direction: [f64; 3],
+}
 
 /// A key that is no known key but within two edits of one (or one's prefix): a typo.
 fn typo<'a>(key: &str, known: &[&'a str]) -> Option<&'a str> {
@@ -182,6 +198,25 @@ pub(super) fn read_manifest(path: &Path) -> Result<Source> {
             }
             place(&mut raw.mesh);
             raw.pieces.iter_mut().for_each(place);
+            for (j, a) in p.axes.iter().enumerate() {
+                let (point, direction) = (Vec3::from(a.point), Vec3::from(a.direction));
+                let big = direction.abs().max_element();
+                if !(point.is_finite() && direction.is_finite() && big > 0.0) {
+                    return Err(Error::input(
+                        path,
+                        format!(
+                            "part '{}': axis {}: the point must be finite and the direction a finite non-zero vector",
+                            p.name,
+                            j + 1
+                        ),
+                    ));
+                }
+                let axis = Axis {
+                    point,
+                    direction: (direction / big).normalize(),
+                };
+                raw.axes.push(axis.moved(|v| pose.transform_point3(v)));
+            }
             Ok(raw)
         })
         .collect::<Result<Vec<_>>>()?;

@@ -15,6 +15,7 @@ pub use mesh_file::{read_mesh_file, MeshGroup};
 pub use write::write_assembly;
 
 use crate::error::{Error, Result};
+use crate::geom::axis::Axis;
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
 use crate::geom::surface::surface_pieces;
 use crate::geom::{convex::convexity_defect, ConvexPiece, TriMesh};
@@ -93,6 +94,8 @@ pub struct RawPart {
     /// The candidates are a mesh file's OBJ groups, which may be an exporter's
     /// objects rather than convex pieces: if one is not convex, the part is its mesh.
     pub pieces_from_groups: bool,
+    /// Axes of revolution the input lists for it.
+    pub axes: Vec<Axis>,
 }
 
 impl RawPart {
@@ -102,6 +105,9 @@ impl RawPart {
             self.mesh.map_vertices(|v| v * s);
             for p in &mut self.pieces {
                 p.map_vertices(|v| v * s);
+            }
+            for a in &mut self.axes {
+                *a = a.moved(|v| v * s);
             }
         }
     }
@@ -123,6 +129,7 @@ impl RawPart {
             source,
             mesh,
             pieces,
+            axes: Vec::new(),
         }
     }
 }
@@ -305,6 +312,9 @@ pub fn build_assembly(
         for p in &mut part.pieces {
             p.map_vertices(|v| frame.to_model(v));
         }
+        for a in &mut part.axes {
+            *a = a.moved(|v| frame.to_model(v));
+        }
     }
     let tolerance = Tolerance::new(options.relative_tolerance, size * frame.unit, frame.unit)
         .with_interference(options.interference)
@@ -371,6 +381,7 @@ fn build_part(
             pieces: given,
             intake: Intake::Given,
             repairs: 0,
+            axes: raw.axes,
         };
         return Ok((part, notes));
     }
@@ -441,6 +452,7 @@ fn build_part(
         pieces,
         intake,
         repairs: repairs.len(),
+        axes: raw.axes,
     };
     Ok((part, notes))
 }

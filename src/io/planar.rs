@@ -91,6 +91,7 @@ pub fn read_planar(path: &Path, text: &str) -> Result<(String, Vec<RawPart>, Opt
                 // One polygon: the part is that piece (checked convex like any part).
                 pieces: if pieces.len() > 1 { pieces } else { Vec::new() },
                 pieces_from_groups: false,
+                axes: Vec::new(),
             })
         })
         .collect::<Result<Vec<_>>>()?;

@@ -61,6 +61,7 @@ pub(super) fn read_urdf(path: &Path, options: &LoadOptions) -> Result<Source> {
             mesh,
             pieces,
             pieces_from_groups: false,
+            axes: Vec::new(),
         });
     }
     Ok(Source {

@@ -7,6 +7,7 @@ pub mod tolerance;
 pub use parts::{PartId, PartSet};
 pub use tolerance::{show_length, Frame, Tolerance, Units, DEFAULT_RELATIVE_TOLERANCE};
 
+use crate::geom::axis::Axis;
 use crate::geom::{ConvexPiece, TriMesh, Vec3};
 use parry3d_f64::glamx::{DQuat, EulerRot};
 
@@ -20,6 +21,9 @@ pub struct Part {
     pub intake: Intake,
     /// How many kinds of repair the intake made to the mesh (each one a note).
     pub repairs: usize,
+    /// Axes of revolution the input lists for it (a manifest's `axes`), which turns
+    /// may use beside those found in its mesh.
+    pub axes: Vec<Axis>,
 }
 
 /// How a part got its convex pieces: what the intake made of its mesh.
@@ -152,6 +156,9 @@ impl Assembly {
             part.mesh.map_vertices(f);
             for piece in &mut part.pieces {
                 *piece = piece.moved(f);
+            }
+            for axis in &mut part.axes {
+                *axis = axis.moved(f);
             }
         }
     }

@@ -162,16 +162,25 @@ impl Extended {
     }
 }
 
-/// Each part's axes of revolution, each at its point nearest the model's centre
-/// (the area-weighted centroid of its surfaces, in every pose and scale the same
-/// point of the model).
+/// Each part's axes of revolution: those the input lists, then those found in its
+/// mesh, each once, at its point nearest the model's centre (the area-weighted
+/// centroid of its surfaces, in every pose and scale the same point of the model).
 fn part_axes(assembly: &Assembly) -> Vec<Vec<Axis>> {
     use rayon::prelude::*;
     let centre = model_size(assembly.parts.iter().map(|p| &p.mesh)).map_or(Vec3::ZERO, |c| c.0);
+    let tolerance = &assembly.tolerance;
     assembly
         .parts
         .par_iter()
-        .map(|p| cylinder_axes(&p.mesh, &assembly.tolerance, centre))
+        .map(|p| {
+            let mut axes: Vec<Axis> = p.axes.iter().map(|a| a.canonical(centre)).collect();
+            for a in cylinder_axes(&p.mesh, tolerance, centre) {
+                if !axes.iter().any(|b| b.coincides(&a, tolerance)) {
+                    axes.push(a);
+                }
+            }
+            axes
+        })
         .collect()
 }
 
@@ -246,6 +255,7 @@ fn end_state(assembly: &Assembly, moving: &PartSet, rest: &PartSet, pose: DAffin
             pieces,
             intake: Intake::Given,
             repairs: 0,
+            axes: Vec::new(),
         }
     };
     Assembly {

@@ -214,6 +214,7 @@ fn with_gripper(assembly: &Assembly, faces: &[Face], fingers: &[usize]) -> Assem
         pieces,
         intake: Intake::Given,
         repairs: 0,
+        axes: Vec::new(),
     });
     held.variation = None;
     held
