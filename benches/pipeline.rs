@@ -284,6 +284,7 @@ fn motions(c: &mut Criterion) {
         ("shelf2d.json", "one-step", Motions::default()),
         ("shelf2d.json", "two-step", two_step),
         ("bayonet/assembly.json", "turn", turn),
+        ("screw/assembly.json", "turn", turn),
     ] {
         let a = load(&root.join("meshes").join(m), &LoadOptions::default()).unwrap();
         let name = m.split(['/', '.']).next().unwrap();

@@ -32,34 +32,92 @@ struct Prism {
     z: [f64; 2],
 }
 
-/// A part's OBJ text, one group per prism.
-fn prisms_obj(name: &str, prisms: &[Prism]) -> String {
+/// A convex piece by its corners and faces (corner indices, counter-clockwise from
+/// outside). A face of four corners may be twisted (a thread's helical flank): it
+/// is split along the diagonal that keeps the piece convex.
+struct Piece {
+    corners: Vec<[f64; 3]>,
+    faces: Vec<Vec<usize>>,
+}
+
+impl From<&Prism> for Piece {
+    fn from(p: &Prism) -> Piece {
+        let n = p.polygon.len();
+        let corners =
+            p.z.iter()
+                .flat_map(|&z| p.polygon.iter().map(move |&[x, y]| [x, y, z]))
+                .collect();
+        let mut faces = vec![(0..n).rev().collect(), (n..2 * n).collect()];
+        faces.extend((0..n).map(|i| vec![i, (i + 1) % n, n + (i + 1) % n, n + i]));
+        Piece { corners, faces }
+    }
+}
+
+/// A convex hexahedron, corners indexed as a box's (bits 0, 1, 2 along its three
+/// directions, right-handed).
+fn hexahedron(corners: [[f64; 3]; 8]) -> Piece {
+    let faces = [
+        [0, 2, 3, 1],
+        [4, 5, 7, 6],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [0, 4, 6, 2],
+        [1, 3, 7, 5],
+    ];
+    Piece {
+        corners: corners.to_vec(),
+        faces: faces.iter().map(|f| f.to_vec()).collect(),
+    }
+}
+
+/// A part's OBJ text, one group per piece.
+fn pieces_obj(name: &str, pieces: &[Piece]) -> String {
     let mut s = format!(
         "# ndbg example part '{name}': {} convex pieces, one group each\n",
-        prisms.len()
+        pieces.len()
     );
-    let mut base = 0;
-    for (k, p) in prisms.iter().enumerate() {
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let mut base = 1;
+    for (k, p) in pieces.iter().enumerate() {
         writeln!(s, "o {name}_{k}").unwrap();
-        for z in p.z {
-            for [x, y] in &p.polygon {
-                writeln!(s, "v {x:?} {y:?} {z:?}").unwrap();
+        for [x, y, z] in &p.corners {
+            writeln!(s, "v {x:?} {y:?} {z:?}").unwrap();
+        }
+        let c = &p.corners;
+        for f in &p.faces {
+            let triangles: Vec<[usize; 3]> = match f[..] {
+                // Along a–c, d must not lie outside the plane of a, b, c.
+                [a, b, m, d] => {
+                    let outward = cross(sub(c[b], c[a]), sub(c[m], c[a]));
+                    if dot(sub(c[d], c[a]), outward) <= 0.0 {
+                        vec![[a, b, m], [a, m, d]]
+                    } else {
+                        vec![[a, b, d], [b, m, d]]
+                    }
+                }
+                _ => (1..f.len() - 1).map(|i| [f[0], f[i], f[i + 1]]).collect(),
+            };
+            for t in triangles {
+                writeln!(s, "f {} {} {}", base + t[0], base + t[1], base + t[2]).unwrap();
             }
         }
-        let n = p.polygon.len();
-        let (bottom, top) = (|i: usize| base + i + 1, |i: usize| base + n + i + 1);
-        for i in 1..n - 1 {
-            writeln!(s, "f {} {} {}", bottom(0), bottom(i + 1), bottom(i)).unwrap();
-            writeln!(s, "f {} {} {}", top(0), top(i), top(i + 1)).unwrap();
-        }
-        for i in 0..n {
-            let j = (i + 1) % n;
-            writeln!(s, "f {} {} {}", bottom(i), bottom(j), top(j)).unwrap();
-            writeln!(s, "f {} {} {}", bottom(i), top(j), top(i)).unwrap();
-        }
-        base += 2 * n;
+        base += p.corners.len();
     }
     s
+}
+
+/// A part's OBJ text from prisms.
+fn prisms_obj(name: &str, prisms: &[Prism]) -> String {
+    let pieces: Vec<Piece> = prisms.iter().map(Piece::from).collect();
+    pieces_obj(name, &pieces)
 }
 
 /// The point at `radius` and `degrees` about the z axis.
@@ -96,6 +154,47 @@ fn ring(sides: usize, radii: [f64; 2], z: [f64; 2], gaps: &[usize]) -> Vec<Prism
         .collect()
 }
 
+/// A square thread's ridge about the z axis, 24 segments a turn, from angle 0 over
+/// `turns`, between `radii`, `height` high, its bottom at `z0` at angle 0 and rising
+/// by `pitch` a turn.
+fn thread(radii: [f64; 2], height: f64, z0: f64, pitch: f64, turns: f64) -> Vec<Piece> {
+    let count = (turns * 24.0).round() as usize;
+    (0..count)
+        .map(|k| {
+            hexahedron(std::array::from_fn(|i| {
+                let turn = (k + (i >> 1 & 1)) as f64 / 24.0;
+                let [x, y] = polar(radii[i & 1], 360.0 * turn);
+                [x, y, z0 + pitch * turn + height * (i >> 2) as f64]
+            }))
+        })
+        .collect()
+}
+
+/// A screw in a tapped hole (mm): its square thread, pitch 1.5, in the block's, its
+/// head resting on the block. No translation frees it; screwed out two turns and a
+/// bit, it lifts off. Meshes show no helix, so the manifest lists the thread: the
+/// block's axis with its pitch. Manifest only (a URDF has no place for a thread).
+fn write_screw(root: &Path) {
+    let dir = root.join("meshes").join("screw");
+    let pitch = 1.5;
+    let mut screw: Vec<Piece> = [disk(24, 2.0, [0.0, 3.5]), disk(24, 3.5, [3.5, 5.0])]
+        .iter()
+        .map(Piece::from)
+        .collect();
+    screw.extend(thread([1.9, 2.6], 0.5, 0.5, pitch, 1.5));
+    let mut block: Vec<Piece> = ring(24, [2.8, 6.0], [0.0, 3.5], &[])
+        .iter()
+        .map(Piece::from)
+        .collect();
+    block.extend(thread([2.1, 2.9], 0.7, 1.15, pitch, 1.0));
+    write(&dir.join("screw.obj"), &pieces_obj("screw", &screw));
+    write(&dir.join("block.obj"), &pieces_obj("block", &block));
+    let manifest = format!(
+        "{{\n  \"name\": \"screw\",\n  \"about\": \"a screw in a tapped hole: unscrewed (pitch 1.5 mm), then up\",\n  \"units\": \"mm\",\n  \"parts\": [\n    {{\"name\": \"block\", \"mesh\": \"block.obj\", \"axes\": [{{\"point\": [0, 0, 0], \"direction\": [0, 0, 1], \"pitch\": {pitch:?}}}]}},\n    {{\"name\": \"screw\", \"mesh\": \"screw.obj\"}}\n  ]\n}}\n"
+    );
+    write(&dir.join("assembly.json"), &manifest);
+}
+
 fn bayonet() -> Model {
     // A cap over a post, its inner lip under the post's two lugs: no translation
     // frees it (up, the lip meets the lugs), but turned a quarter, the lip's two
@@ -130,45 +229,16 @@ fn bayonet() -> Model {
 }
 
 fn obj(name: &str, boxes: &[Cuboid]) -> String {
-    let mut s = format!(
-        "# ndbg example part '{name}': {} convex pieces, one group each\n",
-        boxes.len()
-    );
-    for (k, b) in boxes.iter().enumerate() {
-        let base = 8 * k;
-        writeln!(s, "o {name}_{k}").unwrap();
-        for i in 0..8 {
-            let x = if i & 1 == 0 { b[0] } else { b[3] };
-            let y = if i & 2 == 0 { b[1] } else { b[4] };
-            let z = if i & 4 == 0 { b[2] } else { b[5] };
-            writeln!(s, "v {x:?} {y:?} {z:?}").unwrap();
-        }
-        // Counter-clockwise seen from outside.
-        for f in [
-            [0, 2, 3],
-            [0, 3, 1],
-            [4, 5, 7],
-            [4, 7, 6],
-            [0, 1, 5],
-            [0, 5, 4],
-            [2, 6, 7],
-            [2, 7, 3],
-            [0, 4, 6],
-            [0, 6, 2],
-            [1, 3, 7],
-            [1, 7, 5],
-        ] {
-            writeln!(
-                s,
-                "f {} {} {}",
-                base + f[0] + 1,
-                base + f[1] + 1,
-                base + f[2] + 1
-            )
-            .unwrap();
-        }
-    }
-    s
+    let pieces: Vec<Piece> = boxes
+        .iter()
+        .map(|b| {
+            hexahedron(std::array::from_fn(|i| {
+                let pick = |bit: usize, axis: usize| b[axis + 3 * (i >> bit & 1)];
+                [pick(0, 0), pick(1, 1), pick(2, 2)]
+            }))
+        })
+        .collect();
+    pieces_obj(name, &pieces)
 }
 
 /// A square tube along x from `x0` to `x1`, hole half-width `r`, wall `w`.
@@ -619,6 +689,7 @@ pub fn write_all(root: &Path) {
         write_model(root, &m);
     }
     write_stack(root);
+    write_screw(root);
     // A U-shaped frame, a peg in its slot (an exact fit: out along +y only), and a cap
     // lying across the frame's arms (it slides off along a half-circle of directions).
     write_planar(

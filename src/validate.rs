@@ -6,8 +6,8 @@
 //! tried first and reports 0 for long sweeps that do intersect.)
 
 use crate::error::Result;
-use crate::geom::axis::{Axis, TurnSweep};
-use crate::geom::sat::{penetration_depth, Swept};
+use crate::geom::axis::{Axis, Screw, TurnSweep};
+use crate::geom::sat::{penetration_depth, Polytope, Swept};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
 use crate::model::{show_length, Assembly, Units};
@@ -150,8 +150,9 @@ fn foreign_parts(plan: &Plan, index: &HashMap<&str, usize>) -> Option<Failure> {
 pub enum Leg {
     /// From `start` (a rigid motion from the parts' places), a translation by `by`.
     Slide { start: DAffine3, by: Vec3 },
-    /// From the parts' places, a turn by `angle` radians about `axis`.
-    Turn { axis: Axis, angle: f64 },
+    /// From the parts' places, a screw motion (a plain turn where its lead is 0) by
+    /// `angle` radians.
+    Turn { screw: Screw, angle: f64 },
 }
 
 /// A sweep to check: step (from 1), moving part, staying part, and the leg.
@@ -246,45 +247,76 @@ fn legs(assembly: &Assembly, step: &Step) -> std::result::Result<Vec<Leg>, Strin
                 slide(DAffine3::from_translation(shift)),
             ])
         }
-        (MotionKind::RotateTranslate, None, Some(turn)) => {
+        (kind @ (MotionKind::RotateTranslate | MotionKind::ScrewTranslate), None, Some(turn)) => {
             let direction = unit(turn.axis, "the rotation's axis ")?;
             let point = Vec3::from(turn.point);
             if !point.is_finite() {
                 return Err("the rotation's point is not finite".into());
             }
-            if !(turn.angle.is_finite() && turn.angle != 0.0 && turn.angle.abs() <= TAU) {
+            let screws = kind == MotionKind::ScrewTranslate;
+            if !turn.pitch.is_finite() || screws == (turn.pitch == 0.0) {
                 return Err(format!(
-                    "the rotation's angle {} is not a non-zero number of radians within a turn",
+                    "the rotation's pitch {} must be {} for motion '{}'",
+                    turn.pitch,
+                    if screws {
+                        "finite and non-zero"
+                    } else {
+                        "0 (or absent)"
+                    },
+                    motion_name(kind)
+                ));
+            }
+            let revolutions = if screws { SCREW_REVOLUTIONS } else { 1.0 };
+            if !(turn.angle.is_finite()
+                && turn.angle != 0.0
+                && turn.angle.abs() <= revolutions * TAU)
+            {
+                return Err(format!(
+                    "the rotation's angle {} is not a non-zero number of radians within {revolutions} revolution(s)",
                     turn.angle
                 ));
             }
-            let axis = Axis {
-                point: assembly.frame.to_model(point),
-                direction,
+            let screw = Screw {
+                axis: Axis {
+                    point: assembly.frame.to_model(point),
+                    direction,
+                },
+                lead: tolerance.to_model(turn.pitch) / TAU,
             };
             Ok(vec![
                 Leg::Turn {
-                    axis,
+                    screw,
                     angle: turn.angle,
                 },
-                slide(axis.turn(turn.angle)),
+                slide(screw.pose(turn.angle)),
             ])
         }
         (motion, first, rotation) => Err(mismatch(motion, first.is_some(), rotation.is_some())),
     }
 }
 
-/// What is wrong with a step whose motion does not match the legs it gives.
-fn mismatch(motion: MotionKind, first: bool, rotation: bool) -> String {
-    let name = match motion {
+/// A screw motion in a plan turns at most this many revolutions.
+const SCREW_REVOLUTIONS: f64 = 10.0;
+
+/// A motion as plans name it.
+fn motion_name(motion: MotionKind) -> &'static str {
+    match motion {
         MotionKind::Translate => "translate",
         MotionKind::TranslateTranslate => "translate-translate",
         MotionKind::RotateTranslate => "rotate-translate",
-    };
+        MotionKind::ScrewTranslate => "screw-translate",
+    }
+}
+
+/// What is wrong with a step whose motion does not match the legs it gives.
+fn mismatch(motion: MotionKind, first: bool, rotation: bool) -> String {
+    let name = motion_name(motion);
     let needs = match motion {
         MotionKind::Translate => "neither a 'first' leg nor a 'rotation'",
         MotionKind::TranslateTranslate => "a 'first' leg and no 'rotation'",
-        MotionKind::RotateTranslate => "a 'rotation' and no 'first' leg",
+        MotionKind::RotateTranslate | MotionKind::ScrewTranslate => {
+            "a 'rotation' and no 'first' leg"
+        }
     };
     let has = match (first, rotation) {
         (false, false) => "neither",
@@ -336,7 +368,8 @@ pub fn unit_direction(d: [f64; 3]) -> Option<Vec3> {
 /// `staying`, over all their piece pairs: exactly where it is more than `within` (for
 /// a turn, up to its steps' bulge), and where it is not, perhaps a bound between the
 /// depth and `within`. A turn is replayed in steps whose chord error is at most half
-/// the contact tolerance ([`TurnSweep`] bounds each step's sweep).
+/// the contact tolerance where a coarser one's bound is deeper than `within`
+/// ([`TurnSweep`] bounds each step's sweep, never less than the truth).
 pub fn part_sweep_depth(
     assembly: &Assembly,
     moving: usize,
@@ -360,40 +393,98 @@ pub fn part_sweep_depth(
                 others.iter().map(move |b| sweep_depth(&a, by, b, within))
             })
             .fold(0.0, f64::max),
-        Leg::Turn { axis, angle } => {
+        Leg::Turn { screw, angle } => {
             let radius = pieces
                 .iter()
                 .flat_map(|a| a.vertices())
-                .map(|&v| axis.distance(v))
+                .map(|&v| screw.axis.distance(v))
                 .fold(0.0, f64::max);
-            // A chord of a circle of radius r over angle Δ is off it by r(1 − cos Δ/2).
+            // A chord of a circle of radius r over angle Δ is off it by r(1 − cos Δ/2):
+            // the finest step's is half the contact tolerance.
             let chord = assembly.tolerance.contact() / 2.0;
-            let step = 2.0 * (1.0 - chord / radius).max(-1.0).acos();
-            let steps = (angle.abs() / step).ceil().max(1.0) as usize;
-            let at = |k: usize| angle * k as f64 / steps as f64;
-            (0..steps)
-                .flat_map(|k| {
-                    pieces.iter().flat_map(move |a| {
-                        let sweep = TurnSweep::of(a, &axis, (at(k), at(k + 1)));
-                        others
-                            .iter()
-                            .map(|b| sweep.depth(b, within))
-                            .collect::<Vec<_>>()
-                    })
+            let finest = 2.0 * (1.0 - chord / radius).max(-1.0).acos();
+            let coarse = (angle.abs() / COARSE_TURN).ceil().max(1.0);
+            let at = |k: f64| angle * k / coarse;
+            (0..coarse as usize)
+                .map(|k| {
+                    let span = (at(k as f64), at(k as f64 + 1.0));
+                    turn_depth(pieces, others, &screw, span, within, finest)
                 })
                 .fold(0.0, f64::max)
         }
     }
 }
 
+/// A turn is replayed in spans of at most this (3°), each halved where its sweep's
+/// bound is deeper than the tolerance, down to spans whose chord error is half of it.
+const COARSE_TURN: f64 = std::f64::consts::PI / 60.0;
+
+/// The deepest penetration of `pieces`, moved by `screw` over `span` (radians), into
+/// `others`: the sweeps' bound where it is within `within`; the depth at the span's
+/// end where that is deeper (a collision for sure); else the deepest of the span's
+/// halves, down to spans of `finest`, where the bound is the depth up to half the
+/// tolerance.
+fn turn_depth(
+    pieces: &[ConvexPiece],
+    others: &[ConvexPiece],
+    screw: &Screw,
+    span: (f64, f64),
+    within: f64,
+    finest: f64,
+) -> f64 {
+    let bound = pieces
+        .iter()
+        .flat_map(|a| {
+            let sweep = TurnSweep::of(a, screw, span);
+            others
+                .iter()
+                .map(|b| sweep.depth(b, within))
+                .collect::<Vec<_>>()
+        })
+        .fold(0.0, f64::max);
+    if bound <= within || (span.1 - span.0).abs() <= finest {
+        return bound;
+    }
+    // The pose at the span's end is swept through: deeper than `within` there, the
+    // motion collides at least that deep, and halving the span tells no more.
+    let end = screw.pose(span.1);
+    let posed = pieces
+        .iter()
+        .flat_map(|a| {
+            let a = a.moved(|v| end.transform_point3(v));
+            others
+                .iter()
+                .map(|b| depth(a.polytope(), b, within))
+                .collect::<Vec<_>>()
+        })
+        .fold(0.0, f64::max);
+    if posed > within {
+        return posed;
+    }
+    let middle = (span.0 + span.1) / 2.0;
+    turn_depth(pieces, others, screw, (span.0, middle), within, finest).max(turn_depth(
+        pieces,
+        others,
+        screw,
+        (middle, span.1),
+        within,
+        finest,
+    ))
+}
+
 /// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart; exact
 /// where more than `within`, as [`penetration_depth`] gives it).
 fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece, within: f64) -> f64 {
-    let swept = Swept::of(a, d);
-    let (sl, sh) = crate::geom::convex::bounds(swept.polytope().vertices);
+    depth(Swept::of(a, d).polytope(), b, within)
+}
+
+/// Penetration depth of `a` into piece `b`, as [`penetration_depth`] gives it (0
+/// where their boxes are apart).
+fn depth(a: Polytope, b: &ConvexPiece, within: f64) -> f64 {
+    let (al, ah) = crate::geom::convex::bounds(a.vertices);
     let (bl, bh) = b.bounds();
-    if (bl - sh).max(sl - bh).max_element() > 0.0 {
+    if (bl - ah).max(al - bh).max_element() > 0.0 {
         return 0.0;
     }
-    penetration_depth(swept.polytope(), b.polytope(), PARALLEL, within)
+    penetration_depth(a, b.polytope(), PARALLEL, within)
 }

@@ -107,6 +107,7 @@ fn a_turn_through_a_part_or_without_its_fields_fails_the_replay() {
         point: [5.0, 3.0, 2.5],
         axis: [0.0, 0.0, 1.0],
         angle: 0.3,
+        pitch: 0.0,
     });
     // Straight up (+z) would be free, were the turn not blocked by the walls.
     step.direction = [0.0, 0.0, 1.0];
@@ -268,10 +269,13 @@ fn a_listed_axis_turns_what_no_tessellated_cylinder_shows() {
     }
     assert!(!planned(&a, TURN).feasible, "a hexagonal post has no axis");
     let base = a.parts.iter_mut().find(|p| p.name == "base").unwrap();
-    base.axes.push(Axis {
-        point: frame.to_model(Vec3::ZERO),
-        direction: Vec3::Z,
-    });
+    base.axes.push(
+        Axis {
+            point: frame.to_model(Vec3::ZERO),
+            direction: Vec3::Z,
+        }
+        .plain(),
+    );
     let plan = planned(&a, TURN);
     assert!(plan.feasible, "{plan:?}");
     let turn = plan.steps[0].rotation.unwrap();
@@ -309,7 +313,7 @@ fn manifest_axes_move_with_the_pose_and_bad_ones_are_errors() {
     )
     .unwrap();
     let a = load_path(&path);
-    let axis = a.parts[0].axes[0];
+    let axis = a.parts[0].axes[0].axis;
     // A quarter turn about x takes z to −y; the point (0, 0, 5) to (1, −3, 3).
     assert!(
         (axis.direction - Vec3::new(0.0, -1.0, 0.0)).length() < 1e-12,
@@ -329,14 +333,15 @@ fn manifest_axes_move_with_the_pose_and_bad_ones_are_errors() {
             "malformed",
         ),
         (
-            r#"{"point": [0, 0, 5], "direction": [0, 0, 1], "pitch": 1}"#,
-            "pitch",
+            r#"{"point": [0, 0, 5], "direction": [0, 0, 1], "lead": 1}"#,
+            "lead",
         ),
     ] {
         std::fs::write(&path, manifest(axis)).unwrap();
-        let err = load(&path, &LoadOptions::default())
-            .unwrap_err()
-            .to_string();
+        let Err(err) = load(&path, &LoadOptions::default()) else {
+            panic!("{axis}: loaded")
+        };
+        let err = err.to_string();
         assert!(
             err.contains(says) && err.contains("assembly.json"),
             "{axis}: {err}"
@@ -346,4 +351,68 @@ fn manifest_axes_move_with_the_pose_and_bad_ones_are_errors() {
         }
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The screw in its tapped hole, whose thread the manifest lists (pitch 1.5 mm on
+/// the block's axis), leaves by screwing out more than a turn, then up, in every
+/// pose and scale; the replay follows the helix, so that a wrong pitch, the other
+/// way, or half as far fails; without the listed thread it stays stuck.
+#[test]
+fn the_screw_unscrews_along_its_listed_thread_then_lifts() {
+    for scale in [1e-6, 1.0, 1e6] {
+        let options = LoadOptions {
+            scale,
+            ..LoadOptions::default()
+        };
+        let loaded = load(&repo("meshes/screw/assembly.json"), &options).unwrap();
+        for seed in 0..2u64 {
+            let q = if seed == 0 {
+                DQuat::IDENTITY
+            } else {
+                rotation(seed + 20)
+            };
+            let a = rotated(&loaded, q);
+            let label = format!("scale {scale}, rotation {seed}");
+            assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
+            let plan = planned(&a, TURN);
+            assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
+            let step = &plan.steps[0];
+            assert_eq!(step.motion, MotionKind::ScrewTranslate, "{label}");
+            assert_eq!(step.moving, ["screw"], "{label}");
+            let turn = step.rotation.unwrap();
+            let axis = q * Vec3::Z;
+            assert!(Vec3::from(turn.axis).cross(axis).length() < 1e-9, "{label}");
+            // Out along the axis: the thread is right-handed.
+            let advance = Vec3::from(turn.axis) * (turn.pitch * turn.angle);
+            assert!(advance.dot(axis) > 0.0, "{label}: {turn:?}");
+            assert!(
+                (turn.pitch - 1.5 * scale).abs() < 1e-9 * scale,
+                "{label}: {}",
+                turn.pitch
+            );
+            assert!(
+                turn.angle.abs() > std::f64::consts::TAU,
+                "{label}: {turn:?}"
+            );
+            assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
+            for (what, change) in [
+                ("a wrong pitch", (0.8, 1.0)),
+                ("the other way", (1.0, -1.0)),
+                ("half as far", (1.0, 0.5)),
+            ] {
+                let mut bad = plan.clone();
+                let r = bad.steps[0].rotation.as_mut().unwrap();
+                (r.pitch, r.angle) = (r.pitch * change.0, r.angle * change.1);
+                assert!(collides(&a, &bad), "{label}: {what}");
+            }
+        }
+    }
+    let mut plain = load_path(&repo("meshes/screw/assembly.json"));
+    for p in &mut plain.parts {
+        p.axes.clear();
+    }
+    assert!(
+        !planned(&plain, TURN).feasible,
+        "a plain turn frees the screw"
+    );
 }

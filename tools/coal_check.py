@@ -38,6 +38,7 @@ import tempfile
 import coal
 import numpy as np
 import trimesh
+from scipy.spatial import ConvexHull, QhullError
 
 
 def ndbg(binary, args):
@@ -175,40 +176,91 @@ class Model:
                 worst = max(worst, depth)
         return worst / self.unit
 
-    def turn_depth(self, moving, staying, point, axis, angle):
+    def turn_depth(self, moving, staying, point, axis, angle, pitch):
         """Deepest penetration of part `moving` turning by `angle` about the line
-        through `point` along `axis` into part `staying`, replayed in steps: each
-        step's sweep lies within the hull of its two poses grown by the chord error
-        s (each point moves on an arc), so the depth is that hull's plus s, and the
-        steps are small enough that s is at most half the tolerance."""
+        through `point` along `axis` (advancing along it by `pitch` a revolution, for
+        a screw) into part `staying`, replayed in spans of at most 3 degrees: a span's
+        sweep lies within the hull of its two poses grown by its chord error s (each
+        point moves on an arc, or a helix, whose advance is linear as the chord's),
+        so its depth is at most that hull's plus s. Where that bound is deeper than
+        the tolerance, the span is halved, down to spans whose s is half the
+        tolerance."""
         point = np.asarray(point, dtype=float) * self.unit
-        thickness = self.tol * self.unit
-        pieces = self.pieces[moving]
-        radius = max(np.linalg.norm(np.cross(q - point, axis), axis=1).max() for q in pieces)
-        chord = self.tol * self.unit / 2.0
-        step = 2.0 * math.acos(max(-1.0, 1.0 - chord / radius)) if radius > 0 else abs(angle)
-        steps = max(1, math.ceil(abs(angle) / step))
-        sagitta = radius * (1.0 - math.cos(abs(angle) / steps / 2.0))
+        lead = pitch * self.unit / (2 * math.pi)
+        tol = self.tol * self.unit
+        thickness = tol
+
+        rotations = {}
+
+        def posed(a, t):
+            if t not in rotations:
+                rotations[t] = turning(axis, t)
+            return (a - point) @ rotations[t].T + point + lead * t * axis
+
+        u = np.cross(axis, [1.0, 0.0, 0.0] if abs(axis[0]) < 0.9 else [0.0, 1.0, 0.0])
+        u /= np.linalg.norm(u)
+        w = np.cross(axis, u)
+
+        def cylinder(q):
+            """The radii and heights along the axis the hull of a point set spans: the
+            least radius is the distance from the axis to the hull's shadow across it
+            (a chord comes nearer than its ends), 0 where that covers the axis."""
+            rel = q - point
+            h = rel @ axis
+            flat = np.stack([rel @ u, rel @ w], axis=1)
+            try:
+                ring = flat[ConvexHull(flat).vertices]
+            except QhullError:
+                return 0.0, np.linalg.norm(flat, axis=1).max(), h.min(), h.max()
+            ends = np.roll(ring, -1, axis=0) - ring
+            inside = np.all(ring[:, 0] * ends[:, 1] - ring[:, 1] * ends[:, 0] >= 0)
+            t = np.clip(-(ring * ends).sum(1) / np.maximum((ends * ends).sum(1), 1e-300), 0, 1)
+            nearest = 0.0 if inside else np.linalg.norm(ring + t[:, None] * ends, axis=1).min()
+            return nearest, np.linalg.norm(flat, axis=1).max(), h.min(), h.max()
+
+        def bound(a, b, hb, t0, t1, radius):
+            two = np.vstack([posed(a, t0), posed(a, t1)])
+            sagitta = radius * (1.0 - math.cos(abs(t1 - t0) / 2.0))
+            lo, hi = two.min(0) - sagitta, two.max(0) + sagitta
+            if np.any(b.min(0) > hi) or np.any(b.max(0) < lo):
+                return -math.inf, sagitta
+            if hb is None or flat_normal(two, thickness) is not None:
+                depth = sat_depth(two, b, thickness=thickness)
+            else:
+                res = coal.DistanceResult()
+                depth = -coal.distance(coal_hull(two), self.identity, hb, self.identity, self.request, res)
+                if depth > self.size * self.unit or not math.isfinite(depth):
+                    depth = sat_depth(two, b, thickness=thickness)
+            return depth + sagitta, sagitta
+
+        def deepest(a, b, hb, t0, t1, radius):
+            depth, sagitta = bound(a, b, hb, t0, t1, radius)
+            if depth <= tol or sagitta <= tol / 2:
+                return depth
+            # The pose at the span's end is swept through: deeper than the tolerance
+            # there, the motion collides at least that deep.
+            end = posed(a, t1)
+            at_end = sat_depth(end, b, thickness=thickness)
+            if at_end > tol:
+                return at_end
+            mid = (t0 + t1) / 2
+            return max(deepest(a, b, hb, t0, mid, radius), deepest(a, b, hb, mid, t1, radius))
+
+        spans = max(1, math.ceil(abs(angle) / math.radians(3)))
+        advance = lead * angle
         worst = 0.0
-        for k in range(steps):
-            r0, r1 = turning(axis, angle * k / steps), turning(axis, angle * (k + 1) / steps)
-            for a in pieces:
-                two = np.vstack([(a - point) @ r0.T + point, (a - point) @ r1.T + point])
-                lo, hi = two.min(0) - sagitta, two.max(0) + sagitta
-                near = ~(np.any(self.lo[staying] > hi, axis=1) | np.any(self.hi[staying] < lo, axis=1))
-                hull = None
-                for j in np.flatnonzero(near):
-                    b, hb = self.pieces[staying][j], self.hulls[staying][j]
-                    if hb is None or flat_normal(two, thickness) is not None:
-                        depth = sat_depth(two, b, thickness=thickness)
-                    else:
-                        if hull is None:
-                            hull = coal_hull(two)
-                        res = coal.DistanceResult()
-                        depth = -coal.distance(hull, self.identity, hb, self.identity, self.request, res)
-                        if depth > self.size * self.unit or not math.isfinite(depth):
-                            depth = sat_depth(two, b, thickness=thickness)
-                    worst = max(worst, depth + sagitta)
+        others = [(b, hb, cylinder(b)) for b, hb in zip(self.pieces[staying], self.hulls[staying])]
+        for a in self.pieces[moving]:
+            r0, radius, h0, h1 = cylinder(a)
+            h0, h1 = h0 + min(0.0, advance), h1 + max(0.0, advance)
+            for b, hb, (s0, s1, g0, g1) in others:
+                # Turning keeps each point's radius; a screw moves its height by the
+                # advance at most: pieces whose radii or heights never meet stay apart.
+                if s0 > radius + tol or s1 < r0 - tol or g0 > h1 + tol or g1 < h0 - tol:
+                    continue
+                for k in range(spans):
+                    t0, t1 = angle * k / spans, angle * (k + 1) / spans
+                    worst = max(worst, deepest(a, b, hb, t0, t1, radius))
         return worst / self.unit
 
 
@@ -223,18 +275,21 @@ def legs(step, reach):
     """The legs of a step's motion: ("slide", start, translation), the start a rigid
     motion (rotation, translation) or none, or ("turn", point, axis, angle); a
     two-step motion goes its first leg, then from there to infinity, and a turning
-    one turns, then goes from there to infinity."""
+    one turns (or screws), then goes from there to infinity."""
     d = np.asarray(step["direction"], dtype=float)
     last = d / np.linalg.norm(d) * reach
     motion = step.get("motion", "translate")
     if motion == "translate":
         return [("slide", None, last)]
-    if motion == "rotate-translate":
+    if motion in ("rotate-translate", "screw-translate"):
         r = step["rotation"]
         point, axis = np.asarray(r["point"], dtype=float), np.asarray(r["axis"], dtype=float)
         axis = axis / np.linalg.norm(axis)
+        pitch = r.get("pitch", 0.0)
         turn = turning(axis, r["angle"])
-        return [("turn", point, axis, r["angle"]), ("slide", (turn, point - turn @ point), last)]
+        advance = axis * pitch * r["angle"] / (2 * math.pi)
+        return [("turn", point, axis, r["angle"], pitch),
+                ("slide", (turn, point - turn @ point + advance), last)]
     first = step["first"]
     f = np.asarray(first["direction"], dtype=float)
     shift = f / np.linalg.norm(f) * first["distance"]

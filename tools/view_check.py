@@ -114,7 +114,9 @@ def check(binary, outdir, path, options):
             _, half = status(page, "t=0.5")
             turned = json.loads(half["turns"])
             for name, angle in turned.items():
-                want = abs(math.degrees(turn["angle"])) if name in steps[0]["moving"] else 0.0
+                # A pose's turn is the angle folded into half a revolution.
+                folded = abs(math.degrees(turn["angle"])) % 360
+                want = min(folded, 360 - folded) if name in steps[0]["moving"] else 0.0
                 if abs(angle - want) > 0.5:
                     failures.append(f"slider: {name} is turned {angle:.1f} degrees at t=0.5, not {want:.1f}")
         changed = np.any(shot1 != shot0, axis=2).mean()

@@ -95,10 +95,20 @@ pub fn plan(plan: &Plan) {
                 format!("by {by} along {}, then ", direction(f.direction))
             }
             (None, Some(r)) => format!(
-                "turning {:.1}° about {} through {}, then ",
+                "{} {:.1}° about {} through {}{}, then ",
+                if r.pitch == 0.0 {
+                    "turning"
+                } else {
+                    "screwing"
+                },
                 r.angle.to_degrees(),
                 direction(r.axis),
-                point(r.point)
+                point(r.point),
+                if r.pitch == 0.0 {
+                    String::new()
+                } else {
+                    format!(" (pitch {})", ndbg::model::show_length(r.pitch, None))
+                }
             ),
             (None, None) => String::new(),
         };

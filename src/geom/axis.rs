@@ -54,6 +54,14 @@ impl Axis {
         }
     }
 
+    /// The screw motion about the line with no lead: a plain turn.
+    pub fn plain(self) -> Screw {
+        Screw {
+            axis: self,
+            lead: 0.0,
+        }
+    }
+
     /// How far `p` is from the line.
     pub fn distance(&self, p: Vec3) -> f64 {
         let r = p - self.point;
@@ -82,6 +90,34 @@ impl Axis {
         Axis {
             point: foot,
             direction: d * sign,
+        }
+    }
+}
+
+/// A screw motion: turning by θ radians about `axis` (right-handed) advances by
+/// `lead` · θ along its direction (a thread's pitch over 2π; 0 for a plain turn).
+/// The sign of the lead is the thread's hand, the same whichever way the axis
+/// points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Screw {
+    pub axis: Axis,
+    pub lead: f64,
+}
+
+impl Screw {
+    /// Where the motion by `angle` radians takes a point.
+    pub fn pose(&self, angle: f64) -> DAffine3 {
+        DAffine3::from_translation(self.axis.direction * (self.lead * angle))
+            * self.axis.turn(angle)
+    }
+
+    /// The screw moved by the rigid motion (or uniform scaling) `f`: its lead scales
+    /// as lengths do.
+    pub fn moved(&self, f: impl Fn(Vec3) -> Vec3) -> Screw {
+        let stretch = (f(self.axis.point + self.axis.direction) - f(self.axis.point)).length();
+        Screw {
+            axis: self.axis.moved(f),
+            lead: self.lead * stretch,
         }
     }
 }
@@ -225,11 +261,12 @@ fn circle_through(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Option<([f64; 2], f6
     Some(([a[0] + ox, a[1] + oy], (ox * ox + oy * oy).sqrt()))
 }
 
-/// The region a convex piece sweeps turning about an axis from one angle to another
-/// (radians, at most a quarter turn apart), as the separating-axis test bounds it:
-/// the sweep lies within the hull of the two poses grown by the sagitta s of the
-/// farthest vertex's arc, and only across the axis (each point moves on a circle
-/// about it), so along a unit normal n the growth is s·|n × axis|, and a face
+/// The region a convex piece sweeps by a screw motion (a turn, where its lead is 0)
+/// from one angle to another (radians, at most a quarter turn apart), as the
+/// separating-axis test bounds it: the sweep lies within the hull of the two poses
+/// grown by the sagitta s of the farthest vertex's arc, and only across the axis
+/// (each point moves on a helix about it, whose advance is linear in the angle as
+/// the chord's is), so along a unit normal n the growth is s·|n × axis|, and a face
 /// sliding on a plane across the axis keeps its contact exactly.
 pub struct TurnSweep<'a> {
     piece: &'a ConvexPiece,
@@ -242,8 +279,9 @@ pub struct TurnSweep<'a> {
 }
 
 impl<'a> TurnSweep<'a> {
-    pub fn of(piece: &'a ConvexPiece, axis: &Axis, (from, to): (f64, f64)) -> TurnSweep<'a> {
-        let (start, end) = (axis.turn(from), axis.turn(to));
+    pub fn of(piece: &'a ConvexPiece, screw: &Screw, (from, to): (f64, f64)) -> TurnSweep<'a> {
+        let (start, end) = (screw.pose(from), screw.pose(to));
+        let axis = &screw.axis;
         let radius = piece
             .vertices()
             .iter()
@@ -388,11 +426,14 @@ mod tests {
         let slab = block(Vec3::new(-3.0, -3.0, -1.0), Vec3::new(3.0, 3.0, 0.0));
         for k in 1..=6 {
             let to = 0.25 * k as f64;
-            assert!(TurnSweep::of(&cube, &axis, (to - 0.25, to)).depth(&slab, 1e-9) <= 1e-9);
+            assert!(
+                TurnSweep::of(&cube, &axis.plain(), (to - 0.25, to)).depth(&slab, 1e-9) <= 1e-9
+            );
         }
         // A wall at x = 1.2: the corner at radius √2 reaches x = √2 at 45°.
         let wall = block(Vec3::new(1.2, -3.0, 0.5), Vec3::new(2.0, 3.0, 1.5));
-        let depth = |from: f64, to: f64| TurnSweep::of(&cube, &axis, (from, to)).depth(&wall, 1e-9);
+        let depth =
+            |from: f64, to: f64| TurnSweep::of(&cube, &axis.plain(), (from, to)).depth(&wall, 1e-9);
         assert_eq!(depth(0.0, 0.1), 0.0);
         let deepest = depth(0.7, 0.9);
         let truth = 2f64.sqrt() - 1.2;

@@ -7,15 +7,17 @@
 //!   {"name": "base", "mesh": "base.obj"},
 //!   {"name": "peg", "mesh": "peg.stl", "convex_pieces": ["peg_0.obj", "peg_1.obj"],
 //!    "pose": {"translation": [0, 0, 1], "quaternion": [0, 0, 0, 1]},
-//!    "axes": [{"point": [0, 0, 0], "direction": [0, 0, 1]}]}]}
+//!    "axes": [{"point": [0, 0, 0], "direction": [0, 0, 1], "pitch": 1.5}]}]}
 //! ```
 //! The quaternion is `[x, y, z, w]`; the pose maps the mesh (and the axes, given in
 //! the mesh's coordinates) into the assembled pose. An axis is a line the part may
-//! turn about (`plan --turn`), beside those found in its mesh.
+//! turn about (`plan --turn`), beside those found in its mesh; with a `pitch` (the
+//! advance per revolution, positive for a right-handed thread), a thread it screws
+//! along.
 
 use super::{read_mesh_file, RawPart, Source};
 use crate::error::{Error, Result};
-use crate::geom::axis::Axis;
+use crate::geom::axis::{Axis, Screw};
 use crate::geom::{TriMesh, Vec3};
 use crate::model::Units;
 use parry3d_f64::glamx::{DAffine3, DQuat};
@@ -61,6 +63,8 @@ const PART_KEYS: [&str; 5] = ["name", "mesh", "convex_pieces", "pose", "axes"];
 struct ManifestAxis {
     point: [f64; 3],
     direction: [f64; 3],
+    #[serde(default)]
+    pitch: f64,
 }
 
 /// A key that is no known key but within two edits of one (or one's prefix): a typo.
@@ -211,11 +215,14 @@ pub(super) fn read_manifest(path: &Path) -> Result<Source> {
                         ),
                     ));
                 }
-                let axis = Axis {
-                    point,
-                    direction: (direction / big).normalize(),
+                let screw = Screw {
+                    axis: Axis {
+                        point,
+                        direction: (direction / big).normalize(),
+                    },
+                    lead: a.pitch / std::f64::consts::TAU,
                 };
-                raw.axes.push(axis.moved(|v| pose.transform_point3(v)));
+                raw.axes.push(screw.moved(|v| pose.transform_point3(v)));
             }
             Ok(raw)
         })

@@ -15,7 +15,7 @@ pub use mesh_file::{read_mesh_file, MeshGroup};
 pub use write::write_assembly;
 
 use crate::error::{Error, Result};
-use crate::geom::axis::Axis;
+use crate::geom::axis::Screw;
 use crate::geom::decompose::{approximate_convex_decomposition, exact_convex_decomposition};
 use crate::geom::surface::surface_pieces;
 use crate::geom::{convex::convexity_defect, ConvexPiece, TriMesh};
@@ -94,8 +94,8 @@ pub struct RawPart {
     /// The candidates are a mesh file's OBJ groups, which may be an exporter's
     /// objects rather than convex pieces: if one is not convex, the part is its mesh.
     pub pieces_from_groups: bool,
-    /// Axes of revolution the input lists for it.
-    pub axes: Vec<Axis>,
+    /// Axes of revolution the input lists for it, with their threads' leads.
+    pub axes: Vec<Screw>,
 }
 
 impl RawPart {

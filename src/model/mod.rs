@@ -7,7 +7,7 @@ pub mod tolerance;
 pub use parts::{PartId, PartSet};
 pub use tolerance::{show_length, Frame, Tolerance, Units, DEFAULT_RELATIVE_TOLERANCE};
 
-use crate::geom::axis::Axis;
+use crate::geom::axis::Screw;
 use crate::geom::{ConvexPiece, TriMesh, Vec3};
 use parry3d_f64::glamx::{DQuat, EulerRot};
 
@@ -21,9 +21,10 @@ pub struct Part {
     pub intake: Intake,
     /// How many kinds of repair the intake made to the mesh (each one a note).
     pub repairs: usize,
-    /// Axes of revolution the input lists for it (a manifest's `axes`), which turns
-    /// may use beside those found in its mesh.
-    pub axes: Vec<Axis>,
+    /// Axes of revolution the input lists for it (a manifest's `axes`), each with its
+    /// thread's lead (0 for none), which turns and screws may use beside the axes
+    /// found in its mesh.
+    pub axes: Vec<Screw>,
 }
 
 /// How a part got its convex pieces: what the intake made of its mesh.

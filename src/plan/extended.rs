@@ -17,7 +17,7 @@
 
 use super::{mover, turn, two_step, Context, Split};
 use crate::blocking::{CellKind, Local, Ndbg, Pairs};
-use crate::geom::axis::{cylinder_axes, Axis};
+use crate::geom::axis::{cylinder_axes, Screw};
 use crate::geom::{TriMesh, Vec3};
 use crate::model::tolerance::model_size;
 use crate::model::{Assembly, Intake, Part, PartSet};
@@ -50,8 +50,8 @@ impl Motions {
 pub enum First {
     /// A bounded translation: `direction` (unit) by `distance` (model units).
     Translate { direction: Vec3, distance: f64 },
-    /// A turn by `angle` radians (right-handed) about `axis`.
-    Turn { axis: Axis, angle: f64 },
+    /// A screw motion (a plain turn where its lead is 0) by `angle` radians.
+    Turn { screw: Screw, angle: f64 },
 }
 
 impl First {
@@ -62,7 +62,7 @@ impl First {
                 direction,
                 distance,
             } => DAffine3::from_translation(direction * distance),
-            First::Turn { axis, angle } => axis.turn(angle),
+            First::Turn { screw, angle } => screw.pose(angle),
         }
     }
 }
@@ -76,7 +76,7 @@ impl First {
 pub struct Extended {
     motions: Motions,
     local: OnceLock<Option<Ndbg>>,
-    axes: OnceLock<Vec<Vec<Axis>>>,
+    axes: OnceLock<Vec<Vec<Screw>>>,
     found: Mutex<std::collections::BTreeMap<PartSet, Option<Split>>>,
 }
 
@@ -149,10 +149,10 @@ impl Extended {
         }
         if self.motions.turn {
             let axes = self.axes.get_or_init(|| part_axes(assembly));
-            for (moving, axis) in turn_candidates(assembly, set, &sides, stays, axes) {
+            for (moving, screw) in turn_candidates(assembly, set, &sides, stays, axes) {
                 let rest = set.minus(&moving);
                 if let Some((first, last)) =
-                    turn::turned(assembly, &moving, &rest, axis, &mut spend)
+                    turn::turned(assembly, &moving, &rest, screw, &mut spend)
                 {
                     return Some(split(&moving, first, last));
                 }
@@ -162,10 +162,11 @@ impl Extended {
     }
 }
 
-/// Each part's axes of revolution: those the input lists, then those found in its
-/// mesh, each once, at its point nearest the model's centre (the area-weighted
-/// centroid of its surfaces, in every pose and scale the same point of the model).
-fn part_axes(assembly: &Assembly) -> Vec<Vec<Axis>> {
+/// Each part's axes of revolution, with their threads' leads: those the input
+/// lists, then those found in its mesh (plain), each line once, at its point nearest
+/// the model's centre (the area-weighted centroid of its surfaces, in every pose and
+/// scale the same point of the model).
+fn part_axes(assembly: &Assembly) -> Vec<Vec<Screw>> {
     use rayon::prelude::*;
     let centre = model_size(assembly.parts.iter().map(|p| &p.mesh)).map_or(Vec3::ZERO, |c| c.0);
     let tolerance = &assembly.tolerance;
@@ -173,10 +174,17 @@ fn part_axes(assembly: &Assembly) -> Vec<Vec<Axis>> {
         .parts
         .par_iter()
         .map(|p| {
-            let mut axes: Vec<Axis> = p.axes.iter().map(|a| a.canonical(centre)).collect();
+            let mut axes: Vec<Screw> = p
+                .axes
+                .iter()
+                .map(|s| Screw {
+                    axis: s.axis.canonical(centre),
+                    lead: s.lead,
+                })
+                .collect();
             for a in cylinder_axes(&p.mesh, tolerance, centre) {
-                if !axes.iter().any(|b| b.coincides(&a, tolerance)) {
-                    axes.push(a);
+                if !axes.iter().any(|b| b.axis.coincides(&a, tolerance)) {
+                    axes.push(a.plain());
                 }
             }
             axes
@@ -184,16 +192,17 @@ fn part_axes(assembly: &Assembly) -> Vec<Vec<Axis>> {
         .collect()
 }
 
-/// The sides that may turn and the axes they may turn about: the local sides, then
-/// each single part of `set` but the staying one, with every axis one of its parts
-/// shares with a part of the rest; at most [`MOVING_SETS`] sides.
+/// The sides that may turn and how: the local sides, then each single part of `set`
+/// but the staying one, each with every axis one of its parts shares with a part of
+/// the rest, screwing where either lists a thread on it (each lead it has), plainly
+/// turning where neither does; at most [`MOVING_SETS`] sides.
 fn turn_candidates(
     assembly: &Assembly,
     set: &PartSet,
     sides: &[PartSet],
     stays: crate::model::PartId,
-    axes: &[Vec<Axis>],
-) -> Vec<(PartSet, Axis)> {
+    axes: &[Vec<Screw>],
+) -> Vec<(PartSet, Screw)> {
     let mut tried: Vec<PartSet> = sides.to_vec();
     for p in set.iter().filter(|&p| p != stays) {
         let one = PartSet::of(set.capacity(), [p]);
@@ -205,16 +214,33 @@ fn turn_candidates(
     let mut candidates = Vec::new();
     for moving in tried.into_iter().take(MOVING_SETS) {
         let rest = set.minus(&moving);
-        let mut shared: Vec<Axis> = Vec::new();
+        let mut shared: Vec<Screw> = Vec::new();
         for a in moving.iter().flat_map(|p| &axes[p as usize]) {
-            let fits = rest
+            let fitting: Vec<&Screw> = rest
                 .iter()
-                .any(|q| axes[q as usize].iter().any(|b| a.coincides(b, tolerance)));
-            if fits && !shared.iter().any(|s| s.coincides(a, tolerance)) {
-                shared.push(*a);
+                .flat_map(|q| &axes[q as usize])
+                .filter(|b| a.axis.coincides(&b.axis, tolerance))
+                .collect();
+            if fitting.is_empty() {
+                continue;
+            }
+            let mut leads: Vec<f64> = std::iter::once(a.lead)
+                .chain(fitting.iter().map(|b| b.lead))
+                .filter(|&l| l != 0.0)
+                .collect();
+            leads.dedup();
+            if leads.is_empty() {
+                leads.push(0.0);
+            }
+            for lead in leads {
+                let screw = Screw { axis: a.axis, lead };
+                let same = |s: &Screw| s.lead == lead && s.axis.coincides(&a.axis, tolerance);
+                if !shared.iter().any(same) {
+                    shared.push(screw);
+                }
             }
         }
-        candidates.extend(shared.into_iter().map(|a| (moving.clone(), a)));
+        candidates.extend(shared.into_iter().map(|s| (moving.clone(), s)));
     }
     candidates
 }

@@ -24,6 +24,7 @@ use crate::model::{Assembly, PartId, PartSet};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
+use std::f64::consts::TAU;
 
 /// A subassembly that can be translated to infinity, with a direction to do it.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -78,6 +79,9 @@ pub enum MotionKind {
     /// A turn (the step's `rotation`), then a translation to infinity along its
     /// direction.
     RotateTranslate,
+    /// A screw motion (the step's `rotation`, with its `pitch`), then a translation
+    /// to infinity along its direction.
+    ScrewTranslate,
 }
 
 /// A step's first, bounded translation: a direction and how far (the user's units).
@@ -88,12 +92,19 @@ pub struct FirstLeg {
 }
 
 /// A step's turn: by `angle` radians, right-handed about the line through `point`
-/// (user coordinates) along the unit `axis`.
+/// (user coordinates) along the unit `axis`; for a screw motion, advancing along the
+/// axis by `pitch` (user units) per revolution as it turns.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Rotation {
     pub point: [f64; 3],
     pub axis: [f64; 3],
     pub angle: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub pitch: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// A disassembly plan; read backwards it is an assembly sequence.
@@ -334,7 +345,10 @@ impl Disassembly {
                     motion: match s.first {
                         None => MotionKind::Translate,
                         Some(First::Translate { .. }) => MotionKind::TranslateTranslate,
-                        Some(First::Turn { .. }) => MotionKind::RotateTranslate,
+                        Some(First::Turn { screw, .. }) if screw.lead == 0.0 => {
+                            MotionKind::RotateTranslate
+                        }
+                        Some(First::Turn { .. }) => MotionKind::ScrewTranslate,
                     },
                     first: match s.first {
                         Some(First::Translate {
@@ -347,10 +361,11 @@ impl Disassembly {
                         _ => None,
                     },
                     rotation: match s.first {
-                        Some(First::Turn { axis, angle }) => Some(Rotation {
-                            point: frame.to_user(axis.point).to_array(),
-                            axis: axis.direction.to_array(),
+                        Some(First::Turn { screw, angle }) => Some(Rotation {
+                            point: frame.to_user(screw.axis.point).to_array(),
+                            axis: screw.axis.direction.to_array(),
                             angle,
+                            pitch: ndbg.tolerance().to_user(screw.lead * TAU),
                         }),
                         _ => None,
                     },

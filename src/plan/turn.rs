@@ -7,36 +7,44 @@
 //! Each step of at most [`STEP`] is checked by the turning pieces' conservative
 //! sweeps ([`TurnSweep`]) and halved, at most [`HALVINGS`] times, where they would
 //! penetrate deeper than the contact tolerance; then the turn is blocked that way.
-//! A turn goes at most half a revolution each way. Where the end states of
-//! successive steps are free, the middle one of the first run of them (at most
+//! A turn goes at most half a revolution each way. A screw (a turn that advances
+//! along its axis by a thread's lead, where the input lists one) goes as many
+//! revolutions as it takes its thread out, within bounds. Where the end states of
+//! successive checks are free, the middle one of the first run of them (at most
 //! [`FREE_RUN`] long) is chosen, so that the translation after it has room on
 //! both sides.
 
 use super::extended::{leaves, First};
 use crate::blocking::CellKind;
-use crate::geom::axis::{Axis, TurnSweep};
+use crate::geom::axis::{Screw, TurnSweep};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::{Assembly, PartSet};
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
-/// The largest step of a turn (3°): end states are tried after each.
+/// The largest step of a turn (3°).
 pub const STEP: f64 = PI / 60.0;
 /// A step halved this many times (to 0.003°) that still penetrates is blocked.
 const HALVINGS: u32 = 10;
-/// A turn goes at most this far each way (half a revolution).
+/// A plain turn goes at most this far each way (half a revolution), and tries the
+/// end state after each step.
 const MOST: f64 = PI;
+/// A screw goes at most this many revolutions each way (and no farther than
+/// advances it twice the model size), and tries the end state after each
+/// [`SCREW_CHECK`] of turning: it comes off only once its thread is out.
+const SCREW_TURNS: f64 = 10.0;
+const SCREW_CHECK: f64 = PI / 6.0;
 /// Free end states sampled in a run before its middle is taken.
 const FREE_RUN: usize = 7;
 
-/// The turn of `moving` about `axis` after which it leaves `rest` (of the way that
-/// frees it sooner), and the direction and cell it then leaves by; `spend(weight)` says
-/// whether a pass over the pieces (a step, weight 1, or an end state, 2) may still
-/// be made.
+/// The motion of `moving` by `screw` (a plain turn where its lead is 0) after which
+/// it leaves `rest` (of the way that frees it sooner), and the direction and cell it
+/// then leaves by; `spend(weight)` says whether a pass over the pieces (a step,
+/// weight 1, or an end state, 2) may still be made.
 pub(super) fn turned(
     assembly: &Assembly,
     moving: &PartSet,
     rest: &PartSet,
-    axis: Axis,
+    screw: Screw,
     spend: &mut impl FnMut(usize) -> bool,
 ) -> Option<(First, (Vec3, CellKind))> {
     let pieces = |set: &PartSet| -> Vec<&ConvexPiece> {
@@ -48,21 +56,27 @@ pub(super) fn turned(
     let within = assembly.tolerance.contact();
     let clear = |from: f64, to: f64| {
         turning.iter().all(|a| {
-            let sweep = TurnSweep::of(a, &axis, (from, to));
+            let sweep = TurnSweep::of(a, &screw, (from, to));
             staying.iter().all(|b| sweep.depth(b, within) <= within)
         })
+    };
+    let (most, check) = if screw.lead == 0.0 {
+        (MOST, STEP)
+    } else {
+        let off = 2.0 * assembly.tolerance.size() / screw.lead.abs();
+        (off.min(SCREW_TURNS * TAU), SCREW_CHECK)
     };
     // The least turn that frees found so far (how far), and the motion chosen in
     // its run and how it then leaves.
     let mut best: Option<(f64, First, (Vec3, CellKind))> = None;
     for sense in [1.0, -1.0] {
-        let mut angle = 0.0_f64;
+        let (mut angle, mut next) = (0.0_f64, check);
         let mut run: Vec<(f64, First, (Vec3, CellKind))> = Vec::new();
         // The other way is only worth turning until it frees sooner.
-        let sooner = best.map_or(MOST, |b| b.0);
-        'turning: while angle < MOST && run.len() < FREE_RUN && (angle < sooner || !run.is_empty())
+        let sooner = best.map_or(most, |b| b.0);
+        'turning: while angle < most && run.len() < FREE_RUN && (angle < sooner || !run.is_empty())
         {
-            let mut step = STEP.min(MOST - angle);
+            let mut step = STEP.min(most - angle);
             loop {
                 if !spend(1) {
                     break 'turning;
@@ -76,11 +90,16 @@ pub(super) fn turned(
                 }
             }
             angle += step;
+            // Rounding of the sum is no reason to skip a check.
+            if angle < next - 1e-9 * check {
+                continue;
+            }
+            next += check;
             if !spend(2) {
                 break;
             }
             let first = First::Turn {
-                axis,
+                screw,
                 angle: sense * angle,
             };
             match leaves(assembly, moving, rest, first.pose()) {

@@ -26,7 +26,8 @@ struct PartMesh<'a> {
 }
 
 /// A step's first leg as the page reads it: `{"shift": [x, y, z]}` or
-/// `{"turn": {"point", "axis", "angle"}}` (model units).
+/// `{"turn": {"point", "axis", "angle", "lead"}}` (model units; the lead is the
+/// advance along the axis per radian, 0 for a plain turn).
 #[derive(Serialize)]
 #[serde(rename_all = "lowercase")]
 enum FirstMotion {
@@ -35,6 +36,7 @@ enum FirstMotion {
         point: [f64; 3],
         axis: [f64; 3],
         angle: f64,
+        lead: f64,
     },
 }
 
@@ -45,10 +47,11 @@ impl FirstMotion {
                 direction,
                 distance,
             } => FirstMotion::Shift((direction * distance).to_array()),
-            First::Turn { axis, angle } => FirstMotion::Turn {
-                point: axis.point.to_array(),
-                axis: axis.direction.to_array(),
+            First::Turn { screw, angle } => FirstMotion::Turn {
+                point: screw.axis.point.to_array(),
+                axis: screw.axis.direction.to_array(),
                 angle,
+                lead: screw.lead,
             },
         }
     }

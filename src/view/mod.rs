@@ -10,7 +10,7 @@ pub mod sphere;
 
 use crate::blocking::Ndbg;
 use crate::error::{Error, Result};
-use crate::geom::axis::Axis;
+use crate::geom::axis::{Axis, Screw};
 use crate::geom::Vec3;
 use crate::model::{Assembly, PartSet};
 use crate::plan::{First, MotionKind, Plan};
@@ -47,9 +47,12 @@ pub fn first_motions(assembly: &Assembly, plan: &Plan) -> Vec<Option<First>> {
                 distance: tolerance.to_model(f.distance),
             }),
             (None, Some(r)) => Some(First::Turn {
-                axis: Axis {
-                    point: assembly.frame.to_model(Vec3::from(r.point)),
-                    direction: Vec3::from(r.axis).normalize_or_zero(),
+                screw: Screw {
+                    axis: Axis {
+                        point: assembly.frame.to_model(Vec3::from(r.point)),
+                        direction: Vec3::from(r.axis).normalize_or_zero(),
+                    },
+                    lead: tolerance.to_model(r.pitch) / std::f64::consts::TAU,
                 },
                 angle: r.angle,
             }),
@@ -108,11 +111,11 @@ impl Keyframes {
             let at = k as f64;
             let first = firsts[k].map_or(DAffine3::IDENTITY, |f| f.pose());
             match firsts[k] {
-                Some(First::Turn { axis, angle }) => {
+                Some(First::Turn { screw, angle }) => {
                     let count = (angle.abs() / TURN_FRAME).ceil().max(1.0);
                     for j in 1..=count as usize {
                         let f = j as f64 / count;
-                        push(at + 0.5 * f, axis.turn(angle * f));
+                        push(at + 0.5 * f, screw.pose(angle * f));
                     }
                 }
                 Some(First::Translate { .. }) => push(at + 0.5, first),

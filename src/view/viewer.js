@@ -75,10 +75,14 @@ function motion(s, k, f) {
   const slide = translation(s.along.clone().multiplyScalar(rest * model.reach[k]));
   if (!s.leg) return slide;
   if (s.leg.shift) return slide.multiply(translation(new THREE.Vector3(...s.leg.shift).multiplyScalar(first)));
-  const { point, axis, angle } = s.leg.turn;
+  // A turn about the line through point along axis, advancing along it by its
+  // lead per radian (a screw).
+  const { point, axis, angle, lead } = s.leg.turn;
   const p = new THREE.Vector3(...point);
-  const turn = new THREE.Matrix4().makeRotationAxis(new THREE.Vector3(...axis).normalize(), angle * first);
-  return slide.multiply(translation(p)).multiply(turn).multiply(translation(p.clone().negate()));
+  const a = new THREE.Vector3(...axis).normalize();
+  const turn = new THREE.Matrix4().makeRotationAxis(a, angle * first);
+  const advance = translation(a.clone().multiplyScalar(lead * angle * first));
+  return slide.multiply(advance).multiply(translation(p)).multiply(turn).multiply(translation(p.clone().negate()));
 }
 
 // Each part's pose at slider value t: the steps it moved in, the current one in
@@ -134,7 +138,7 @@ function describe(t) {
   const first = s.first
     ? `by ${s.first.distance.toPrecision(4)} along [${s.first.direction.map((x) => x.toFixed(3)).join(", ")}], then `
     : s.rotation
-      ? `turning ${((s.rotation.angle * 180) / Math.PI).toFixed(1)}° about [${s.rotation.axis.map((x) => x.toFixed(3)).join(", ")}], then `
+      ? `${s.rotation.pitch ? "screwing" : "turning"} ${((s.rotation.angle * 180) / Math.PI).toFixed(1)}° about [${s.rotation.axis.map((x) => x.toFixed(3)).join(", ")}]${s.rotation.pitch ? ` (pitch ${s.rotation.pitch.toPrecision(4)})` : ""}, then `
       : "";
   return `Step ${Math.floor(t) + 1} of ${steps.length}: ${named(s.moving)} leaves ${named(rest)} ${first}along [${d}] (${s.cell} cell)`;
 }
