@@ -200,6 +200,12 @@ pub struct Info {
     pub feasible: bool,
     /// The plan replayed without interpenetration.
     pub replayed: bool,
+    /// The least m such that a plan of m-prismatic instructions (m translations per
+    /// step, Wilson & Latombe §6) was found: 1 where single translations take it
+    /// apart (where they do not, no sequence of them does), 2 where two per step do
+    /// in a plan found and replayed clean (a witness: the search is bounded), none
+    /// where neither was found.
+    pub prismatic: Option<u8>,
     pub interference: Option<f64>,
     /// The unit of the user's coordinates, when known.
     pub units: Option<Units>,
@@ -211,7 +217,14 @@ pub struct Info {
 }
 
 impl Info {
-    pub fn of(a: &Assembly, ndbg: &Ndbg, feasible: bool, replayed: bool, seconds: Seconds) -> Info {
+    pub fn of(
+        a: &Assembly,
+        ndbg: &Ndbg,
+        feasible: bool,
+        replayed: bool,
+        prismatic: Option<u8>,
+        seconds: Seconds,
+    ) -> Info {
         Info {
             name: a.name.clone(),
             approximate: a.approximate(),
@@ -225,6 +238,7 @@ impl Info {
             contacts: ndbg.contacts().len(),
             feasible,
             replayed,
+            prismatic,
             interference: a.tolerance.accepted_interference(),
             units: a.tolerance.units(),
             intake: a

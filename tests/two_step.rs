@@ -198,3 +198,24 @@ fn sgal_cage_gives_up_one_more_part_to_two_translations() {
     );
     assert!(replay(&a, &two).unwrap().is_empty());
 }
+
+/// `info` says how prismatic a product is (§6): 1 where single translations take it
+/// apart, 2 where only two per step do (the drawer, the shelf), none where neither
+/// does (the interlocked rings, the block shut in its frame).
+#[test]
+fn info_reports_the_least_prismatic_order_found() {
+    for (input, prismatic) in [
+        ("urdf/flashlight.urdf", serde_json::json!(1)),
+        ("urdf/drawer.urdf", serde_json::json!(2)),
+        ("meshes/shelf2d.json", serde_json::json!(2)),
+        ("urdf/rings.urdf", serde_json::Value::Null),
+        ("meshes/enclosed2d.json", serde_json::Value::Null),
+    ] {
+        let path = repo(input);
+        let (code, out, err) = ndbg(&["info", path.to_str().unwrap(), "--json", "--quiet"]);
+        assert_eq!(code, 0, "{input}: {err}");
+        let info: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(info["prismatic"], prismatic, "{input}");
+        assert_eq!(info["feasible"], prismatic == 1, "{input}");
+    }
+}

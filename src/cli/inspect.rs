@@ -3,6 +3,7 @@
 use super::args::Input;
 use super::print;
 use super::session::{leave, Loaded};
+use ndbg::plan::Motions;
 use ndbg::report::{Info, Pieces, Seconds};
 use ndbg::{Error, Result, Strategy};
 use std::path::Path;
@@ -61,11 +62,25 @@ pub fn info(input: &Input) -> Result<ExitCode> {
         plan: planned_s - load_s - ndbg_s,
         replay: t.elapsed().as_secs_f64() - planned_s,
     };
+    // Where single translations leave it stuck, two per step may not (§6's
+    // 2-prismatic instructions): a plan found, and replayed clean, is the witness.
+    let (prismatic, session) = if plan.feasible {
+        (Some(1), session)
+    } else {
+        let two_step = Motions {
+            two_step: true,
+            turn: false,
+        };
+        let (two, session) = session.plan(Strategy::Single, two_step)?;
+        let clean = two.feasible && ndbg::validate::replay(&session.assembly, &two)?.is_empty();
+        (clean.then_some(2), session)
+    };
     let report = Info::of(
         &session.assembly,
         &session.ndbg,
         plan.feasible,
         replayed,
+        prismatic,
         seconds,
     );
     if input.json {

@@ -264,7 +264,11 @@ pub fn info(i: &Info) {
         c.edges,
         c.faces,
         i.distinct_dbgs,
-        if i.feasible { "feasible" } else { "not fully separable" },
+        match (i.feasible, i.prismatic) {
+            (true, _) => "feasible (1-prismatic)".to_string(),
+            (false, Some(m)) => format!("not fully separable by single translations; {m}-prismatic"),
+            (false, None) => "not fully separable (no 2-prismatic plan found)".to_string(),
+        },
         if i.replayed { "the plan replays clean" } else { "THE PLAN DOES NOT REPLAY" },
         i.seconds.load,
         i.seconds.ndbg,
