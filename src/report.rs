@@ -203,9 +203,11 @@ pub struct Info {
     /// The least m such that a plan of m-prismatic instructions (m translations per
     /// step, Wilson & Latombe §6) was found: 1 where single translations take it
     /// apart (where they do not, no sequence of them does), 2 where two per step do
-    /// in a plan found and replayed clean (a witness: the search is bounded), none
-    /// where neither was found.
-    pub prismatic: Option<u8>,
+    /// in a plan found and replayed clean (a witness: the search is bounded), null
+    /// where neither was found; absent where single translations do not and two
+    /// per step were not searched (`info --prismatic` searches them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prismatic: Option<Option<u8>>,
     pub interference: Option<f64>,
     /// The unit of the user's coordinates, when known.
     pub units: Option<Units>,
@@ -222,7 +224,7 @@ impl Info {
         ndbg: &Ndbg,
         feasible: bool,
         replayed: bool,
-        prismatic: Option<u8>,
+        prismatic: Option<Option<u8>>,
         seconds: Seconds,
     ) -> Info {
         Info {

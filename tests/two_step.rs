@@ -199,9 +199,11 @@ fn sgal_cage_gives_up_one_more_part_to_two_translations() {
     assert!(replay(&a, &two).unwrap().is_empty());
 }
 
-/// `info` says how prismatic a product is (§6): 1 where single translations take it
-/// apart, 2 where only two per step do (the drawer, the shelf), none where neither
-/// does (the interlocked rings, the block shut in its frame).
+/// `info --prismatic` says how prismatic a product is (§6): 1 where single
+/// translations take it apart, 2 where only two per step do (the drawer, the shelf),
+/// none where neither does (the interlocked rings, the block shut in its frame);
+/// without `--prismatic`, a product that single translations leave stuck says
+/// nothing of it.
 #[test]
 fn info_reports_the_least_prismatic_order_found() {
     for (input, prismatic) in [
@@ -212,10 +214,17 @@ fn info_reports_the_least_prismatic_order_found() {
         ("meshes/enclosed2d.json", serde_json::Value::Null),
     ] {
         let path = repo(input);
-        let (code, out, err) = ndbg(&["info", path.to_str().unwrap(), "--json", "--quiet"]);
-        assert_eq!(code, 0, "{input}: {err}");
-        let info: serde_json::Value = serde_json::from_str(&out).unwrap();
-        assert_eq!(info["prismatic"], prismatic, "{input}");
-        assert_eq!(info["feasible"], prismatic == 1, "{input}");
+        let info = |more: &[&str]| -> serde_json::Value {
+            let args = [&["info", path.to_str().unwrap(), "--json", "--quiet"], more].concat();
+            let (code, out, err) = ndbg(&args);
+            assert_eq!(code, 0, "{input}: {err}");
+            serde_json::from_str(&out).unwrap()
+        };
+        let searched = info(&["--prismatic"]);
+        assert_eq!(searched["prismatic"], prismatic, "{input}");
+        assert_eq!(searched["feasible"], prismatic == 1, "{input}");
+        let plain = info(&[]);
+        let said = plain.get("prismatic").cloned();
+        assert_eq!(said, (prismatic == 1).then_some(prismatic), "{input}");
     }
 }

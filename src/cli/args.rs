@@ -159,6 +159,10 @@ pub enum Command {
     Info {
         #[command(flatten)]
         input: Input,
+        /// Where single translations leave it stuck, search two per step too, to say
+        /// whether it is 2-prismatic (Wilson & Latombe §6).
+        #[arg(long)]
+        prismatic: bool,
     },
     /// A prismatic form-closure grasp of order 1 (Wilson & Latombe §6): point-plane
     /// fingers, locked together, after which no subassembly can translate at all
@@ -189,7 +193,7 @@ impl Command {
             | Command::Blocking { input, .. }
             | Command::View { input, .. }
             | Command::Export { input, .. }
-            | Command::Info { input }
+            | Command::Info { input, .. }
             | Command::Grasp { input } => Some(input),
             Command::Bench(_) => None,
         }

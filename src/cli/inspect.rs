@@ -46,7 +46,7 @@ pub fn grasp(input: &Input) -> Result<ExitCode> {
     Ok(super::answer(report.complete))
 }
 
-pub fn info(input: &Input) -> Result<ExitCode> {
+pub fn info(input: &Input, search_two_step: bool) -> Result<ExitCode> {
     let t = Instant::now();
     let Loaded {
         session,
@@ -65,7 +65,9 @@ pub fn info(input: &Input) -> Result<ExitCode> {
     // Where single translations leave it stuck, two per step may not (§6's
     // 2-prismatic instructions): a plan found, and replayed clean, is the witness.
     let (prismatic, session) = if plan.feasible {
-        (Some(1), session)
+        (Some(Some(1)), session)
+    } else if !search_two_step {
+        (None, session)
     } else {
         let two_step = Motions {
             two_step: true,
@@ -73,7 +75,7 @@ pub fn info(input: &Input) -> Result<ExitCode> {
         };
         let (two, session) = session.plan(Strategy::Single, two_step)?;
         let clean = two.feasible && ndbg::validate::replay(&session.assembly, &two)?.is_empty();
-        (clean.then_some(2), session)
+        (Some(clean.then_some(2)), session)
     };
     let report = Info::of(
         &session.assembly,

@@ -68,7 +68,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             motions,
             gltf,
         } => planning::export(&input, plan.as_deref(), motions.into(), &gltf),
-        Command::Info { input } => inspect::info(&input),
+        Command::Info { input, prismatic } => inspect::info(&input, prismatic),
         Command::Grasp { input } => inspect::grasp(&input),
         Command::Bench(options) => bench::bench(&options),
     }

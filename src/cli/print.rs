@@ -266,8 +266,11 @@ pub fn info(i: &Info) {
         i.distinct_dbgs,
         match (i.feasible, i.prismatic) {
             (true, _) => "feasible (1-prismatic)".to_string(),
-            (false, Some(m)) => format!("not fully separable by single translations; {m}-prismatic"),
-            (false, None) => "not fully separable (no 2-prismatic plan found)".to_string(),
+            (false, Some(Some(m))) => {
+                format!("not fully separable by single translations; {m}-prismatic")
+            }
+            (false, Some(None)) => "not fully separable (no 2-prismatic plan found)".to_string(),
+            (false, None) => "not fully separable".to_string(),
         },
         if i.replayed { "the plan replays clean" } else { "THE PLAN DOES NOT REPLAY" },
         i.seconds.load,
