@@ -13,7 +13,6 @@ use ndbg::io::{load, LoadOptions};
 use ndbg::plan::{MotionKind, Plan};
 use ndbg::validate::{replay, Failure};
 use ndbg::Assembly;
-use parry3d_f64::glamx::DQuat;
 
 fn collides(a: &Assembly, plan: &Plan) -> bool {
     replay(a, plan)
@@ -26,70 +25,56 @@ fn collides(a: &Assembly, plan: &Plan) -> bool {
 /// sampled every 3°) about the post's axis, either way, then leaves upwards.
 #[test]
 fn the_bayonet_cap_turns_a_quarter_then_lifts_in_every_pose_and_scale() {
-    for scale in [1e-6, 1.0, 1e6] {
-        let options = LoadOptions {
-            scale,
-            ..LoadOptions::default()
+    for (label, q, scale, a) in posed("meshes/bayonet/assembly.json", &[1, 2]) {
+        assert!(
+            !planned(&a, ONE).feasible,
+            "{label}: a translation frees it"
+        );
+        assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
+        let plan = planned(&a, TURN);
+        assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
+        let step = &plan.steps[0];
+        assert_eq!(step.motion, MotionKind::RotateTranslate, "{label}");
+        assert_eq!(step.moving, ["cap"], "{label}");
+        let turn = step.rotation.unwrap();
+        let axis = q * Vec3::Z;
+        assert!(
+            Vec3::from(turn.axis).cross(axis).length() < 1e-9,
+            "{label}: {:?}",
+            turn.axis
+        );
+        // The post's axis passes through the user's origin, turned as the model
+        // is (about its frame's origin).
+        let frame = a.frame;
+        let line = Axis {
+            point: frame.to_user(q * frame.to_model(Vec3::ZERO)),
+            direction: axis,
         };
-        let loaded = load(&repo("meshes/bayonet/assembly.json"), &options).unwrap();
-        for seed in 0..3u64 {
-            let q = if seed == 0 {
-                DQuat::IDENTITY
-            } else {
-                rotation(seed)
-            };
-            let a = rotated(&loaded, q);
-            let label = format!("scale {scale}, rotation {seed}");
-            assert!(
-                !planned(&a, ONE).feasible,
-                "{label}: a translation frees it"
-            );
-            assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
-            let plan = planned(&a, TURN);
-            assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
-            let step = &plan.steps[0];
-            assert_eq!(step.motion, MotionKind::RotateTranslate, "{label}");
-            assert_eq!(step.moving, ["cap"], "{label}");
-            let turn = step.rotation.unwrap();
-            let axis = q * Vec3::Z;
-            assert!(
-                Vec3::from(turn.axis).cross(axis).length() < 1e-9,
-                "{label}: {:?}",
-                turn.axis
-            );
-            // The post's axis passes through the user's origin, turned as the model
-            // is (about its frame's origin).
-            let frame = a.frame;
-            let line = Axis {
-                point: frame.to_user(q * loaded.frame.to_model(Vec3::ZERO)),
-                direction: axis,
-            };
-            assert!(
-                line.distance(Vec3::from(turn.point)) < 1e-9 * scale,
-                "{label}: {:?}",
-                turn.point
-            );
-            assert!(
-                (turn.angle.abs().to_degrees() - 90.0).abs() < 1e-6,
-                "{label}: {}",
-                turn.angle.to_degrees()
-            );
-            // It leaves upwards, within the clearance of the lugs in the gaps.
-            assert!(
-                Vec3::from(step.direction).dot(axis) > 0.9,
-                "{label}: {:?}",
-                step.direction
-            );
-            assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
-            // Half the turn leaves the lip under the lugs; no turn at all too.
-            let mut short = plan.clone();
-            short.steps[0].rotation.as_mut().unwrap().angle /= 2.0;
-            assert!(collides(&a, &short), "{label}: half the turn");
-            let mut none = plan.clone();
-            none.steps[0].motion = MotionKind::Translate;
-            none.steps[0].rotation = None;
-            assert!(collides(&a, &none), "{label}: no turn");
-        }
+        assert!(
+            line.distance(Vec3::from(turn.point)) < 1e-9 * scale,
+            "{label}: {:?}",
+            turn.point
+        );
+        assert!(
+            (turn.angle.abs().to_degrees() - 90.0).abs() < 1e-6,
+            "{label}: {}",
+            turn.angle.to_degrees()
+        );
+        // It leaves upwards, within the clearance of the lugs in the gaps.
+        assert!(
+            Vec3::from(step.direction).dot(axis) > 0.9,
+            "{label}: {:?}",
+            step.direction
+        );
+        assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
+        // Half the turn leaves the lip under the lugs; no turn at all too.
+        let mut short = plan.clone();
+        short.steps[0].rotation.as_mut().unwrap().angle /= 2.0;
+        assert!(collides(&a, &short), "{label}: half the turn");
+        let mut none = plan.clone();
+        none.steps[0].motion = MotionKind::Translate;
+        none.steps[0].rotation = None;
+        assert!(collides(&a, &none), "{label}: no turn");
     }
 }
 
@@ -359,52 +344,38 @@ fn manifest_axes_move_with_the_pose_and_bad_ones_are_errors() {
 /// way, or half as far fails; without the listed thread it stays stuck.
 #[test]
 fn the_screw_unscrews_along_its_listed_thread_then_lifts() {
-    for scale in [1e-6, 1.0, 1e6] {
-        let options = LoadOptions {
-            scale,
-            ..LoadOptions::default()
-        };
-        let loaded = load(&repo("meshes/screw/assembly.json"), &options).unwrap();
-        for seed in 0..2u64 {
-            let q = if seed == 0 {
-                DQuat::IDENTITY
-            } else {
-                rotation(seed + 20)
-            };
-            let a = rotated(&loaded, q);
-            let label = format!("scale {scale}, rotation {seed}");
-            assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
-            let plan = planned(&a, TURN);
-            assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
-            let step = &plan.steps[0];
-            assert_eq!(step.motion, MotionKind::ScrewTranslate, "{label}");
-            assert_eq!(step.moving, ["screw"], "{label}");
-            let turn = step.rotation.unwrap();
-            let axis = q * Vec3::Z;
-            assert!(Vec3::from(turn.axis).cross(axis).length() < 1e-9, "{label}");
-            // Out along the axis: the thread is right-handed.
-            let advance = Vec3::from(turn.axis) * (turn.pitch * turn.angle);
-            assert!(advance.dot(axis) > 0.0, "{label}: {turn:?}");
-            assert!(
-                (turn.pitch - 1.5 * scale).abs() < 1e-9 * scale,
-                "{label}: {}",
-                turn.pitch
-            );
-            assert!(
-                turn.angle.abs() > std::f64::consts::TAU,
-                "{label}: {turn:?}"
-            );
-            assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
-            for (what, change) in [
-                ("a wrong pitch", (0.8, 1.0)),
-                ("the other way", (1.0, -1.0)),
-                ("half as far", (1.0, 0.5)),
-            ] {
-                let mut bad = plan.clone();
-                let r = bad.steps[0].rotation.as_mut().unwrap();
-                (r.pitch, r.angle) = (r.pitch * change.0, r.angle * change.1);
-                assert!(collides(&a, &bad), "{label}: {what}");
-            }
+    for (label, q, scale, a) in posed("meshes/screw/assembly.json", &[21]) {
+        assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
+        let plan = planned(&a, TURN);
+        assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
+        let step = &plan.steps[0];
+        assert_eq!(step.motion, MotionKind::ScrewTranslate, "{label}");
+        assert_eq!(step.moving, ["screw"], "{label}");
+        let turn = step.rotation.unwrap();
+        let axis = q * Vec3::Z;
+        assert!(Vec3::from(turn.axis).cross(axis).length() < 1e-9, "{label}");
+        // Out along the axis: the thread is right-handed.
+        let advance = Vec3::from(turn.axis) * (turn.pitch * turn.angle);
+        assert!(advance.dot(axis) > 0.0, "{label}: {turn:?}");
+        assert!(
+            (turn.pitch - 1.5 * scale).abs() < 1e-9 * scale,
+            "{label}: {}",
+            turn.pitch
+        );
+        assert!(
+            turn.angle.abs() > std::f64::consts::TAU,
+            "{label}: {turn:?}"
+        );
+        assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
+        for (what, change) in [
+            ("a wrong pitch", (0.8, 1.0)),
+            ("the other way", (1.0, -1.0)),
+            ("half as far", (1.0, 0.5)),
+        ] {
+            let mut bad = plan.clone();
+            let r = bad.steps[0].rotation.as_mut().unwrap();
+            (r.pitch, r.angle) = (r.pitch * change.0, r.angle * change.1);
+            assert!(collides(&a, &bad), "{label}: {what}");
         }
     }
     let mut plain = load_path(&repo("meshes/screw/assembly.json"));

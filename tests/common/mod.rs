@@ -128,6 +128,31 @@ pub fn rotation(seed: u64) -> DQuat {
     }
 }
 
+/// The input at `path` at scales 1e-6, 1 and 1e6, each as given and turned by the
+/// rotations of `seeds`: a label, the rotation, the scale and the assembly.
+pub fn posed(path: &str, seeds: &[u64]) -> Vec<(String, DQuat, f64, Assembly)> {
+    let mut all = Vec::new();
+    for scale in [1e-6, 1.0, 1e6] {
+        let options = LoadOptions {
+            scale,
+            ..LoadOptions::default()
+        };
+        let loaded = load(&repo(path), &options).unwrap();
+        all.push((
+            format!("scale {scale}"),
+            DQuat::IDENTITY,
+            scale,
+            loaded.clone(),
+        ));
+        for &seed in seeds {
+            let q = rotation(seed);
+            let label = format!("scale {scale}, rotation {seed}");
+            all.push((label, q, scale, rotated(&loaded, q)));
+        }
+    }
+    all
+}
+
 pub fn rotated(a: &Assembly, q: DQuat) -> Assembly {
     let mut r = a.clone();
     r.map_vertices(|v: Vec3| q * v);
