@@ -209,8 +209,9 @@ pub struct MotionsArgs {
     #[arg(long)]
     pub two_step: bool,
     /// A turn about an axis of revolution the side shares with the rest (found from
-    /// the meshes' tessellated cylinders), either way until it can leave, then a
-    /// translation to infinity.
+    /// the meshes' tessellated cylinders, or listed in a manifest; a listed pitch
+    /// makes it a screw), either way until it can leave, then a translation to
+    /// infinity.
     #[arg(long)]
     pub turn: bool,
 }
