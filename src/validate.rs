@@ -6,7 +6,7 @@
 //! tried first and reports 0 for long sweeps that do intersect.)
 
 use crate::error::Result;
-use crate::geom::axis::{Axis, Screw, TurnSweep};
+use crate::geom::axis::{Screw, TurnSweep};
 use crate::geom::sat::{penetration_depth, Polytope, Swept};
 use crate::geom::{ConvexPiece, Vec3};
 use crate::model::tolerance::PARALLEL;
@@ -276,13 +276,7 @@ fn legs(assembly: &Assembly, step: &Step) -> std::result::Result<Vec<Leg>, Strin
                     turn.angle
                 ));
             }
-            let screw = Screw {
-                axis: Axis {
-                    point: assembly.frame.to_model(point),
-                    direction,
-                },
-                lead: tolerance.to_model(turn.pitch) / TAU,
-            };
+            let screw = turn.screw(assembly, direction);
             Ok(vec![
                 Leg::Turn {
                     screw,

@@ -17,6 +17,7 @@ pub use grasp::{grasp, Finger, Grasp};
 use lone::LoneFreedom;
 
 use crate::blocking::{CellKind, Ndbg};
+use crate::geom::axis::{Axis, Screw};
 use crate::geom::Vec3;
 use crate::graph;
 use crate::model::tolerance::COORDINATE_ROUNDING;
@@ -101,6 +102,20 @@ pub struct Rotation {
     pub angle: f64,
     #[serde(default, skip_serializing_if = "is_zero")]
     pub pitch: f64,
+}
+
+impl Rotation {
+    /// The screw motion (a plain turn for pitch 0) in the model coordinates of
+    /// `assembly`, its axis `direction` as given (the caller checks it).
+    pub fn screw(&self, assembly: &Assembly, direction: Vec3) -> Screw {
+        Screw {
+            axis: Axis {
+                point: assembly.frame.to_model(Vec3::from(self.point)),
+                direction,
+            },
+            lead: assembly.tolerance.to_model(self.pitch) / TAU,
+        }
+    }
 }
 
 fn is_zero(x: &f64) -> bool {

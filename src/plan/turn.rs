@@ -2,7 +2,8 @@
 //! as the paper extends translations): a side that shares an axis of revolution with
 //! the rest (a cap on a post, a key in its cylinder) turns about it, either way, in
 //! steps the parts leave room for, until its end state has a translation to
-//! infinity; a bayonet cap leaves so: a turn until its lugs meet the gaps, then up.
+//! infinity; a bayonet cap leaves so: a turn until its lip's gaps are under the
+//! post's lugs, then up.
 //!
 //! Each step of at most [`STEP`] is checked by the turning pieces' conservative
 //! sweeps ([`TurnSweep`]) and halved, at most [`HALVINGS`] times, where they would
@@ -22,7 +23,7 @@ use crate::model::{Assembly, PartSet};
 use std::f64::consts::{PI, TAU};
 
 /// The largest step of a turn (3°).
-pub const STEP: f64 = PI / 60.0;
+const STEP: f64 = PI / 60.0;
 /// A step halved this many times (to 0.003°) that still penetrates is blocked.
 const HALVINGS: u32 = 10;
 /// A plain turn goes at most this far each way (half a revolution), and tries the

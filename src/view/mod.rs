@@ -10,7 +10,6 @@ pub mod sphere;
 
 use crate::blocking::Ndbg;
 use crate::error::{Error, Result};
-use crate::geom::axis::{Axis, Screw};
 use crate::geom::Vec3;
 use crate::model::{Assembly, PartSet};
 use crate::plan::{First, MotionKind, Plan};
@@ -47,13 +46,7 @@ pub fn first_motions(assembly: &Assembly, plan: &Plan) -> Vec<Option<First>> {
                 distance: tolerance.to_model(f.distance),
             }),
             (None, Some(r)) => Some(First::Turn {
-                screw: Screw {
-                    axis: Axis {
-                        point: assembly.frame.to_model(Vec3::from(r.point)),
-                        direction: Vec3::from(r.axis).normalize_or_zero(),
-                    },
-                    lead: tolerance.to_model(r.pitch) / std::f64::consts::TAU,
-                },
+                screw: r.screw(assembly, Vec3::from(r.axis).normalize_or_zero()),
                 angle: r.angle,
             }),
             (None, None) => None,
