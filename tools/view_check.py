@@ -31,6 +31,17 @@ BACKGROUND = np.array([0xF4, 0xF5, 0xF7])
 
 
 def chromium(url, *args):
+    """Headless Chromium's output for `url`; a run that exits with an error is tried
+    once more (a browser that crashes on start, as it now and then does in a
+    container without a system bus, says nothing about the page)."""
+    for _ in range(2):
+        out = chromium_once(url, *args)
+        if out.returncode == 0:
+            return out.stdout
+    raise RuntimeError(f"chromium {url}: {out.stderr.strip()[-500:]}")
+
+
+def chromium_once(url, *args):
     with tempfile.TemporaryDirectory() as profile:
         out = subprocess.run(
             [os.environ.get("CHROMIUM", "chromium"), "--headless", "--no-sandbox", "--disable-gpu",
@@ -39,9 +50,7 @@ def chromium(url, *args):
              f"--user-data-dir={profile}", f"--window-size={SIZE[0]},{SIZE[1]}",
              "--virtual-time-budget=10000", *args, url],
             capture_output=True, text=True, timeout=120)
-    if out.returncode != 0:
-        raise RuntimeError(f"chromium {url}: {out.stderr.strip()[-500:]}")
-    return out.stdout
+    return out
 
 
 def status(page, fragment):
