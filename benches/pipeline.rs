@@ -252,8 +252,8 @@ fn toleranced(c: &mut Criterion) {
 }
 
 /// The NDBG of infinitesimal translations against that of translations to infinity
-/// on the bundled and SGAL models, and plans by two translations of the drawer and
-/// the 2D shelf against the translation-only plans that find them stuck.
+/// on the bundled and SGAL models; plans by two translations of the drawer and the
+/// 2D shelf against the translation-only plans that find them stuck, and by turns.
 fn motions(c: &mut Criterion) {
     use ndbg::blocking::{Local, Pairs};
     use ndbg::Session;
@@ -284,6 +284,7 @@ fn motions(c: &mut Criterion) {
         ("shelf2d.json", "one-step", Motions::default()),
         ("shelf2d.json", "two-step", two_step),
         ("bayonet/assembly.json", "turn", turn),
+        ("lock/assembly.json", "turn", turn),
         ("screw/assembly.json", "turn", turn),
     ] {
         let a = load(&root.join("meshes").join(m), &LoadOptions::default()).unwrap();

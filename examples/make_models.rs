@@ -172,10 +172,10 @@ fn thread(radii: [f64; 2], height: f64, z0: f64, pitch: f64, turns: f64) -> Vec<
 
 /// A screw in a tapped hole (mm): its square thread, pitch 1.5, in the block's, its
 /// head resting on the block. No translation frees it; screwed out two turns and a
-/// bit, it lifts off. Meshes show no helix, so the manifest lists the thread: the
-/// block's axis with its pitch. Manifest only (a URDF has no place for a thread).
+/// bit, it lifts off. The manifest lists the thread (the block's axis with its
+/// pitch); the URDF does not (it has no place for one), and the thread is found in
+/// the meshes.
 fn write_screw(root: &Path) {
-    let dir = root.join("meshes").join("screw");
     let pitch = 1.5;
     let mut screw: Vec<Piece> = [disk(24, 2.0, [0.0, 3.5]), disk(24, 3.5, [3.5, 5.0])]
         .iter()
@@ -187,12 +187,24 @@ fn write_screw(root: &Path) {
         .map(Piece::from)
         .collect();
     block.extend(thread([2.1, 2.9], 0.7, 1.15, pitch, 1.0));
-    write(&dir.join("screw.obj"), &pieces_obj("screw", &screw));
-    write(&dir.join("block.obj"), &pieces_obj("block", &block));
+    let m = Model {
+        name: "screw",
+        about: "a screw in a tapped hole: unscrewed (pitch 1.5 mm), then up",
+        parts: vec![
+            ("block".into(), pieces_obj("block", &block)),
+            ("screw".into(), pieces_obj("screw", &screw)),
+        ],
+    };
+    let dir = root.join("meshes").join(m.name);
+    for (name, text) in &m.parts {
+        write(&dir.join(format!("{name}.obj")), text);
+    }
     let manifest = format!(
-        "{{\n  \"name\": \"screw\",\n  \"about\": \"a screw in a tapped hole: unscrewed (pitch 1.5 mm), then up\",\n  \"units\": \"mm\",\n  \"parts\": [\n    {{\"name\": \"block\", \"mesh\": \"block.obj\", \"axes\": [{{\"point\": [0, 0, 0], \"direction\": [0, 0, 1], \"pitch\": {pitch:?}}}]}},\n    {{\"name\": \"screw\", \"mesh\": \"screw.obj\"}}\n  ]\n}}\n"
+        "{{\n  \"name\": \"screw\",\n  \"about\": \"{}\",\n  \"units\": \"mm\",\n  \"parts\": [\n    {{\"name\": \"block\", \"mesh\": \"block.obj\", \"axes\": [{{\"point\": [0, 0, 0], \"direction\": [0, 0, 1], \"pitch\": {pitch:?}}}]}},\n    {{\"name\": \"screw\", \"mesh\": \"screw.obj\"}}\n  ]\n}}\n",
+        m.about
     );
     write(&dir.join("assembly.json"), &manifest);
+    write_urdf(root, &m);
 }
 
 fn bayonet() -> Model {
@@ -224,6 +236,39 @@ fn bayonet() -> Model {
         parts: vec![
             ("base".into(), prisms_obj("base", &base)),
             ("cap".into(), prisms_obj("cap", &cap)),
+        ],
+    }
+}
+
+fn lock() -> Model {
+    // A key in a warded lock: its round shank through the keyhole and into a pivot
+    // hole at the back, its bit resting on the chamber's floor, turned away from the
+    // keyhole's slot. No translation frees it (up, the bit meets the front plate);
+    // turned a quarter, the bit is under the slot, and the key comes out.
+    let lock = [
+        ring(24, [1.05, 8.0], [0.0, 2.0], &[]),
+        ring(24, [7.0, 8.0], [2.0, 6.0], &[]),
+        ring(24, [1.05, 4.5], [6.0, 8.0], &[4, 5, 6, 7]),
+        ring(24, [4.5, 8.0], [6.0, 8.0], &[]),
+    ]
+    .into_iter()
+    .flatten()
+    .collect::<Vec<Prism>>();
+    let bit = Prism {
+        polygon: vec![[0.9, -0.25], [4.0, -0.25], [4.0, 0.25], [0.9, 0.25]],
+        z: [2.0, 4.0],
+    };
+    let bow = Prism {
+        polygon: vec![[-4.0, -0.5], [4.0, -0.5], [4.0, 0.5], [-4.0, 0.5]],
+        z: [10.0, 14.0],
+    };
+    let key = vec![disk(24, 1.0, [0.5, 10.0]), bit, bow];
+    Model {
+        name: "lock",
+        about: "a key in a warded lock: a quarter turn, its bit under the keyhole's slot, then out",
+        parts: vec![
+            ("lock".into(), prisms_obj("lock", &lock)),
+            ("key".into(), prisms_obj("key", &key)),
         ],
     }
 }
@@ -509,6 +554,11 @@ fn write(path: &Path, text: &str) {
 /// A model in its assembled pose: OBJ parts, manifest, and a URDF with fixed joints.
 fn write_model(root: &Path, m: &Model) {
     write_manifest(root, m, None);
+    write_urdf(root, m);
+}
+
+/// A model's URDF: its parts' OBJ files joined fixed to the first, in place.
+fn write_urdf(root: &Path, m: &Model) {
     let mut urdf = format!(
         "<?xml version=\"1.0\"?>\n<!-- {} -->\n<robot name=\"{}\">\n",
         m.about, m.name
@@ -685,6 +735,7 @@ pub fn write_all(root: &Path) {
         rings(),
         drawer(),
         bayonet(),
+        lock(),
     ] {
         write_model(root, &m);
     }

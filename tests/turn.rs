@@ -78,6 +78,40 @@ fn the_bayonet_cap_turns_a_quarter_then_lifts_in_every_pose_and_scale() {
     }
 }
 
+/// The key turns towards the keyhole's slot (anticlockwise about +z, the slot 60°
+/// to 120° from its bit), into the turns where its bit, 0.5 wide, passes the slot
+/// at the hole's radius 1.05 (90° ± 16.2°), then comes out upwards, in every pose
+/// and scale; short of those turns, past them, or the other way, it collides.
+#[test]
+fn the_key_turns_towards_the_slot_then_comes_out_in_every_pose_and_scale() {
+    let reach = 90f64 - 30.0 + (0.25f64 / 1.05).asin().to_degrees();
+    for (label, q, _, a) in posed("meshes/lock/assembly.json", &[3]) {
+        assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
+        let plan = planned(&a, TURN);
+        assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
+        let step = &plan.steps[0];
+        assert_eq!(step.motion, MotionKind::RotateTranslate, "{label}");
+        assert_eq!(step.moving, ["key"], "{label}");
+        let turn = step.rotation.unwrap();
+        let axis = q * Vec3::Z;
+        let along = Vec3::from(turn.axis).dot(axis);
+        assert!(along.abs() > 1.0 - 1e-9, "{label}: {:?}", turn.axis);
+        let degrees = (turn.angle * along.signum()).to_degrees();
+        assert!((degrees - 90.0).abs() < 90.0 - reach, "{label}: {degrees}");
+        assert!(Vec3::from(step.direction).dot(axis) > 0.9, "{label}");
+        assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
+        for (what, to) in [
+            ("short", reach - 3.0),
+            ("past", 180.0 - reach + 3.0),
+            ("the other way", -degrees),
+        ] {
+            let mut bad = plan.clone();
+            bad.steps[0].rotation.as_mut().unwrap().angle = (to * along.signum()).to_radians();
+            assert!(collides(&a, &bad), "{label}: {what} ({to}°)");
+        }
+    }
+}
+
 /// The replay checks the turn itself: the drawer turned in its cabinet before it
 /// leaves by the one plan's way collides while turning, and a motion's fields must
 /// match it.
@@ -338,14 +372,27 @@ fn manifest_axes_move_with_the_pose_and_bad_ones_are_errors() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// The screw in its tapped hole, whose thread the manifest lists (pitch 1.5 mm on
-/// the block's axis), leaves by screwing out more than a turn, then up, in every
-/// pose and scale; the replay follows the helix, so that a wrong pitch, the other
-/// way, or half as far fails; without the listed thread it stays stuck.
+/// The screw in its tapped hole leaves by screwing out more than a turn, then up,
+/// in every pose and scale, whether the manifest lists its thread (pitch 1.5 mm on
+/// the block's axis) or the URDF leaves it to be found in the meshes; the replay
+/// follows the helix, so that a wrong pitch, the other way, or half as far fails.
 #[test]
-fn the_screw_unscrews_along_its_listed_thread_then_lifts() {
-    for (label, q, scale, a) in posed("meshes/screw/assembly.json", &[21]) {
-        assert!(!planned(&a, TWO_STEP).feasible, "{label}: two free it");
+fn the_screw_unscrews_along_its_thread_listed_or_found_then_lifts() {
+    // The URDF's meshes are the manifest's: its form is planned and replayed only.
+    let inputs = [
+        ("meshes/screw/assembly.json", true),
+        ("urdf/screw.urdf", false),
+    ];
+    let cases = inputs.iter().flat_map(|&(i, all)| {
+        posed(i, &[21])
+            .into_iter()
+            .map(move |(l, q, s, a)| (format!("{i}, {l}"), all, q, s, a))
+    });
+    for (label, all, q, scale, a) in cases {
+        assert!(
+            !all || !planned(&a, TWO_STEP).feasible,
+            "{label}: two free it"
+        );
         let plan = planned(&a, TURN);
         assert!(plan.feasible && plan.steps.len() == 1, "{label}: {plan:?}");
         let step = &plan.steps[0];
@@ -367,6 +414,9 @@ fn the_screw_unscrews_along_its_listed_thread_then_lifts() {
             "{label}: {turn:?}"
         );
         assert!(replay(&a, &plan).unwrap().is_empty(), "{label}");
+        if !all {
+            continue;
+        }
         for (what, change) in [
             ("a wrong pitch", (0.8, 1.0)),
             ("the other way", (1.0, -1.0)),
@@ -378,12 +428,4 @@ fn the_screw_unscrews_along_its_listed_thread_then_lifts() {
             assert!(collides(&a, &bad), "{label}: {what}");
         }
     }
-    let mut plain = load_path(&repo("meshes/screw/assembly.json"));
-    for p in &mut plain.parts {
-        p.axes.clear();
-    }
-    assert!(
-        !planned(&plain, TURN).feasible,
-        "a plain turn frees the screw"
-    );
 }

@@ -1,7 +1,8 @@
 //! Axes of revolution and turns about them: where a part's mesh tessellates a
 //! cylinder (a shaft, a hole, a cap's wall), the line it can turn about, found from
-//! the facets themselves (Wilson & Latombe §5.2's suggested rotations); and the
-//! region a convex piece sweeps turning about a line ([`TurnSweep`]), bounded
+//! the facets themselves (Wilson & Latombe §5.2's suggested rotations); the threads
+//! about such a line, by their leads ([`thread_leads`], the suggested screws); and
+//! the region a convex piece sweeps turning about a line ([`TurnSweep`]), bounded
 //! conservatively for the separating-axis test.
 //!
 //! **Detection.** A tessellated cylinder's facets all contain lines parallel to its
@@ -109,6 +110,13 @@ impl Screw {
     pub fn pose(&self, angle: f64) -> DAffine3 {
         DAffine3::from_translation(self.axis.direction * (self.lead * angle))
             * self.axis.turn(angle)
+    }
+
+    /// Whether `other` is the same motion: one line, and advances over a revolution
+    /// within [`Tolerance::coaxial`] of each other.
+    pub fn same(&self, other: &Screw, tolerance: &Tolerance) -> bool {
+        self.axis.coincides(&other.axis, tolerance)
+            && (self.lead - other.lead).abs() * std::f64::consts::TAU <= tolerance.coaxial()
     }
 
     /// The screw moved by the rigid motion (or uniform scaling) `f`: its lead scales
@@ -244,6 +252,88 @@ fn circle_centres(mesh: &TriMesh, direction: Vec3, tolerance: &Tolerance) -> Vec
         .collect();
     found.sort_by_key(|(k, _)| *k);
     found.into_iter().map(|(_, c)| c).collect()
+}
+
+/// The leads of the threads `mesh` tessellates about `axis` (Wilson & Latombe
+/// §5.2's helical contacts), each once: a thread's facets meet along helices, so
+/// its edges step about the axis at one radius, turning by δθ and advancing by δz
+/// with one ratio, the lead δz/δθ. An edge counts when it turns by at most a
+/// [`MIN_FACETS`]th of a revolution, advances, and bounds a facet that is not
+/// parallel to the axis (a flank): a cylinder's facets are all parallel to it, so the
+/// diagonals of its quads, helical as they may be, never count. A lead is a thread
+/// where at least [`MIN_FACETS`] of its edges continue another (a strand of steps),
+/// leads whose advances over a revolution differ by at most
+/// [`Tolerance::coaxial`] being one.
+pub fn thread_leads(mesh: &TriMesh, axis: &Axis, tolerance: &Tolerance) -> Vec<f64> {
+    let grid = tolerance.coaxial();
+    let d = axis.direction;
+    let (u, w) = basis(d);
+    let key = |p: Vec3| p.to_array().map(|x| (x / grid).round() as i64);
+    // Each helical step once, by its ends' keys, from the lower angle to the higher.
+    let mut steps: FastMap<([i64; 3], [i64; 3]), f64> = FastMap::default();
+    for t in &mesh.triangles {
+        let corners = t.map(|i| mesh.vertices[i as usize]);
+        let [a, b, c] = corners;
+        let Some(n) = (b - a).cross(c - a).try_normalize() else {
+            continue;
+        };
+        if n.dot(d).abs() <= PARALLEL_FACET {
+            continue;
+        }
+        for k in 0..3 {
+            let (p, q) = (corners[k], corners[(k + 1) % 3]);
+            let at = |v: Vec3| {
+                let r = v - axis.point;
+                let (x, y) = (r.dot(u), r.dot(w));
+                (x.hypot(y), y.atan2(x), r.dot(d))
+            };
+            let ((rp, tp, zp), (rq, tq, zq)) = (at(p), at(q));
+            let turn = (tq - tp + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            let (from, to, turn, advance) = if turn < 0.0 {
+                (q, p, -turn, zp - zq)
+            } else {
+                (p, q, turn, zq - zp)
+            };
+            let steps_round =
+                turn <= std::f64::consts::TAU / MIN_FACETS as f64 * (1.0 + SAME_DIRECTION);
+            if (rp - rq).abs() > grid
+                || rp.min(rq) * turn <= grid
+                || advance.abs() <= grid
+                || !steps_round
+            {
+                continue;
+            }
+            steps.insert((key(from), key(to)), advance / turn);
+        }
+    }
+    let mut steps: Vec<(f64, [i64; 3], [i64; 3])> = steps
+        .into_iter()
+        .map(|((f, t), lead)| (lead, f, t))
+        .collect();
+    steps.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    let mut leads = Vec::new();
+    let mut first = 0;
+    while first < steps.len() {
+        let lead = steps[first].0;
+        let end = first
+            + steps[first..]
+                .iter()
+                .take_while(|s| (s.0 - lead) * std::f64::consts::TAU <= grid)
+                .count();
+        let group = &steps[first..end];
+        let starts: FastSet<[i64; 3]> = group.iter().map(|s| s.1).collect();
+        let ends: FastSet<[i64; 3]> = group.iter().map(|s| s.2).collect();
+        let strands = group
+            .iter()
+            .filter(|s| ends.contains(&s.1) || starts.contains(&s.2))
+            .count();
+        if strands >= MIN_FACETS {
+            leads.push(group[group.len() / 2].0);
+        }
+        first = end;
+    }
+    leads
 }
 
 /// The circle through three points of the plane, if they are not on one line.
@@ -389,6 +479,97 @@ mod tests {
             );
             assert!(found.is_empty(), "{n} facets: {found:?}");
         }
+    }
+
+    /// A square thread's ridge about `axis` through `at`: `per_turn` steps a
+    /// revolution over `turns`, between radii `r` (inner, outer), `height` high,
+    /// rising by `pitch` a revolution. With `pitch` 0 and many `turns`, a ring of
+    /// stacked bands.
+    fn ridge(at: Vec3, axis: Vec3, per_turn: usize, turns: usize, pitch: f64) -> TriMesh {
+        let (u, w) = basis(axis);
+        let (r, height) = ([0.9, 1.3], 0.4);
+        let steps = per_turn * turns;
+        let mut vertices = Vec::new();
+        for k in 0..=steps {
+            let t = std::f64::consts::TAU * k as f64 / per_turn as f64;
+            let rise = pitch * k as f64 / per_turn as f64;
+            for (radius, up) in [(r[0], 0.0), (r[1], 0.0), (r[1], height), (r[0], height)] {
+                vertices.push(at + (u * t.cos() + w * t.sin()) * radius + axis * (rise + up));
+            }
+        }
+        let mut triangles = Vec::new();
+        for k in 0..steps as u32 {
+            let (a, b) = (4 * k, 4 * k + 4);
+            for side in 0..4 {
+                let (p, q) = (side, (side + 1) % 4);
+                triangles.push([a + p, b + p, b + q]);
+                triangles.push([a + p, b + q, a + q]);
+            }
+        }
+        let last = 4 * steps as u32;
+        triangles.extend([
+            [0, 2, 1],
+            [0, 3, 2],
+            [last, last + 1, last + 2],
+            [last, last + 2, last + 3],
+        ]);
+        TriMesh {
+            vertices,
+            triangles,
+        }
+    }
+
+    /// A tessellated thread gives its lead (its hand kept, whichever way the axis
+    /// points) about tilted axes at every scale; a cylinder whose quads' diagonals
+    /// climb from band to band, and a thread of 6 steps a revolution (chords, not a
+    /// helix), give none.
+    #[test]
+    fn threads_give_their_lead_and_cylinders_none() {
+        for (k, scale) in [1e-6, 1.0, 1e6].into_iter().enumerate() {
+            let tolerance = Tolerance::new(1e-6, 4.0 * scale, 1.0);
+            let direction = Vec3::new(0.3, -0.5 + 0.3 * k as f64, 0.8).normalize();
+            let at = Vec3::new(0.1 * k as f64, 0.7, -0.2) * scale;
+            for (hand, pitch) in [(1.0, 0.5), (-1.0, 0.7)] {
+                let mesh = ridge(at / scale, direction, 24, 2, hand * pitch);
+                let mesh = TriMesh {
+                    vertices: mesh.vertices.iter().map(|&v| v * scale).collect(),
+                    triangles: mesh.triangles,
+                };
+                for sense in [1.0, -1.0] {
+                    let axis = Axis {
+                        point: at,
+                        direction: direction * sense,
+                    };
+                    let leads = thread_leads(&mesh, &axis, &tolerance);
+                    let lead = hand * pitch * scale / std::f64::consts::TAU;
+                    assert_eq!(leads.len(), 1, "{scale} {pitch}: {leads:?}");
+                    assert!((leads[0] - lead).abs() <= 1e-9 * scale, "{leads:?} {lead}");
+                }
+            }
+        }
+        let tolerance = Tolerance::new(1e-6, 4.0, 1.0);
+        let axis = Axis {
+            point: Vec3::ZERO,
+            direction: Vec3::Z,
+        };
+        // Bands 0.4 high stacked 0.4 apart: their diagonals form climbing strands.
+        let bands = ridge(Vec3::ZERO, Vec3::Z, 24, 1, 0.0);
+        let mut stacked = TriMesh {
+            vertices: Vec::new(),
+            triangles: Vec::new(),
+        };
+        for level in 0..10 {
+            let base = stacked.vertices.len() as u32;
+            let up = Vec3::Z * (0.4 * level as f64);
+            stacked
+                .vertices
+                .extend(bands.vertices.iter().map(|&v| v + up));
+            stacked
+                .triangles
+                .extend(bands.triangles.iter().map(|t| t.map(|i| i + base)));
+        }
+        assert!(thread_leads(&stacked, &axis, &tolerance).is_empty());
+        assert!(thread_leads(&ridge(Vec3::ZERO, Vec3::Z, 6, 3, 0.5), &axis, &tolerance).is_empty());
     }
 
     /// A cube turning about an axis through its centre: its sweep into a slab

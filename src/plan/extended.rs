@@ -17,7 +17,8 @@
 
 use super::{mover, turn, two_step, Context, Split};
 use crate::blocking::{CellKind, Local, Ndbg, Pairs};
-use crate::geom::axis::{cylinder_axes, Screw};
+use crate::geom::axis::{cylinder_axes, thread_leads, Axis, Screw};
+use crate::geom::convex::bounds;
 use crate::geom::{TriMesh, Vec3};
 use crate::model::tolerance::model_size;
 use crate::model::{Assembly, Intake, Part, PartSet};
@@ -163,14 +164,16 @@ impl Extended {
 }
 
 /// Each part's axes of revolution, with their threads' leads: those the input
-/// lists, then those found in its mesh (plain), each line once, at its point nearest
-/// the model's centre (the area-weighted centroid of its surfaces, in every pose and
-/// scale the same point of the model).
+/// lists, then those found in its mesh, each motion once, at its point nearest the
+/// model's centre (the area-weighted centroid of its surfaces, in every pose and
+/// scale the same point of the model). Cylinders are found per part; threads about
+/// each line a part found (its own, or a neighbour's: a tapped hole's thread may
+/// show no cylinder, the screw's shank does) that passes through its bounds.
 fn part_axes(assembly: &Assembly) -> Vec<Vec<Screw>> {
     use rayon::prelude::*;
     let centre = model_size(assembly.parts.iter().map(|p| &p.mesh)).map_or(Vec3::ZERO, |c| c.0);
     let tolerance = &assembly.tolerance;
-    assembly
+    let own: Vec<Vec<Screw>> = assembly
         .parts
         .par_iter()
         .map(|p| {
@@ -189,12 +192,36 @@ fn part_axes(assembly: &Assembly) -> Vec<Vec<Screw>> {
             }
             axes
         })
+        .collect();
+    let mut lines: Vec<Axis> = Vec::new();
+    for a in own.iter().flatten() {
+        if !lines.iter().any(|b| b.coincides(&a.axis, tolerance)) {
+            lines.push(a.axis);
+        }
+    }
+    assembly
+        .parts
+        .par_iter()
+        .zip(own)
+        .map(|(p, mut axes)| {
+            let (lo, hi) = bounds(&p.mesh.vertices);
+            let (middle, reach) = ((lo + hi) / 2.0, (hi - lo).length() / 2.0);
+            for line in lines.iter().filter(|l| l.distance(middle) <= reach) {
+                for lead in thread_leads(&p.mesh, line, tolerance) {
+                    let screw = Screw { axis: *line, lead };
+                    if !axes.iter().any(|s| s.same(&screw, tolerance)) {
+                        axes.push(screw);
+                    }
+                }
+            }
+            axes
+        })
         .collect()
 }
 
 /// The sides that may turn and how: the local sides, then each single part of `set`
 /// but the staying one, each with every axis one of its parts shares with a part of
-/// the rest, screwing where either lists a thread on it (each lead it has), plainly
+/// the rest, screwing where either has a thread on it (each lead it has), plainly
 /// turning where neither does; at most [`MOVING_SETS`] sides.
 fn turn_candidates(
     assembly: &Assembly,
@@ -224,19 +251,21 @@ fn turn_candidates(
             if fitting.is_empty() {
                 continue;
             }
-            let mut leads: Vec<f64> = std::iter::once(a.lead)
-                .chain(fitting.iter().map(|b| b.lead))
-                .filter(|&l| l != 0.0)
+            let threads: Vec<Screw> = std::iter::once(*a)
+                .chain(fitting.into_iter().copied())
+                .filter(|s| s.lead != 0.0)
                 .collect();
-            leads.dedup();
-            if leads.is_empty() {
-                leads.push(0.0);
-            }
-            for lead in leads {
-                let screw = Screw { axis: a.axis, lead };
-                let same = |s: &Screw| s.lead == lead && s.axis.coincides(&a.axis, tolerance);
-                if !shared.iter().any(same) {
-                    shared.push(screw);
+            let motions = if threads.is_empty() {
+                vec![a.axis.plain()]
+            } else {
+                threads
+            };
+            for screw in motions {
+                if !shared.iter().any(|s| s.same(&screw, tolerance)) {
+                    shared.push(Screw {
+                        axis: a.axis,
+                        lead: screw.lead,
+                    });
                 }
             }
         }
