@@ -67,11 +67,28 @@ fn tmp(name: &str) -> std::path::PathBuf {
     d
 }
 
+/// Each bundled model as a URDF, a manifest, and its meshes alone in a folder; its
+/// own folder, holding the manifest, is the manifest.
 #[test]
 fn bundled_models_load_in_every_form() {
     for m in ["flashlight", "pen", "peg_in_hole", "t_peg", "rings"] {
         let manifest = load_path(&repo(&format!("meshes/{m}/assembly.json")));
-        let folder = load_path(&repo(&format!("meshes/{m}")));
+        let own = load_path(&repo(&format!("meshes/{m}")));
+        assert_eq!(own.part_names(), manifest.part_names(), "{m}");
+        assert!(
+            own.notes[0].contains("read as its manifest"),
+            "{m}: {:?}",
+            own.notes
+        );
+        let meshes = tmp(m);
+        for f in std::fs::read_dir(repo(&format!("meshes/{m}"))).unwrap() {
+            let f = f.unwrap().path();
+            if f.extension().is_some_and(|e| e == "obj") {
+                std::fs::copy(&f, meshes.join(f.file_name().unwrap())).unwrap();
+            }
+        }
+        let folder = load_path(&meshes);
+        std::fs::remove_dir_all(&meshes).unwrap();
         let urdf = load_path(&repo(&format!("urdf/{m}.urdf")));
         let sorted = |a: &ndbg::Assembly| {
             let mut n = a.part_names();
@@ -84,6 +101,9 @@ fn bundled_models_load_in_every_form() {
             assert_eq!(a.piece_count(), manifest.piece_count(), "{m}");
         }
     }
+    // A folder's manifest brings its tolerances.
+    let toleranced = load_path(&repo("meshes/stack_toleranced"));
+    assert!(toleranced.variation.is_some());
     let stack = load_path(&repo("urdf/stack.urdf"));
     assert_eq!(stack.parts.len(), 12);
     let (lo, hi) = stack.bounds();

@@ -145,8 +145,22 @@ struct Source {
     tolerances: Option<crate::variation::Spec>,
 }
 
-/// Loads an assembly from a URDF file, a folder of mesh files, or a manifest.
+/// Loads an assembly from a URDF file, a folder of mesh files, or a manifest. A
+/// folder that holds an `assembly.json` is that manifest (its parts, poses, units
+/// and tolerances), with a note saying so.
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Assembly> {
+    let manifest = path.join("assembly.json");
+    if path.is_dir() && manifest.is_file() {
+        let mut assembly = load(&manifest, options)?;
+        assembly.notes.insert(
+            0,
+            format!(
+                "{}: read as its manifest, assembly.json (the parts it lists, with their poses and tolerances)",
+                path.display()
+            ),
+        );
+        return Ok(assembly);
+    }
     let source = if path.is_dir() {
         let (parts, notes) = read_folder(path)?;
         Source {
