@@ -184,6 +184,46 @@ pub struct PartIntake {
     pub pieces: usize,
 }
 
+/// An axis a part may turn about (`plan --turn`), in the user's coordinates: at its
+/// point nearest the model's centre, and a thread's pitch (user units a revolution).
+#[derive(Clone, Debug, Serialize)]
+pub struct PartAxis {
+    pub part: String,
+    pub point: [f64; 3],
+    pub direction: [f64; 3],
+    #[serde(skip_serializing_if = "is_zero")]
+    pub pitch: f64,
+    /// Listed in the manifest, not found in the mesh.
+    pub listed: bool,
+}
+
+impl PartAxis {
+    /// Every part's axes and threads, listed then found, as `plan --turn` uses them.
+    pub fn all(a: &Assembly) -> Vec<PartAxis> {
+        let axes = crate::plan::part_axes(a);
+        a.parts
+            .iter()
+            .zip(axes)
+            .flat_map(|(p, axes)| {
+                axes.into_iter().enumerate().map(|(k, s)| {
+                    let r = crate::plan::Rotation::of(&s, 0.0, &a.frame, &a.tolerance);
+                    PartAxis {
+                        part: p.name.clone(),
+                        point: r.point,
+                        direction: r.axis,
+                        pitch: r.pitch,
+                        listed: k < p.axes.len(),
+                    }
+                })
+            })
+            .collect()
+    }
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
 /// Sizes, counts and timings of one assembly's run.
 #[derive(Clone, Debug, Serialize)]
 pub struct Info {
@@ -208,6 +248,9 @@ pub struct Info {
     /// per step were not searched (`info --prismatic` searches them).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prismatic: Option<Option<u8>>,
+    /// The axes and threads parts may turn about (`info --axes`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axes: Option<Vec<PartAxis>>,
     pub interference: Option<f64>,
     /// The unit of the user's coordinates, when known.
     pub units: Option<Units>,
@@ -241,6 +284,7 @@ impl Info {
             feasible,
             replayed,
             prismatic,
+            axes: None,
             interference: a.tolerance.accepted_interference(),
             units: a.tolerance.units(),
             intake: a

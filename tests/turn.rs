@@ -429,3 +429,45 @@ fn the_screw_unscrews_along_its_thread_listed_or_found_then_lifts() {
         }
     }
 }
+
+/// `info --axes` says what `plan --turn` may turn about: the screw's thread, found in
+/// both parts' meshes from the URDF (pitch 1.5 either way), listed on the block by
+/// the manifest; the lock's one axis in both parts; none without the flag.
+#[test]
+fn info_lists_the_axes_and_threads_listed_and_found() {
+    let axes = |input: &str| {
+        let (code, out, err) = ndbg(&["info", &repo(input).to_string_lossy(), "--axes", "--json"]);
+        assert_eq!(code, 0, "{err}");
+        let info: serde_json::Value = serde_json::from_str(&out).unwrap();
+        info["axes"].as_array().unwrap().clone()
+    };
+    let threads = |axes: &[serde_json::Value]| -> Vec<(String, bool)> {
+        axes.iter()
+            .filter(|a| a["pitch"].as_f64().is_some_and(|p| (p - 1.5).abs() < 1e-9))
+            .map(|a| {
+                (
+                    a["part"].as_str().unwrap().to_string(),
+                    a["listed"].as_bool().unwrap(),
+                )
+            })
+            .collect()
+    };
+    let found = axes("urdf/screw.urdf");
+    assert_eq!(
+        threads(&found),
+        [("block".into(), false), ("screw".into(), false)]
+    );
+    let listed = axes("meshes/screw/assembly.json");
+    assert_eq!(
+        threads(&listed),
+        [("block".into(), true), ("screw".into(), false)]
+    );
+    let lock = axes("urdf/lock.urdf");
+    let parts: Vec<&str> = lock.iter().map(|a| a["part"].as_str().unwrap()).collect();
+    assert_eq!(parts, ["lock", "key"]);
+    assert!(lock.iter().all(
+        |a| a.get("pitch").is_none() && a["direction"][2].as_f64().unwrap().abs() > 1.0 - 1e-9
+    ));
+    let (_, out, _) = ndbg(&["info", &repo("urdf/lock.urdf").to_string_lossy(), "--json"]);
+    assert!(!out.contains("\"axes\""));
+}

@@ -163,6 +163,10 @@ pub enum Command {
         /// whether it is 2-prismatic (Wilson & Latombe §6).
         #[arg(long)]
         prismatic: bool,
+        /// List the axes and threads parts may turn about (`plan --turn`): those the
+        /// manifest lists and those found in the meshes.
+        #[arg(long)]
+        axes: bool,
     },
     /// A prismatic form-closure grasp of order 1 (Wilson & Latombe §6): point-plane
     /// fingers, locked together, after which no subassembly can translate at all

@@ -4,7 +4,7 @@ use super::args::Input;
 use super::print;
 use super::session::{leave, Loaded};
 use ndbg::plan::Motions;
-use ndbg::report::{Info, Pieces, Seconds};
+use ndbg::report::{Info, PartAxis, Pieces, Seconds};
 use ndbg::{Error, Result, Strategy};
 use std::path::Path;
 use std::process::ExitCode;
@@ -46,7 +46,7 @@ pub fn grasp(input: &Input) -> Result<ExitCode> {
     Ok(super::answer(report.complete))
 }
 
-pub fn info(input: &Input, search_two_step: bool) -> Result<ExitCode> {
+pub fn info(input: &Input, search_two_step: bool, axes: bool) -> Result<ExitCode> {
     let t = Instant::now();
     let Loaded {
         session,
@@ -77,7 +77,7 @@ pub fn info(input: &Input, search_two_step: bool) -> Result<ExitCode> {
         let clean = two.feasible && ndbg::validate::replay(&session.assembly, &two)?.is_empty();
         (Some(clean.then_some(2)), session)
     };
-    let report = Info::of(
+    let mut report = Info::of(
         &session.assembly,
         &session.ndbg,
         plan.feasible,
@@ -85,6 +85,7 @@ pub fn info(input: &Input, search_two_step: bool) -> Result<ExitCode> {
         prismatic,
         seconds,
     );
+    report.axes = axes.then(|| PartAxis::all(&session.assembly));
     if input.json {
         print::json(&report);
     } else {

@@ -68,7 +68,11 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             motions,
             gltf,
         } => planning::export(&input, plan.as_deref(), motions.into(), &gltf),
-        Command::Info { input, prismatic } => inspect::info(&input, prismatic),
+        Command::Info {
+            input,
+            prismatic,
+            axes,
+        } => inspect::info(&input, prismatic, axes),
         Command::Grasp { input } => inspect::grasp(&input),
         Command::Bench(options) => bench::bench(&options),
     }

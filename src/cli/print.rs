@@ -22,12 +22,13 @@ fn direction(d: [f64; 3]) -> String {
 }
 
 /// `n` and the noun, singular or plural (an `s` added, `vertex` made `vertices`,
-/// `assembly` made `assemblies`).
+/// `assembly` made `assemblies`, `axis` made `axes`).
 pub fn count(n: usize, noun: &str) -> String {
     match (n, noun) {
         (1, _) => format!("1 {noun}"),
         (_, "vertex") => format!("{n} vertices"),
         (_, "assembly") => format!("{n} assemblies"),
+        (_, "axis") => format!("{n} axes"),
         _ => format!("{n} {noun}s"),
     }
 }
@@ -279,6 +280,26 @@ pub fn info(i: &Info) {
         i.seconds.replay,
         i.peak_rss_mib
     );
+    if let Some(axes) = &i.axes {
+        println!("  {} (plan --turn):", count(axes.len(), "axis"));
+        for a in axes {
+            let thread = if a.pitch == 0.0 {
+                String::new()
+            } else {
+                format!(
+                    ", a thread of pitch {}",
+                    ndbg::model::show_length(a.pitch, None)
+                )
+            };
+            println!(
+                "    {}: {} through {}{thread} ({})",
+                a.part,
+                direction(a.direction),
+                point(a.point),
+                if a.listed { "listed" } else { "found" }
+            );
+        }
+    }
 }
 
 pub fn grasp(g: &ndbg::plan::Grasp) {

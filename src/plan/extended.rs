@@ -169,7 +169,7 @@ impl Extended {
 /// scale the same point of the model). Cylinders are found per part; threads about
 /// each line a part found (its own, or a neighbour's: a tapped hole's thread may
 /// show no cylinder, the screw's shank does) that passes through its bounds.
-fn part_axes(assembly: &Assembly) -> Vec<Vec<Screw>> {
+pub fn part_axes(assembly: &Assembly) -> Vec<Vec<Screw>> {
     use rayon::prelude::*;
     let centre = model_size(assembly.parts.iter().map(|p| &p.mesh)).map_or(Vec3::ZERO, |c| c.0);
     let tolerance = &assembly.tolerance;

@@ -12,7 +12,7 @@ mod lone;
 mod turn;
 mod two_step;
 
-pub use extended::{Extended, First, Motions};
+pub use extended::{part_axes, Extended, First, Motions};
 pub use grasp::{grasp, Finger, Grasp};
 use lone::LoneFreedom;
 
@@ -20,7 +20,7 @@ use crate::blocking::{CellKind, Ndbg};
 use crate::geom::axis::{Axis, Screw};
 use crate::geom::Vec3;
 use crate::graph;
-use crate::model::tolerance::COORDINATE_ROUNDING;
+use crate::model::tolerance::{Frame, Tolerance, COORDINATE_ROUNDING};
 use crate::model::{Assembly, PartId, PartSet};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -105,6 +105,16 @@ pub struct Rotation {
 }
 
 impl Rotation {
+    /// The screw motion `screw` by `angle` radians in the user's coordinates and units.
+    pub fn of(screw: &Screw, angle: f64, frame: &Frame, tolerance: &Tolerance) -> Rotation {
+        Rotation {
+            point: frame.to_user(screw.axis.point).to_array(),
+            axis: screw.axis.direction.to_array(),
+            angle,
+            pitch: tolerance.to_user(screw.lead * TAU),
+        }
+    }
+
     /// The screw motion (a plain turn for pitch 0) in the model coordinates of
     /// `assembly`, its axis `direction` as given (the caller checks it).
     pub fn screw(&self, assembly: &Assembly, direction: Vec3) -> Screw {
@@ -376,12 +386,9 @@ impl Disassembly {
                         _ => None,
                     },
                     rotation: match s.first {
-                        Some(First::Turn { screw, angle }) => Some(Rotation {
-                            point: frame.to_user(screw.axis.point).to_array(),
-                            axis: screw.axis.direction.to_array(),
-                            angle,
-                            pitch: ndbg.tolerance().to_user(screw.lead * TAU),
-                        }),
+                        Some(First::Turn { screw, angle }) => {
+                            Some(Rotation::of(&screw, angle, &frame, ndbg.tolerance()))
+                        }
                         _ => None,
                     },
                     direction: s.direction.to_array(),
