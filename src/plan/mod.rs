@@ -387,7 +387,7 @@ impl Disassembly {
                     },
                     rotation: match s.first {
                         Some(First::Turn { screw, angle }) => {
-                            Some(Rotation::of(&screw, angle, &frame, ndbg.tolerance()))
+                            Some(Rotation::of(&screw, angle, frame, ndbg.tolerance()))
                         }
                         _ => None,
                     },
