@@ -26,6 +26,65 @@ pub struct Partitions {
     pub cells: CellCounts,
     pub approximate: bool,
     pub interference: Option<f64>,
+    /// What infinitesimal twists about the lines parts share free (`--turn`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turns: Option<Vec<LinePartitions>>,
+}
+
+/// The partitions infinitesimal twists about one line that parts share free
+/// (Wilson & Latombe §5.2), the line in user coordinates, its threads' pitches.
+#[derive(Clone, Debug, Serialize)]
+pub struct LinePartitions {
+    pub point: [f64; 3],
+    pub direction: [f64; 3],
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub pitches: Vec<f64>,
+    pub partitions: Vec<TwistPartition>,
+}
+
+/// A subassembly a twist frees: per unit of the twist, `turn` radians about the line
+/// (right-handed) while advancing `advance` user units along it; whether an
+/// infinitesimal translation frees it too (if not, only turning or screwing does).
+#[derive(Clone, Debug, Serialize)]
+pub struct TwistPartition {
+    pub moving: Vec<String>,
+    pub turn: f64,
+    pub advance: f64,
+    pub cell: crate::blocking::CellKind,
+    pub translation_frees: bool,
+}
+
+impl LinePartitions {
+    /// Every shared line's twist partitions, from `ctx` (the NDBG of infinitesimal
+    /// translations of `assembly`).
+    pub fn all(ctx: &Context, assembly: &Assembly) -> Vec<LinePartitions> {
+        let touching = crate::blocking::Touching::of(assembly, ctx.ndbg().contacts());
+        let tol = &assembly.tolerance;
+        let tiny = |x: f64| if x.abs() < 1e-12 { 0.0 } else { x };
+        let all = crate::model::PartSet::full(assembly.parts.len());
+        plan::shared_lines(assembly)
+            .into_iter()
+            .map(|line| {
+                let r = plan::Rotation::of(&line.axis.plain(), 0.0, &assembly.frame, tol);
+                let pitch = |lead: &f64| tol.to_user(lead * std::f64::consts::TAU);
+                LinePartitions {
+                    point: r.point,
+                    direction: r.axis,
+                    pitches: line.leads.iter().map(pitch).collect(),
+                    partitions: plan::twist_partitions(ctx, assembly, &touching, &line)
+                        .into_iter()
+                        .map(|t| TwistPartition {
+                            translation_frees: ctx.free_direction(&all, &t.moving).is_some(),
+                            moving: ctx.names_of(&t.moving),
+                            turn: tiny(t.angle.cos()),
+                            advance: tiny(tol.to_user(tol.size()) * t.angle.sin()),
+                            cell: t.cell,
+                        })
+                        .collect(),
+                }
+            })
+            .collect()
+    }
 }
 
 impl Partitions {
@@ -39,6 +98,7 @@ impl Partitions {
             cells: ndbg.counts(),
             approximate: ndbg.approximate(),
             interference: ndbg.tolerance().accepted_interference(),
+            turns: None,
         }
     }
 }

@@ -119,6 +119,12 @@ impl Session {
         Partitions::of(&self.context(), global.as_ref())
     }
 
+    /// What infinitesimal twists about the lines parts share free (this session's
+    /// NDBG that of infinitesimal translations).
+    pub fn turn_partitions(&self) -> Vec<crate::report::LinePartitions> {
+        crate::report::LinePartitions::all(&self.context(), &self.assembly)
+    }
+
     pub fn connections(&self) -> Connections {
         Connections::of(&self.names, &self.ndbg)
     }

@@ -12,11 +12,13 @@ mod distant;
 mod motion;
 mod progress;
 mod refine;
+mod twist;
 mod walk;
 
 pub use dbg::{Cell, CellKind, Dbg, Region, Site};
 pub use motion::{Local, Motion, Translation};
 pub use progress::{progress, Progress};
+pub use twist::{Touching, TwistCell, TwistCircle};
 pub use walk::{walk, Sampled};
 
 use crate::error::Result;

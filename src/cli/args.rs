@@ -61,6 +61,11 @@ pub enum Command {
         /// that no translation to infinity frees are marked).
         #[arg(long, value_enum, default_value_t = MotionArg::Translation)]
         motion: MotionArg,
+        /// With `--motion local`: also the partitions infinitesimal twists free about
+        /// each line two parts share as an axis (turning, screwing, or advancing along
+        /// it; Wilson & Latombe §5.2's suggested motions).
+        #[arg(long)]
+        turn: bool,
     },
     /// Replays a plan (JSON from `ndbg plan --json`) and reports any interpenetration.
     /// On a toleranced input, a plan for every instance is replayed on the nominal

@@ -36,7 +36,11 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             random,
             out,
         } => planning::instance(&input, params.as_deref(), random, &out),
-        Command::Partitions { input, motion } => planning::partitions(&input, motion),
+        Command::Partitions {
+            input,
+            motion,
+            turn,
+        } => planning::partitions(&input, motion, turn),
         Command::Validate { input, plan, draw } => planning::validate(&input, &plan, draw.into()),
         Command::Andor {
             input,

@@ -50,13 +50,21 @@ pub fn plan(input: &Input, strategy: Strategy, motions: Motions, draw: Draw) -> 
     Ok(answer(plan.feasible))
 }
 
-pub fn partitions(input: &Input, motion: MotionArg) -> Result<ExitCode> {
+pub fn partitions(input: &Input, motion: MotionArg, turn: bool) -> Result<ExitCode> {
+    if turn && motion != MotionArg::Local {
+        return Err(Error::Usage(
+            "--turn gives infinitesimal twists: it goes with --motion local".into(),
+        ));
+    }
     let session = input.load_with(motion)?.session;
     let translation = match motion {
         MotionArg::Local => Some(Ndbg::build(&session.assembly, session.assembly.tolerance)?),
         MotionArg::Translation => None,
     };
-    let report = session.partitions(translation.as_ref());
+    let mut report = session.partitions(translation.as_ref());
+    if turn {
+        report.turns = Some(session.turn_partitions());
+    }
     if input.json {
         print::json(&report);
     } else {

@@ -194,6 +194,45 @@ pub fn partitions(r: &Partitions) {
     if r.partitions.is_empty() {
         println!("  nothing can be translated away: every subset is blocked in every direction");
     }
+    for line in r.turns.iter().flatten() {
+        let threads = line
+            .pitches
+            .iter()
+            .map(|p| format!(", a thread of pitch {}", ndbg::model::show_length(*p, None)))
+            .collect::<String>();
+        println!(
+            "  twisting about {} through {}{threads}: {}",
+            direction(line.direction),
+            point(line.point),
+            count(line.partitions.len(), "partition")
+        );
+        for t in &line.partitions {
+            let how = match (t.turn == 0.0, t.advance == 0.0) {
+                (true, _) => format!(
+                    "advancing {} the line",
+                    if t.advance > 0.0 { "along" } else { "against" }
+                ),
+                (false, true) => format!(
+                    "turning {}",
+                    if t.turn > 0.0 {
+                        "right-handed"
+                    } else {
+                        "left-handed"
+                    }
+                ),
+                (false, false) => format!(
+                    "screwing (pitch {})",
+                    ndbg::model::show_length(std::f64::consts::TAU * t.advance / t.turn, None)
+                ),
+            };
+            let only = if t.translation_frees {
+                ""
+            } else {
+                "; no translation frees it"
+            };
+            println!("    {} {how} ({}{only})", set(&t.moving), kind(t.cell));
+        }
+    }
 }
 
 pub fn validation(v: &Validation) {

@@ -6,6 +6,7 @@
 
 pub mod axis;
 pub mod cone;
+pub mod contact;
 pub mod convex;
 pub mod decompose;
 pub mod mesh;

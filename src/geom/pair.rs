@@ -42,7 +42,7 @@ pub enum Separation {
 }
 
 /// Edge-direction products beyond which a distance query first pays off.
-const FULL_SAT_AXES: usize = 256;
+pub(super) const FULL_SAT_AXES: usize = 256;
 
 /// The relation of `moving` to `staying` under the contact tolerance.
 /// Returns `None` only for degenerate (flat) input.
@@ -161,7 +161,7 @@ fn separates(moving: &impl Support, staying: &impl Support, s: Vec3, length_tol:
 /// some point of the edge is within `reach` of each of `other`'s facet planes (the
 /// edge's nearer end, for each plane). Necessary for touching, also for two edges
 /// crossing in an X whose ends are all far from the other piece.
-fn near_edges(piece: &ConvexPiece, other: &ConvexPiece, reach: f64) -> Vec<Vec3> {
+pub(super) fn near_edges(piece: &ConvexPiece, other: &ConvexPiece, reach: f64) -> Vec<Vec3> {
     let planes: Vec<(Vec3, f64)> = other
         .normals()
         .iter()
@@ -338,7 +338,7 @@ fn projected_support(
 /// known only to the angle over its sine (each edge's to the angle), so a product of
 /// nearly parallel edges within that of a plane taken is that plane, not a sliver of
 /// a wedge beside it that rounding turns one way or the other.
-fn dedup(mut contact: Vec<&Axis>, angle: f64) -> Vec<Vec3> {
+pub(super) fn dedup(mut contact: Vec<&Axis>, angle: f64) -> Vec<Vec3> {
     contact.sort_by(|a, b| b.sine.total_cmp(&a.sine));
     let mut out: Vec<Vec3> = Vec::new();
     for a in contact {

@@ -5,7 +5,8 @@
 //!
 //! Both start from the same moving sides: the closures of the NDBG of infinitesimal
 //! translations (contacts alone), the side without the heaviest part moving, the
-//! smallest first; turns add the single parts that share an axis with the rest.
+//! smallest first; turns add the single parts that share an axis with the rest, and
+//! skip a side that no infinitesimal twist of the turn frees from its contacts.
 //! Each end state is the translation NDBG of two parts, the side moved and the rest,
 //! whose free direction (chosen and confirmed as any step's) leaves.
 //!
@@ -16,7 +17,7 @@
 //! candidates.
 
 use super::{mover, turn, two_step, Context, Split};
-use crate::blocking::{CellKind, Local, Ndbg, Pairs};
+use crate::blocking::{CellKind, Local, Ndbg, Pairs, Touching};
 use crate::geom::axis::{cylinder_axes, thread_leads, Axis, Screw};
 use crate::geom::convex::bounds;
 use crate::geom::{TriMesh, Vec3};
@@ -78,6 +79,7 @@ pub struct Extended {
     motions: Motions,
     local: OnceLock<Option<Ndbg>>,
     axes: OnceLock<Vec<Vec<Screw>>>,
+    touching: OnceLock<Touching>,
     found: Mutex<std::collections::BTreeMap<PartSet, Option<Split>>>,
 }
 
@@ -150,8 +152,21 @@ impl Extended {
         }
         if self.motions.turn {
             let axes = self.axes.get_or_init(|| part_axes(assembly));
+            let touching = self
+                .touching
+                .get_or_init(|| Touching::of(assembly, local.ndbg().contacts()));
+            let tol = &assembly.tolerance;
             for (moving, screw) in turn_candidates(assembly, set, &sides, stays, axes) {
                 let rest = set.minus(&moving);
+                // A side no infinitesimal twist of this screw frees, either way,
+                // cannot start to turn (§5.2's filter).
+                let twist = screw.lead.atan2(tol.size());
+                let starts = [twist, twist + std::f64::consts::PI]
+                    .iter()
+                    .any(|&a| touching.frees(tol, &moving, &rest, &screw.axis, a));
+                if !starts {
+                    continue;
+                }
                 if let Some((first, last)) =
                     turn::turned(assembly, &moving, &rest, screw, &mut spend)
                 {

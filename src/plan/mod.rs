@@ -10,11 +10,13 @@ mod extended;
 mod grasp;
 mod lone;
 mod turn;
+mod twists;
 mod two_step;
 
 pub use extended::{part_axes, Extended, First, Motions};
 pub use grasp::{grasp, Finger, Grasp};
 use lone::LoneFreedom;
+pub use twists::{shared_lines, twist_partitions, Line, TwistPartition};
 
 use crate::blocking::{CellKind, Ndbg};
 use crate::geom::axis::{Axis, Screw};
