@@ -46,28 +46,36 @@ impl Touching {
 }
 
 impl Touching {
-    /// Whether `moving`, twisting by `angle` about `axis` (radians round its twist
-    /// circle), is free of `rest` to first order: every piece pair between them
+    /// Whether `moving`, twisting by one of `angles` about `axis` (radians round its
+    /// twist circle), is free of `rest` to first order: every piece pair between them
     /// leaves it so. Pieces apart block no infinitesimal twist.
-    pub fn frees(
+    pub fn frees_either(
         &self,
         tol: &Tolerance,
         moving: &PartSet,
         rest: &PartSet,
         axis: &Axis,
-        angle: f64,
+        angles: [f64; 2],
     ) -> bool {
-        self.pairs.iter().all(|(i, j, c)| {
+        let mut open = [true; 2];
+        for (i, j, c) in &self.pairs {
             // The pair's contacts are for `i`'s piece moving: `j`'s twist is its reversed.
-            let at = if moving.contains(*i) && rest.contains(*j) {
-                angle
+            let turn = if moving.contains(*i) && rest.contains(*j) {
+                0.0
             } else if moving.contains(*j) && rest.contains(*i) {
-                angle + PI
+                PI
             } else {
-                return true;
+                continue;
             };
-            free_twists(c, axis, tol.size(), tol.angle()).contains(at)
-        })
+            let free = free_twists(c, axis, tol.size(), tol.angle());
+            for (open, angle) in open.iter_mut().zip(angles) {
+                *open = *open && free.contains(angle + turn);
+            }
+            if open == [false; 2] {
+                return false;
+            }
+        }
+        true
     }
 }
 

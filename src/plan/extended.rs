@@ -152,19 +152,17 @@ impl Extended {
         }
         if self.motions.turn {
             let axes = self.axes.get_or_init(|| part_axes(assembly));
-            let touching = self
-                .touching
-                .get_or_init(|| Touching::of(assembly, local.ndbg().contacts()));
             let tol = &assembly.tolerance;
             for (moving, screw) in turn_candidates(assembly, set, &sides, stays, axes) {
                 let rest = set.minus(&moving);
+                let touching = self
+                    .touching
+                    .get_or_init(|| Touching::of(assembly, local.ndbg().contacts()));
                 // A side no infinitesimal twist of this screw frees, either way,
                 // cannot start to turn (§5.2's filter).
                 let twist = screw.lead.atan2(tol.size());
-                let starts = [twist, twist + std::f64::consts::PI]
-                    .iter()
-                    .any(|&a| touching.frees(tol, &moving, &rest, &screw.axis, a));
-                if !starts {
+                let ways = [twist, twist + std::f64::consts::PI];
+                if !touching.frees_either(tol, &moving, &rest, &screw.axis, ways) {
                     continue;
                 }
                 if let Some((first, last)) =
