@@ -426,6 +426,7 @@ impl<'a> TurnSweep<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::block;
 
     /// A regular `n`-gon prism about `axis` (through `at`), radius `r`, as a mesh.
     fn prism(n: usize, r: f64, at: Vec3, axis: Vec3, phase: f64) -> TriMesh {
@@ -577,29 +578,7 @@ mod tests {
     /// the axis only), and into a block beside it, as deep as a corner reaches.
     #[test]
     fn a_turning_face_keeps_its_contact_and_a_corner_reaches_as_far_as_it_turns() {
-        let cube = ConvexPiece::hull(&[
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-            Vec3::new(-1.0, -1.0, 2.0),
-            Vec3::new(1.0, -1.0, 2.0),
-            Vec3::new(1.0, 1.0, 2.0),
-            Vec3::new(-1.0, 1.0, 2.0),
-        ])
-        .unwrap();
-        let block = |lo: Vec3, hi: Vec3| {
-            let corners: Vec<Vec3> = (0..8)
-                .map(|i| {
-                    Vec3::new(
-                        if i & 1 == 0 { lo.x } else { hi.x },
-                        if i & 2 == 0 { lo.y } else { hi.y },
-                        if i & 4 == 0 { lo.z } else { hi.z },
-                    )
-                })
-                .collect();
-            ConvexPiece::hull(&corners).unwrap()
-        };
+        let cube = block(Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 2.0));
         let axis = Axis {
             point: Vec3::ZERO,
             direction: Vec3::Z,

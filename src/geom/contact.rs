@@ -309,20 +309,8 @@ pub fn free_twists(contacts: &[Contact], axis: &Axis, size: f64, angle: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::block;
     use parry3d_f64::glamx::DQuat;
-
-    fn block(lo: Vec3, hi: Vec3) -> ConvexPiece {
-        let corners: Vec<Vec3> = (0..8)
-            .map(|i| {
-                Vec3::new(
-                    if i & 1 == 0 { lo.x } else { hi.x },
-                    if i & 2 == 0 { lo.y } else { hi.y },
-                    if i & 4 == 0 { lo.z } else { hi.z },
-                )
-            })
-            .collect();
-        ConvexPiece::hull(&corners).unwrap()
-    }
 
     /// Whether the twist at `degrees` is free, the circle's ends aside.
     fn free(arcs: &Arcs, degrees: f64) -> bool {

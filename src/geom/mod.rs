@@ -36,6 +36,21 @@ pub fn basis(n: Vec3) -> (Vec3, Vec3) {
 pub type FastMap<K, V> = std::collections::HashMap<K, V, foldhash::fast::FixedState>;
 pub type FastSet<K> = std::collections::HashSet<K, foldhash::fast::FixedState>;
 
+/// The axis-aligned box from `lo` to `hi`, for tests.
+#[cfg(test)]
+pub(crate) fn block(lo: Vec3, hi: Vec3) -> ConvexPiece {
+    let corners: Vec<Vec3> = (0..8)
+        .map(|i| {
+            Vec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        })
+        .collect();
+    ConvexPiece::hull(&corners).unwrap()
+}
+
 /// A xorshift generator of numbers in [0, 1), for tests that need reproducible
 /// random geometry.
 #[cfg(test)]
