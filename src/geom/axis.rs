@@ -311,7 +311,7 @@ pub fn thread_leads(mesh: &TriMesh, axis: &Axis, tolerance: &Tolerance) -> Vec<f
         .into_iter()
         .map(|((f, t), lead)| (lead, f, t))
         .collect();
-    steps.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    steps.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     let mut leads = Vec::new();
     let mut first = 0;
     while first < steps.len() {
