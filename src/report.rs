@@ -251,7 +251,7 @@ pub struct PartAxis {
     pub part: String,
     pub point: [f64; 3],
     pub direction: [f64; 3],
-    #[serde(skip_serializing_if = "is_zero")]
+    #[serde(skip_serializing_if = "crate::plan::is_zero")]
     pub pitch: f64,
     /// Listed in the manifest, not found in the mesh.
     pub listed: bool,
@@ -278,10 +278,6 @@ impl PartAxis {
             })
             .collect()
     }
-}
-
-fn is_zero(x: &f64) -> bool {
-    *x == 0.0
 }
 
 /// Sizes, counts and timings of one assembly's run.

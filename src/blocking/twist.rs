@@ -43,9 +43,7 @@ impl Touching {
             .collect();
         Touching { pairs }
     }
-}
 
-impl Touching {
     /// Whether `moving`, twisting by one of `angles` about `axis` (radians round its
     /// twist circle), is free of `rest` to first order: every piece pair between them
     /// leaves it so. Pieces apart block no infinitesimal twist.

@@ -283,6 +283,12 @@ impl Arcs {
     }
 }
 
+/// Where the screw of `lead` (advance per radian) lies on the twist circle of a
+/// model of `size`: tan φ = lead / size.
+pub fn twist_angle(lead: f64, size: f64) -> f64 {
+    lead.atan2(size)
+}
+
 /// The twists about `axis` that leave `contacts` (of one moving piece against one
 /// staying piece, [`contacts`]) free to first order: the union over planes of the arc
 /// where every corner of the region leaves or slides. `size` scales the advance (the

@@ -19,6 +19,7 @@
 use super::{mover, turn, two_step, Context, Split};
 use crate::blocking::{CellKind, Local, Ndbg, Pairs, Touching};
 use crate::geom::axis::{cylinder_axes, thread_leads, Axis, Screw};
+use crate::geom::contact::twist_angle;
 use crate::geom::convex::bounds;
 use crate::geom::{TriMesh, Vec3};
 use crate::model::tolerance::model_size;
@@ -160,7 +161,7 @@ impl Extended {
                     .get_or_init(|| Touching::of(assembly, local.ndbg().contacts()));
                 // A side no infinitesimal twist of this screw frees, either way,
                 // cannot start to turn (§5.2's filter).
-                let twist = screw.lead.atan2(tol.size());
+                let twist = twist_angle(screw.lead, tol.size());
                 let ways = [twist, twist + std::f64::consts::PI];
                 if !touching.frees_either(tol, &moving, &rest, &screw.axis, ways) {
                     continue;

@@ -130,7 +130,7 @@ impl Rotation {
     }
 }
 
-fn is_zero(x: &f64) -> bool {
+pub(crate) fn is_zero(x: &f64) -> bool {
     *x == 0.0
 }
 
@@ -298,38 +298,39 @@ pub fn partitions_against(ctx: &Context, global: Option<&Context>) -> Vec<Partit
 }
 
 /// Every minimal subassembly that can leave the whole assembly, with a direction and
-/// its cell's kind: for each part, its inclusion-minimal closures over all cells; each
-/// split once, the side without the heaviest part moving. A closure holding part `p`
-/// holds `p`'s closure in the same DBG, so `p`'s own closures (one per DBG) are the
-/// candidates.
+/// its cell's kind ([`minimal_sides`] over the DBGs).
 fn minimal_free(ctx: &Context) -> Vec<(PartSet, Vec3, CellKind)> {
     let all = ctx.all();
-    let stays = ctx.heaviest(&all);
-    let minimal: Vec<PartSet> = all
-        .to_vec()
-        .into_par_iter()
-        .flat_map_iter(|p| {
-            let mine: BTreeSet<PartSet> = ctx
-                .ndbg
-                .dbgs()
-                .iter()
-                .map(|dbg| graph::reached(dbg.arcs(), &all, p))
-                .filter(|c| c.len() < all.len())
-                .collect();
-            mine.iter()
-                .filter(|c| !mine.iter().any(|o| o.len() < c.len() && o.is_subset(c)))
-                .map(|c| mover(&all, c, stays))
-                .collect::<Vec<_>>()
-        })
-        .collect::<BTreeSet<PartSet>>()
-        .into_iter()
-        .collect();
-    minimal
+    let graphs: Vec<&[(PartId, PartId)]> = ctx.ndbg.dbgs().iter().map(|d| d.arcs()).collect();
+    minimal_sides(&graphs, &all, ctx.heaviest(&all))
         .into_par_iter()
         .filter_map(|moving| {
             let (d, cell) = ctx.free_direction(&all, &moving)?;
             Some((moving, d, cell))
         })
+        .collect()
+}
+
+/// The minimal sides of `all` the blocking graphs `graphs` free: for each part, its
+/// inclusion-minimal closures over them; each split once, the side without `stays`
+/// moving. A closure holding part `p` holds `p`'s closure in the same graph, so
+/// `p`'s own closures (one per graph) are the candidates.
+fn minimal_sides(graphs: &[&[(PartId, PartId)]], all: &PartSet, stays: PartId) -> Vec<PartSet> {
+    all.to_vec()
+        .into_par_iter()
+        .flat_map_iter(|p| {
+            let mine: BTreeSet<PartSet> = graphs
+                .iter()
+                .map(|arcs| graph::reached(arcs, all, p))
+                .filter(|c| c.len() < all.len())
+                .collect();
+            mine.iter()
+                .filter(|c| !mine.iter().any(|o| o.len() < c.len() && o.is_subset(c)))
+                .map(|c| mover(all, c, stays))
+                .collect::<Vec<_>>()
+        })
+        .collect::<BTreeSet<PartSet>>()
+        .into_iter()
         .collect()
 }
 

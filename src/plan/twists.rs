@@ -5,12 +5,11 @@
 //! advancing along it — from the DBGs of its twist circle
 //! ([`crate::blocking::TwistCircle`]).
 
-use super::{mover, Context};
+use super::Context;
 use crate::blocking::{CellKind, Touching, TwistCircle};
 use crate::geom::axis::{Axis, Screw};
-use crate::graph;
-use crate::model::{Assembly, PartSet};
-use std::collections::BTreeSet;
+use crate::geom::contact::twist_angle;
+use crate::model::{Assembly, PartId, PartSet};
 
 /// A line two parts share, and the leads of the threads on it.
 #[derive(Clone, Debug)]
@@ -23,7 +22,8 @@ pub struct Line {
 pub fn shared_lines(assembly: &Assembly) -> Vec<Line> {
     let tolerance = &assembly.tolerance;
     let axes = super::part_axes(assembly);
-    let mut lines: Vec<(Line, usize)> = Vec::new();
+    // Each line with the one part that has it, or none once two do.
+    let mut lines: Vec<(Line, Option<usize>)> = Vec::new();
     for (p, own) in axes.iter().enumerate() {
         for s in own {
             match lines
@@ -31,8 +31,8 @@ pub fn shared_lines(assembly: &Assembly) -> Vec<Line> {
                 .find(|(l, _)| l.axis.coincides(&s.axis, tolerance))
             {
                 Some((line, owner)) => {
-                    if *owner != p {
-                        *owner = usize::MAX;
+                    if *owner != Some(p) {
+                        *owner = None;
                     }
                     if s.lead != 0.0 && !line.leads.iter().any(|&l| same_lead(l, s, tolerance)) {
                         line.leads.push(s.lead);
@@ -43,14 +43,14 @@ pub fn shared_lines(assembly: &Assembly) -> Vec<Line> {
                         axis: s.axis,
                         leads: [s.lead].into_iter().filter(|&l| l != 0.0).collect(),
                     },
-                    p,
+                    Some(p),
                 )),
             }
         }
     }
     lines
         .into_iter()
-        .filter(|(_, owner)| *owner == usize::MAX)
+        .filter(|(_, owner)| owner.is_none())
         .map(|(l, _)| l)
         .collect()
 }
@@ -68,8 +68,8 @@ pub struct TwistPartition {
     pub cell: CellKind,
 }
 
-/// The minimal subassemblies a twist about `line` frees from the rest, each once
-/// (the side without the heaviest part moving), at a suggested twist that frees it
+/// The minimal subassemblies a twist about `line` frees from the rest (as
+/// translations' partitions are found, over the circle's cells), at a suggested twist that frees it
 /// (a thread's screws first, then the plain turns; an arc's end within the arcs'
 /// widening of one is that twist), else at its first open arc round the circle from
 /// the right-handed turn, else at its first end.
@@ -85,7 +85,7 @@ pub fn twist_partitions(
         .leads
         .iter()
         .flat_map(|lead| {
-            let screw = lead.atan2(size);
+            let screw = twist_angle(*lead, size);
             [screw, screw + half]
         })
         .collect();
@@ -94,25 +94,8 @@ pub fn twist_partitions(
     // A suggested twist at an arc's end is that end, within the arcs' widening.
     let near = 2.0 * assembly.tolerance.angle();
     let all = ctx.all();
-    let stays = ctx.heaviest(&all);
-    let mut closures: Vec<(PartSet, usize)> = Vec::new();
-    for (k, c) in cells.iter().enumerate() {
-        for p in all.iter() {
-            let closure = graph::reached(&c.arcs, &all, p);
-            if closure.len() < all.len() && !closures.iter().any(|(o, _)| *o == closure) {
-                closures.push((closure, k));
-            }
-        }
-    }
-    let minimal: BTreeSet<PartSet> = closures
-        .iter()
-        .filter(|(c, _)| {
-            !closures
-                .iter()
-                .any(|(o, _)| o.len() < c.len() && o.is_subset(c))
-        })
-        .map(|(c, _)| mover(&all, c, stays))
-        .collect();
+    let graphs: Vec<&[(PartId, PartId)]> = cells.iter().map(|c| c.arcs.as_slice()).collect();
+    let minimal = super::minimal_sides(&graphs, &all, ctx.heaviest(&all));
     minimal
         .into_iter()
         .filter_map(|moving| {
