@@ -221,8 +221,8 @@ fn and_or(c: &mut Criterion) {
     g.finish();
 }
 
-/// The toleranced stack's nominal, strong and weak NDBGs, and the strong one of the
-/// other toleranced examples.
+/// The nominal, strong and weak NDBGs of toleranced examples (the 2D ones' weak with
+/// its exact large cones).
 fn toleranced(c: &mut Criterion) {
     use ndbg::blocking::{Motion, Pairs, Translation};
     use ndbg::variation::Toleranced;
@@ -234,6 +234,7 @@ fn toleranced(c: &mut Criterion) {
         "stack_toleranced/assembly.json",
         "hole_clearance/assembly.json",
         "slot2d.json",
+        "staggered2d.json",
     ] {
         let a = load(&root.join("meshes").join(m), &LoadOptions::default()).unwrap();
         let name = m.split(['/', '.']).next().unwrap();

@@ -1064,6 +1064,35 @@ fn write_toleranced(root: &Path) {
         ],
         Some(&tolerances),
     );
+    // A block sliding on the floor of a frame closed by two staggered lid plates:
+    // wherever it slides one plate is above it, though neither is in every instance,
+    // so only a part pair's large cone (§6), no piece pair's, proves it shut.
+    let tolerances = serde_json::json!({
+        "zone": [-0.02, 0.02],
+        "relations": [{"parts": ["frame", "block"], "constraints": [
+            [edge([0.0, 1.0], [3.0, 1.0]), edge([0.0, -1.0], [3.0, 1.0])],
+            {"between": [edge([1.0, 0.0], [1.0, 2.0]), edge([-1.0, 0.0], [3.25, 2.0])],
+             "zone": [-2.1, 2.1]}]}]
+    });
+    write_planar(
+        root,
+        "staggered2d",
+        "2D toleranced: a block sliding ±2.1 on the floor of a frame shut by two staggered lids; one lid or the other is always above it: never assemblable, though neither lid blocks it in every instance",
+        &[
+            (
+                "frame",
+                vec![
+                    [0.0, 0.0, 8.0, 1.0],
+                    [0.0, 1.0, 1.0, 6.0],
+                    [7.0, 1.0, 8.0, 6.0],
+                    [1.0, 4.0, 4.6, 5.0],
+                    [3.4, 5.0, 7.0, 6.0],
+                ],
+            ),
+            ("block", vec![[3.25, 1.0, 4.75, 2.5]]),
+        ],
+        Some(&tolerances),
+    );
     // Latombe & Wilson's Fig. 8: the frame's lip ends where the peg's left side is;
     // the peg's place comes through the spacer. The lip's end (d2) and the spacer's
     // right side (d1) vary by ±0.1: the peg leaves straight up only where d2 <= d1.

@@ -15,12 +15,13 @@ use ndbg::{Assembly, Session, Strategy};
 use std::path::Path;
 use std::sync::Arc;
 
-const MODELS: [&str; 10] = [
+const MODELS: [&str; 11] = [
     "meshes/fig7_2d.json",
     "meshes/slot2d.json",
     "meshes/slot2d_floating.json",
     "meshes/slot2d_tight.json",
     "meshes/shut2d.json",
+    "meshes/staggered2d.json",
     "meshes/lip2d.json",
     "meshes/hole_clearance/assembly.json",
     "meshes/hole_tight/assembly.json",
@@ -286,19 +287,75 @@ fn possible_plans_come_with_an_instance_that_comes_apart_and_an_honest_rate() {
 
 #[test]
 fn a_never_product_has_no_drawn_instance_that_comes_apart() {
-    let a = loaded("meshes/shut2d.json", 1.0);
-    let t = answer(&a, 0);
-    assert_eq!(t.guarantee, Guarantee::Never, "{}", t.reason);
-    let v = a.variation.as_ref().unwrap();
-    let mut draws = Draws::new(5);
-    for k in 0..200 {
-        let one = instance(&a, v, &draws.values(v)).unwrap();
-        let (p, _) = Session::new(one)
-            .unwrap()
-            .plan(Strategy::Single, Default::default())
-            .unwrap();
-        assert!(!p.feasible, "instance {k} comes apart");
+    for path in ["meshes/shut2d.json", "meshes/staggered2d.json"] {
+        let a = loaded(path, 1.0);
+        let t = answer(&a, 0);
+        assert_eq!(t.guarantee, Guarantee::Never, "{path}: {}", t.reason);
+        let v = a.variation.as_ref().unwrap();
+        let mut draws = Draws::new(5);
+        for k in 0..200 {
+            let values = if k % 4 == 0 {
+                corner(&a, &mut draws)
+            } else {
+                draws.values(v)
+            };
+            let one = instance(&a, v, &values).unwrap();
+            let (p, _) = Session::new(one)
+                .unwrap()
+                .plan(Strategy::Single, Default::default())
+                .unwrap();
+            assert!(!p.feasible, "{path}: instance {k} comes apart");
+        }
     }
+}
+
+#[test]
+fn latombe_wilson_6_a_part_pairs_large_cone_blocks_where_no_piece_pair_blocks_in_every_instance() {
+    // The block slides under two staggered lids: at the left end of its slide only
+    // the lower lid is above it, at the right end only the upper one.
+    let a = loaded("meshes/staggered2d.json", 1.0);
+    let v = a.variation.as_ref().unwrap();
+    let part = |name: &str| a.parts.iter().position(|p| p.name == name).unwrap();
+    let (frame, block) = (part("frame"), part("block"));
+    let slide = v
+        .parameters
+        .iter()
+        .position(|p| p.relation.is_some())
+        .unwrap();
+    // The lids are the frame's two highest pieces (the walls' middles are lower).
+    let mut by_height: Vec<usize> = (0..a.parts[frame].pieces.len()).collect();
+    by_height.sort_by(|&x, &y| {
+        let h = |k: usize| a.parts[frame].pieces[k].centroid().y;
+        h(x).total_cmp(&h(y))
+    });
+    let (lower, upper) = (
+        by_height[by_height.len() - 2],
+        by_height[by_height.len() - 1],
+    );
+    let up = Vec3::Y;
+    let lid_blocks_up = |at: f64, piece: usize| {
+        let mut values = vec![0.0; v.parameter_count()];
+        values[slide] = at;
+        let one = instance(&a, v, &values).unwrap();
+        let (b, l) = (&one.parts[block].pieces[0], &one.parts[frame].pieces[piece]);
+        match ndbg::geom::blocking_cone(b, l, &one.tolerance).unwrap() {
+            PairRelation::Blocks(cone) => cone.contains(up, one.tolerance.angle()),
+            _ => false,
+        }
+    };
+    // At each end of the slide exactly one lid is above the block, not the same one.
+    let z = v.parameters[slide].zone;
+    let above = |at: f64| [lid_blocks_up(at, lower), lid_blocks_up(at, upper)];
+    let (lo, hi) = (above(z.lo), above(z.hi));
+    assert!(
+        lo[0] != lo[1] && hi == [lo[1], lo[0]],
+        "lids above the block (lower, upper): {lo:?} slid to one end, {hi:?} to the other"
+    );
+    let weak = ndbg_of(&a, Arc::new(Toleranced::weak(&a).unwrap())).unwrap();
+    assert!(
+        weak.dbg_at(up).has(block as u32, frame as u32),
+        "the weak DBG blocks the block upward: one lid or the other is above it in every instance"
+    );
 }
 
 #[test]

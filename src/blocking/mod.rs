@@ -242,12 +242,13 @@ impl Ndbg {
         pairs: Pairs,
         motion: Arc<dyn Motion>,
     ) -> Result<Ndbg> {
-        let mut distant = Distant::new(assembly, tolerance, motion);
+        let mut distant = Distant::new(assembly, tolerance, motion.clone());
         let (near, contacts_only) = match pairs {
             Pairs::All => (distant.all_pairs(), false),
             Pairs::Lazy => (distant.near_pairs(), true),
         };
-        let (regions, contacts) = distant.include(assembly, &near, contacts_only)?;
+        let (mut regions, contacts) = distant.include(assembly, &near, contacts_only)?;
+        regions.extend(motion.part_regions(assembly, &tolerance));
         Ndbg::arrange(assembly, tolerance, distant, regions, contacts, 0)
     }
 

@@ -4,10 +4,11 @@
 //! cones a motion gives, since each region kind so far is a convex cone of directions
 //! or a union of them (Wilson & Latombe §4–§5).
 
+use super::Region;
 use crate::geom::{
     blocking_cone_apart, enclosing_cone, Cone, ConvexPiece, PairRelation, Separation, Vec3,
 };
-use crate::model::Tolerance;
+use crate::model::{Assembly, Tolerance};
 
 /// A kind of motion of one subassembly relative to the rest.
 pub trait Motion: Send + Sync {
@@ -46,6 +47,13 @@ pub trait Motion: Send + Sync {
     /// allows for it. 0 for the loaded geometry.
     fn reach(&self) -> f64 {
         0.0
+    }
+
+    /// Blocking of part pairs that no single pair of their pieces gives (the exact
+    /// weak NDBG of a planar toleranced product: pieces blocking in different
+    /// instances), included with the pieces' regions. None by default.
+    fn part_regions(&self, _assembly: &Assembly, _tol: &Tolerance) -> Vec<Region> {
+        Vec::new()
     }
 
     /// Whether translates of a piece pair block alike (so that one cone serves

@@ -11,6 +11,7 @@
 
 pub mod answer;
 pub mod instance;
+mod large;
 mod linear;
 pub mod spec;
 pub mod swept;

@@ -16,7 +16,7 @@
 //! the union is convex, and a region holding it always.
 
 use super::{Linear, Variation};
-use crate::blocking::Motion;
+use crate::blocking::{Motion, Region};
 use crate::geom::convex::convex_hull;
 use crate::geom::{
     difference_relation, enclosing_cone, Cone, ConvexPiece, PairRelation, Separation, Vec3,
@@ -418,5 +418,15 @@ impl Motion for Toleranced {
 
     fn shares_translates(&self) -> bool {
         false
+    }
+
+    /// Weak, in the plane: the large cones, exactly ([`super::large`]).
+    fn part_regions(&self, assembly: &Assembly, tol: &Tolerance) -> Vec<Region> {
+        match self.over {
+            Over::Every if assembly.planar => {
+                super::large::large_cone_regions(&self.instances.variation, assembly, tol)
+            }
+            _ => Vec::new(),
+        }
     }
 }
