@@ -375,16 +375,17 @@ pub fn part_sweep_depth(
         &assembly.parts[moving].pieces,
         &assembly.parts[staying].pieces,
     );
+    let staying = Staying::of(others);
     match leg {
         Leg::Slide { start, by } => pieces
             .iter()
-            .flat_map(|a| {
+            .map(|a| {
                 let a = if start == DAffine3::IDENTITY {
                     std::borrow::Cow::Borrowed(a)
                 } else {
                     std::borrow::Cow::Owned(a.moved(|v| start.transform_point3(v)))
                 };
-                others.iter().map(move |b| sweep_depth(&a, by, b, within))
+                staying.depth(Swept::of(&a, by).polytope(), within)
             })
             .fold(0.0, f64::max),
         Leg::Turn { screw, angle } => {
@@ -402,7 +403,7 @@ pub fn part_sweep_depth(
             (0..coarse as usize)
                 .map(|k| {
                     let span = (at(k as f64), at(k as f64 + 1.0));
-                    turn_depth(pieces, others, &screw, span, within, finest)
+                    turn_depth(pieces, &staying, &screw, span, within, finest)
                 })
                 .fold(0.0, f64::max)
         }
@@ -420,7 +421,7 @@ const COARSE_TURN: f64 = std::f64::consts::PI / 60.0;
 /// tolerance.
 fn turn_depth(
     pieces: &[ConvexPiece],
-    others: &[ConvexPiece],
+    others: &Staying,
     screw: &Screw,
     span: (f64, f64),
     within: f64,
@@ -431,6 +432,7 @@ fn turn_depth(
         .flat_map(|a| {
             let sweep = TurnSweep::of(a, screw, span);
             others
+                .pieces
                 .iter()
                 .map(|b| sweep.depth(b, within))
                 .collect::<Vec<_>>()
@@ -444,13 +446,7 @@ fn turn_depth(
     let end = screw.pose(span.1);
     let posed = pieces
         .iter()
-        .flat_map(|a| {
-            let a = a.moved(|v| end.transform_point3(v));
-            others
-                .iter()
-                .map(|b| depth(a.polytope(), b, within))
-                .collect::<Vec<_>>()
-        })
+        .map(|a| others.depth(a.moved(|v| end.transform_point3(v)).polytope(), within))
         .fold(0.0, f64::max);
     if posed > within {
         return posed;
@@ -466,19 +462,30 @@ fn turn_depth(
     ))
 }
 
-/// Penetration depth of piece `a` swept by `d` into piece `b` (0 when apart; exact
-/// where more than `within`, as [`penetration_depth`] gives it).
-fn sweep_depth(a: &ConvexPiece, d: Vec3, b: &ConvexPiece, within: f64) -> f64 {
-    depth(Swept::of(a, d).polytope(), b, within)
+/// The staying pieces a moving one is replayed against, with their boxes (found
+/// once, not per moving piece).
+struct Staying<'a> {
+    pieces: &'a [ConvexPiece],
+    boxes: Vec<(Vec3, Vec3)>,
 }
 
-/// Penetration depth of `a` into piece `b`, as [`penetration_depth`] gives it (0
-/// where their boxes are apart).
-fn depth(a: Polytope, b: &ConvexPiece, within: f64) -> f64 {
-    let (al, ah) = crate::geom::convex::bounds(a.vertices);
-    let (bl, bh) = b.bounds();
-    if (bl - ah).max(al - bh).max_element() > 0.0 {
-        return 0.0;
+impl<'a> Staying<'a> {
+    fn of(pieces: &'a [ConvexPiece]) -> Staying<'a> {
+        Staying {
+            pieces,
+            boxes: pieces.iter().map(ConvexPiece::bounds).collect(),
+        }
     }
-    penetration_depth(a, b.polytope(), PARALLEL, within)
+
+    /// The deepest penetration of `a` into the pieces, as [`penetration_depth`]
+    /// gives it (exact where more than `within`; 0 for pieces whose boxes are apart).
+    fn depth(&self, a: Polytope, within: f64) -> f64 {
+        let (al, ah) = crate::geom::convex::bounds(a.vertices);
+        self.pieces
+            .iter()
+            .zip(&self.boxes)
+            .filter(|(_, (bl, bh))| (*bl - ah).max(al - *bh).max_element() <= 0.0)
+            .map(|(b, _)| penetration_depth(a, b.polytope(), PARALLEL, within))
+            .fold(0.0, f64::max)
+    }
 }

@@ -1064,9 +1064,14 @@ impl<K, V> Default for Shards<K, V> {
     }
 }
 
+/// The seed of the hash that picks a key's shard: not the maps' own, whose low bits
+/// pick the bucket, or every key of a shard would start its probe in one bucket of
+/// 64 (long probes, a key comparison at each step).
+const SHARD_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
+
 impl<K: Hash, V> Shards<K, V> {
     fn shard(&self, key: &K) -> &RwLock<FastMap<K, V>> {
-        let k = FixedState::default().hash_one(key) as usize % self.shards.len();
+        let k = FixedState::with_seed(SHARD_SEED).hash_one(key) as usize % self.shards.len();
         &self.shards[k]
     }
 }
