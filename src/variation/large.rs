@@ -479,6 +479,9 @@ fn solvable(rows: &[&Row], parameters: usize) -> Search {
         }
         problem.add_constraint(terms, ComparisonOp::Le, row.r);
     }
+    if parameters == 0 {
+        return Search::Found(Vec::new());
+    }
     match problem.solve().map(|outcome| outcome.into_solution()) {
         Ok(Ok(solution)) => Search::Found(t.iter().map(|&v| solution.var_value(v)).collect()),
         Err(microlp::Error::Infeasible) => Search::None,
