@@ -363,8 +363,16 @@ impl PairGeometry {
         for (k, &e) in events.iter().enumerate() {
             let next = events.get(k + 1).copied().unwrap_or(events[0] + TAU);
             let pieces = ((next - e) / WIDEST).ceil().max(1.0) as usize;
-            let step = (next - e) / pieces as f64;
-            pending.extend((0..pieces).map(|p| (e + p as f64 * step, e + (p + 1) as f64 * step)));
+            // Each piece ends where the next begins, to the bit, so that blocked
+            // neighbours join into one arc (no free direction between them).
+            let at = |p: usize| {
+                if p == pieces {
+                    next
+                } else {
+                    e + p as f64 * (next - e) / pieces as f64
+                }
+            };
+            pending.extend((0..pieces).map(|p| (at(p), at(p + 1))));
         }
         pending.reverse();
         let mut out = Vec::new();
@@ -682,6 +690,13 @@ mod tests {
             for (i, j) in (0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))) {
                 let g = PairGeometry::of(v, &a, (i, j), &a.tolerance);
                 let intervals = g.intervals();
+                // The intervals cover the circle once, each beginning where the last
+                // ends, to the bit (a gap would be a free direction).
+                let (first, last) = (intervals[0].0, intervals[intervals.len() - 1].1);
+                assert_eq!(last, first + TAU, "{name}: {i}→{j}");
+                for w in intervals.windows(2) {
+                    assert_eq!(w[0].1, w[1].0, "{name}: {i}→{j}");
+                }
                 let (mut undecided, mut changes) = (0.0, 0);
                 for (k, (from, to, verdict)) in intervals.iter().enumerate() {
                     let middle = along(0.5 * (from + to));
