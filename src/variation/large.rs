@@ -22,7 +22,8 @@
 
 use super::{Linear, Variation};
 use crate::blocking::Region;
-use crate::geom::{Cone, ConvexPiece, Vec3};
+use crate::geom::convex::hull_2d;
+use crate::geom::{Cone, Vec3};
 use crate::model::tolerance::UNIT_ROUNDING;
 use crate::model::{Assembly, PartId, Tolerance};
 use microlp::{ComparisonOp, OptimizationDirection, Problem};
@@ -182,17 +183,25 @@ impl PairGeometry {
                 radius,
             }
         };
-        let mut differences = Vec::new();
-        for (k, a) in assembly.parts[i].pieces.iter().enumerate() {
-            for (l, b) in assembly.parts[j].pieces.iter().enumerate() {
-                let corners = |part: usize, piece: usize, c: &ConvexPiece| {
+        // Per piece of each part, its vertices with how they move.
+        let corners = |part: usize| -> Vec<Vec<(Vec3, &Linear)>> {
+            assembly.parts[part]
+                .pieces
+                .iter()
+                .enumerate()
+                .map(|(piece, c)| {
                     c.vertices()
                         .iter()
                         .enumerate()
-                        .map(|(v, x)| (*x, variation.vertex(part, piece, v).clone()))
-                        .collect::<Vec<_>>()
-                };
-                let (xs, ys) = (corners(i, k, a), corners(j, l, b));
+                        .map(|(v, x)| (*x, variation.vertex(part, piece, v)))
+                        .collect()
+                })
+                .collect()
+        };
+        let (moving_corners, staying_corners) = (corners(i), corners(j));
+        let mut differences = Vec::new();
+        for xs in &moving_corners {
+            for ys in &staying_corners {
                 let points: Vec<(Vec3, Linear)> = ys
                     .iter()
                     .flat_map(|(y, fy)| {
@@ -200,7 +209,8 @@ impl PairGeometry {
                             .map(|(x, fx)| (*y - *x, fy.plus(&relative).plus(&fx.scaled(-1.0))))
                     })
                     .collect();
-                let hull = hull_2d(&points);
+                let plane: Vec<[f64; 2]> = points.iter().map(|(p, _)| [p.x, p.y]).collect();
+                let hull = hull_2d(&plane);
                 let n = hull.len();
                 if n < 3 {
                     continue;
@@ -548,45 +558,6 @@ fn extreme_rays(v: &Moving) -> Vec<f64> {
         return corners.iter().map(|z| z[1].atan2(z[0])).collect();
     }
     vec![towards + lo, towards + hi]
-}
-
-/// The indices of the 2D hull's corners of `points` (their x and y), counter-
-/// clockwise, collinear points left out (Andrew's monotone chain, exact orientation).
-fn hull_2d(points: &[(Vec3, Linear)]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    let xy = |k: usize| robust::Coord {
-        x: points[k].0.x,
-        y: points[k].0.y,
-    };
-    order.sort_by(|&a, &b| {
-        (points[a].0.x, points[a].0.y)
-            .partial_cmp(&(points[b].0.x, points[b].0.y))
-            .expect("finite coordinates")
-    });
-    order.dedup_by(|a, b| points[*a].0.x == points[*b].0.x && points[*a].0.y == points[*b].0.y);
-    if order.len() < 3 {
-        return order;
-    }
-    let mut hull: Vec<usize> = Vec::new();
-    for pass in [false, true] {
-        let start = hull.len();
-        let sequence: Vec<usize> = if pass {
-            order.iter().rev().copied().collect()
-        } else {
-            order.clone()
-        };
-        for k in sequence {
-            while hull.len() >= start + 2
-                && robust::orient2d(xy(hull[hull.len() - 2]), xy(hull[hull.len() - 1]), xy(k))
-                    <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(k);
-        }
-        hull.pop();
-    }
-    hull
 }
 
 /// The cones of an open arc of angles about z, in pieces of at most a quarter turn
