@@ -951,15 +951,21 @@ impl Distant {
     fn bound(&self, a: u32, b: u32) -> Option<Cone> {
         let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
         let thickness = self.tolerance.length();
-        let towards = match (na.shape(thickness), nb.shape(thickness)) {
+        let (sa, sb) = (na.shape(thickness), nb.shape(thickness));
+        let towards = match (sa, sb) {
             (Some(sa), Some(sb)) => match separation(sa, sb, Vec3::ZERO, &self.tolerance) {
                 Separation::Apart(s) => s,
                 Separation::Near => return None,
             },
             _ => (nb.centre - na.centre).normalize_or_zero(),
         };
-        self.motion
-            .bound(na.points(), nb.points(), &self.tolerance, towards)
+        // A hull's vertices (or a flat group's slab's, which holds it) bound what its
+        // points do, and are fewer.
+        let (pa, pb) = (
+            sa.map_or(na.points(), |s| s.points()),
+            sb.map_or(nb.points(), |s| s.points()),
+        );
+        self.motion.bound(pa, pb, &self.tolerance, towards)
     }
 
     /// `f` of the cone of node `m` moving against node `s`, computed once per

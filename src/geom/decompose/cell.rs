@@ -14,6 +14,17 @@ impl Plane {
     pub(super) fn height(&self, p: Vec3) -> f64 {
         self.n.dot(p) - self.d
     }
+
+    /// The least and greatest heights of `points` over the plane: a polygon wholly
+    /// on one side by more than the tolerance needs no clipping.
+    pub(super) fn span(&self, points: &[Vec3]) -> (f64, f64) {
+        points
+            .iter()
+            .map(|&p| self.height(p))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                (l.min(x), h.max(x))
+            })
+    }
 }
 
 /// A convex polygon of the mesh surface, counter-clockwise about its plane's normal.
@@ -78,6 +89,15 @@ pub(super) fn clip(cell: &Cell, plane: Plane, eps: f64, front: bool) -> Option<C
     let mut faces = Vec::with_capacity(cell.faces.len() + 1);
     let mut outline: Vec<(Vec3, Vec3)> = Vec::new();
     for f in &cell.faces {
+        let (lo, hi) = plane.span(&f.points);
+        let (lo, hi) = if front { (-hi, -lo) } else { (lo, hi) };
+        if hi < -eps {
+            faces.push(f.clone());
+            continue;
+        }
+        if lo > eps {
+            continue;
+        }
         let Some((points, strict, on)) = clip_polygon(&f.points, plane, eps, front) else {
             continue;
         };

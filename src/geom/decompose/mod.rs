@@ -24,13 +24,23 @@ mod cell;
 use cell::{cell_box, clip, clip_polygon, leaf_piece, Cell, Face, Plane};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// A cell of the partition with the faces inside it, and whether each may not
-/// support the others: a face that supports a cell's faces supports those of its
-/// sub-cells, which lie within their hull.
+/// A cell of the partition with the faces inside it, and what is known of each
+/// face's plane there.
 struct Region {
     cell: Cell,
     faces: Vec<Face>,
-    maybe: Vec<bool>,
+    standing: Vec<Standing>,
+}
+
+/// What is known of a face's plane in a cell: nothing yet; that it supports the
+/// cell's faces, and so those of every sub-cell, which lie within their hull; or a
+/// point of the cell's faces beyond it, which stays one in a sub-cell that keeps the
+/// point strictly.
+#[derive(Clone, Copy)]
+enum Standing {
+    Unknown,
+    Supports,
+    Beyond(Vec3),
 }
 
 /// A leaf cell's volume and centre, with its winding number where known: what the
@@ -131,7 +141,11 @@ impl Partition<'_> {
             return Err(format!("more than {MAX_PIECES} convex cells needed"));
         }
         let (eps, length_tol) = (self.eps, self.length_tol);
-        let Region { cell, faces, maybe } = region;
+        let Region {
+            cell,
+            faces,
+            mut standing,
+        } = region;
         if faces.is_empty() {
             let Some(p) = leaf_piece(&cell, eps, length_tol) else {
                 return Ok(Step::Leaf(None, None));
@@ -140,7 +154,7 @@ impl Partition<'_> {
             let leaf = (p.volume(), p.centroid(), Some(w));
             return Ok(Step::Leaf((w > 0.5).then_some(p), Some(leaf)));
         }
-        let concave = not_supporting(&faces, &maybe, length_tol);
+        let concave = not_supporting(&faces, &mut standing, length_tol);
         if concave.is_empty() {
             let piece = faces
                 .iter()
@@ -156,23 +170,27 @@ impl Partition<'_> {
             return Ok(Step::Leaf(piece, leaf));
         }
         let plane = best_splitter(&faces, &concave, eps);
-        let mut is_concave = vec![false; faces.len()];
-        for &k in &concave {
-            is_concave[k] = true;
-        }
-        let mut sides: [(Vec<Face>, Vec<bool>); 2] = Default::default();
-        for (f, c) in faces.iter().zip(is_concave) {
+        let mut sides: [(Vec<Face>, Vec<Standing>); 2] = Default::default();
+        for (f, known) in faces.into_iter().zip(standing) {
             let (b, a) = split_face(f, plane, eps);
-            for (side, part) in sides.iter_mut().zip([b, a]) {
+            for ((side, part), sign) in sides.iter_mut().zip([b, a]).zip([1.0, -1.0]) {
                 if let Some(part) = part {
                     side.0.push(part);
-                    side.1.push(c);
+                    side.1.push(match known {
+                        Standing::Beyond(w) if sign * plane.height(w) < -eps => known,
+                        Standing::Supports => known,
+                        _ => Standing::Unknown,
+                    });
                 }
             }
         }
         let [back, front] = sides;
-        let region = |front: bool, (faces, maybe): (Vec<Face>, Vec<bool>)| {
-            clip(&cell, plane, eps, front).map(|cell| Region { cell, faces, maybe })
+        let region = |front: bool, (faces, standing): (Vec<Face>, Vec<Standing>)| {
+            clip(&cell, plane, eps, front).map(|cell| Region {
+                cell,
+                faces,
+                standing,
+            })
         };
         Ok(Step::Split(region(false, back), region(true, front)))
     }
@@ -224,7 +242,7 @@ fn decompose_solid(mesh: &TriMesh, tolerance: &Tolerance) -> Result<Decomposed, 
     let margin = Vec3::splat((hi - lo).length() * 0.01 + length_tol);
     let whole = Region {
         cell: cell_box(lo - margin, hi + margin),
-        maybe: vec![true; faces.len()],
+        standing: vec![Standing::Unknown; faces.len()],
         faces,
     };
     let partition = Partition {
@@ -297,28 +315,35 @@ fn faces_of(mesh: &TriMesh) -> Vec<Face> {
 /// against the vertices of the points' hull (which costs about as much to build).
 const TESTED_WITHOUT_HULL: usize = 200;
 
-/// The faces (of those `maybe` marks) whose plane has some vertex of the cell's faces
-/// in front of it by more than the tolerance: the ones that keep the cell's inside
-/// from being convex.
-fn not_supporting(faces: &[Face], maybe: &[bool], length_tol: f64) -> Vec<usize> {
-    let tested: Vec<usize> = (0..faces.len()).filter(|&k| maybe[k]).collect();
-    // Faces share corners: each once.
-    let mut seen = FastSet::default();
-    let points: Vec<Vec3> = faces
-        .iter()
-        .flat_map(|f| f.points.iter().copied())
-        .filter(|p| seen.insert(p.to_array().map(f64::to_bits)))
+/// The faces whose plane has some point of the cell's faces in front of it by more
+/// than the tolerance, the ones that keep the cell's inside from being convex, with
+/// the [`Standing`] of each face found out (tested where it is `Unknown`).
+fn not_supporting(faces: &[Face], standing: &mut [Standing], length_tol: f64) -> Vec<usize> {
+    let tested: Vec<usize> = (0..faces.len())
+        .filter(|&k| matches!(standing[k], Standing::Unknown))
         .collect();
-    let hull = (tested.len() > TESTED_WITHOUT_HULL)
-        .then(|| super::convex::convex_hull(&points).map(|(v, _)| v))
-        .flatten();
-    let support = hull.as_deref().unwrap_or(&points);
-    tested
-        .into_iter()
-        .filter(|&k| {
+    if !tested.is_empty() {
+        // Faces share corners: each once.
+        let mut seen = FastSet::default();
+        let points: Vec<Vec3> = faces
+            .iter()
+            .flat_map(|f| f.points.iter().copied())
+            .filter(|p| seen.insert(p.to_array().map(f64::to_bits)))
+            .collect();
+        let hull = (tested.len() > TESTED_WITHOUT_HULL)
+            .then(|| super::convex::convex_hull(&points).map(|(v, _)| v))
+            .flatten();
+        let support = hull.as_deref().unwrap_or(&points);
+        for k in tested {
             let p = faces[k].plane;
-            support.iter().any(|&v| p.height(v) > length_tol)
-        })
+            standing[k] = support
+                .iter()
+                .find(|&&v| p.height(v) > length_tol)
+                .map_or(Standing::Supports, |&w| Standing::Beyond(w));
+        }
+    }
+    (0..faces.len())
+        .filter(|&k| matches!(standing[k], Standing::Beyond(_)))
         .collect()
 }
 
@@ -326,44 +351,49 @@ fn not_supporting(faces: &[Face], maybe: &[bool], length_tol: f64) -> Vec<usize>
 /// then balances the two sides best.
 fn best_splitter(faces: &[Face], concave: &[usize], eps: f64) -> Plane {
     let step = concave.len().div_ceil(CANDIDATES);
-    concave
+    let candidates: Vec<Plane> = concave
         .iter()
         .step_by(step)
-        .map(|&k| {
-            let plane = faces[k].plane;
-            let (mut cut, mut back, mut front) = (0usize, 0i64, 0i64);
-            for f in faces {
-                let (lo, hi) = f
-                    .points
-                    .iter()
-                    .map(|&p| plane.height(p))
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
-                        (l.min(x), h.max(x))
-                    });
-                if lo < -eps && hi > eps {
-                    cut += 1;
-                } else if lo < -eps {
-                    back += 1;
-                } else if hi > eps {
-                    front += 1;
-                }
+        .map(|&k| faces[k].plane)
+        .collect();
+    // Faces cut, behind and in front, per candidate: each face's points read once.
+    let mut counts = vec![(0usize, 0i64, 0i64); candidates.len()];
+    for f in faces {
+        for (plane, (cut, back, front)) in candidates.iter().zip(&mut counts) {
+            let (lo, hi) = plane.span(&f.points);
+            if lo < -eps && hi > eps {
+                *cut += 1;
+            } else if lo < -eps {
+                *back += 1;
+            } else if hi > eps {
+                *front += 1;
             }
-            (cut * 8 + (back - front).unsigned_abs() as usize, plane)
-        })
-        .min_by_key(|&(score, _)| score)
-        .map(|(_, p)| p)
+        }
+    }
+    candidates
+        .into_iter()
+        .zip(counts)
+        .min_by_key(|&(_, (cut, back, front))| cut * 8 + (back - front).unsigned_abs() as usize)
+        .map(|(p, _)| p)
         .expect("a cell with concave faces has a candidate")
 }
 
 /// The parts of a face behind and in front of `plane`; a face on the plane is used up.
-fn split_face(f: &Face, plane: Plane, eps: f64) -> (Option<Face>, Option<Face>) {
+fn split_face(f: Face, plane: Plane, eps: f64) -> (Option<Face>, Option<Face>) {
+    let (lo, hi) = plane.span(&f.points);
+    if hi < -eps {
+        return (Some(f), None);
+    }
+    if lo > eps {
+        return (None, Some(f));
+    }
     let part = |front: bool| {
         clip_polygon(&f.points, plane, eps, front).map(|(points, _, _)| Face {
             plane: f.plane,
             points,
         })
     };
-    if f.points.iter().all(|&p| plane.height(p).abs() <= eps) {
+    if lo >= -eps && hi <= eps {
         return (None, None);
     }
     (part(false), part(true))
