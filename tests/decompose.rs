@@ -31,10 +31,14 @@ fn shapes() -> [(&'static str, Vec<[i32; 3]>); 4] {
     ]
 }
 
-/// Decomposes each shape under the given rotations and checks exactness.
-fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
+/// Decomposes each shape, its height multiplied by `thickness`, under the given
+/// rotations and at `scale`, and checks exactness.
+fn check_exact(rotations: impl Iterator<Item = u64> + Clone, thickness: f64, scale: f64) {
     for (name, cells) in shapes() {
-        let mesh = voxel_mesh(&cells);
+        let mut mesh = voxel_mesh(&cells);
+        mesh.map_vertices(|v: Vec3| Vec3::new(v.x, v.y, v.z * thickness) * scale);
+        let volume = cells.len() as f64 * thickness * scale.powi(3);
+        let tolerance = ndbg::Tolerance::new(1e-9, scale, 1.0);
         for seed in rotations.clone() {
             let q = if seed == 0 {
                 parry3d_f64::glamx::DQuat::IDENTITY
@@ -43,7 +47,7 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
             };
             let mut m = mesh.clone();
             m.map_vertices(|v: Vec3| q * v);
-            let pieces = exact_convex_decomposition(&m, &ndbg::Tolerance::new(1e-9, 1.0, 1.0))
+            let pieces = exact_convex_decomposition(&m, &tolerance)
                 .unwrap_or_else(|e| panic!("{name} rotation {seed}: {e}"))
                 .pieces;
             assert!(
@@ -52,13 +56,13 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
             );
             let total: f64 = pieces.iter().map(|p| p.volume()).sum();
             assert!(
-                ((total - cells.len() as f64) / cells.len() as f64).abs() < 1e-9,
-                "{name} {seed}: {total}"
+                ((total - volume) / volume).abs() < 1e-9,
+                "{name} {seed}: {total} of {volume}"
             );
             // Disjoint interiors: no piece pair penetrates deeper than the tolerance.
             for (i, a) in pieces.iter().enumerate() {
                 for b in &pieces[i + 1..] {
-                    match ndbg::geom::blocking_cone(a, b, &ndbg::Tolerance::new(1e-9, 1.0, 1.0)) {
+                    match ndbg::geom::blocking_cone(a, b, &tolerance) {
                         Some(ndbg::geom::PairRelation::Blocks(_)) => {}
                         other => panic!("{name} {seed}: pieces overlap: {other:?}"),
                     }
@@ -70,12 +74,22 @@ fn check_exact(rotations: impl Iterator<Item = u64> + Clone) {
 
 #[test]
 fn axis_aligned_non_convex_parts_decompose_exactly() {
-    check_exact(0..1);
+    check_exact(0..1, 1.0, 1.0);
 }
 
 #[test]
 fn non_convex_parts_decompose_exactly_under_rotations() {
-    check_exact(1..21);
+    check_exact(1..21, 1.0, 1.0);
+}
+
+/// Panels 300 times wider than thick, as furniture is: parry's quickhull turns the
+/// hull of such a slab inside out in some poses, and a piece lost that way made the
+/// pieces add up to less than the mesh.
+#[test]
+fn thin_non_convex_panels_decompose_exactly_in_every_pose_and_scale() {
+    for scale in [1e-6, 1.0, 1e6] {
+        check_exact(0..21, 1.0 / 300.0, scale);
+    }
 }
 
 #[test]
@@ -136,4 +150,31 @@ fn crossing_shells_decompose_as_the_union_of_their_solids() {
     let d = exact_convex_decomposition(&hollow, &tolerance).expect("a hollow block is exact");
     let total: f64 = d.pieces.iter().map(|p| p.volume()).sum();
     assert!((total - 56.0).abs() < 1e-9, "{total}");
+}
+
+/// Wedges as the partition of a furniture panel leaves them: a needle triangle (its
+/// short side 1/2000 of its long one) drawn out 8 times as far. Parry's quickhull
+/// turned such hulls inside out in some poses, and the piece was lost; its hull must
+/// hold the wedge's volume in every pose and scale.
+#[test]
+fn needle_wedges_keep_their_hulls_in_every_pose_and_scale() {
+    let section = [[0.0, 0.0], [1.0, 0.0], [1.0, 5e-4]];
+    let exact = 0.5 * 5e-4 * 8.0;
+    for scale in [1e-6, 1.0, 1e6] {
+        for seed in 0..200 {
+            let q = rotation(seed + 900);
+            let points: Vec<Vec3> = [0.0, 8.0]
+                .iter()
+                .flat_map(|&x| section.map(|[y, z]| q * Vec3::new(x, y, z) * scale))
+                .collect();
+            let volume = ndbg::geom::ConvexPiece::hull(&points)
+                .unwrap_or_else(|| panic!("pose {seed}, scale {scale}: no hull"))
+                .volume();
+            let relative = volume / (exact * scale.powi(3));
+            assert!(
+                (relative - 1.0).abs() < 1e-6,
+                "pose {seed}, scale {scale}: volume {relative} of the wedge's"
+            );
+        }
+    }
 }

@@ -335,11 +335,130 @@ pub fn convex_hull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
         .copied()
         .filter(|p| cell > 0.0 && seen.insert(((*p - lo) / cell).round().as_i64vec3().to_array()))
         .collect();
-    std::panic::catch_unwind(|| try_convex_hull(&distinct).ok())
+    // Quickhull's thresholds are not relative to a hull's thickness: the hull of a
+    // needle wedge can come out inside out, or without two of its corners. Then it
+    // runs again on the points mapped to a frame of their own in which the hull is as
+    // thick as it is long (an affine map, which keeps the hull's combinatorics), and
+    // answers with the points themselves.
+    let slack = (hi - lo).max_element() * COORDINATE_ROUNDING;
+    let direct = quickhull(&distinct);
+    if direct.as_ref().is_some_and(|h| holds(h, &distinct, slack)) {
+        return direct;
+    }
+    let in_frame = || {
+        let frame = Frame::of(&distinct)?;
+        let mapped: Vec<Vec3> = distinct.iter().map(|&p| frame.map(p)).collect();
+        let (vertices, triangles) = quickhull(&mapped)?;
+        let index: super::FastMap<[u64; 3], usize> = mapped
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.to_array().map(f64::to_bits), k))
+            .collect();
+        let vertices = vertices
+            .iter()
+            .map(|v| {
+                index
+                    .get(&v.to_array().map(f64::to_bits))
+                    .map(|&k| distinct[k])
+            })
+            .collect::<Option<Vec<Vec3>>>()?;
+        Some((vertices, triangles)).filter(|h| holds(h, &distinct, slack))
+    };
+    in_frame().or(direct)
+}
+
+/// Up to how many point-facet tests a hull is checked to hold its points; a bigger
+/// one is only checked to face out.
+const HOLD_TESTS: usize = 50_000;
+
+/// Whether no point lies more than `slack` outside a facet of the hull, as far as
+/// [`HOLD_TESTS`] tests go.
+fn holds((vertices, triangles): &(Vec<Vec3>, Vec<[u32; 3]>), points: &[Vec3], slack: f64) -> bool {
+    if points.len() * triangles.len() > HOLD_TESTS {
+        return true;
+    }
+    triangles.iter().all(|t| {
+        let [a, b, c] = t.map(|i| vertices[i as usize]);
+        let n = (b - a).cross(c - a);
+        let limit = slack * n.length();
+        points.iter().all(|&p| n.dot(p - a) <= limit)
+    })
+}
+
+/// Parry's quickhull, `None` where it panics, fails or gives no closed outward hull.
+fn quickhull(points: &[Vec3]) -> Option<(Vec<Vec3>, Vec<[u32; 3]>)> {
+    std::panic::catch_unwind(|| try_convex_hull(points).ok())
         .ok()
         .flatten()
         // A solid hull has four facets at least; fewer means quickhull took it for flat.
-        .filter(|(_, t)| t.len() >= 4)
+        .filter(|(v, t)| t.len() >= 4 && outward(v, t))
+}
+
+/// Whether triangles over `vertices` enclose a positive volume (about their centre,
+/// so that far-off coordinates cancel nothing).
+fn outward(vertices: &[Vec3], triangles: &[[u32; 3]]) -> bool {
+    let centre = vertices.iter().copied().sum::<Vec3>() / vertices.len().max(1) as f64;
+    let volume: f64 = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| vertices[i as usize] - centre);
+            a.dot(b.cross(c))
+        })
+        .sum();
+    volume > 0.0
+}
+
+/// An orthonormal frame of a point set, scaled along each axis by its extent: the
+/// first axis from a point farthest from the centroid to a point farthest from it, the
+/// second towards the point farthest from that line, the third across both. Chosen
+/// from the points alone, so the same in every pose.
+struct Frame {
+    origin: Vec3,
+    axes: [Vec3; 3],
+}
+
+impl Frame {
+    fn of(points: &[Vec3]) -> Option<Frame> {
+        let farthest = |from: &dyn Fn(Vec3) -> f64| {
+            points
+                .iter()
+                .copied()
+                .max_by(|p, q| from(*p).total_cmp(&from(*q)))
+        };
+        let centroid = points.iter().copied().sum::<Vec3>() / points.len().max(1) as f64;
+        let a = farthest(&|p| (p - centroid).length_squared())?;
+        let b = farthest(&|p| (p - a).length_squared())?;
+        let u = (b - a).try_normalize()?;
+        let c = farthest(&|p| (p - a).reject_from_normalized(u).length_squared())?;
+        let v = (c - a).reject_from_normalized(u).try_normalize()?;
+        let axes = [u, v, u.cross(v)];
+        let extent = |n: Vec3| {
+            let (lo, hi) = points
+                .iter()
+                .map(|&p| n.dot(p - a))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                    (l.min(x), h.max(x))
+                });
+            hi - lo
+        };
+        let scaled = axes.map(|n| {
+            let e = extent(n);
+            (e > 0.0).then(|| n / e)
+        });
+        Some(Frame {
+            origin: a,
+            axes: [scaled[0]?, scaled[1]?, scaled[2]?],
+        })
+    }
+
+    fn map(&self, p: Vec3) -> Vec3 {
+        let d = p - self.origin;
+        Vec3::new(
+            self.axes[0].dot(d),
+            self.axes[1].dot(d),
+            self.axes[2].dot(d),
+        )
+    }
 }
 
 /// Andrew's monotone chain: the indices of the corners of the convex hull of

@@ -120,18 +120,20 @@ fn loose(ctx: &Context, parts: usize, gripper: PartId) -> Option<(Vec3, PartSet)
         .min_by_key(|(d, sink)| (sink.len(), sink.to_vec(), key(d)))
 }
 
-/// Every face of a part's pieces that a finger can touch: the point a little out
-/// from its centroid lies within that little of no solid piece of the assembly (so
-/// faces where pieces or parts meet, or that only an exact fit's gap reaches, are
-/// left out).
+/// Every face of a part's pieces that a finger can touch: the points a little out
+/// from its centroid, and just beyond contact, lie within that little of no other
+/// solid piece of the assembly (so faces where pieces or parts meet, that a sliver
+/// of another piece covers, or that only an exact fit's gap reaches, are left out).
 fn free_faces(assembly: &Assembly) -> Vec<Face> {
     let near = 4.0 * assembly.tolerance.contact();
-    let solids: Vec<Solid> = assembly
+    let solids: Vec<Option<Solid>> = assembly
         .parts
         .iter()
         .flat_map(|p| &p.pieces)
-        .filter(|q| !q.is_flat())
         .map(|q| {
+            if q.is_flat() {
+                return None;
+            }
             let planes = q
                 .triangles()
                 .iter()
@@ -140,39 +142,46 @@ fn free_faces(assembly: &Assembly) -> Vec<Face> {
                     ((b - a).cross(c - a).normalize_or_zero(), a)
                 })
                 .collect();
-            Solid {
+            Some(Solid {
                 bounds: q.bounds(),
                 planes,
-            }
+            })
         })
         .collect();
-    let covered = |x: Vec3| {
-        solids.iter().any(|q| {
-            let (lo, hi) = q.bounds;
-            (lo - x).max(x - hi).max_element() < near
-                && q.planes.iter().all(|(n, a)| n.dot(x - *a) < near)
+    let covered = |x: Vec3, own: usize| {
+        solids.iter().enumerate().any(|(k, q)| {
+            q.as_ref().is_some_and(|q| {
+                let (lo, hi) = q.bounds;
+                k != own
+                    && (lo - x).max(x - hi).max_element() < near
+                    && q.planes.iter().all(|(n, a)| n.dot(x - *a) < near)
+            })
         })
     };
+    let heights = [2.0 * assembly.tolerance.contact(), 2.0 * near];
     let mut faces = Vec::new();
-    for (k, part) in assembly.parts.iter().enumerate() {
-        for q in &part.pieces {
-            for t in q.triangles() {
-                let corners = t.map(|i| q.vertices()[i as usize]);
-                let [a, b, c] = corners;
-                let twice = (b - a).cross(c - a);
-                let Some(normal) = twice.try_normalize() else {
-                    continue;
-                };
-                let centroid = (a + b + c) / 3.0;
-                if !covered(centroid + normal * (2.0 * near)) {
-                    faces.push(Face {
-                        part: k as PartId,
-                        centroid,
-                        normal,
-                        area: twice.length() / 2.0,
-                        corners,
-                    });
-                }
+    let pieces = assembly
+        .parts
+        .iter()
+        .enumerate()
+        .flat_map(|(k, part)| part.pieces.iter().map(move |q| (k, q)));
+    for (own, (k, q)) in pieces.enumerate() {
+        for t in q.triangles() {
+            let corners = t.map(|i| q.vertices()[i as usize]);
+            let [a, b, c] = corners;
+            let twice = (b - a).cross(c - a);
+            let Some(normal) = twice.try_normalize() else {
+                continue;
+            };
+            let centroid = (a + b + c) / 3.0;
+            if !heights.iter().any(|&h| covered(centroid + normal * h, own)) {
+                faces.push(Face {
+                    part: k as PartId,
+                    centroid,
+                    normal,
+                    area: twice.length() / 2.0,
+                    corners,
+                });
             }
         }
     }
