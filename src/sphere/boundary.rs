@@ -5,7 +5,7 @@ use super::predicates::distinct_circles;
 use crate::geom::{basis, Cone, Vec3};
 use crate::model::Tolerance;
 use parry3d_f64::bounding_volume::Aabb;
-use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -47,7 +47,7 @@ impl Boundaries {
         let earlier = earlier.filter(|e| e.cone_count <= cones.len());
         let (arcs, residues): (Vec<Arcs>, Vec<Vec<Arcs>>) = (0..circles.len())
             .into_par_iter()
-            .map(|c| {
+            .map_init(Coverers::default, |coverers, c| {
                 let start = earlier
                     .filter(|e| c < e.circles.len() && e.circles[c] == circles[c])
                     .map(|e| Start {
@@ -59,7 +59,7 @@ impl Boundaries {
                     members: &members[c],
                     frame: frames[c],
                 };
-                union_boundary(cones, &unions, &regions, circle, start, tol)
+                union_boundary(cones, &unions, &regions, circle, start, coverers, tol)
             })
             .unzip();
         let bounds = arcs
@@ -262,15 +262,27 @@ impl<'a> Unions<'a> {
         Unions { union, trees }
     }
 
-    /// The other cones of `k`'s union whose boxes meet `near` (a box about `k`'s arcs).
-    fn mates(&self, k: u32, near: [Vec3; 2]) -> Vec<u32> {
-        let query = Aabb::new(near[0], near[1]);
+    /// The other cones of `k`'s union whose boxes meet `near` (a box about `k`'s
+    /// arcs), found as they are needed: most arcs are covered by the first few.
+    fn mates(&self, k: u32, near: [Vec3; 2]) -> impl Iterator<Item = u32> + '_ {
+        let query = BvhNode::leaf(Aabb::new(near[0], near[1]), 0);
         let (tree, cones) = &self.trees[&self.union[k as usize]];
-        tree.intersect_aabb(&query)
+        tree.leaves(move |node| node.intersects(&query))
             .map(|leaf| cones[leaf as usize])
-            .filter(|&o| o != k)
-            .collect()
+            .filter(move |&o| o != k)
     }
+}
+
+/// Per union, the cones that last covered a member's whole arc, most recent first,
+/// tried before the union's tree: where deep overlaps accepted as contact make a
+/// union cover nearly the whole sphere, a few large cones cover most arcs of
+/// neighbouring circles. Removing open sets in any order leaves the same arcs, so
+/// the order they are tried in changes nothing but the time.
+#[derive(Default)]
+struct Coverers(HashMap<u32, Vec<u32>>);
+
+impl Coverers {
+    const KEPT: usize = 8;
 }
 
 /// A circle of the arrangement: the cones with a facet on it, and its frame.
@@ -297,6 +309,7 @@ fn union_boundary(
     regions: &[[Vec3; 2]],
     circle: Circle,
     start: Option<Start>,
+    coverers: &mut Coverers,
     tol: &Tolerance,
 ) -> (Arcs, Vec<Arcs>) {
     let angle_tol = tol.angle();
@@ -319,25 +332,42 @@ fn union_boundary(
             .map(|s| (s.residues[i].clone(), s.first_new));
         let (mut arc, first_mate) =
             known.unwrap_or_else(|| (on_circle(cones[k as usize], -angle_tol), 0));
+        // Removes what mate `o` covers, if its region box reaches the circle's plane.
+        let mut remove = |o: u32, arc: &mut Arcs| {
+            if o == k || o < first_mate {
+                return;
+            }
+            let [a, b] = regions[o as usize];
+            let (a, b) = (a - margin, b + margin);
+            let reach = ((b - a) / 2.0).dot(normal.abs());
+            if normal.dot((a + b) / 2.0).abs() > reach {
+                return;
+            }
+            let inside = interiors
+                .entry(o)
+                .or_insert_with(|| on_circle(cones[o as usize], angle_tol));
+            *arc = arc.remove_open(inside);
+        };
         if !arc.0.is_empty() {
-            // Mates whose region box meets this one's arcs and reaches the circle's plane.
-            for o in unions.mates(k, arc.bounds((u, w))) {
-                if arc.0.is_empty() {
-                    break;
+            let recent = coverers.0.entry(unions.union[k as usize]).or_default();
+            if let Some(j) = recent.iter().position(|&o| {
+                remove(o, &mut arc);
+                arc.0.is_empty()
+            }) {
+                recent[..=j].rotate_right(1);
+            } else {
+                // Mates whose region box meets this one's arcs.
+                for o in unions.mates(k, arc.bounds((u, w))) {
+                    if recent.contains(&o) {
+                        continue;
+                    }
+                    remove(o, &mut arc);
+                    if arc.0.is_empty() {
+                        recent.insert(0, o);
+                        recent.truncate(Coverers::KEPT);
+                        break;
+                    }
                 }
-                if o < first_mate {
-                    continue;
-                }
-                let [a, b] = regions[o as usize];
-                let (a, b) = (a - margin, b + margin);
-                let reach = ((b - a) / 2.0).dot(normal.abs());
-                if normal.dot((a + b) / 2.0).abs() > reach {
-                    continue;
-                }
-                let inside = interiors
-                    .entry(o)
-                    .or_insert_with(|| on_circle(cones[o as usize], angle_tol));
-                arc = arc.remove_open(inside);
             }
         }
         total = total.union(arc.clone());
@@ -383,6 +413,30 @@ mod tests {
         assert_eq!(scratch.circles, grown.circles);
         for (a, b) in scratch.arcs.iter().zip(&grown.arcs) {
             assert_eq!(a.0, b.0);
+        }
+        // And they are what every other cone of a union removes, tried in order with
+        // no boxes and no coverers first.
+        let angle = tol.angle();
+        for (c, arcs) in scratch.arcs.iter().enumerate() {
+            let (u, w) = scratch.frames[c];
+            let on_circle = |k: u32, level: f64| {
+                all[k as usize]
+                    .normals()
+                    .iter()
+                    .fold(Arcs::full(), |acc, m| {
+                        acc.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level))
+                    })
+            };
+            let brute = scratch.members[c]
+                .iter()
+                .fold(Arcs::default(), |total, &k| {
+                    let mates = (0..all.len() as u32)
+                        .filter(|&o| o != k && union[o as usize] == union[k as usize]);
+                    total.union(mates.fold(on_circle(k, -angle), |arc, o| {
+                        arc.remove_open(&on_circle(o, angle))
+                    }))
+                });
+            assert_eq!(arcs.0, brute.0, "circle {c}");
         }
         // Unions overlap: some arcs are cut by others, some wholly covered.
         let kept = scratch.arcs.iter().filter(|a| !a.0.is_empty()).count();
