@@ -5,7 +5,7 @@
 
 use super::{Dbg, Motion, PartPair, Region};
 use crate::error::{Error, Overlap, Result};
-use crate::geom::convex::PointHull;
+use crate::geom::convex::{spread_apart, PointHull};
 use crate::geom::{
     separation, separation_by_axes, Cone, ConvexPiece, FastMap, FastSet, PairRelation, Separation,
     Vec3,
@@ -1006,17 +1006,8 @@ fn hull_shape(points: &[Vec3]) -> Option<ConvexPolyhedron> {
 /// A unit normal of a plane through three of `points` far apart (`None` where they
 /// lie on a line).
 fn normal_of(points: &[Vec3]) -> Option<Vec3> {
-    let first = *points.first()?;
-    let farthest = |from: &dyn Fn(Vec3) -> f64| {
-        points
-            .iter()
-            .copied()
-            .max_by(|a, b| from(*a).total_cmp(&from(*b)))
-    };
-    let far = farthest(&|p| (p - first).length_squared())?;
-    let line = (far - first).normalize_or_zero();
-    let third = farthest(&|p| (p - first).cross(line).length_squared())?;
-    let n = line.cross(third - first);
+    let [first, far, third] = spread_apart(points, *points.first()?)?;
+    let n = (far - first).normalize_or_zero().cross(third - first);
     (n.length() > PARALLEL * (far - first).length() * (third - first).length())
         .then(|| n.normalize())
 }

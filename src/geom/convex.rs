@@ -408,10 +408,26 @@ fn outward(vertices: &[Vec3], triangles: &[[u32; 3]]) -> bool {
     volume > 0.0
 }
 
+/// Three of `points` spread apart, chosen from the points alone (so the same in
+/// every pose): `start`, a point farthest from it, and a point farthest from the line
+/// through those two (`None` for no points).
+pub(crate) fn spread_apart(points: &[Vec3], start: Vec3) -> Option<[Vec3; 3]> {
+    let farthest = |from: &dyn Fn(Vec3) -> f64| {
+        points
+            .iter()
+            .copied()
+            .max_by(|p, q| from(*p).total_cmp(&from(*q)))
+    };
+    let far = farthest(&|p| (p - start).length_squared())?;
+    let line = (far - start).normalize_or_zero();
+    let third = farthest(&|p| (p - start).cross(line).length_squared())?;
+    Some([start, far, third])
+}
+
 /// An orthonormal frame of a point set, scaled along each axis by its extent: the
-/// first axis from a point farthest from the centroid to a point farthest from it, the
-/// second towards the point farthest from that line, the third across both. Chosen
-/// from the points alone, so the same in every pose.
+/// first two axes along the [`spread_apart`] points from a point farthest from the
+/// centroid, the third across both. Chosen from the points alone, so the same in
+/// every pose.
 struct Frame {
     origin: Vec3,
     axes: [Vec3; 3],
@@ -419,17 +435,14 @@ struct Frame {
 
 impl Frame {
     fn of(points: &[Vec3]) -> Option<Frame> {
-        let farthest = |from: &dyn Fn(Vec3) -> f64| {
-            points
-                .iter()
-                .copied()
-                .max_by(|p, q| from(*p).total_cmp(&from(*q)))
-        };
         let centroid = points.iter().copied().sum::<Vec3>() / points.len().max(1) as f64;
-        let a = farthest(&|p| (p - centroid).length_squared())?;
-        let b = farthest(&|p| (p - a).length_squared())?;
+        let outmost = points.iter().copied().max_by(|p, q| {
+            (*p - centroid)
+                .length_squared()
+                .total_cmp(&(*q - centroid).length_squared())
+        })?;
+        let [a, b, c] = spread_apart(points, outmost)?;
         let u = (b - a).try_normalize()?;
-        let c = farthest(&|p| (p - a).reject_from_normalized(u).length_squared())?;
         let v = (c - a).reject_from_normalized(u).try_normalize()?;
         let axes = [u, v, u.cross(v)];
         let extent = |n: Vec3| {
