@@ -62,3 +62,11 @@ pub(crate) fn uniform(mut s: u64) -> impl FnMut() -> f64 {
         (s % 1_000_000) as f64 / 1e6
     }
 }
+
+/// A unit vector spread evenly over the sphere, from two of `rnd`'s numbers.
+#[cfg(test)]
+pub(crate) fn unit_vector(rnd: &mut impl FnMut() -> f64) -> Vec3 {
+    let (z, a) = (2.0 * rnd() - 1.0, 2.0 * std::f64::consts::PI * rnd());
+    let r = (1.0 - z * z).sqrt();
+    Vec3::new(r * a.cos(), r * a.sin(), z)
+}

@@ -14,8 +14,10 @@ use std::f64::consts::PI;
 #[derive(Debug, Default)]
 pub(super) struct Boundaries {
     pub(super) circles: Vec<Vec3>,
-    /// Per circle, a box holding its boundary arcs (empty, lo > hi, for none).
-    pub(super) bounds: Vec<[Vec3; 2]>,
+    /// Per circle, a box about each of its boundary arcs: one box per circle would
+    /// span a circle's arcs of opposite cones (a pair's two orders), on opposite
+    /// sides of the sphere, and meet every other box.
+    pub(super) boxes: Vec<Vec<[Vec3; 2]>>,
     /// Per circle, the frame its angles are measured in.
     pub(super) frames: Vec<(Vec3, Vec3)>,
     /// Per circle, where it bounds the union of some cone with a facet on it.
@@ -62,14 +64,14 @@ impl Boundaries {
                 union_boundary(cones, &unions, &regions, circle, start, coverers, tol)
             })
             .unzip();
-        let bounds = arcs
+        let boxes = arcs
             .iter()
             .zip(&frames)
-            .map(|(a, &frame)| a.bounds(frame))
+            .map(|(a, &frame)| a.boxes(frame).collect())
             .collect();
         Boundaries {
             circles,
-            bounds,
+            boxes,
             frames,
             arcs,
             members,
@@ -106,6 +108,49 @@ impl Arcs {
         }
         let (phi, alpha) = (b.atan2(a), (level / r).clamp(-1.0, 1.0).acos());
         Arcs::wrapped(phi - alpha, phi + alpha)
+    }
+
+    /// Where the circle with frame (`u`, `w`) is above `level` for every normal of
+    /// `cone`: its closure there for a small negative level, its interior for a
+    /// positive one. A normal above both `level` and 0 by `room` at both ends of
+    /// every interval found so far, each shorter than π, leaves them as they are:
+    /// such an interval lies in the half-circle where the normal is positive, and
+    /// the normal is least at one of its ends. That takes two products where the
+    /// intersection takes angles, and most facets of a many-sided (curved) cone are
+    /// far from a given circle. The normals are taken in a golden-ratio stride, not
+    /// in their order: a curved cone's come around it in order, and would cut a
+    /// facet's arc a little more at every step towards it.
+    fn in_cone(cone: &Cone, (u, w): (Vec3, Vec3), level: f64, room: f64) -> Arcs {
+        let at = |a: f64| u * a.cos() + w * a.sin();
+        let above = level.max(0.0) + room;
+        let normals = cone.normals();
+        let n = normals.len();
+        let gcd = |mut a: usize, mut b: usize| {
+            while b != 0 {
+                (a, b) = (b, a % b);
+            }
+            a
+        };
+        let stride = (n * 618 / 1000..n).find(|&s| gcd(s, n) == 1).unwrap_or(1);
+        let mut arcs = Arcs::full();
+        // The ends of every interval, while all are shorter than π.
+        let mut ends: Option<Vec<Vec3>> = None;
+        for m in (0..n).map(|i| &normals[i * stride % n]) {
+            if ends
+                .as_ref()
+                .is_some_and(|e| e.iter().all(|p| m.dot(*p) > above))
+            {
+                continue;
+            }
+            arcs = arcs.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level));
+            ends = arcs.0.iter().all(|(a0, a1)| a1 - a0 < 3.0).then(|| {
+                arcs.0
+                    .iter()
+                    .flat_map(|&(a0, a1)| [at(a0), at(a1)])
+                    .collect()
+            });
+        }
+        arcs
     }
 
     /// The interval [lo, hi] (length at most 2π) folded into [−π, π].
@@ -195,31 +240,31 @@ impl Arcs {
             .collect()
     }
 
-    /// A box holding the arcs on the circle with frame (`u`, `w`): the ends of each
-    /// interval and the extremes of each coordinate within it (empty, lo > hi, for
-    /// no arcs).
-    fn bounds(&self, (u, w): (Vec3, Vec3)) -> [Vec3; 2] {
-        let at = |a: f64| u * a.cos() + w * a.sin();
-        let mut lo = Vec3::splat(f64::INFINITY);
-        let mut hi = Vec3::splat(f64::NEG_INFINITY);
-        for &(a0, a1) in &self.0 {
-            let mut grow = |p: Vec3| {
-                lo = lo.min(p);
-                hi = hi.max(p);
-            };
-            grow(at(a0));
-            grow(at(a1));
+    /// A box about each interval on the circle with frame (`u`, `w`): its ends and
+    /// the extremes of each coordinate within it.
+    fn boxes(&self, (u, w): (Vec3, Vec3)) -> impl Iterator<Item = [Vec3; 2]> + '_ {
+        let at = move |a: f64| u * a.cos() + w * a.sin();
+        self.0.iter().map(move |&(a0, a1)| {
+            let (mut lo, mut hi) = (at(a0).min(at(a1)), at(a0).max(at(a1)));
             // Coordinate i is |(u_i, w_i)| cos(θ − φ_i): extreme at φ_i and φ_i + π.
             for i in 0..3 {
                 let phi = w[i].atan2(u[i]);
                 for extreme in [phi, phi + PI, phi - PI, phi - 2.0 * PI] {
                     if (a0..=a1).contains(&extreme) {
-                        grow(at(extreme));
+                        lo = lo.min(at(extreme));
+                        hi = hi.max(at(extreme));
                     }
                 }
             }
-        }
-        [lo, hi]
+            [lo, hi]
+        })
+    }
+
+    /// A box holding all the arcs (empty, lo > hi, for none).
+    fn bounds(&self, frame: (Vec3, Vec3)) -> [Vec3; 2] {
+        let empty = [Vec3::splat(f64::INFINITY), Vec3::splat(f64::NEG_INFINITY)];
+        self.boxes(frame)
+            .fold(empty, |[lo, hi], [l, h]| [lo.min(l), hi.max(h)])
     }
 
     fn contains(&self, theta: f64) -> bool {
@@ -314,11 +359,7 @@ fn union_boundary(
 ) -> (Arcs, Vec<Arcs>) {
     let angle_tol = tol.angle();
     let (u, w) = circle.frame;
-    let on_circle = |cone: &Cone, level: f64| {
-        cone.normals().iter().fold(Arcs::full(), |acc, m| {
-            acc.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level))
-        })
-    };
+    let on_circle = |cone: &Cone, level: f64| Arcs::in_cone(cone, (u, w), level, angle_tol);
     // Interiors on this circle, shared by the members of one union.
     let mut interiors: HashMap<u32, Arcs> = HashMap::new();
     let mut total = Arcs::default();
@@ -380,6 +421,24 @@ fn union_boundary(
 mod tests {
     use super::*;
 
+    /// The inward normals of a cone about `axis`, `sides` of them at `tilt` from
+    /// it, each turned about the axis by up to `jitter` of a side.
+    fn ring_of_normals(
+        rnd: &mut impl FnMut() -> f64,
+        axis: Vec3,
+        tilt: f64,
+        sides: usize,
+        jitter: f64,
+    ) -> Vec<Vec3> {
+        let (u, w) = basis(axis);
+        (0..sides)
+            .map(|k| {
+                let phi = 2.0 * PI * (k as f64 + jitter * rnd()) / sides as f64;
+                axis * tilt.cos() + (u * phi.cos() + w * phi.sin()) * tilt.sin()
+            })
+            .collect()
+    }
+
     /// Boundaries built on those of a prefix of the cones (an earlier round's) are
     /// the boundaries built from scratch: a residue loses only what the newer cones
     /// cover, and removing open sets from a closed one in any order leaves the same.
@@ -389,20 +448,10 @@ mod tests {
         let mut rnd = crate::geom::uniform(0x2545_f491_4f6c_dd1d);
         let cones: Vec<Cone> = (0..150)
             .map(|_| {
-                let (z, a) = (2.0 * rnd() - 1.0, 2.0 * PI * rnd());
-                let r = (1.0 - z * z).sqrt();
-                let axis = Vec3::new(r * a.cos(), r * a.sin(), z);
-                let (u, w) = basis(axis);
+                let axis = crate::geom::unit_vector(&mut rnd);
                 let tilt = 1.25 + 0.25 * rnd();
                 let sides = 3 + (rnd() * 3.0) as usize;
-                Cone::from_normals(
-                    (0..sides)
-                        .map(|k| {
-                            let phi = 2.0 * PI * (k as f64 + 0.5 * rnd()) / sides as f64;
-                            axis * tilt.cos() + (u * phi.cos() + w * phi.sin()) * tilt.sin()
-                        })
-                        .collect(),
-                )
+                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
             })
             .collect();
         let union: Vec<u32> = (0..cones.len() as u32).map(|k| k % 3).collect();
@@ -489,6 +538,45 @@ mod tests {
         assert!((lo.x + 1.0).abs() < 1e-12);
         let [lo, hi] = Arcs::default().bounds(frame);
         assert!(lo.x > hi.x, "no arcs, an empty box");
+        // A box per interval: the two pieces across ±π, each tight about its own.
+        let pieces: Vec<[Vec3; 2]> = Arcs::wrapped(3.0, 3.5).boxes(frame).collect();
+        assert_eq!(pieces.len(), 2);
+        assert!(pieces
+            .iter()
+            .all(|[lo, hi]| (lo.x + 1.0).abs() < 1e-12 && hi.x < -0.9));
+        assert!(pieces[0][1].y < 1e-12 && pieces[1][0].y > -1e-12);
+    }
+
+    /// A many-sided cone (a curved part's) on circles through it, near it and far
+    /// from it: the intervals are those of intersecting every facet's half-circle.
+    #[test]
+    fn a_cone_on_a_circle_is_every_facets_half_circle() {
+        let mut rnd = crate::geom::uniform(0x853c_49e6_748f_ea9b);
+        let angle = 1e-6;
+        let mut cut = 0;
+        for _ in 0..60 {
+            let axis = crate::geom::unit_vector(&mut rnd);
+            let tilt = 0.1 + 1.4 * rnd();
+            let sides = 3 + (rnd() * 300.0) as usize;
+            let normals = ring_of_normals(&mut rnd, axis, tilt, sides, 0.3);
+            let cone = Cone::from_normals(normals.clone());
+            let circles = normals
+                .iter()
+                .copied()
+                .chain((0..20).map(|_| crate::geom::unit_vector(&mut rnd)));
+            for c in circles {
+                let frame = basis(c);
+                for level in [-angle, angle] {
+                    let every = cone.normals().iter().fold(Arcs::full(), |acc, m| {
+                        acc.intersect(&Arcs::where_above(m.dot(frame.0), m.dot(frame.1), level))
+                    });
+                    let arcs = Arcs::in_cone(&cone, frame, level, angle);
+                    assert_eq!(arcs.0, every.0, "{sides} sides, level {level}");
+                    cut += usize::from(!every.0.is_empty() && every.0 != Arcs::full().0);
+                }
+            }
+        }
+        assert!(cut > 1000, "{cut} circles cut by the cones");
     }
 
     #[test]

@@ -7,6 +7,8 @@ use super::topology::face_cycles;
 use super::{count_components, Arrangement, DirectionSpace, Edge, Sphere, Vertex};
 use crate::geom::{Cone, Vec3};
 use crate::model::Tolerance;
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -65,46 +67,45 @@ fn euler_holds(a: &Arrangement) -> bool {
 /// Every point where the boundary arcs of two circles meet, with the two circles, in
 /// the order of the circles (merging takes the first of near points as the vertex: it
 /// must not depend on how the boxes lie). Arcs meet only where their boxes overlap:
-/// circles are paired by sweep and prune.
+/// each arc's box is looked up in a tree over all of them, so that the cost follows
+/// the pairs of arcs that come near, not the pairs of circles.
 fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
     let angle_tol = tol.angle();
     let circles = &b.circles;
     let margin = Vec3::splat(tol.box_margin());
-    let boxes: Vec<[Vec3; 2]> = b
-        .bounds
+    let (boxes, of_box): (Vec<Aabb>, Vec<u32>) = b
+        .boxes
         .iter()
-        .map(|[lo, hi]| [*lo - margin, *hi + margin])
-        .collect();
-    let mut by_x: Vec<usize> = (0..circles.len()).collect();
-    by_x.sort_by(|&a, &b| boxes[a][0].x.total_cmp(&boxes[b][0].x));
-    let inside = |c: usize, p: &Vec3| p.cmpge(boxes[c][0]).all() && p.cmple(boxes[c][1]).all();
-    let meet = |a: usize, c: usize| {
+        .enumerate()
+        .flat_map(|(c, arcs)| {
+            arcs.iter()
+                .map(move |[lo, hi]| (Aabb::new(*lo - margin, *hi + margin), c as u32))
+        })
+        .unzip();
+    let tree = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+    let inside = |k: usize, p: &Vec3| boxes[k].contains_local_point(*p);
+    let meet = |i: usize, k: usize| {
+        let (a, c) = (of_box[i] as usize, of_box[k] as usize);
         let x = circles[a].cross(circles[c]);
         let len = x.length();
-        let points = if len > angle_tol {
-            vec![x / len, -x / len]
-        } else {
-            Vec::new()
-        };
-        points
+        [x / len, -x / len]
             .into_iter()
-            .filter(|p| inside(a, p) && inside(c, p) && b.on_arc(a, *p) && b.on_arc(c, *p))
-            .map(|p| (p, a.min(c) as u32, a.max(c) as u32))
-            .collect::<Vec<_>>()
+            .filter(move |p| {
+                len > angle_tol
+                    && inside(i, p)
+                    && inside(k, p)
+                    && b.on_arc(a, *p)
+                    && b.on_arc(c, *p)
+            })
+            .map(move |p| (p, a as u32, c as u32))
     };
-    let (boxes, by_x, meet) = (&boxes, &by_x, &meet);
-    let mut found = (0..by_x.len())
+    let (tree, boxes, of_box, meet) = (&tree, &boxes, &of_box, &meet);
+    let mut found = (0..boxes.len())
         .into_par_iter()
         .flat_map_iter(|i| {
-            let a = by_x[i];
-            by_x[i + 1..]
-                .iter()
-                .take_while(move |&&c| boxes[c][0].x <= boxes[a][1].x)
-                .filter(move |&&c| {
-                    let ([la, ha], [lc, hc]) = (boxes[a], boxes[c]);
-                    la.y <= hc.y && lc.y <= ha.y && la.z <= hc.z && lc.z <= ha.z
-                })
-                .flat_map(move |&c| meet(a, c))
+            tree.intersect_aabb(&boxes[i])
+                .filter(move |&k| of_box[k as usize] > of_box[i])
+                .flat_map(move |k| meet(i, k as usize))
         })
         .collect::<Vec<_>>();
     found.sort_by(|x, y| {
@@ -112,6 +113,8 @@ fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
             .cmp(&(y.1, y.2))
             .then_with(|| x.0.to_array().partial_cmp(&y.0.to_array()).expect("finite"))
     });
+    // A point near the end of two arcs of one circle is found from both their boxes.
+    found.dedup();
     found
 }
 
