@@ -205,12 +205,34 @@ const FRONTIER_REACH: f64 = 2.0;
 /// touch or overlap (no bound) are split once, here, and not again at every site.
 /// Their cones, for the lower part moving, are indexed by direction.
 struct Frontier {
-    pairs: Vec<(u32, u32)>,
+    /// The pairs, each with the pairs under it as they are descended to.
+    pairs: Vec<Below>,
     cones: Vec<Cone>,
     index: Option<ConeIndex>,
     /// Every pair's position, for a query beyond the index's reach.
     all: Vec<u32>,
     reach: f64,
+}
+
+/// A pair of nodes under a frontier's pair (the lower part's node first), with its
+/// bound and its two children pairs, each made when first descended to: descents
+/// from every site follow these, where a lookup in the cone cache per pair of nodes
+/// (a hash, a probe, a lock shared by the threads) cost more than the bound's test.
+struct Below {
+    pair: (u32, u32),
+    /// For a pair of groups, its bound for the lower node moving (as the cache's).
+    bound: OnceLock<Option<Cone>>,
+    children: OnceLock<Box<[Below; 2]>>,
+}
+
+impl Below {
+    fn new(pair: (u32, u32)) -> Below {
+        Below {
+            pair,
+            bound: OnceLock::new(),
+            children: OnceLock::new(),
+        }
+    }
 }
 
 impl Frontier {
@@ -804,39 +826,41 @@ impl Distant {
         let sign = if moving < staying { 1.0 } else { -1.0 };
         let mut stack = Vec::new();
         for &k in frontier.near(d * sign, reach) {
-            let (lower, upper) = frontier.pairs[k as usize];
             if !enter(&frontier.cones[k as usize], sign) {
                 continue;
             }
-            let (a, b) = if sign > 0.0 {
-                (lower, upper)
-            } else {
-                (upper, lower)
-            };
-            // A pair of groups has passed `enter` here: its children are next.
-            match (
-                self.nodes[a as usize].children,
-                self.nodes[b as usize].children,
-            ) {
-                (None, None) => stack.push((a, b)),
-                (ca, cb) => stack.extend(self.split_pair(a, b, ca, cb)),
-            }
-            while let Some((a, b)) = stack.pop() {
-                let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-                match (na.children, nb.children) {
-                    (None, None) => {
-                        if !self.included.contains(&(a.min(b), a.max(b))) && visit(a, b) {
-                            return;
-                        }
+            // The frontier's pair has passed `enter` here: its children are next.
+            stack.push((&frontier.pairs[k as usize], true));
+            while let Some((below, entered)) = stack.pop() {
+                let (lower, upper) = below.pair;
+                let (a, b) = if sign > 0.0 {
+                    (lower, upper)
+                } else {
+                    (upper, lower)
+                };
+                let (cl, cu) = (
+                    self.nodes[lower as usize].children,
+                    self.nodes[upper as usize].children,
+                );
+                if cl.is_none() && cu.is_none() {
+                    if !self.included.contains(&(a.min(b), a.max(b))) && visit(a, b) {
+                        return;
                     }
-                    (ca, cb) => {
-                        let beyond =
-                            self.with_cone(a, b, |c, sign| c.is_some_and(|c| !enter(c, sign)));
-                        if !beyond {
-                            stack.extend(self.split_pair(a, b, ca, cb));
-                        }
+                    continue;
+                }
+                if !entered {
+                    let bound = below
+                        .bound
+                        .get_or_init(|| self.bound(lower.min(upper), lower.max(upper)));
+                    let node_sign = if a < b { 1.0 } else { -1.0 };
+                    if bound.as_ref().is_some_and(|c| !enter(c, node_sign)) {
+                        continue;
                     }
                 }
+                let children = below.children.get_or_init(|| {
+                    Box::new(self.split_pair(lower, upper, cl, cu).map(Below::new))
+                });
+                stack.extend(children.iter().map(|below| (below, false)));
             }
         }
     }
@@ -896,7 +920,7 @@ impl Distant {
         });
         let all = (0..pairs.len() as u32).collect();
         let frontier = Arc::new(Frontier {
-            pairs,
+            pairs: pairs.into_iter().map(Below::new).collect(),
             cones,
             index,
             all,
