@@ -220,8 +220,8 @@ struct Frontier {
 /// (a hash, a probe, a lock shared by the threads) cost more than the bound's test.
 struct Below {
     pair: (u32, u32),
-    /// For a pair of groups, its bound for the lower node moving (as the cache's).
-    bound: OnceLock<Option<Cone>>,
+    /// Its cone for the lower node moving, as the cache's ([`Distant::cone`]).
+    cone: OnceLock<Option<Cone>>,
     children: OnceLock<Box<[Below; 2]>>,
 }
 
@@ -229,7 +229,7 @@ impl Below {
     fn new(pair: (u32, u32)) -> Below {
         Below {
             pair,
-            bound: OnceLock::new(),
+            cone: OnceLock::new(),
             children: OnceLock::new(),
         }
     }
@@ -560,9 +560,9 @@ impl Distant {
             slack,
             &|c: &Cone, sign: f64| c.touches(d * sign, slack),
             |i, j| (0..sides.len()).any(|k| !skip(k, i, j)),
-            |m, s| {
+            |m, s, c, sign| {
                 let (i, j) = (self.nodes[m as usize].part, self.nodes[s as usize].part);
-                self.with_cone(m, s, |c, sign| {
+                {
                     let Some(c) = c else { return false };
                     let mut done = true;
                     for (k, side) in sides.iter().enumerate() {
@@ -577,7 +577,7 @@ impl Distant {
                         }
                     }
                     done
-                })
+                }
             },
         );
         for f in &mut found {
@@ -651,11 +651,10 @@ impl Distant {
                             .get()
                             .is_none_or(|(deepest, _)| depth(c, sign) <= deepest)
                 };
-                self.descend(i, j, d, slack, &enter, &mut |m, s| {
-                    let found = self.with_cone(m, s, |c, sign| {
-                        c.filter(|c| c.contains_beside(d * sign, side * sign, angle))
-                            .map(|c| depth(c, sign))
-                    });
+                self.descend(i, j, d, slack, &enter, &mut |m, s, c, sign| {
+                    let found = c
+                        .filter(|c| c.contains_beside(d * sign, side * sign, angle))
+                        .map(|c| depth(c, sign));
                     if let Some(depth) = found {
                         let pair = (depth, (m.min(s), m.max(s)));
                         best.set(Some(best.get().map_or(pair, |b| b.min(pair))));
@@ -692,10 +691,8 @@ impl Distant {
                 let mut hit = false;
                 let slack = self.slack();
                 let enter = |c: &Cone, sign: f64| c.touches(d * sign, slack);
-                self.descend(i, j, d, slack, &enter, &mut |m, s| {
-                    hit = self.with_cone(m, s, |c, sign| {
-                        c.is_some_and(|c| c.contains(d * sign, angle))
-                    });
+                self.descend(i, j, d, slack, &enter, &mut |_, _, c, sign| {
+                    hit = c.is_some_and(|c| c.contains(d * sign, angle));
                     hit
                 });
                 hit
@@ -713,8 +710,8 @@ impl Distant {
             below,
             &|c: &Cone, sign: f64| c.touches(d * sign, least.get()),
             |_, _| true,
-            |m, s| {
-                if let Some(b) = self.with_cone(m, s, |c, _| c.map(|c| c.boundary_distance(d))) {
+            |_, _, c, _| {
+                if let Some(b) = c.map(|c| c.boundary_distance(d)) {
                     least.set(least.get().min(b));
                 }
                 false
@@ -730,7 +727,8 @@ impl Distant {
         2.0 * self.tolerance.angle() + PARALLEL
     }
 
-    /// Calls `visit(moving, staying)` for distant pairs of pieces of different parts
+    /// Calls `visit(moving, staying, cone, sign)` (the pair's cone, and the sign that
+    /// turns `d` to its order) for distant pairs of pieces of different parts
     /// `want`ed (moving part, staying part) that may block along `d`, until it says
     /// it is done with their part pair: per part pair whose projections across `d`
     /// overlap (by [`ACROSS`] axes spread over the half turn, every extent grown by
@@ -745,7 +743,7 @@ impl Distant {
         reach: f64,
         enter: &impl Fn(&Cone, f64) -> bool,
         want: impl Fn(u32, u32) -> bool,
-        mut visit: impl FnMut(u32, u32) -> bool,
+        mut visit: impl FnMut(u32, u32, Option<&Cone>, f64) -> bool,
     ) {
         if !self.motion.reaches_apart() {
             return;
@@ -807,7 +805,7 @@ impl Distant {
         d: Vec3,
         reach: f64,
         enter: &impl Fn(&Cone, f64) -> bool,
-        visit: &mut impl FnMut(u32, u32) -> bool,
+        visit: &mut impl FnMut(u32, u32, Option<&Cone>, f64) -> bool,
     ) {
         let (Some(a), Some(b)) = (self.roots[moving as usize], self.roots[staying as usize]) else {
             return;
@@ -815,7 +813,7 @@ impl Distant {
         // Two parts of one piece each: their pair is its own frontier.
         if self.nodes[a as usize].children.is_none() && self.nodes[b as usize].children.is_none() {
             if !self.included.contains(&(a.min(b), a.max(b))) {
-                visit(a, b);
+                self.with_cone(a, b, |c, sign| visit(a, b, c, sign));
             }
             return;
         }
@@ -842,20 +840,21 @@ impl Distant {
                     self.nodes[lower as usize].children,
                     self.nodes[upper as usize].children,
                 );
-                if cl.is_none() && cu.is_none() {
-                    if !self.included.contains(&(a.min(b), a.max(b))) && visit(a, b) {
+                let pieces = cl.is_none() && cu.is_none();
+                if pieces && self.included.contains(&(a.min(b), a.max(b))) {
+                    continue;
+                }
+                // Its cone as the cache has it: for the lower node moving.
+                let cone = || below.cone.get_or_init(|| self.cone(a.min(b), a.max(b)));
+                let node_sign = if a < b { 1.0 } else { -1.0 };
+                if pieces {
+                    if visit(a, b, cone().as_ref(), node_sign) {
                         return;
                     }
                     continue;
                 }
-                if !entered {
-                    let bound = below
-                        .bound
-                        .get_or_init(|| self.bound(lower.min(upper), lower.max(upper)));
-                    let node_sign = if a < b { 1.0 } else { -1.0 };
-                    if bound.as_ref().is_some_and(|c| !enter(c, node_sign)) {
-                        continue;
-                    }
+                if !entered && cone().as_ref().is_some_and(|c| !enter(c, node_sign)) {
+                    continue;
                 }
                 let children = below.children.get_or_init(|| {
                     Box::new(self.split_pair(lower, upper, cl, cu).map(Below::new))
@@ -1000,24 +999,41 @@ impl Distant {
     /// the million from both threads.
     fn with_cone<R>(&self, m: u32, s: u32, f: impl FnOnce(Option<&Cone>, f64) -> R) -> R {
         let ((a, b), sign) = if m < s { ((m, s), 1.0) } else { ((s, m), -1.0) };
-        let pieces = b < self.piece_count as u32;
-        let (key, stand_ins, shift) = if pieces && self.motion.shares_translates() {
-            self.shapes.key(a, b)
+        let key = if b < self.piece_count as u32 {
+            self.piece_key(a, b).0
         } else {
-            (ConeKey::Nodes(a, b), (a, b), Vec3::ZERO)
+            ConeKey::Nodes(a, b)
         };
         let shard = self.cones.shard(&key);
         if let Some(c) = shard.read().expect("cone cache").get(&key) {
             return f(c.as_ref(), sign);
         }
-        let cone = if pieces {
-            self.piece_cone(stand_ins, shift)
-        } else {
-            self.bound(a, b)
-        };
+        let cone = self.cone(a, b);
         let answer = f(cone.as_ref(), sign);
         shard.write().expect("cone cache").insert(key, cone);
         answer
+    }
+
+    /// The cone of nodes `a` < `b` for `a` moving, as [`Distant::with_cone`] caches
+    /// it, computed anew.
+    fn cone(&self, a: u32, b: u32) -> Option<Cone> {
+        if b < self.piece_count as u32 {
+            let (_, stand_ins, shift) = self.piece_key(a, b);
+            self.piece_cone(stand_ins, shift)
+        } else {
+            self.bound(a, b)
+        }
+    }
+
+    /// What the cone of pieces `a` < `b` is cached by, the pair it is computed from
+    /// and that pair's shift ([`Shapes::key`]): themselves where translates are not
+    /// shared.
+    fn piece_key(&self, a: u32, b: u32) -> (ConeKey, (u32, u32), Vec3) {
+        if self.motion.shares_translates() {
+            self.shapes.key(a, b)
+        } else {
+            (ConeKey::Nodes(a, b), (a, b), Vec3::ZERO)
+        }
     }
 }
 
