@@ -73,6 +73,9 @@ enum Found {
     Overlap(PartPair, f64, bool),
 }
 
+/// A node's two children (`None` for a piece).
+type Children = Option<[u32; 2]>;
+
 /// A node of a part's hierarchy: a piece (the first nodes, numbered as the pieces
 /// are), or a group of two nodes' pieces, whose hull's cone against another node's
 /// bounds the cones of every pair of pieces under them.
@@ -80,7 +83,7 @@ struct Node {
     part: u32,
     body: Body,
     shape: OnceLock<Option<ConvexPolyhedron>>,
-    children: Option<[u32; 2]>,
+    children: Children,
     /// The bounding box's centre and half its diagonal: a bounding sphere (the larger
     /// node of a pair is split first).
     centre: Vec3,
@@ -94,7 +97,7 @@ enum Body {
 }
 
 impl Node {
-    fn new(part: u32, body: Body, children: Option<[u32; 2]>) -> Node {
+    fn new(part: u32, body: Body, children: Children) -> Node {
         let (lo, hi) = match &body {
             Body::Piece(piece) => piece.bounds(),
             Body::Group(points) => crate::geom::convex::bounds(points),
@@ -836,14 +839,10 @@ impl Distant {
                 } else {
                     (upper, lower)
                 };
-                let (cl, cu) = (
-                    self.nodes[lower as usize].children,
-                    self.nodes[upper as usize].children,
-                );
-                let pieces = cl.is_none() && cu.is_none();
-                if pieces && self.included.contains(&(a.min(b), a.max(b))) {
+                let Some((cl, cu)) = self.open_pair(lower, upper) else {
                     continue;
-                }
+                };
+                let pieces = cl.is_none() && cu.is_none();
                 // Its cone as the cache has it: for the lower node moving.
                 let cone = || below.cone.get_or_init(|| self.cone(a.min(b), a.max(b)));
                 let node_sign = if a < b { 1.0 } else { -1.0 };
@@ -864,15 +863,21 @@ impl Distant {
         }
     }
 
+    /// The children of nodes `a` and `b` (`None` for a piece), or `None` for two
+    /// pieces whose pair is in the arrangement.
+    fn open_pair(&self, a: u32, b: u32) -> Option<(Children, Children)> {
+        let children = (
+            self.nodes[a as usize].children,
+            self.nodes[b as usize].children,
+        );
+        let included =
+            matches!(children, (None, None)) && self.included.contains(&(a.min(b), a.max(b)));
+        (!included).then_some(children)
+    }
+
     /// The children pairs of nodes `a` and `b`, at least one a group: the larger
     /// node splits; a piece never does.
-    fn split_pair(
-        &self,
-        a: u32,
-        b: u32,
-        ca: Option<[u32; 2]>,
-        cb: Option<[u32; 2]>,
-    ) -> [(u32, u32); 2] {
+    fn split_pair(&self, a: u32, b: u32, ca: Children, cb: Children) -> [(u32, u32); 2] {
         let (ra, rb) = (self.nodes[a as usize].radius, self.nodes[b as usize].radius);
         match (ca, cb) {
             (Some(ca), Some(_)) if ra >= rb => ca.map(|c| (c, b)),
@@ -893,14 +898,10 @@ impl Distant {
         let (mut pairs, mut cones) = (Vec::new(), Vec::new());
         let mut stack = vec![(a, b)];
         while let Some((a, b)) = stack.pop() {
-            let (ca, cb) = (
-                self.nodes[a as usize].children,
-                self.nodes[b as usize].children,
-            );
-            let pieces = ca.is_none() && cb.is_none();
-            if pieces && self.included.contains(&(a.min(b), a.max(b))) {
+            let Some((ca, cb)) = self.open_pair(a, b) else {
                 continue;
-            }
+            };
+            let pieces = ca.is_none() && cb.is_none();
             let cone = self.with_cone(a, b, |c, sign| {
                 c.map(|c| if sign > 0.0 { c.clone() } else { c.reversed() })
             });
