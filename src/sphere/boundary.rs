@@ -121,7 +121,10 @@ impl Arcs {
     /// in their order: a curved cone's come around it in order, and would cut a
     /// facet's arc a little more at every step towards it.
     fn in_cone(cone: &Cone, (u, w): (Vec3, Vec3), level: f64, room: f64) -> Arcs {
-        let at = |a: f64| u * a.cos() + w * a.sin();
+        let at = |a: f64| {
+            let (sin, cos) = a.sin_cos();
+            u * cos + w * sin
+        };
         let above = level.max(0.0) + room;
         let normals = cone.normals();
         let n = normals.len();
@@ -133,9 +136,22 @@ impl Arcs {
         };
         let stride = (n * 618 / 1000..n).find(|&s| gcd(s, n) == 1).unwrap_or(1);
         let mut arcs = Arcs::full();
-        // The ends of every interval, while all are shorter than π.
+        // The ends of every interval, while all are shorter than π: found after a
+        // cut only while the normals left outnumber them (an end costs about what
+        // a cut does).
         let mut ends: Option<Vec<Vec3>> = None;
-        for m in (0..n).map(|i| &normals[i * stride % n]) {
+        for (i, m) in (0..n).map(|i| (i, &normals[i * stride % n])) {
+            if ends.is_none()
+                && n - i > 2 * arcs.0.len()
+                && arcs.0.iter().all(|(a0, a1)| a1 - a0 < 3.0)
+            {
+                ends = Some(
+                    arcs.0
+                        .iter()
+                        .flat_map(|&(a0, a1)| [at(a0), at(a1)])
+                        .collect(),
+                );
+            }
             if ends
                 .as_ref()
                 .is_some_and(|e| e.iter().all(|p| m.dot(*p) > above))
@@ -143,12 +159,7 @@ impl Arcs {
                 continue;
             }
             arcs = arcs.intersect(&Arcs::where_above(m.dot(u), m.dot(w), level));
-            ends = arcs.0.iter().all(|(a0, a1)| a1 - a0 < 3.0).then(|| {
-                arcs.0
-                    .iter()
-                    .flat_map(|&(a0, a1)| [at(a0), at(a1)])
-                    .collect()
-            });
+            ends = None;
         }
         arcs
     }
