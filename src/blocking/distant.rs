@@ -755,12 +755,12 @@ impl Distant {
             + self.tolerance.angle() * self.tolerance.size()
             + self.motion.reach();
         let (u, w) = crate::geom::basis(d);
-        let mut axes = [d; ACROSS + 1];
-        for (i, axis) in axes.iter_mut().take(ACROSS).enumerate() {
+        let across: [(f64, f64); ACROSS] = std::array::from_fn(|i| {
             let (sin, cos) = (i as f64 * std::f64::consts::PI / ACROSS as f64).sin_cos();
-            *axis = u * cos + w * sin;
-        }
-        // Per part: its lowest and highest extent along each axis (the last one d).
+            (cos, sin)
+        });
+        // Per part: its lowest and highest extent along each axis (the last one d);
+        // a point's coordinate on an axis across from its two in the frame (u, w).
         let parts: Vec<Extents> = self
             .outlines
             .iter()
@@ -770,11 +770,16 @@ impl Distant {
                     hi: [f64::NEG_INFINITY; ACROSS + 1],
                 };
                 for v in &outline.points {
-                    for (i, axis) in axes.iter().enumerate() {
-                        let x = v.dot(*axis);
-                        e.lo[i] = e.lo[i].min(x - outline.slack);
-                        e.hi[i] = e.hi[i].max(x + outline.slack);
+                    let (a, b) = (v.dot(u), v.dot(w));
+                    let xs = across.map(|(cos, sin)| a * cos + b * sin);
+                    for (i, x) in xs.into_iter().chain([v.dot(d)]).enumerate() {
+                        e.lo[i] = e.lo[i].min(x);
+                        e.hi[i] = e.hi[i].max(x);
                     }
+                }
+                for i in 0..=ACROSS {
+                    e.lo[i] -= outline.slack;
+                    e.hi[i] += outline.slack;
                 }
                 e
             })
@@ -916,7 +921,7 @@ impl Distant {
         }
         let index = (pairs.len() >= INDEXED).then(|| {
             let refs: Vec<&Cone> = cones.iter().collect();
-            ConeIndex::build(&refs, FRONTIER_REACH * self.slack())
+            ConeIndex::build(&refs, FRONTIER_REACH * self.slack(), 0.0)
         });
         let all = (0..pairs.len() as u32).collect();
         let frontier = Arc::new(Frontier {

@@ -268,7 +268,7 @@ impl Ndbg {
             rounds += 1;
             let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
             let unions: Vec<u32> = regions.iter().map(|r| r.blocked * n + r.blocker).collect();
-            let index = ConeIndex::build(&cones, tolerance.box_margin());
+            let index = ConeIndex::build(&cones, tolerance.box_margin(), tolerance.near_boundary());
             let space: &dyn DirectionSpace = if assembly.planar {
                 &Circle(Vec3::Z)
             } else {

@@ -9,7 +9,8 @@ use crate::sphere::{Arrangement, ConeIndex};
 use rayon::prelude::*;
 
 /// The DBG of the included regions at `p` (beside it towards `side`, for a face;
-/// `side` zero otherwise), from every region near it.
+/// `side` zero otherwise), from every region near it: those the index has holding
+/// `p` deep inside (deeper than the angle) without a test of their facets.
 pub(super) fn included_at(
     regions: &[Region],
     index: &ConeIndex,
@@ -17,13 +18,16 @@ pub(super) fn included_at(
     p: Vec3,
     side: Vec3,
 ) -> Dbg {
+    let mut crossing = index.crossing(p).iter().peekable();
     Dbg::of(
         index
             .near(p)
             .iter()
-            .map(|&k| &regions[k as usize])
-            .filter(|r| r.cone.contains_beside(p, side, angle))
-            .map(|r| (r.blocked, r.blocker)),
+            .filter(|&&k| {
+                let tested = crossing.next_if_eq(&&k).is_some();
+                !tested || regions[k as usize].cone.contains_beside(p, side, angle)
+            })
+            .map(|&k| (regions[k as usize].blocked, regions[k as usize].blocker)),
     )
 }
 
@@ -55,12 +59,10 @@ impl Crossing<'_> {
         let near = self.near;
         let mut arcs: Vec<PartPair> = self
             .index
-            .near(p)
+            .crossing(p)
             .iter()
             .map(|&k| &self.regions[k as usize])
-            .filter(|r| {
-                r.cone.normals().iter().any(|m| m.dot(p).abs() <= near) && r.cone.touches(p, near)
-            })
+            .filter(|r| r.cone.on_boundary(p, near))
             .map(|r| (r.blocked, r.blocker))
             .collect();
         arcs.sort_unstable();

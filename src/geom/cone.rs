@@ -51,6 +51,20 @@ impl Cone {
         self.normals.iter().all(|m| m.dot(d) >= -angle_tol)
     }
 
+    /// Whether `d` is in the closure of the cone and within `near` of a facet's
+    /// plane, in one pass that stops at the first facet `d` is outside of.
+    pub fn on_boundary(&self, d: Vec3, near: f64) -> bool {
+        let mut on = false;
+        for m in &self.normals {
+            let v = m.dot(d);
+            if v < -near {
+                return false;
+            }
+            on |= v <= near;
+        }
+        on
+    }
+
     /// How far `d` is from the nearest of the cone's facet planes: a lower bound on
     /// the angle from `d` to the cone's boundary.
     pub fn boundary_distance(&self, d: Vec3) -> f64 {

@@ -70,3 +70,22 @@ pub(crate) fn unit_vector(rnd: &mut impl FnMut() -> f64) -> Vec3 {
     let r = (1.0 - z * z).sqrt();
     Vec3::new(r * a.cos(), r * a.sin(), z)
 }
+
+/// The inward normals of a cone about `axis`, `sides` of them at `tilt` from
+/// it, each turned about the axis by up to `jitter` of a side.
+#[cfg(test)]
+pub(crate) fn ring_of_normals(
+    rnd: &mut impl FnMut() -> f64,
+    axis: Vec3,
+    tilt: f64,
+    sides: usize,
+    jitter: f64,
+) -> Vec<Vec3> {
+    let (u, w) = basis(axis);
+    (0..sides)
+        .map(|k| {
+            let phi = 2.0 * std::f64::consts::PI * (k as f64 + jitter * rnd()) / sides as f64;
+            axis * tilt.cos() + (u * phi.cos() + w * phi.sin()) * tilt.sin()
+        })
+        .collect()
+}

@@ -432,24 +432,6 @@ fn union_boundary(
 mod tests {
     use super::*;
 
-    /// The inward normals of a cone about `axis`, `sides` of them at `tilt` from
-    /// it, each turned about the axis by up to `jitter` of a side.
-    fn ring_of_normals(
-        rnd: &mut impl FnMut() -> f64,
-        axis: Vec3,
-        tilt: f64,
-        sides: usize,
-        jitter: f64,
-    ) -> Vec<Vec3> {
-        let (u, w) = basis(axis);
-        (0..sides)
-            .map(|k| {
-                let phi = 2.0 * PI * (k as f64 + jitter * rnd()) / sides as f64;
-                axis * tilt.cos() + (u * phi.cos() + w * phi.sin()) * tilt.sin()
-            })
-            .collect()
-    }
-
     /// Boundaries built on those of a prefix of the cones (an earlier round's) are
     /// the boundaries built from scratch: a residue loses only what the newer cones
     /// cover, and removing open sets from a closed one in any order leaves the same.
@@ -462,7 +444,9 @@ mod tests {
                 let axis = crate::geom::unit_vector(&mut rnd);
                 let tilt = 1.25 + 0.25 * rnd();
                 let sides = 3 + (rnd() * 3.0) as usize;
-                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
+                Cone::from_normals(crate::geom::ring_of_normals(
+                    &mut rnd, axis, tilt, sides, 0.5,
+                ))
             })
             .collect();
         let union: Vec<u32> = (0..cones.len() as u32).map(|k| k % 3).collect();
@@ -569,7 +553,7 @@ mod tests {
             let axis = crate::geom::unit_vector(&mut rnd);
             let tilt = 0.1 + 1.4 * rnd();
             let sides = 3 + (rnd() * 300.0) as usize;
-            let normals = ring_of_normals(&mut rnd, axis, tilt, sides, 0.3);
+            let normals = crate::geom::ring_of_normals(&mut rnd, axis, tilt, sides, 0.3);
             let cone = Cone::from_normals(normals.clone());
             let circles = normals
                 .iter()

@@ -8,14 +8,23 @@ use std::sync::OnceLock;
 /// point queries then test a few cones instead of all of them. A cell's list is made
 /// on its first query (queries often touch few cells: a plan on a grid of cubes asks
 /// about a thousand of 13,824), from the cones' facet normals kept in one flat list.
+/// Of those, the cones whose boundary may pass near the cell are listed apart: a
+/// large cone (a curved part's, of hundreds of facets) holds most cells it meets
+/// deep inside, and a query there need not test its facets one by one.
 pub struct ConeIndex {
     resolution: usize,
-    /// Per cell, its cap: the centre and the sine bound a cone must reach to meet it.
+    /// Per cell, its cap: the centre and the sine of its angular radius.
     caps: Vec<(Vec3, f64)>,
+    /// How far (a sine) outside a cone a cell may be and still be listed as meeting it.
+    margin: f64,
+    /// How deep inside every facet a cone must hold a cell not to be listed as
+    /// crossing it.
+    depth: f64,
     /// The cones' facet normals, cone `k`'s at `normals[offsets[k]..offsets[k + 1]]`.
     normals: Vec<Vec3>,
     offsets: Vec<u32>,
     cells: Vec<OnceLock<Vec<u32>>>,
+    crossing: Vec<OnceLock<Vec<u32>>>,
 }
 
 const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
@@ -29,8 +38,8 @@ const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
 
 impl ConeIndex {
     /// The index of `cones` for directions that touch a cone within `margin` (a sine)
-    /// or lie inside it.
-    pub fn build(cones: &[&Cone], margin: f64) -> ConeIndex {
+    /// or lie inside it, and for those within `depth` (a sine) of its boundary.
+    pub fn build(cones: &[&Cone], margin: f64, depth: f64) -> ConeIndex {
         let resolution = ((cones.len() as f64 / 8.0).sqrt() as usize).clamp(2, 48);
         let g = resolution as f64;
         let caps: Vec<(Vec3, f64)> = (0..6 * resolution * resolution)
@@ -54,7 +63,7 @@ impl ConeIndex {
                             .acos()
                     })
                     .fold(0.0, f64::max);
-                (centre, (radius + PARALLEL).sin() + margin)
+                (centre, (radius + PARALLEL).sin())
             })
             .collect();
         let mut offsets = vec![0u32];
@@ -66,7 +75,10 @@ impl ConeIndex {
         ConeIndex {
             resolution,
             cells: (0..caps.len()).map(|_| OnceLock::new()).collect(),
+            crossing: (0..caps.len()).map(|_| OnceLock::new()).collect(),
             caps,
+            margin,
+            depth,
             normals,
             offsets,
         }
@@ -74,18 +86,39 @@ impl ConeIndex {
 
     /// The cones that may contain or touch `d` (a superset), ascending.
     pub fn near(&self, d: Vec3) -> &[u32] {
+        self.near_cell(self.cell_of(d))
+    }
+
+    /// Of [`ConeIndex::near`], the cones that may have `d` within `depth` of their
+    /// boundary, or outside (a superset), ascending; the others hold `d` deeper than
+    /// `depth` inside every facet. A cell's cap of angular radius θ about `c` lies
+    /// that deep inside a facet with normal `m` where `m·c > sin θ + depth`, which
+    /// is at least `sin(θ + asin depth)`.
+    pub fn crossing(&self, d: Vec3) -> &[u32] {
         let i = self.cell_of(d);
-        self.cells[i].get_or_init(|| {
-            let (c, s) = self.caps[i];
-            (0..self.offsets.len() - 1)
-                .filter(|&k| {
-                    let facets =
-                        &self.normals[self.offsets[k] as usize..self.offsets[k + 1] as usize];
-                    facets.iter().all(|m| m.dot(c) > -s)
-                })
-                .map(|k| k as u32)
+        self.crossing[i].get_or_init(|| {
+            let (c, sine) = self.caps[i];
+            let bound = sine + self.depth;
+            self.near_cell(i)
+                .iter()
+                .copied()
+                .filter(|&k| self.facets(k).iter().any(|m| m.dot(c) <= bound))
                 .collect()
         })
+    }
+
+    fn near_cell(&self, i: usize) -> &[u32] {
+        self.cells[i].get_or_init(|| {
+            let (c, sine) = self.caps[i];
+            let s = sine + self.margin;
+            (0..self.offsets.len() as u32 - 1)
+                .filter(|&k| self.facets(k).iter().all(|m| m.dot(c) > -s))
+                .collect()
+        })
+    }
+
+    fn facets(&self, k: u32) -> &[Vec3] {
+        &self.normals[self.offsets[k as usize] as usize..self.offsets[k as usize + 1] as usize]
     }
 
     /// The grid cell holding direction `d`.
@@ -101,5 +134,51 @@ impl ConeIndex {
         let g = self.resolution;
         let cell = |t: f64| (((t + 1.0) / 2.0 * g as f64) as usize).min(g - 1);
         face * g * g + cell(u) * g + cell(v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{ring_of_normals, uniform, unit_vector};
+
+    /// Round cones of many sizes and facets: every cone whose closure holds a
+    /// direction (within the margin) is near it, and every near cone not listed as
+    /// crossing it holds it deeper than the depth inside every facet.
+    #[test]
+    fn cones_left_off_the_crossing_list_hold_the_direction_deep_inside() {
+        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
+        let cones: Vec<Cone> = (0..300)
+            .map(|_| {
+                let axis = unit_vector(&mut rnd);
+                let tilt = 0.05 + 1.45 * rnd();
+                let sides = 3 + (rnd() * 200.0) as usize;
+                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
+            })
+            .collect();
+        let refs: Vec<&Cone> = cones.iter().collect();
+        let (margin, depth) = (0.02, 0.05);
+        let index = ConeIndex::build(&refs, margin, depth);
+        let (mut deep, mut crossing) = (0, 0);
+        for _ in 0..4000 {
+            let d = unit_vector(&mut rnd);
+            let near = index.near(d);
+            let listed = index.crossing(d);
+            assert!(listed.iter().all(|k| near.contains(k)));
+            for (k, cone) in cones.iter().enumerate() {
+                let k = k as u32;
+                if cone.touches(d, margin) {
+                    assert!(near.contains(&k), "cone {k} holds {d:?} but is not near it");
+                }
+                if near.contains(&k) && !listed.contains(&k) {
+                    assert!(cone.normals().iter().all(|m| m.dot(d) > depth));
+                    deep += 1;
+                } else if listed.contains(&k) {
+                    crossing += 1;
+                }
+            }
+        }
+        // Both lists are exercised.
+        assert!(deep > 0 && crossing > 0, "{deep} deep, {crossing} crossing");
     }
 }
