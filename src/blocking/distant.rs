@@ -565,22 +565,20 @@ impl Distant {
             |i, j| (0..sides.len()).any(|k| !skip(k, i, j)),
             |m, s, c, sign| {
                 let (i, j) = (self.nodes[m as usize].part, self.nodes[s as usize].part);
-                {
-                    let Some(c) = c else { return false };
-                    let mut done = true;
-                    for (k, side) in sides.iter().enumerate() {
-                        // A part pair's pieces come one after another.
-                        if skip(k, i, j) || found[k].last() == Some(&(i, j)) {
-                            continue;
-                        }
-                        if c.contains_beside(d * sign, *side * sign, angle) {
-                            found[k].push((i, j));
-                        } else {
-                            done = false;
-                        }
+                let Some(c) = c else { return false };
+                let mut done = true;
+                for (k, side) in sides.iter().enumerate() {
+                    // A part pair's pieces come one after another.
+                    if skip(k, i, j) || found[k].last() == Some(&(i, j)) {
+                        continue;
                     }
-                    done
+                    if c.contains_beside(d * sign, *side * sign, angle) {
+                        found[k].push((i, j));
+                    } else {
+                        done = false;
+                    }
                 }
+                done
             },
         );
         for f in &mut found {

@@ -228,7 +228,7 @@ fn circle_bounds(n: Vec3) -> [Vec3; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::uniform;
+    use crate::geom::{uniform, unit_vector};
     use std::f64::consts::PI;
 
     /// Pointed cones of a few facets with hundreds of implied ones mixed in (unit
@@ -240,7 +240,7 @@ mod tests {
         let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
         let angle = 1e-6;
         for _ in 0..200 {
-            let axis = crate::geom::unit_vector(&mut rnd);
+            let axis = unit_vector(&mut rnd);
             let (u, w) = crate::geom::basis(axis);
             let sides = 3 + (rnd() * 6.0) as usize;
             let tilt = 0.2 + 1.2 * rnd();
@@ -267,12 +267,12 @@ mod tests {
             for _ in 0..500 {
                 // Directions spread over the sphere, and near the cone's boundary.
                 let d = if rnd() < 0.5 {
-                    crate::geom::unit_vector(&mut rnd)
+                    unit_vector(&mut rnd)
                 } else {
                     let f = facets[(rnd() * sides as f64) as usize];
-                    (crate::geom::unit_vector(&mut rnd) + f * (4.0 * rnd() - 2.0)).normalize()
+                    (unit_vector(&mut rnd) + f * (4.0 * rnd() - 2.0)).normalize()
                 };
-                let s = crate::geom::unit_vector(&mut rnd);
+                let s = unit_vector(&mut rnd);
                 assert_eq!(cone.contains(d, angle), essential.contains(d, angle));
                 assert_eq!(
                     cone.contains_beside(d, s, angle),
@@ -293,21 +293,19 @@ mod tests {
         let mut dropped = 0;
         for _ in 0..100 {
             let count = 6 + (rnd() * 60.0) as usize;
-            let normals: Vec<Vec3> = (0..count)
-                .map(|_| crate::geom::unit_vector(&mut rnd))
-                .collect();
+            let normals: Vec<Vec3> = (0..count).map(|_| unit_vector(&mut rnd)).collect();
             let cone = Cone::from_normals(normals);
             match cone.clone().essential(angle) {
                 None => {
                     dropped += 1;
                     for _ in 0..2000 {
-                        assert!(!cone.touches(crate::geom::unit_vector(&mut rnd), angle));
+                        assert!(!cone.touches(unit_vector(&mut rnd), angle));
                     }
                 }
                 // Spread normals may leave a cone; it then blocks what it did.
                 Some(kept) => {
                     for _ in 0..2000 {
-                        let d = crate::geom::unit_vector(&mut rnd);
+                        let d = unit_vector(&mut rnd);
                         assert_eq!(cone.contains(d, angle), kept.contains(d, angle));
                     }
                 }
@@ -317,13 +315,10 @@ mod tests {
         let three = Cone::from_normals(vec![Vec3::X, Vec3::Y, -Vec3::X - Vec3::Y]);
         assert_eq!(three.clone().essential(angle), Some(three));
         // A facet and its opposite: blocked nowhere, beside no direction either.
-        let n = crate::geom::unit_vector(&mut rnd);
-        let slab = Cone::from_normals(vec![n, crate::geom::unit_vector(&mut rnd), -n]);
+        let n = unit_vector(&mut rnd);
+        let slab = Cone::from_normals(vec![n, unit_vector(&mut rnd), -n]);
         for _ in 0..2000 {
-            let (d, s) = (
-                crate::geom::unit_vector(&mut rnd),
-                crate::geom::unit_vector(&mut rnd),
-            );
+            let (d, s) = (unit_vector(&mut rnd), unit_vector(&mut rnd));
             let d = (d - n * n.dot(d) * rnd()).normalize();
             assert!(!slab.contains(d, angle) && !slab.contains_beside(d, s, angle));
         }

@@ -121,10 +121,7 @@ impl Arcs {
     /// in their order: a curved cone's come around it in order, and would cut a
     /// facet's arc a little more at every step towards it.
     fn in_cone(cone: &Cone, (u, w): (Vec3, Vec3), level: f64, room: f64) -> Arcs {
-        let at = |a: f64| {
-            let (sin, cos) = a.sin_cos();
-            u * cos + w * sin
-        };
+        let at = |a: f64| Arcs::point((u, w), a);
         let above = level.max(0.0) + room;
         let normals = cone.normals();
         let n = normals.len();
@@ -162,6 +159,12 @@ impl Arcs {
             ends = None;
         }
         arcs
+    }
+
+    /// The point at angle `a` on the circle with frame (`u`, `w`).
+    fn point((u, w): (Vec3, Vec3), a: f64) -> Vec3 {
+        let (sin, cos) = a.sin_cos();
+        u * cos + w * sin
     }
 
     /// The interval [lo, hi] (length at most 2π) folded into [−π, π].
@@ -254,7 +257,7 @@ impl Arcs {
     /// A box about each interval on the circle with frame (`u`, `w`): its ends and
     /// the extremes of each coordinate within it.
     fn boxes(&self, (u, w): (Vec3, Vec3)) -> impl Iterator<Item = [Vec3; 2]> + '_ {
-        let at = move |a: f64| u * a.cos() + w * a.sin();
+        let at = move |a: f64| Arcs::point((u, w), a);
         self.0.iter().map(move |&(a0, a1)| {
             let (mut lo, mut hi) = (at(a0).min(at(a1)), at(a0).max(at(a1)));
             // Coordinate i is |(u_i, w_i)| cos(θ − φ_i): extreme at φ_i and φ_i + π.
@@ -431,6 +434,7 @@ fn union_boundary(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::{ring_of_normals, uniform, unit_vector};
 
     /// Boundaries built on those of a prefix of the cones (an earlier round's) are
     /// the boundaries built from scratch: a residue loses only what the newer cones
@@ -438,15 +442,13 @@ mod tests {
     #[test]
     fn boundaries_grown_from_a_prefix_are_those_from_scratch() {
         let tol = Tolerance::new(1e-6, 1.0, 1.0);
-        let mut rnd = crate::geom::uniform(0x2545_f491_4f6c_dd1d);
+        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
         let cones: Vec<Cone> = (0..150)
             .map(|_| {
-                let axis = crate::geom::unit_vector(&mut rnd);
+                let axis = unit_vector(&mut rnd);
                 let tilt = 1.25 + 0.25 * rnd();
                 let sides = 3 + (rnd() * 3.0) as usize;
-                Cone::from_normals(crate::geom::ring_of_normals(
-                    &mut rnd, axis, tilt, sides, 0.5,
-                ))
+                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
             })
             .collect();
         let union: Vec<u32> = (0..cones.len() as u32).map(|k| k % 3).collect();
@@ -546,19 +548,19 @@ mod tests {
     /// from it: the intervals are those of intersecting every facet's half-circle.
     #[test]
     fn a_cone_on_a_circle_is_every_facets_half_circle() {
-        let mut rnd = crate::geom::uniform(0x853c_49e6_748f_ea9b);
+        let mut rnd = uniform(0x853c_49e6_748f_ea9b);
         let angle = 1e-6;
         let mut cut = 0;
         for _ in 0..60 {
-            let axis = crate::geom::unit_vector(&mut rnd);
+            let axis = unit_vector(&mut rnd);
             let tilt = 0.1 + 1.4 * rnd();
             let sides = 3 + (rnd() * 300.0) as usize;
-            let normals = crate::geom::ring_of_normals(&mut rnd, axis, tilt, sides, 0.3);
+            let normals = ring_of_normals(&mut rnd, axis, tilt, sides, 0.3);
             let cone = Cone::from_normals(normals.clone());
             let circles = normals
                 .iter()
                 .copied()
-                .chain((0..20).map(|_| crate::geom::unit_vector(&mut rnd)));
+                .chain((0..20).map(|_| unit_vector(&mut rnd)));
             for c in circles {
                 let frame = basis(c);
                 for level in [-angle, angle] {
