@@ -10,11 +10,12 @@ use std::sync::OnceLock;
 /// about a thousand of 13,824), from the cones' facet normals kept in one flat list.
 /// Of those, the cones whose boundary may pass near the cell are listed apart: a
 /// large cone (a curved part's, of hundreds of facets) holds most cells it meets
-/// deep inside, and a query there need not test its facets one by one.
+/// deep inside, and a query there need not test its facets one by one. Where many
+/// cones cross a cell (small cones crowding about a few directions: the face pairs
+/// of surfaces interfering along a dowel's axis), a query goes on to the cell's
+/// quarters, made when first reached, down to the cones' own size.
 pub struct ConeIndex {
     resolution: usize,
-    /// Per cell, its cap: the centre and the sine of its angular radius.
-    caps: Vec<(Vec3, f64)>,
     /// How far (a sine) outside a cone a cell may be and still be listed as meeting it.
     margin: f64,
     /// How deep inside every facet a cone must hold a cell not to be listed as
@@ -23,9 +24,28 @@ pub struct ConeIndex {
     /// The cones' facet normals, cone `k`'s at `normals[offsets[k]..offsets[k + 1]]`.
     normals: Vec<Vec3>,
     offsets: Vec<u32>,
-    cells: Vec<OnceLock<Vec<u32>>>,
-    crossing: Vec<OnceLock<Vec<u32>>>,
+    cells: Vec<Cell>,
 }
+
+/// A square `[u, u + width] × [v, v + width]` of a cube face's coordinates, with the
+/// cones that may meet it and those that may cross it, each listed on first use, and
+/// its quarters.
+struct Cell {
+    face: u8,
+    corner: (f64, f64),
+    width: f64,
+    /// The centre and the sine of the angular radius of a cap holding the cell.
+    cap: (Vec3, f64),
+    near: OnceLock<Vec<u32>>,
+    crossing: OnceLock<Vec<u32>>,
+    quarters: OnceLock<Box<[Cell; 4]>>,
+}
+
+/// How many cones may cross a cell before a query goes on to its quarters.
+const CROWDED: usize = 64;
+
+/// How many times finer than the grid a cell may be.
+const FINEST: f64 = 1.0 / 1024.0;
 
 const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
     (Vec3::X, Vec3::Y, Vec3::Z),
@@ -36,34 +56,50 @@ const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
     (Vec3::NEG_Z, Vec3::X, Vec3::Y),
 ];
 
+impl Cell {
+    fn new(face: u8, corner: (f64, f64), width: f64) -> Cell {
+        let at = |u: f64, v: f64| {
+            let (axis, a, b) = CUBE_FACES[face as usize];
+            (axis + a * u + b * v).normalize()
+        };
+        let (u, v) = corner;
+        let centre = at(u + width / 2.0, v + width / 2.0);
+        let radius = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+            .iter()
+            .map(|(du, dv)| {
+                centre
+                    .dot(at(u + du * width, v + dv * width))
+                    .clamp(-1.0, 1.0)
+                    .acos()
+            })
+            .fold(0.0, f64::max);
+        Cell {
+            face,
+            corner,
+            width,
+            cap: (centre, (radius + PARALLEL).sin()),
+            near: OnceLock::new(),
+            crossing: OnceLock::new(),
+            quarters: OnceLock::new(),
+        }
+    }
+}
+
 impl ConeIndex {
     /// The index of `cones` for directions that touch a cone within `margin` (a sine)
     /// or lie inside it, and for those within `depth` (a sine) of its boundary.
     pub fn build(cones: &[&Cone], margin: f64, depth: f64) -> ConeIndex {
         let resolution = ((cones.len() as f64 / 8.0).sqrt() as usize).clamp(2, 48);
-        let g = resolution as f64;
-        let caps: Vec<(Vec3, f64)> = (0..6 * resolution * resolution)
+        let width = 2.0 / resolution as f64;
+        let cells = (0..6 * resolution * resolution)
             .map(|i| {
                 let (f, r, c) = (
                     i / (resolution * resolution),
                     (i / resolution) % resolution,
                     i % resolution,
                 );
-                let at = |u: f64, v: f64| {
-                    let (axis, a, b) = CUBE_FACES[f];
-                    (axis + a * (2.0 * u / g - 1.0) + b * (2.0 * v / g - 1.0)).normalize()
-                };
-                let centre = at(r as f64 + 0.5, c as f64 + 0.5);
-                let radius = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
-                    .iter()
-                    .map(|(du, dv)| {
-                        centre
-                            .dot(at(r as f64 + du, c as f64 + dv))
-                            .clamp(-1.0, 1.0)
-                            .acos()
-                    })
-                    .fold(0.0, f64::max);
-                (centre, (radius + PARALLEL).sin())
+                let corner = |t: usize| t as f64 * width - 1.0;
+                Cell::new(f as u8, (corner(r), corner(c)), width)
             })
             .collect();
         let mut offsets = vec![0u32];
@@ -74,19 +110,18 @@ impl ConeIndex {
         }
         ConeIndex {
             resolution,
-            cells: (0..caps.len()).map(|_| OnceLock::new()).collect(),
-            crossing: (0..caps.len()).map(|_| OnceLock::new()).collect(),
-            caps,
             margin,
             depth,
             normals,
             offsets,
+            cells,
         }
     }
 
     /// The cones that may contain or touch `d` (a superset), ascending.
     pub fn near(&self, d: Vec3) -> &[u32] {
-        self.near_cell(self.cell_of(d))
+        let (cell, within) = self.cell_of(d);
+        self.near_cell(cell, within)
     }
 
     /// Of [`ConeIndex::near`], the cones that may have `d` within `depth` of their
@@ -95,24 +130,34 @@ impl ConeIndex {
     /// that deep inside a facet with normal `m` where `m·c > sin θ + depth`, which
     /// is at least `sin(θ + asin depth)`.
     pub fn crossing(&self, d: Vec3) -> &[u32] {
-        let i = self.cell_of(d);
-        self.crossing[i].get_or_init(|| {
-            let (c, sine) = self.caps[i];
-            let bound = sine + self.depth;
-            self.near_cell(i)
-                .iter()
-                .copied()
-                .filter(|&k| self.facets(k).iter().any(|m| m.dot(c) <= bound))
-                .collect()
+        let (cell, within) = self.cell_of(d);
+        self.crossing_cell(cell, within)
+    }
+
+    /// A cell's cones meeting it, of `within` (those meeting the cell it quarters;
+    /// `None` for a cell of the grid: of all cones).
+    fn near_cell<'a>(&'a self, cell: &'a Cell, within: Option<&[u32]>) -> &'a [u32] {
+        cell.near.get_or_init(|| {
+            let (c, sine) = cell.cap;
+            let s = sine + self.margin;
+            let meets = |k: &u32| self.facets(*k).iter().all(|m| m.dot(c) > -s);
+            match within {
+                Some(outer) => outer.iter().copied().filter(meets).collect(),
+                None => (0..self.offsets.len() as u32 - 1).filter(meets).collect(),
+            }
         })
     }
 
-    fn near_cell(&self, i: usize) -> &[u32] {
-        self.cells[i].get_or_init(|| {
-            let (c, sine) = self.caps[i];
-            let s = sine + self.margin;
-            (0..self.offsets.len() as u32 - 1)
-                .filter(|&k| self.facets(k).iter().all(|m| m.dot(c) > -s))
+    /// Of a cell's cones meeting it ([`ConeIndex::near_cell`]), those that may
+    /// cross it.
+    fn crossing_cell<'a>(&'a self, cell: &'a Cell, within: Option<&[u32]>) -> &'a [u32] {
+        cell.crossing.get_or_init(|| {
+            let (c, sine) = cell.cap;
+            let bound = sine + self.depth;
+            self.near_cell(cell, within)
+                .iter()
+                .copied()
+                .filter(|&k| self.facets(k).iter().any(|m| m.dot(c) <= bound))
                 .collect()
         })
     }
@@ -121,8 +166,10 @@ impl ConeIndex {
         &self.normals[self.offsets[k as usize] as usize..self.offsets[k as usize + 1] as usize]
     }
 
-    /// The grid cell holding direction `d`.
-    fn cell_of(&self, d: Vec3) -> usize {
+    /// The cell holding direction `d`, with the cones meeting the cell it quarters
+    /// (`None` for one of the grid's): the grid's, then while many cones cross it,
+    /// its quarter holding `d`.
+    fn cell_of(&self, d: Vec3) -> (&Cell, Option<&[u32]>) {
         let a = d.abs();
         let (face, u, v) = if a.x >= a.y && a.x >= a.z {
             (if d.x >= 0.0 { 0 } else { 1 }, d.y / a.x, d.z / a.x)
@@ -133,7 +180,29 @@ impl ConeIndex {
         };
         let g = self.resolution;
         let cell = |t: f64| (((t + 1.0) / 2.0 * g as f64) as usize).min(g - 1);
-        face * g * g + cell(u) * g + cell(v)
+        let finest = FINEST * 2.0 / g as f64;
+        let mut at = &self.cells[face * g * g + cell(u) * g + cell(v)];
+        let mut within = None;
+        loop {
+            // No finer than the finest, nor than the margin cones are listed within.
+            if at.width <= finest
+                || at.cap.1 <= self.margin
+                || self.crossing_cell(at, within).len() <= CROWDED
+            {
+                return (at, within);
+            }
+            let quarters = at.quarters.get_or_init(|| {
+                let (half, (cu, cv)) = (at.width / 2.0, at.corner);
+                Box::new(
+                    [(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)]
+                        .map(|(i, j)| Cell::new(at.face, (cu + i * half, cv + j * half), half)),
+                )
+            });
+            let half = at.width / 2.0;
+            let q = 2 * usize::from(u >= at.corner.0 + half) + usize::from(v >= at.corner.1 + half);
+            within = Some(self.near_cell(at, within));
+            at = &quarters[q];
+        }
     }
 }
 
@@ -142,9 +211,36 @@ mod tests {
     use super::*;
     use crate::geom::{ring_of_normals, uniform, unit_vector};
 
-    /// Round cones of many sizes and facets: every cone whose closure holds a
-    /// direction (within the margin) is near it, and every near cone not listed as
-    /// crossing it holds it deeper than the depth inside every facet.
+    /// Checks both lists of `index` (over `cones`) at `d`: every cone whose closure
+    /// holds `d` within `margin` is near it, and every near cone not listed as
+    /// crossing it holds `d` deeper than `depth` inside every facet. Counts the
+    /// near cones left off the crossing list and those on it.
+    fn check_lists(
+        index: &ConeIndex,
+        cones: &[Cone],
+        d: Vec3,
+        (margin, depth): (f64, f64),
+        (deep, crossing): &mut (usize, usize),
+    ) {
+        let near = index.near(d);
+        let listed = index.crossing(d);
+        assert!(listed.iter().all(|k| near.contains(k)));
+        for (k, cone) in cones.iter().enumerate() {
+            let k = k as u32;
+            if cone.touches(d, margin) {
+                assert!(near.contains(&k), "cone {k} holds {d:?} but is not near it");
+            }
+            if near.contains(&k) && !listed.contains(&k) {
+                assert!(cone.normals().iter().all(|m| m.dot(d) > depth));
+                *deep += 1;
+            } else if listed.contains(&k) {
+                *crossing += 1;
+            }
+        }
+    }
+
+    /// Round cones of many sizes and facets: both lists hold, and both are
+    /// exercised.
     #[test]
     fn cones_left_off_the_crossing_list_hold_the_direction_deep_inside() {
         let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
@@ -157,28 +253,55 @@ mod tests {
             })
             .collect();
         let refs: Vec<&Cone> = cones.iter().collect();
-        let (margin, depth) = (0.02, 0.05);
-        let index = ConeIndex::build(&refs, margin, depth);
-        let (mut deep, mut crossing) = (0, 0);
+        let tolerances = (0.02, 0.05);
+        let index = ConeIndex::build(&refs, tolerances.0, tolerances.1);
+        let mut counts = (0, 0);
         for _ in 0..4000 {
             let d = unit_vector(&mut rnd);
-            let near = index.near(d);
-            let listed = index.crossing(d);
-            assert!(listed.iter().all(|k| near.contains(k)));
-            for (k, cone) in cones.iter().enumerate() {
-                let k = k as u32;
-                if cone.touches(d, margin) {
-                    assert!(near.contains(&k), "cone {k} holds {d:?} but is not near it");
-                }
-                if near.contains(&k) && !listed.contains(&k) {
-                    assert!(cone.normals().iter().all(|m| m.dot(d) > depth));
-                    deep += 1;
-                } else if listed.contains(&k) {
-                    crossing += 1;
-                }
-            }
+            check_lists(&index, &cones, d, tolerances, &mut counts);
         }
-        // Both lists are exercised.
-        assert!(deep > 0 && crossing > 0, "{deep} deep, {crossing} crossing");
+        assert!(counts.0 > 0 && counts.1 > 0, "{counts:?}");
+    }
+
+    /// 2,000 small cones (0.06° to 0.6° across) crowding within 2.3° of one
+    /// direction, inside one or two cells of the grid: queries there go on to
+    /// quarters, whose lists hold a few of them, and both lists still hold.
+    #[test]
+    fn crowded_cells_are_quartered_down_to_short_lists() {
+        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
+        let centre = unit_vector(&mut rnd);
+        let (u, w) = crate::geom::basis(centre);
+        let mut about = |spread: f64| {
+            let (a, r) = (2.0 * std::f64::consts::PI * rnd(), spread * rnd());
+            (centre + (u * a.cos() + w * a.sin()) * r.tan()).normalize()
+        };
+        let axes: Vec<Vec3> = (0..2000).map(|_| about(0.04)).collect();
+        let cones: Vec<Cone> = axes
+            .iter()
+            .enumerate()
+            .map(|(k, &axis)| {
+                let radius = 5e-4 + 5e-3 * (k % 10) as f64 / 10.0;
+                let tilt = std::f64::consts::FRAC_PI_2 - radius;
+                Cone::from_normals(ring_of_normals(
+                    &mut uniform(k as u64 + 1),
+                    axis,
+                    tilt,
+                    6,
+                    0.5,
+                ))
+            })
+            .collect();
+        let refs: Vec<&Cone> = cones.iter().collect();
+        let tolerances = (1e-6, 4e-6);
+        let index = ConeIndex::build(&refs, tolerances.0, tolerances.1);
+        let (mut counts, mut listed) = ((0, 0), 0);
+        for _ in 0..1000 {
+            let d = about(0.05);
+            check_lists(&index, &cones, d, tolerances, &mut counts);
+            listed += index.near(d).len();
+        }
+        assert!(counts.1 > 0, "{counts:?}");
+        // The grid's cell holding the crowd lists most of the 2,000.
+        assert!(listed < 1000 * 100, "{} near cones a query", listed / 1000);
     }
 }
