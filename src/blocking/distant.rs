@@ -638,7 +638,12 @@ impl Distant {
     /// covers the most around `d`: where its cone ends before the arc does, the next
     /// round's cells there bring in the next pair, so a surface's hundreds of face
     /// pairs along `d` do not all come in.
-    pub(super) fn pairs_giving(&self, d: Vec3, side: Vec3, arcs: &[PartPair]) -> Vec<(u32, u32)> {
+    pub(super) fn pairs_giving(
+        &self,
+        d: Vec3,
+        side: Vec3,
+        arcs: &[PartPair],
+    ) -> Vec<(PartPair, (u32, u32))> {
         let angle = self.tolerance.angle();
         let slack = self.slack();
         let depth = |c: &Cone, sign: f64| (c.clearance(d * sign) / angle).round() as i64;
@@ -662,9 +667,23 @@ impl Distant {
                     }
                     false
                 });
-                best.get().map(|(_, pair)| pair)
+                best.get().map(|(_, pair)| ((i, j), pair))
             })
             .collect()
+    }
+
+    /// Whether the piece pair `(a, b)`, one a piece of part `moving`, gives its arc at
+    /// `d` beside it towards `side`, as [`Distant::pairs_giving`] finds pairs that do.
+    pub(super) fn gives(&self, (a, b): (u32, u32), moving: u32, d: Vec3, side: Vec3) -> bool {
+        let (m, s) = if self.nodes[a as usize].part == moving {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        let angle = self.tolerance.angle();
+        self.with_cone(m, s, |c, sign| {
+            c.is_some_and(|c| c.contains_beside(d * sign, side * sign, angle))
+        })
     }
 
     /// Whether a distant pair blocks a piece of a `moving` part by one of a `staying`

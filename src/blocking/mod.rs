@@ -35,12 +35,14 @@ use walk::included_at;
 type PartPair = (PartId, PartId);
 
 /// A site with its exact DBG (the included regions' and the distant pairs'), the arcs
-/// the distant pairs give, and the piece pairs the arrangement needs for them.
+/// the distant pairs give, those of them the included arcs do not imply, and the
+/// piece pairs the arrangement needs for them (with their arcs).
 struct Evaluated {
     sampled: Sampled,
     dbg: Dbg,
     far: Vec<PartPair>,
-    needed: Vec<PartPair>,
+    open: Vec<PartPair>,
+    needed: Vec<(PartPair, (u32, u32))>,
 }
 
 impl Evaluated {
@@ -75,22 +77,54 @@ impl Evaluated {
                 far[k] = a;
             }
         }
-        sampled
+        let mut evaluated: Vec<Evaluated> = sampled
             .into_par_iter()
             .zip(far)
-            .map(|(s, far)| {
-                progress::site_done();
-                Evaluated::of(s, far, distant, parts)
-            })
-            .collect()
+            .map(|(s, far)| Evaluated::of(s, far, parts))
+            .collect();
+        Evaluated::bring_in(&mut evaluated, distant);
+        evaluated
     }
 
-    /// The site `sampled` where the distant pairs give the arcs `far` (of `parts`).
-    fn of(sampled: Sampled, far: Vec<PartPair>, distant: &Distant, parts: usize) -> Evaluated {
-        let (p, side) = (sampled.site.point, sampled.site.side);
+    /// The piece pairs for the open arcs, asked for at the vertices first, then at
+    /// the edges, then at the faces, each site only for the arcs that no pair
+    /// brought in at an earlier kind gives there. Such a pair is in the next round's
+    /// arrangement, with the arc there, so the site's arc is then included; and a
+    /// pair a vertex brings in mostly gives its arc along the edges and faces about
+    /// it, where each site would otherwise look for the deepest pair again (Misc_vesken:
+    /// 113,010 descents to find 72 pairs).
+    fn bring_in(evaluated: &mut [Evaluated], distant: &Distant) {
+        let mut chosen: FastMap<PartPair, Vec<(u32, u32)>> = FastMap::default();
+        for kind in [CellKind::Vertex, CellKind::Edge, CellKind::Face] {
+            evaluated
+                .par_iter_mut()
+                .filter(|e| e.sampled.kind == kind)
+                .for_each(|e| {
+                    let (p, side) = (e.sampled.site.point, e.sampled.site.side);
+                    let given = |&(i, j): &PartPair| {
+                        chosen.get(&(i, j)).is_some_and(|pairs| {
+                            pairs.iter().any(|&q| distant.gives(q, i, p, side))
+                        })
+                    };
+                    let open: Vec<PartPair> =
+                        e.open.iter().filter(|a| !given(a)).copied().collect();
+                    e.needed = distant.pairs_giving(p, side, &open);
+                    progress::site_done();
+                });
+            for e in evaluated.iter().filter(|e| e.sampled.kind == kind) {
+                for &(arc, pair) in &e.needed {
+                    chosen.entry(arc).or_default().push(pair);
+                }
+            }
+        }
+    }
+
+    /// The site `sampled` where the distant pairs give the arcs `far` (of `parts`),
+    /// with the arcs the included ones do not imply.
+    fn of(sampled: Sampled, far: Vec<PartPair>, parts: usize) -> Evaluated {
         let included = &sampled.dbg;
         // Distant arcs the included ones already imply change no free set.
-        let unimplied: Vec<PartPair> = if far.is_empty() {
+        let open: Vec<PartPair> = if far.is_empty() {
             Vec::new()
         } else {
             let mut reach = graph::Reach::of(parts, included.arcs());
@@ -99,13 +133,13 @@ impl Evaluated {
                 .copied()
                 .collect()
         };
-        let needed = distant.pairs_giving(p, side, &unimplied);
         let dbg = included.clone().with(far.iter().copied());
         Evaluated {
             sampled,
             dbg,
             far,
-            needed,
+            open,
+            needed: Vec::new(),
         }
     }
 }
@@ -279,7 +313,7 @@ impl Ndbg {
             let evaluated = Evaluated::all(sampled, &distant, n as usize);
             let mut needed: Vec<PartPair> = evaluated
                 .iter()
-                .flat_map(|e| e.needed.iter().copied())
+                .flat_map(|e| e.needed.iter().map(|n| n.1))
                 .collect();
             needed.sort_unstable();
             needed.dedup();

@@ -82,6 +82,8 @@ impl Ndbg {
                 let c = &self.cells[k];
                 self.distant
                     .pairs_giving(c.site().point, c.site().side, &arcs)
+                    .into_iter()
+                    .map(|n| n.1)
             })
             .collect();
         if needed.is_empty() {
