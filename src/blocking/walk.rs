@@ -18,11 +18,10 @@ pub(super) fn included_at(
     p: Vec3,
     side: Vec3,
 ) -> Dbg {
-    let mut crossing = index.crossing(p).iter().peekable();
+    let (near, crossing) = index.lists(p);
+    let mut crossing = crossing.iter().peekable();
     Dbg::of(
-        index
-            .near(p)
-            .iter()
+        near.iter()
             .filter(|&&k| {
                 let tested = crossing.next_if_eq(&&k).is_some();
                 !tested || regions[k as usize].cone.contains_beside(p, side, angle)

@@ -2,6 +2,7 @@
 
 use crate::geom::{Cone, Vec3};
 use crate::model::tolerance::PARALLEL;
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::OnceLock;
 
 /// A cube-map grid over the sphere listing, per grid cell, the cones that may meet it:
@@ -38,11 +39,18 @@ struct Cell {
     cap: (Vec3, f64),
     near: OnceLock<Vec<u32>>,
     crossing: OnceLock<Vec<u32>>,
+    /// Queries that stopped here while it was crowded and not yet quartered.
+    queries: AtomicU32,
     quarters: OnceLock<Box<[Cell; 4]>>,
 }
 
 /// How many cones may cross a cell before a query goes on to its quarters.
 const CROWDED: usize = 64;
+
+/// How many queries a crowded cell answers from its own lists before it is
+/// quartered: a query costs about what listing a quarter's cones does, so a cell
+/// few queries reach is not worth quartering.
+const QUARTERED_AT: u32 = 4;
 
 /// How many times finer than the grid a cell may be.
 const FINEST: f64 = 1.0 / 1024.0;
@@ -80,6 +88,7 @@ impl Cell {
             cap: (centre, (radius + PARALLEL).sin()),
             near: OnceLock::new(),
             crossing: OnceLock::new(),
+            queries: AtomicU32::new(0),
             quarters: OnceLock::new(),
         }
     }
@@ -120,8 +129,7 @@ impl ConeIndex {
 
     /// The cones that may contain or touch `d` (a superset), ascending.
     pub fn near(&self, d: Vec3) -> &[u32] {
-        let (cell, within) = self.cell_of(d);
-        self.near_cell(cell, within)
+        self.lists(d).0
     }
 
     /// Of [`ConeIndex::near`], the cones that may have `d` within `depth` of their
@@ -130,8 +138,18 @@ impl ConeIndex {
     /// that deep inside a facet with normal `m` where `m·c > sin θ + depth`, which
     /// is at least `sin(θ + asin depth)`.
     pub fn crossing(&self, d: Vec3) -> &[u32] {
+        self.lists(d).1
+    }
+
+    /// [`ConeIndex::near`] and [`ConeIndex::crossing`] of one cell holding `d`:
+    /// the second a sublist of the first (two calls may answer from two cells, as
+    /// cells are quartered).
+    pub fn lists(&self, d: Vec3) -> (&[u32], &[u32]) {
         let (cell, within) = self.cell_of(d);
-        self.crossing_cell(cell, within)
+        (
+            self.near_cell(cell, within),
+            self.crossing_cell(cell, within),
+        )
     }
 
     /// A cell's cones meeting it, of `within` (those meeting the cell it quarters;
@@ -168,7 +186,7 @@ impl ConeIndex {
 
     /// The cell holding direction `d`, with the cones meeting the cell it quarters
     /// (`None` for one of the grid's): the grid's, then while many cones cross it,
-    /// its quarter holding `d`.
+    /// its quarter holding `d` (once [`QUARTERED_AT`] queries have reached it).
     fn cell_of(&self, d: Vec3) -> (&Cell, Option<&[u32]>) {
         let a = d.abs();
         let (face, u, v) = if a.x >= a.y && a.x >= a.z {
@@ -188,6 +206,11 @@ impl ConeIndex {
             if at.width <= finest
                 || at.cap.1 <= self.margin
                 || self.crossing_cell(at, within).len() <= CROWDED
+            {
+                return (at, within);
+            }
+            if at.quarters.get().is_none()
+                && at.queries.fetch_add(1, Ordering::Relaxed) + 1 < QUARTERED_AT
             {
                 return (at, within);
             }
@@ -222,8 +245,7 @@ mod tests {
         (margin, depth): (f64, f64),
         (deep, crossing): &mut (usize, usize),
     ) {
-        let near = index.near(d);
-        let listed = index.crossing(d);
+        let (near, listed) = index.lists(d);
         assert!(listed.iter().all(|k| near.contains(k)));
         for (k, cone) in cones.iter().enumerate() {
             let k = k as u32;
