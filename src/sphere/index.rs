@@ -129,7 +129,8 @@ impl ConeIndex {
 
     /// The cones that may contain or touch `d` (a superset), ascending.
     pub fn near(&self, d: Vec3) -> &[u32] {
-        self.lists(d).0
+        let (cell, within) = self.cell_of(d);
+        self.near_cell(cell, within)
     }
 
     /// Of [`ConeIndex::near`], the cones that may have `d` within `depth` of their
