@@ -56,6 +56,36 @@ fn sweep(order: &[u32], extents: &[Extents], margin: f64, mut pair: impl FnMut(u
     }
 }
 
+/// How many directions one descent carries ([`Distant::blocking`]): a bit each.
+pub(super) const BATCH: usize = 64;
+
+/// A set of directions of a batch, by their positions.
+type Mask = u64;
+
+/// The positions in `mask`, ascending.
+fn bits(mut mask: Mask) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let p = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            p
+        })
+    })
+}
+
+/// `items` sorted by key, the masks of equal keys joined.
+fn merged<K: Ord + Copy>(mut items: Vec<(K, Mask)>) -> Vec<(K, Mask)> {
+    items.sort_unstable_by_key(|item| item.0);
+    items.dedup_by(|later, kept| {
+        let same = later.0 == kept.0;
+        if same {
+            kept.1 |= later.1;
+        }
+        same
+    });
+    items
+}
+
 /// A site's direction and side, by their bits.
 type SiteKey = ([u64; 3], [u64; 3]);
 
@@ -545,31 +575,37 @@ impl Distant {
     }
 
     /// The arcs `(moving part, staying part)` that pairs outside the arrangement give
-    /// at `d`, beside it towards each of `sides` (zero: at `d`), except for the part
-    /// pairs `skip` says are known at that side: one descent for all of them (an
-    /// edge's midpoint and the faces beside it), a part pair left when every side
-    /// has its arc or knows it.
+    /// at each of `points` (a direction and its sides, at most [`BATCH`]), beside it
+    /// towards each side (zero: at the direction), except for the part pairs
+    /// `skip(point, side, i, j)` says are known there: one descent per part pair for
+    /// all of them (an edge's midpoint and the faces beside it, and nearby points), a
+    /// point leaving a part pair when every side has its arc or knows it.
     pub(super) fn blocking(
         &self,
-        d: Vec3,
-        sides: &[Vec3],
-        skip: impl Fn(usize, u32, u32) -> bool,
-    ) -> Vec<Vec<PartPair>> {
+        points: &[(Vec3, &[Vec3])],
+        skip: impl Fn(usize, usize, u32, u32) -> bool,
+    ) -> Vec<Vec<Vec<PartPair>>> {
         let angle = self.tolerance.angle();
-        let mut found: Vec<Vec<PartPair>> = vec![Vec::new(); sides.len()];
         let slack = self.slack();
+        let ds: Vec<Vec3> = points.iter().map(|p| p.0).collect();
+        let mut found: Vec<Vec<Vec<PartPair>>> = points
+            .iter()
+            .map(|(_, sides)| vec![Vec::new(); sides.len()])
+            .collect();
         self.ahead_along(
-            d,
+            &ds,
             slack,
-            &|c: &Cone, sign: f64| c.touches(d * sign, slack),
-            |i, j| (0..sides.len()).any(|k| !skip(k, i, j)),
-            |m, s, c, sign| {
+            &|p, c: &Cone, sign: f64| c.touches(ds[p] * sign, slack),
+            |p, i, j| (0..points[p].1.len()).any(|k| !skip(p, k, i, j)),
+            |p, m, s, c, sign| {
                 let (i, j) = (self.nodes[m as usize].part, self.nodes[s as usize].part);
                 let Some(c) = c else { return false };
+                let (d, sides) = points[p];
+                let found = &mut found[p];
                 let mut done = true;
                 for (k, side) in sides.iter().enumerate() {
                     // A part pair's pieces come one after another.
-                    if skip(k, i, j) || found[k].last() == Some(&(i, j)) {
+                    if skip(p, k, i, j) || found[k].last() == Some(&(i, j)) {
                         continue;
                     }
                     if c.contains_beside(d * sign, *side * sign, angle) {
@@ -581,54 +617,84 @@ impl Distant {
                 done
             },
         );
-        for f in &mut found {
+        for f in found.iter_mut().flatten() {
             f.sort_unstable();
         }
         found
     }
 
-    /// [`Distant::blocking`] at sites of the arrangement at `d` (each a side and the
-    /// DBG of the arrangement's regions there, whose arcs are known), remembered
-    /// across rounds: regions only join the arrangement, so what the distant pairs
-    /// gave beyond the included arcs of an earlier round, less the arcs now
-    /// included, is what they give now.
-    pub(super) fn blocking_at(&self, d: Vec3, sites: &[(Vec3, &Dbg)]) -> Vec<Vec<PartPair>> {
-        let key = |side: Vec3| {
+    /// [`Distant::blocking`] at sites of the arrangement at each of `points` (each
+    /// site a side and the DBG of the arrangement's regions there, whose arcs are
+    /// known), remembered across rounds: regions only join the arrangement, so what
+    /// the distant pairs gave beyond the included arcs of an earlier round, less the
+    /// arcs now included, is what they give now.
+    pub(super) fn blocking_at(
+        &self,
+        points: &[(Vec3, Vec<(Vec3, &Dbg)>)],
+    ) -> Vec<Vec<Vec<PartPair>>> {
+        let key = |d: Vec3, side: Vec3| {
             (
                 d.to_array().map(f64::to_bits),
                 side.to_array().map(f64::to_bits),
             )
         };
-        let mut far: Vec<Option<Vec<PartPair>>> = {
+        let mut far: Vec<Vec<Option<Vec<PartPair>>>> = {
             let known = self.sites.read().expect("site cache");
-            sites
+            points
                 .iter()
-                .map(|(side, included)| {
-                    known.get(&key(*side)).map(|arcs| {
-                        arcs.iter()
-                            .filter(|a| !included.has(a.0, a.1))
-                            .copied()
-                            .collect()
-                    })
+                .map(|(d, sites)| {
+                    sites
+                        .iter()
+                        .map(|(side, included)| {
+                            known.get(&key(*d, *side)).map(|arcs| {
+                                arcs.iter()
+                                    .filter(|a| !included.has(a.0, a.1))
+                                    .copied()
+                                    .collect()
+                            })
+                        })
+                        .collect()
                 })
                 .collect()
         };
-        let new: Vec<usize> = (0..sites.len()).filter(|&k| far[k].is_none()).collect();
+        // Per point, its sites not yet asked about, their sides and known arcs (hashed:
+        // the sweep asks about every part pair it meets).
+        let new: Vec<(usize, Vec<usize>)> = far
+            .iter()
+            .enumerate()
+            .map(|(p, f)| (p, (0..f.len()).filter(|&k| f[k].is_none()).collect()))
+            .filter(|(_, ks): &(usize, Vec<usize>)| !ks.is_empty())
+            .collect();
         if !new.is_empty() {
-            let sides: Vec<Vec3> = new.iter().map(|&k| sites[k].0).collect();
-            // The known arcs hashed: the sweep asks about every part pair it meets.
-            let known: Vec<FastSet<PartPair>> = new
+            let sides: Vec<Vec<Vec3>> = new
                 .iter()
-                .map(|&k| sites[k].1.arcs().iter().copied().collect())
+                .map(|(p, ks)| ks.iter().map(|&k| points[*p].1[k].0).collect())
                 .collect();
-            let found = self.blocking(d, &sides, |k, i, j| known[k].contains(&(i, j)));
+            let known: Vec<Vec<FastSet<PartPair>>> = new
+                .iter()
+                .map(|(p, ks)| {
+                    ks.iter()
+                        .map(|&k| points[*p].1[k].1.arcs().iter().copied().collect())
+                        .collect()
+                })
+                .collect();
+            let asked: Vec<(Vec3, &[Vec3])> = new
+                .iter()
+                .zip(&sides)
+                .map(|((p, _), s)| (points[*p].0, s.as_slice()))
+                .collect();
+            let found = self.blocking(&asked, |q, k, i, j| known[q][k].contains(&(i, j)));
             let mut known = self.sites.write().expect("site cache");
-            for (k, arcs) in new.into_iter().zip(found) {
-                known.insert(key(sites[k].0), arcs.clone());
-                far[k] = Some(arcs);
+            for ((p, ks), arcs) in new.into_iter().zip(found) {
+                for (k, arcs) in ks.into_iter().zip(arcs) {
+                    known.insert(key(points[p].0, points[p].1[k].0), arcs.clone());
+                    far[p][k] = Some(arcs);
+                }
             }
         }
-        far.into_iter().flatten().collect()
+        far.into_iter()
+            .map(|f| f.into_iter().flatten().collect())
+            .collect()
     }
 
     /// For each of `arcs` at `d`, the piece pair that gives it deepest (`d` farthest
@@ -651,13 +717,13 @@ impl Distant {
             .filter_map(|&(i, j)| {
                 // Branch and bound: a pair under a bound is no deeper than the bound.
                 let best: std::cell::Cell<Option<(i64, (u32, u32))>> = Default::default();
-                let enter = |c: &Cone, sign: f64| {
+                let enter = |_, c: &Cone, sign: f64| {
                     c.touches(d * sign, slack)
                         && best
                             .get()
                             .is_none_or(|(deepest, _)| depth(c, sign) <= deepest)
                 };
-                self.descend(i, j, d, slack, &enter, &mut |m, s, c, sign| {
+                self.descend(i, j, &[d], 1, slack, &enter, &mut |_, m, s, c, sign| {
                     let found = c
                         .filter(|c| c.contains_beside(d * sign, side * sign, angle))
                         .map(|c| depth(c, sign));
@@ -710,8 +776,8 @@ impl Distant {
                 }
                 let mut hit = false;
                 let slack = self.slack();
-                let enter = |c: &Cone, sign: f64| c.touches(d * sign, slack);
-                self.descend(i, j, d, slack, &enter, &mut |_, _, c, sign| {
+                let enter = |_, c: &Cone, sign: f64| c.touches(d * sign, slack);
+                self.descend(i, j, &[d], 1, slack, &enter, &mut |_, _, _, c, sign| {
                     hit = c.is_some_and(|c| c.contains(d * sign, angle));
                     hit
                 });
@@ -726,11 +792,11 @@ impl Distant {
     pub(super) fn boundary_distance(&self, d: Vec3, below: f64) -> f64 {
         let least = std::cell::Cell::new(below);
         self.ahead_along(
-            d,
+            &[d],
             below,
-            &|c: &Cone, sign: f64| c.touches(d * sign, least.get()),
-            |_, _| true,
-            |_, _, c, _| {
+            &|_, c: &Cone, sign: f64| c.touches(d * sign, least.get()),
+            |_, _, _| true,
+            |_, _, _, c, _| {
                 if let Some(b) = c.map(|c| c.boundary_distance(d)) {
                     least.set(least.get().min(b));
                 }
@@ -747,23 +813,25 @@ impl Distant {
         2.0 * self.tolerance.angle() + PARALLEL
     }
 
-    /// Calls `visit(moving, staying, cone, sign)` (the pair's cone, and the sign that
-    /// turns `d` to its order) for distant pairs of pieces of different parts
-    /// `want`ed (moving part, staying part) that may block along `d`, until it says
-    /// it is done with their part pair: per part pair whose projections across `d`
-    /// overlap (by [`ACROSS`] axes spread over the half turn, every extent grown by
-    /// what the tolerance lets a blocked direction lean) with the staying part
-    /// reaching ahead of the moving one's back, the two hierarchies descended through
-    /// the bounds `enter` takes ([`Distant::descend`]). Several axes, not a box: the
-    /// parts of a chair, at every angle across `d`, have boxes that meet far more
-    /// often than the parts do.
+    /// Calls `visit(point, moving, staying, cone, sign)` (the position of a direction
+    /// of `ds`, at most [`BATCH`] of them; the pair's cone, and the sign that turns the
+    /// direction to its order) for distant pairs of pieces of different parts
+    /// `want`ed there (point, moving part, staying part) that may block along the
+    /// direction, until it says it is done with their part pair there: per part pair
+    /// whose projections across the direction overlap (by [`ACROSS`] axes spread over
+    /// the half turn, every extent grown by what the tolerance lets a blocked
+    /// direction lean) with the staying part reaching ahead of the moving one's back,
+    /// the two hierarchies descended through the bounds `enter` takes
+    /// ([`Distant::descend`]), once for all the directions that want the pair.
+    /// Several axes, not a box: the parts of a chair, at every angle across a
+    /// direction, have boxes that meet far more often than the parts do.
     fn ahead_along(
         &self,
-        d: Vec3,
+        ds: &[Vec3],
         reach: f64,
-        enter: &impl Fn(&Cone, f64) -> bool,
-        want: impl Fn(u32, u32) -> bool,
-        mut visit: impl FnMut(u32, u32, Option<&Cone>, f64) -> bool,
+        enter: &impl Fn(usize, &Cone, f64) -> bool,
+        want: impl Fn(usize, u32, u32) -> bool,
+        mut visit: impl FnMut(usize, u32, u32, Option<&Cone>, f64) -> bool,
     ) {
         if !self.motion.reaches_apart() {
             return;
@@ -771,66 +839,78 @@ impl Distant {
         let margin = self.tolerance.contact_reach()
             + self.tolerance.angle() * self.tolerance.size()
             + self.motion.reach();
-        let (u, w) = crate::geom::basis(d);
         let across: [(f64, f64); ACROSS] = std::array::from_fn(|i| {
             let (sin, cos) = (i as f64 * std::f64::consts::PI / ACROSS as f64).sin_cos();
             (cos, sin)
         });
-        // Per part: its lowest and highest extent along each axis (the last one d);
-        // a point's coordinate on an axis across from its two in the frame (u, w).
-        let parts: Vec<Extents> = self
-            .outlines
-            .iter()
-            .map(|outline| {
-                let mut e = Extents {
-                    lo: [f64::INFINITY; ACROSS + 1],
-                    hi: [f64::NEG_INFINITY; ACROSS + 1],
-                };
-                for v in &outline.points {
-                    let (a, b) = (v.dot(u), v.dot(w));
-                    let xs = across.map(|(cos, sin)| a * cos + b * sin);
-                    for (i, x) in xs.into_iter().chain([v.dot(d)]).enumerate() {
-                        e.lo[i] = e.lo[i].min(x);
-                        e.hi[i] = e.hi[i].max(x);
-                    }
-                }
-                for i in 0..=ACROSS {
-                    e.lo[i] -= outline.slack;
-                    e.hi[i] += outline.slack;
-                }
-                e
-            })
-            .collect();
         let mut order: Vec<u32> = (0..self.roots.len() as u32)
             .filter(|&p| self.roots[p as usize].is_some())
             .collect();
-        order.sort_by(|&x, &y| parts[x as usize].lo[0].total_cmp(&parts[y as usize].lo[0]));
-        sweep(&order, &parts, margin, |i, j| {
-            let (ei, ej) = (&parts[i as usize], &parts[j as usize]);
-            // Moving i meets staying j only if j reaches ahead of i's back.
-            if want(i, j) && ej.hi[ACROSS] + margin > ei.lo[ACROSS] {
-                self.descend(i, j, d, reach, enter, &mut visit);
-            }
-            if want(j, i) && ei.hi[ACROSS] + margin > ej.lo[ACROSS] {
-                self.descend(j, i, d, reach, enter, &mut visit);
-            }
-        });
+        // Per (moving part, staying part), the directions that may need it.
+        let mut pairs: Vec<((u32, u32), Mask)> = Vec::new();
+        for (p, &d) in ds.iter().enumerate() {
+            let (u, w) = crate::geom::basis(d);
+            // Per part: its lowest and highest extent along each axis (the last one d);
+            // a point's coordinate on an axis across from its two in the frame (u, w).
+            let parts: Vec<Extents> = self
+                .outlines
+                .iter()
+                .map(|outline| {
+                    let mut e = Extents {
+                        lo: [f64::INFINITY; ACROSS + 1],
+                        hi: [f64::NEG_INFINITY; ACROSS + 1],
+                    };
+                    for v in &outline.points {
+                        let (a, b) = (v.dot(u), v.dot(w));
+                        let xs = across.map(|(cos, sin)| a * cos + b * sin);
+                        for (i, x) in xs.into_iter().chain([v.dot(d)]).enumerate() {
+                            e.lo[i] = e.lo[i].min(x);
+                            e.hi[i] = e.hi[i].max(x);
+                        }
+                    }
+                    for i in 0..=ACROSS {
+                        e.lo[i] -= outline.slack;
+                        e.hi[i] += outline.slack;
+                    }
+                    e
+                })
+                .collect();
+            order.sort_by(|&x, &y| parts[x as usize].lo[0].total_cmp(&parts[y as usize].lo[0]));
+            sweep(&order, &parts, margin, |i, j| {
+                let (ei, ej) = (&parts[i as usize], &parts[j as usize]);
+                // Moving i meets staying j only if j reaches ahead of i's back.
+                if want(p, i, j) && ej.hi[ACROSS] + margin > ei.lo[ACROSS] {
+                    pairs.push(((i, j), 1 << p));
+                }
+                if want(p, j, i) && ei.hi[ACROSS] + margin > ej.lo[ACROSS] {
+                    pairs.push(((j, i), 1 << p));
+                }
+            });
+        }
+        for ((i, j), mask) in merged(pairs) {
+            self.descend(i, j, ds, mask, reach, enter, &mut visit);
+        }
     }
 
-    /// [`Distant::ahead_along`] for one part pair: from the pairs of its frontier
-    /// whose cones `enter` takes (given a cone and the sign that turns `d` to its
-    /// order; the frontier's index is asked for those within `reach` of `d`, which
-    /// `enter` must not exceed), a pair of nodes whose hulls' cone `enter` refuses is
-    /// left with all the pairs under it (their cones lie inside it), else the larger
-    /// node is split.
+    /// [`Distant::ahead_along`] for one part pair and the directions of `ds` in
+    /// `mask` (bit `p`: `ds[p]`), in one descent: from the pairs of its frontier
+    /// whose cones `enter` takes for some of them (given a direction's position, a
+    /// cone and the sign that turns directions to its order; the frontier's index is
+    /// asked for those within `reach` of each direction, which `enter` must not
+    /// exceed), a pair of nodes is left, with all the pairs under it, by the
+    /// directions for which `enter` refuses its hulls' cone (their cones lie inside
+    /// it); while some direction goes on, the larger node is split. Nearby directions
+    /// descend to mostly the same node pairs, each then loaded once for them all.
+    #[allow(clippy::too_many_arguments)]
     fn descend(
         &self,
         moving: u32,
         staying: u32,
-        d: Vec3,
+        ds: &[Vec3],
+        mask: Mask,
         reach: f64,
-        enter: &impl Fn(&Cone, f64) -> bool,
-        visit: &mut impl FnMut(u32, u32, Option<&Cone>, f64) -> bool,
+        enter: &impl Fn(usize, &Cone, f64) -> bool,
+        visit: &mut impl FnMut(usize, u32, u32, Option<&Cone>, f64) -> bool,
     ) {
         let (Some(a), Some(b)) = (self.roots[moving as usize], self.roots[staying as usize]) else {
             return;
@@ -838,7 +918,11 @@ impl Distant {
         // Two parts of one piece each: their pair is its own frontier.
         if self.nodes[a as usize].children.is_none() && self.nodes[b as usize].children.is_none() {
             if !self.included.contains(&(a.min(b), a.max(b))) {
-                self.with_cone(a, b, |c, sign| visit(a, b, c, sign));
+                self.with_cone(a, b, |c, sign| {
+                    for p in bits(mask) {
+                        visit(p, a, b, c, sign);
+                    }
+                });
             }
             return;
         }
@@ -847,14 +931,34 @@ impl Distant {
         };
         // The frontier's pairs and cones are for the lower part moving.
         let sign = if moving < staying { 1.0 } else { -1.0 };
+        let near = merged(
+            bits(mask)
+                .flat_map(|p| {
+                    let listed = frontier.near(ds[p] * sign, reach);
+                    listed.iter().map(move |&k| (k, 1 << p))
+                })
+                .collect(),
+        );
+        let entering = |m: Mask, c: &Cone, sign: f64| {
+            bits(m)
+                .filter(|&p| enter(p, c, sign))
+                .fold(0, |m, p| m | 1 << p)
+        };
+        // The directions not yet done with the part pair.
+        let mut going = mask;
         let mut stack = Vec::new();
-        for &k in frontier.near(d * sign, reach) {
-            if !enter(&frontier.cones[k as usize], sign) {
+        for (k, m) in near {
+            let m = entering(m & going, &frontier.cones[k as usize], sign);
+            if m == 0 {
                 continue;
             }
             // The frontier's pair has passed `enter` here: its children are next.
-            stack.push((&frontier.pairs[k as usize], true));
-            while let Some((below, entered)) = stack.pop() {
+            stack.push((&frontier.pairs[k as usize], m, true));
+            while let Some((below, m, entered)) = stack.pop() {
+                let m = m & going;
+                if m == 0 {
+                    continue;
+                }
                 let (lower, upper) = below.pair;
                 let (a, b) = if sign > 0.0 {
                     (lower, upper)
@@ -864,23 +968,32 @@ impl Distant {
                 let Some((cl, cu)) = self.open_pair(lower, upper) else {
                     continue;
                 };
-                let pieces = cl.is_none() && cu.is_none();
                 // Its cone as the cache has it: for the lower node moving.
                 let cone = || below.cone.get_or_init(|| self.cone(a.min(b), a.max(b)));
                 let node_sign = if a < b { 1.0 } else { -1.0 };
-                if pieces {
-                    if visit(a, b, cone().as_ref(), node_sign) {
+                if cl.is_none() && cu.is_none() {
+                    for p in bits(m) {
+                        if visit(p, a, b, cone().as_ref(), node_sign) {
+                            going &= !(1 << p);
+                        }
+                    }
+                    if going == 0 {
                         return;
                     }
                     continue;
                 }
-                if !entered && cone().as_ref().is_some_and(|c| !enter(c, node_sign)) {
+                let m = if entered {
+                    m
+                } else {
+                    cone().as_ref().map_or(m, |c| entering(m, c, node_sign))
+                };
+                if m == 0 {
                     continue;
                 }
                 let children = below.children.get_or_init(|| {
                     Box::new(self.split_pair(lower, upper, cl, cu).map(Below::new))
                 });
-                stack.extend(children.iter().map(|below| (below, false)));
+                stack.extend(children.iter().map(|below| (below, m, false)));
             }
         }
     }

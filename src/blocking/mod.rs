@@ -25,7 +25,7 @@ use crate::error::Result;
 use crate::geom::{Cone, FastMap, Vec3};
 use crate::graph;
 use crate::model::{Assembly, Frame, PartId, PartSet, Tolerance};
-use crate::sphere::{Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
+use crate::sphere::{cube_order, Arrangement, Circle, ConeIndex, DirectionSpace, Sphere};
 use distant::Distant;
 use rayon::prelude::*;
 use std::sync::Arc;
@@ -61,15 +61,21 @@ impl Evaluated {
             points[p].push(k);
         }
         progress::sites_asked(sampled.len());
+        // Nearby points asked together: one descent carries them all.
+        let point = |ks: &Vec<usize>| sampled[ks[0]].site.point;
+        points.sort_by_cached_key(|ks| cube_order(point(ks)));
         let mut far: Vec<Vec<PartPair>> = vec![Vec::new(); sampled.len()];
         let found: Vec<Vec<Vec<PartPair>>> = points
-            .par_iter()
-            .map(|ks| {
-                let sites: Vec<(Vec3, &Dbg)> = ks
+            .par_chunks(distant::BATCH)
+            .flat_map_iter(|batch| {
+                let asked: Vec<(Vec3, Vec<(Vec3, &Dbg)>)> = batch
                     .iter()
-                    .map(|&k| (sampled[k].site.side, &sampled[k].dbg))
+                    .map(|ks| {
+                        let sites = ks.iter().map(|&k| (sampled[k].site.side, &sampled[k].dbg));
+                        (point(ks), sites.collect())
+                    })
                     .collect();
-                distant.blocking_at(sampled[ks[0]].site.point, &sites)
+                distant.blocking_at(&asked)
             })
             .collect();
         for (ks, arcs) in points.iter().zip(found) {
@@ -375,8 +381,8 @@ impl Ndbg {
         let included = included_at(&self.regions, &self.index, self.tolerance.angle(), d, side);
         let far = self
             .distant
-            .blocking(d, &[side], |_, i, j| included.has(i, j));
-        included.with(far.into_iter().flatten())
+            .blocking(&[(d, &[side])], |_, _, i, j| included.has(i, j));
+        included.with(far.into_iter().flatten().flatten())
     }
 
     /// Whether some part of `moving` is blocked by some part of `staying` along `d`,

@@ -64,6 +64,28 @@ const CUBE_FACES: [(Vec3, Vec3, Vec3); 6] = [
     (Vec3::NEG_Z, Vec3::X, Vec3::Y),
 ];
 
+/// The cube face (of [`CUBE_FACES`]) that `d` points through, and where on it
+/// (each coordinate in [-1, 1]).
+fn cube_coordinates(d: Vec3) -> (usize, f64, f64) {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        (if d.x >= 0.0 { 0 } else { 1 }, d.y / a.x, d.z / a.x)
+    } else if a.y >= a.z {
+        (if d.y >= 0.0 { 2 } else { 3 }, d.z / a.y, d.x / a.y)
+    } else {
+        (if d.z >= 0.0 { 4 } else { 5 }, d.x / a.z, d.y / a.z)
+    }
+}
+
+/// A key by which nearby directions mostly sort together: the cube face, then the
+/// Morton order of a 65,536 × 65,536 grid on it.
+pub fn cube_order(d: Vec3) -> u64 {
+    let (face, u, v) = cube_coordinates(d);
+    let grid = |t: f64| (((t + 1.0) / 2.0 * 65536.0) as u64).min(65535);
+    let spread = |t: u64| (0..16).fold(0, |s, i| s | (t >> i & 1) << (2 * i));
+    (face as u64) << 32 | spread(grid(u)) << 1 | spread(grid(v))
+}
+
 impl Cell {
     fn new(face: u8, corner: (f64, f64), width: f64) -> Cell {
         let at = |u: f64, v: f64| {
@@ -189,14 +211,7 @@ impl ConeIndex {
     /// (`None` for one of the grid's): the grid's, then while many cones cross it,
     /// its quarter holding `d` (once [`QUARTERED_AT`] queries have reached it).
     fn cell_of(&self, d: Vec3) -> (&Cell, Option<&[u32]>) {
-        let a = d.abs();
-        let (face, u, v) = if a.x >= a.y && a.x >= a.z {
-            (if d.x >= 0.0 { 0 } else { 1 }, d.y / a.x, d.z / a.x)
-        } else if a.y >= a.z {
-            (if d.y >= 0.0 { 2 } else { 3 }, d.z / a.y, d.x / a.y)
-        } else {
-            (if d.z >= 0.0 { 4 } else { 5 }, d.x / a.z, d.y / a.z)
-        };
+        let (face, u, v) = cube_coordinates(d);
         let g = self.resolution;
         let cell = |t: f64| (((t + 1.0) / 2.0 * g as f64) as usize).min(g - 1);
         let finest = FINEST * 2.0 / g as f64;

@@ -17,7 +17,7 @@ mod s1;
 mod s2;
 pub mod topology;
 
-pub use index::ConeIndex;
+pub use index::{cube_order, ConeIndex};
 pub use topology::HalfEdge;
 
 use crate::geom::{Cone, Vec3};
