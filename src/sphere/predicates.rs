@@ -5,8 +5,8 @@
 
 use super::Vertex;
 use crate::geom::{Cone, Vec3};
+use crate::geom::{FastMap, FastSet};
 use crate::model::tolerance::UNIT_ROUNDING;
-use std::collections::HashMap;
 
 /// Distinct great circles of the cones' facets: their unit normals, and the cones
 /// with a facet on each.
@@ -15,7 +15,7 @@ type Circles = (Vec<Vec3>, Vec<Vec<u32>>);
 /// Groups cone facets into distinct great circles (within `angle_tol`).
 pub(super) fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
     let cell = angle_tol.max(UNIT_ROUNDING) * 4.0;
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut grid: FastMap<[i64; 3], Vec<u32>> = FastMap::default();
     let mut circles: Vec<Vec3> = Vec::new();
     let mut members: Vec<Vec<u32>> = Vec::new();
     for (k, cone) in cones.iter().enumerate() {
@@ -24,8 +24,7 @@ pub(super) fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
             let key = (n / cell).floor().as_i64vec3().to_array();
             // Near a tie of components the canonical sign may flip: look on both sides.
             let found = [n, -n].into_iter().find_map(|s| {
-                let key = (s / cell).floor().as_i64vec3().to_array();
-                neighbours(key).find_map(|g| {
+                neighbours(s, cell, angle_tol).find_map(|g| {
                     grid.get(&g)?
                         .iter()
                         .copied()
@@ -51,11 +50,12 @@ pub(super) fn distinct_circles(cones: &[&Cone], angle_tol: f64) -> Circles {
 /// Merges intersection points closer than `angle_tol` into vertices.
 pub(super) fn merge_vertices(raw: &[(Vec3, u32, u32)], angle_tol: f64) -> Vec<Vertex> {
     let cell = angle_tol.max(UNIT_ROUNDING) * 2.0;
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut grid: FastMap<[i64; 3], Vec<u32>> = FastMap::default();
     let mut vertices: Vec<Vertex> = Vec::new();
+    let mut on: FastSet<(u32, u32)> = FastSet::default();
     for &(p, a, b) in raw {
         let key = (p / cell).floor().as_i64vec3().to_array();
-        let found = neighbours(key).find_map(|g| {
+        let found = neighbours(p, cell, angle_tol).find_map(|g| {
             grid.get(&g)?
                 .iter()
                 .copied()
@@ -70,24 +70,38 @@ pub(super) fn merge_vertices(raw: &[(Vec3, u32, u32)], angle_tol: f64) -> Vec<Ve
             grid.entry(key).or_default().push(v);
             v
         });
-        let circles = &mut vertices[v as usize].circles;
+        // Hundreds of circles may pass through one vertex (the face pairs of
+        // surfaces along a dowel's axis): membership is looked up, not scanned.
         for c in [a, b] {
-            if !circles.contains(&c) {
-                circles.push(c);
+            if on.insert((v, c)) {
+                vertices[v as usize].circles.push(c);
             }
         }
     }
     vertices
 }
 
-fn neighbours(key: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
-    (0..27).map(move |i| {
-        [
-            key[0] + i % 3 - 1,
-            key[1] + (i / 3) % 3 - 1,
-            key[2] + i / 9 - 1,
-        ]
-    })
+/// The grid cells (of side `cell`) about the one holding `p` that may hold a point
+/// within `reach` of it (at most `cell / 2`): of the 27 about it, in a fixed order,
+/// those each of whose coordinates is `p`'s own, or the one below or above that `p`
+/// lies within `reach` of (with a margin for rounding), so mostly 8 or fewer; the order
+/// of the 27 is kept, as the first point found within reach is the one taken.
+fn neighbours(p: Vec3, cell: f64, reach: f64) -> impl Iterator<Item = [i64; 3]> {
+    let scaled = p / cell;
+    let key = scaled.floor();
+    let within = (scaled - key).to_array();
+    // The rounding of `scaled` and of the others' coordinates scaled alike.
+    let side = reach / cell + 8.0 * f64::EPSILON * (scaled.abs().max_element() + 1.0);
+    let key = key.as_i64vec3().to_array();
+    let near = move |axis: usize, step: i64| match step {
+        -1 => within[axis] < side,
+        1 => within[axis] > 1.0 - side,
+        _ => true,
+    };
+    (0..27)
+        .map(|i| [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1])
+        .filter(move |step| (0..3).all(|axis| near(axis, step[axis])))
+        .map(move |step| [key[0] + step[0], key[1] + step[1], key[2] + step[2]])
 }
 
 /// The sign of a circle normal that makes its largest component positive.
@@ -121,6 +135,30 @@ mod tests {
         assert_eq!(merged[0].circles, vec![0, 1, 2]);
         let apart = merge_vertices(&[(p, 0, 1), (off(3.0 * tol), 1, 2)], tol);
         assert_eq!(apart.len(), 2);
+    }
+
+    /// Whatever lies within reach of a point is in one of the few cells listed about
+    /// it, at every scale of cell, near cell corners too.
+    #[test]
+    fn the_cells_listed_about_a_point_hold_all_within_reach() {
+        let mut rnd = crate::geom::uniform(0x9e37_79b9_7f4a_7c15);
+        let mut listed = 0;
+        for k in 0..20_000 {
+            let tol = [1e-12, 1e-9, 1e-6, 1e-3][k % 4];
+            let cell = tol * [2.0, 4.0][k / 4 % 2];
+            let mut p = crate::geom::unit_vector(&mut rnd);
+            if k % 3 == 0 {
+                // Onto a corner of its cell.
+                p = ((p / cell).round() * cell).normalize();
+            }
+            let q = p + crate::geom::unit_vector(&mut rnd) * tol * rnd();
+            let cells: Vec<[i64; 3]> = neighbours(p, cell, tol).collect();
+            let key = (q / cell).floor().as_i64vec3().to_array();
+            assert!(cells.contains(&key), "{p} {q} {cell}");
+            listed += cells.len();
+        }
+        // Of 27: 8 where the reach is half a cell, fewer where less.
+        assert!(listed < 20_000 * 7, "{listed} cells listed");
     }
 
     #[test]
