@@ -15,7 +15,7 @@
 //! [`Arcs`] of the circle.
 
 use super::pair::{dedup, near_edges, FULL_SAT_AXES};
-use super::sat::axis_supports;
+use super::sat::least_axes;
 use super::{basis, ConvexPiece, Vec3};
 use crate::geom::axis::Axis;
 use crate::model::Tolerance;
@@ -42,16 +42,18 @@ pub fn contacts(moving: &ConvexPiece, staying: &ConvexPiece, tol: &Tolerance) ->
             near_edges(staying, moving, reach),
         )
     };
-    let axes = axis_supports(
+    let Some((nearest, touching)) = least_axes(
         moving.polytope().with_edges(&me),
         staying.polytope().with_edges(&se),
         tol.angle(),
-    );
-    let nearest = axes.iter().map(|a| a.support).fold(f64::INFINITY, f64::min);
-    if nearest.abs() > length_tol {
+        length_tol,
+    ) else {
+        return Vec::new();
+    };
+    if nearest.support.abs() > length_tol {
         return Vec::new();
     }
-    let touching = axes.iter().filter(|a| a.support <= length_tol).collect();
+    let touching = touching.iter().collect();
     // The blocking cone's normals are the planes' reversed.
     dedup(touching, tol.angle())
         .into_iter()

@@ -14,7 +14,7 @@
 //! at most the tolerance are in contact.
 
 use super::convex::{Points, Support};
-use super::sat::{axis_supports, Axis};
+use super::sat::{least_axes, Axis};
 use super::{Cone, ConvexPiece, Vec3};
 use crate::model::tolerance::{PARALLEL, UNIT_ROUNDING};
 use crate::model::Tolerance;
@@ -144,9 +144,14 @@ pub fn separation_by_axes(
     staying: &ConvexPiece,
     tol: &Tolerance,
 ) -> Separation {
-    let axes = axis_supports(moving.polytope(), staying.polytope(), tol.angle());
-    match axes.iter().min_by(|a, b| a.support.total_cmp(&b.support)) {
-        Some(a) if a.support < -tol.contact() => Separation::Apart(-a.normal),
+    let least = least_axes(
+        moving.polytope(),
+        staying.polytope(),
+        tol.angle(),
+        f64::NEG_INFINITY,
+    );
+    match least {
+        Some((a, _)) if a.support < -tol.contact() => Separation::Apart(-a.normal),
         _ => Separation::Near,
     }
 }
@@ -202,21 +207,19 @@ fn separating_axes(
     tol: &Tolerance,
 ) -> Option<PairRelation> {
     let length_tol = tol.contact();
-    let facets = axis_supports(
+    let (nearest, contact) = least_axes(
         moving.polytope().with_edges(moving_edges),
         staying.polytope().with_edges(staying_edges),
         tol.angle(),
-    );
-    let nearest = facets
-        .iter()
-        .min_by(|a, b| a.support.total_cmp(&b.support))?;
+        length_tol,
+    )?;
     let (nearest, outside) = (nearest.normal, nearest.support);
     if outside >= -length_tol {
         // The origin is on M (within the tolerance) or inside it, by `outside`.
         if outside > length_tol {
             return Some(PairRelation::Overlap { depth: outside });
         }
-        let contact = facets.iter().filter(|f| f.support <= length_tol).collect();
+        let contact = contact.iter().collect();
         let cone = Cone::from_normals(dedup(contact, tol.angle())).essential(tol.angle());
         return Some(cone.map_or(PairRelation::Free, PairRelation::Blocks));
     }
@@ -354,6 +357,7 @@ pub(super) fn dedup(mut contact: Vec<&Axis>, angle: f64) -> Vec<Vec3> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geom::sat::axis_supports;
 
     /// Reproducible numbers in [−0.5, 0.5).
     fn uniform(s: u64) -> impl FnMut() -> f64 {

@@ -41,6 +41,18 @@ pub struct Axis {
 /// product. Products of edges within `parallel` (a sine) of each other are no axis:
 /// their direction is rounding noise.
 pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<Axis> {
+    candidate_axes(moving, staying, parallel)
+        .into_iter()
+        .map(|(normal, sine)| Axis {
+            normal,
+            support: support(moving, staying, normal),
+            sine,
+        })
+        .collect()
+}
+
+/// The candidate axes of [`axis_supports`], each with its sine, in that order.
+fn candidate_axes(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<(Vec3, f64)> {
     let mut axes: Vec<(Vec3, f64)> = staying.normals.iter().map(|n| (*n, 1.0)).collect();
     axes.extend(moving.normals.iter().map(|n| (-*n, 1.0)));
     for e in staying.edges {
@@ -53,13 +65,103 @@ pub fn axis_supports(moving: Polytope, staying: Polytope, parallel: f64) -> Vec<
             }
         }
     }
-    axes.into_iter()
-        .map(|(normal, sine)| Axis {
-            normal,
-            support: support(moving, staying, normal),
-            sine,
+    axes
+}
+
+/// Of [`axis_supports`], the first axis of least support and, in their order, every
+/// axis whose support is at most `within`; the supports of the others are never
+/// found. Curved pieces in contact have thousands of edge products, most far from
+/// the contact (Chair_agam: 13 million axes, each support a pass over about 600
+/// vertices). Along any unit `n`, the support over a few of each piece's vertices
+/// (those extreme along fixed directions) is at most the support over all of them,
+/// so the axes are taken by that lower bound, least first, until it is above both
+/// the least support found and `within` (Chair_agam: 13 % of the supports found).
+pub fn least_axes(
+    moving: Polytope,
+    staying: Polytope,
+    parallel: f64,
+    within: f64,
+) -> Option<(Axis, Vec<Axis>)> {
+    let axes = candidate_axes(moving, staying, parallel);
+    let (a, b) = (extremes(moving.vertices), extremes(staying.vertices));
+    let sampled = (
+        Polytope {
+            vertices: &a,
+            ..moving
+        },
+        Polytope {
+            vertices: &b,
+            ..staying
+        },
+    );
+    // Where the extreme vertices are not much fewer than all, the bound costs what a
+    // support does: every axis is taken, in order (a bound of −∞ never stops).
+    let bounded = 4 * (a.len() + b.len()) < moving.vertices.len() + staying.vertices.len();
+    let mut order: Vec<(f64, u32)> = axes
+        .iter()
+        .enumerate()
+        .map(|(k, (n, _))| {
+            let bound = if bounded {
+                support(sampled.0, sampled.1, *n)
+            } else {
+                f64::NEG_INFINITY
+            };
+            (bound, k as u32)
         })
-        .collect()
+        .collect();
+    if bounded {
+        order.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    }
+    // The least support so far, with its axis's position (the first of equal ones).
+    let mut least: Option<(f64, u32)> = None;
+    let mut found: Vec<(u32, f64)> = Vec::new();
+    for (bound, k) in order {
+        if least.is_some_and(|(h, _)| bound > h.max(within)) {
+            break;
+        }
+        let h = support(moving, staying, axes[k as usize].0);
+        if least.is_none_or(|l| h.total_cmp(&l.0).then(k.cmp(&l.1)).is_lt()) {
+            least = Some((h, k));
+        }
+        found.push((k, h));
+    }
+    let axis = |(k, support): (u32, f64)| {
+        let (normal, sine) = axes[k as usize];
+        Axis {
+            normal,
+            support,
+            sine,
+        }
+    };
+    found.sort_unstable_by_key(|f| f.0);
+    let near = found
+        .iter()
+        .copied()
+        .filter(|f| f.1 <= within)
+        .map(axis)
+        .collect();
+    least.map(|(h, k)| (axis((k, h)), near))
+}
+
+/// The vertices of `points` extreme along 26 fixed directions (the axes, the face
+/// diagonals and the corner diagonals of a cube, both ways), each once.
+fn extremes(points: &[Vec3]) -> Vec<Vec3> {
+    let mut kept: Vec<Vec3> = Vec::with_capacity(26);
+    for i in 0..27 {
+        let d = Vec3::new(
+            (i % 3) as f64 - 1.0,
+            (i / 3 % 3) as f64 - 1.0,
+            (i / 9) as f64 - 1.0,
+        );
+        if d == Vec3::ZERO {
+            continue;
+        }
+        let far = points.iter().max_by(|x, y| x.dot(d).total_cmp(&y.dot(d)));
+        if let Some(&p) = far.filter(|p| !kept.contains(p)) {
+            kept.push(p);
+        }
+    }
+    kept
 }
 
 /// How far `moving` can translate along the unit direction `d` while it penetrates
@@ -239,17 +341,7 @@ mod tests {
     #[test]
     fn the_first_direction_bounds_the_depth_and_the_full_test_decides_the_rest() {
         let mut random = uniform(11);
-        let mut hull = |centre: Vec3| {
-            let count = 6 + (random() * 35.0) as usize;
-            let axes = Vec3::new(0.2 + random(), 0.2 + random(), 0.2 + random());
-            let points: Vec<Vec3> = (0..count)
-                .map(|_| {
-                    let d = Vec3::new(random() - 0.5, random() - 0.5, random() - 0.5);
-                    centre + d.normalize() * axes
-                })
-                .collect();
-            ConvexPiece::hull(&points).expect("a solid hull")
-        };
+        let mut hull = |centre: Vec3| ellipsoid_hull(&mut random, centre, 35);
         let (mut deep, mut shallow) = (0, 0);
         for k in 0..300 {
             let a = hull(Vec3::ZERO);
@@ -270,6 +362,58 @@ mod tests {
             deep > 100 && shallow > 100,
             "{deep} deep, {shallow} shallow"
         );
+    }
+
+    /// Random hulls apart, touching and overlapping, of few vertices and of many
+    /// (where the axes are taken by their bound): the least axis and the axes within
+    /// a bound are those of every axis's support.
+    #[test]
+    fn least_axes_are_those_of_every_axis() {
+        let mut random = uniform(23);
+        let mut hull = |centre: Vec3| ellipsoid_hull(&mut random, centre, 150);
+        let (mut overlapping, mut bounded) = (0, 0);
+        for k in 0..60 {
+            let a = hull(Vec3::ZERO);
+            let b = hull(Vec3::new(0.6 + 0.025 * k as f64, 0.3, 0.0));
+            let (pa, pb) = (a.polytope(), b.polytope());
+            let every = axis_supports(pa, pb, 1e-6);
+            let first = every
+                .iter()
+                .min_by(|x, y| x.support.total_cmp(&y.support))
+                .unwrap();
+            for within in [f64::NEG_INFINITY, -0.05, 0.0, 0.05, 0.3] {
+                let (least, near) = least_axes(pa, pb, 1e-6, within).unwrap();
+                assert_eq!((least.normal, least.support), (first.normal, first.support));
+                let expected: Vec<(Vec3, f64)> = every
+                    .iter()
+                    .filter(|x| x.support <= within)
+                    .map(|x| (x.normal, x.support))
+                    .collect();
+                let near: Vec<(Vec3, f64)> = near.iter().map(|x| (x.normal, x.support)).collect();
+                assert_eq!(near, expected);
+            }
+            overlapping += usize::from(first.support > 0.0);
+            let sampled = extremes(pa.vertices).len() + extremes(pb.vertices).len();
+            bounded += usize::from(4 * sampled < pa.vertices.len() + pb.vertices.len());
+        }
+        assert!(
+            overlapping > 6 && overlapping < 54,
+            "{overlapping} overlapping"
+        );
+        assert!(bounded > 15 && bounded < 54, "{bounded} taken by the bound");
+    }
+
+    /// The hull of 6 to 6 + `most` random points on an ellipsoid about `centre`.
+    fn ellipsoid_hull(random: &mut impl FnMut() -> f64, centre: Vec3, most: usize) -> ConvexPiece {
+        let count = 6 + (random() * most as f64) as usize;
+        let axes = Vec3::new(0.2 + random(), 0.2 + random(), 0.2 + random());
+        let points: Vec<Vec3> = (0..count)
+            .map(|_| {
+                let d = Vec3::new(random() - 0.5, random() - 0.5, random() - 0.5);
+                centre + d.normalize() * axes
+            })
+            .collect();
+        ConvexPiece::hull(&points).expect("a solid hull")
     }
 
     /// Tessellated spheres touching at one vertex, swept apart or into each other:
