@@ -47,7 +47,8 @@ struct Evaluated {
 
 impl Evaluated {
     /// Every site of `sampled` evaluated; the distant pairs are asked once per point
-    /// for all the sites there (an edge's midpoint and the faces beside it).
+    /// for all the sites there (an edge's midpoint and the faces beside it), and
+    /// about nearby points together ([`distant::BATCH`] at a time).
     fn all(sampled: Vec<Sampled>, distant: &Distant, parts: usize) -> Vec<Evaluated> {
         let mut at_point: FastMap<[u64; 3], usize> = FastMap::default();
         let mut points: Vec<Vec<usize>> = Vec::new();
