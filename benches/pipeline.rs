@@ -7,7 +7,7 @@
 //! plans by two translations.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ndbg::blocking::{walk, Ndbg};
+use ndbg::blocking::{walk, Known, Ndbg};
 use ndbg::geom::blocking_cone;
 use ndbg::io::{load, LoadOptions};
 use ndbg::plan::{plan, Context, Motions, Strategy};
@@ -132,7 +132,16 @@ fn bench(c: &mut Criterion) {
         // exact DBG at every cell's point from scratch (included cones, then distant
         // pairs).
         g.bench_function(format!("dbg-walk/{name}"), |b| {
-            b.iter(|| walk(n.arrangement(), n.regions(), n.cone_index(), &tol).len())
+            b.iter(|| {
+                walk(
+                    n.arrangement(),
+                    n.regions(),
+                    n.cone_index(),
+                    &tol,
+                    &Known::default(),
+                )
+                .len()
+            })
         });
         g.bench_function(format!("dbg-scratch/{name}"), |b| {
             b.iter(|| {

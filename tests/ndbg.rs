@@ -518,3 +518,62 @@ fn sheets_in_one_plane_touch_and_block_nothing() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A walk that takes the sites of a walk over the first regions as known (their DBGs
+/// then, with the arcs of the regions since) gives every site the DBG a walk from
+/// scratch gives; and most of its sites are known, so the known path is what ran.
+#[test]
+fn known_sites_keep_their_dbgs_as_regions_join() {
+    use ndbg::blocking::{walk, Known, Region};
+    use ndbg::sphere::{Arrangement, ConeIndex, DirectionSpace, Sphere};
+    let mut models = bundled();
+    models.push(("gearbox".into(), load_path(&repo("urdf/gearbox.urdf"))));
+    let (mut sites, mut known_sites) = (0, 0);
+    for (name, a) in models {
+        let n = build(&a);
+        let tol = n.tolerance();
+        let parts = a.parts.len() as u32;
+        let arranged = |regions: &[Region], earlier: Option<&Arrangement>| {
+            let cones: Vec<_> = regions.iter().map(|r| &r.cone).collect();
+            let unions: Vec<u32> = regions
+                .iter()
+                .map(|r| r.blocked * parts + r.blocker)
+                .collect();
+            let index = ConeIndex::build(&cones, tol.box_margin(), tol.near_boundary());
+            (Sphere.arrange(&cones, &unions, tol, earlier), index)
+        };
+        for first in [n.regions().len() * 9 / 10, n.regions().len() * 49 / 50] {
+            let (before, index) = arranged(&n.regions()[..first], None);
+            let then = walk(
+                &before,
+                &n.regions()[..first],
+                &index,
+                tol,
+                &Known::default(),
+            );
+            let known = Known::of(then.iter(), first);
+            let (after, index) = arranged(n.regions(), Some(&before));
+            let fresh = walk(&after, n.regions(), &index, tol, &Known::default());
+            let walked = walk(&after, n.regions(), &index, tol, &known);
+            let key = |s: &ndbg::blocking::Sampled| {
+                let bits = |v: Vec3| v.to_array().map(f64::to_bits);
+                (bits(s.site.point), bits(s.site.side))
+            };
+            let then: std::collections::HashSet<_> = then.iter().map(key).collect();
+            assert_eq!(fresh.len(), walked.len(), "{name}");
+            for (f, w) in fresh.iter().zip(&walked) {
+                assert_eq!(
+                    f.dbg, w.dbg,
+                    "{name}: {first} regions first, a {:?} site",
+                    f.kind
+                );
+            }
+            sites += fresh.len();
+            known_sites += fresh.iter().filter(|s| then.contains(&key(s))).count();
+        }
+    }
+    assert!(
+        4 * known_sites > sites,
+        "{known_sites} of {sites} sites known"
+    );
+}

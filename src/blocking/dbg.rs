@@ -51,6 +51,16 @@ impl Site {
     }
 }
 
+/// A site's point and side, by their bits: what rounds remember sites by.
+pub(super) type SiteKey = ([u64; 3], [u64; 3]);
+
+pub(super) fn site_key(point: Vec3, side: Vec3) -> SiteKey {
+    (
+        point.to_array().map(f64::to_bits),
+        side.to_array().map(f64::to_bits),
+    )
+}
+
 /// A cell of the arrangement: a vertex, an edge, or a face (one boundary cycle of
 /// it, sampled beside each of its edges).
 #[derive(Clone, Debug)]

@@ -3,6 +3,7 @@
 //! pieces descended where the cone of two groups' hulls comes near the direction;
 //! each cone computed once when first met.
 
+use super::dbg::{site_key, SiteKey};
 use super::{Dbg, Motion, PartPair, Region};
 use crate::error::{Error, Overlap, Result};
 use crate::geom::convex::{spread_apart, PointHull};
@@ -85,9 +86,6 @@ fn merged<K: Ord + Copy>(mut items: Vec<(K, Mask)>) -> Vec<(K, Mask)> {
     });
     items
 }
-
-/// A site's direction and side, by their bits.
-type SiteKey = ([u64; 3], [u64; 3]);
 
 /// How two pieces lie, as far as the arrangement needs to know.
 enum Found {
@@ -632,12 +630,6 @@ impl Distant {
         &self,
         points: &[(Vec3, Vec<(Vec3, &Dbg)>)],
     ) -> Vec<Vec<Vec<PartPair>>> {
-        let key = |d: Vec3, side: Vec3| {
-            (
-                d.to_array().map(f64::to_bits),
-                side.to_array().map(f64::to_bits),
-            )
-        };
         let mut far: Vec<Vec<Option<Vec<PartPair>>>> = {
             let known = self.sites.read().expect("site cache");
             points
@@ -646,7 +638,7 @@ impl Distant {
                     sites
                         .iter()
                         .map(|(side, included)| {
-                            known.get(&key(*d, *side)).map(|arcs| {
+                            known.get(&site_key(*d, *side)).map(|arcs| {
                                 arcs.iter()
                                     .filter(|a| !included.has(a.0, a.1))
                                     .copied()
@@ -687,7 +679,7 @@ impl Distant {
             let mut known = self.sites.write().expect("site cache");
             for ((p, ks), arcs) in new.into_iter().zip(found) {
                 for (k, arcs) in ks.into_iter().zip(arcs) {
-                    known.insert(key(points[p].0, points[p].1[k].0), arcs.clone());
+                    known.insert(site_key(points[p].0, points[p].1[k].0), arcs.clone());
                     far[p][k] = Some(arcs);
                 }
             }

@@ -19,7 +19,7 @@ pub use dbg::{Cell, CellKind, Dbg, Region, Site};
 pub use motion::{Local, Motion, Translation};
 pub use progress::{progress, Progress};
 pub use twist::{Touching, TwistCell, TwistCircle};
-pub use walk::{walk, Sampled};
+pub use walk::{walk, Known, Sampled};
 
 use crate::error::Result;
 use crate::geom::{Cone, FastMap, Vec3};
@@ -305,6 +305,7 @@ impl Ndbg {
     ) -> Result<Ndbg> {
         let n = assembly.parts.len() as u32;
         let mut earlier: Option<Arrangement> = None;
+        let mut known = Known::default();
         loop {
             rounds += 1;
             let cones: Vec<&Cone> = regions.iter().map(|r| &r.cone).collect();
@@ -316,7 +317,7 @@ impl Ndbg {
                 &Sphere
             };
             let arrangement = space.arrange(&cones, &unions, &tolerance, earlier.as_ref());
-            let sampled = walk(&arrangement, &regions, &index, &tolerance);
+            let sampled = walk(&arrangement, &regions, &index, &tolerance, &known);
             let evaluated = Evaluated::all(sampled, &distant, n as usize);
             let mut needed: Vec<PartPair> = evaluated
                 .iter()
@@ -325,6 +326,7 @@ impl Ndbg {
             needed.sort_unstable();
             needed.dedup();
             if !needed.is_empty() {
+                known = Known::of(evaluated.iter().map(|e| &e.sampled), regions.len());
                 regions.extend(distant.include(assembly, &needed, false)?.0);
                 earlier = Some(arrangement);
                 continue;

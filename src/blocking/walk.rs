@@ -2,11 +2,13 @@
 //! the included regions there, each re-deciding only the arcs whose boundary passes
 //! through it.
 
+use super::dbg::{site_key, SiteKey};
 use super::{CellKind, Dbg, PartPair, Region, Site};
-use crate::geom::{FastMap, Vec3};
+use crate::geom::{Cone, FastMap, Vec3};
 use crate::model::Tolerance;
 use crate::sphere::{Arrangement, ConeIndex};
 use rayon::prelude::*;
+use std::cell::OnceCell;
 
 /// The DBG of the included regions at `p` (beside it towards `side`, for a face;
 /// `side` zero otherwise), from every region near it: those the index has holding
@@ -30,6 +32,27 @@ pub(super) fn included_at(
     )
 }
 
+/// The DBGs of the included regions at an earlier round's sites, by point and side,
+/// and how many regions there were then: regions only join the arrangement, so a
+/// site's DBG now is the one it had then with the arcs of the regions since. Most
+/// sites of a round were sites of the round before (a few regions join, and split
+/// few edges), and are not walked again.
+#[derive(Default)]
+pub struct Known {
+    dbgs: FastMap<SiteKey, Dbg>,
+    regions: usize,
+}
+
+impl Known {
+    /// The sites of a round over the first `regions` regions.
+    pub fn of<'a>(sampled: impl Iterator<Item = &'a Sampled>, regions: usize) -> Known {
+        let dbgs = sampled
+            .map(|s| (site_key(s.site.point, s.site.side), s.dbg.clone()))
+            .collect();
+        Known { dbgs, regions }
+    }
+}
+
 /// The crossing rule's queries over the included regions: a DBG changes between
 /// neighbouring cells only in the arcs whose union has a boundary through the point
 /// where they meet (a facet within the tolerance of it, found through the cone
@@ -40,9 +63,25 @@ struct Crossing<'a> {
     by_arc: FastMap<PartPair, Vec<u32>>,
     angle: f64,
     near: f64,
+    known: &'a Known,
+    /// The index of the regions since the known sites' round.
+    since: Option<ConeIndex>,
 }
 
 impl Crossing<'_> {
+    /// The DBG at a known site: its DBG then with the arcs of the regions since.
+    fn known(&self, p: Vec3, side: Vec3) -> Option<Dbg> {
+        let dbg = self.known.dbgs.get(&site_key(p, side))?.clone();
+        Some(match &self.since {
+            Some(index) => {
+                let since = &self.regions[self.known.regions..];
+                let added = included_at(since, index, self.angle, p, side);
+                dbg.with(added.arcs().iter().copied())
+            }
+            None => dbg,
+        })
+    }
+
     /// Whether the union of `arc` holds beside `p` towards `side` (at `p` for zero).
     fn blocks(&self, arc: &PartPair, p: Vec3, side: Vec3) -> bool {
         self.by_arc[arc].iter().any(|&k| {
@@ -98,13 +137,14 @@ impl Crossing<'_> {
                 let mut out: Vec<Dbg> = Vec::with_capacity(run.len());
                 for k in run {
                     let e = &edges[k];
-                    let dbg = match out.last() {
+                    let known = self.known(e.midpoint, Vec3::ZERO);
+                    let dbg = known.unwrap_or_else(|| match out.last() {
                         Some(last) if edges[k - 1].ends[1] == e.ends[0] => {
                             let v = vertices[e.ends[0] as usize].direction;
                             self.redecide(last, v, e.midpoint, Vec3::ZERO)
                         }
                         _ => self.at(e.midpoint),
-                    };
+                    });
                     out.push(dbg);
                 }
                 out
@@ -127,12 +167,12 @@ impl Crossing<'_> {
             .zip(at_vertex)
             .map(|(vertex, edge)| {
                 let p = vertex.direction;
-                match edge {
+                self.known(p, Vec3::ZERO).unwrap_or_else(|| match edge {
                     Some(k) if vertex.circles.len() > 1 => {
                         self.redecide(&edge_dbgs[k], p, p, Vec3::ZERO)
                     }
                     _ => self.at(p),
-                }
+                })
             })
             .collect()
     }
@@ -158,11 +198,15 @@ impl Crossing<'_> {
             .enumerate()
             .flat_map_iter(|(k, (edge, dbg))| {
                 let n = arrangement.circles()[edge.circle as usize];
-                let crossed = self.through(edge.midpoint);
+                let crossed = OnceCell::new();
                 let face_of = &face_of;
                 [(n, 2 * k), (-n, 2 * k + 1)].map(move |(side, h)| {
-                    let opening = crossed.iter().filter(|arc| {
-                        !dbg.has(arc.0, arc.1) && self.blocks(arc, edge.midpoint, side)
+                    let dbg = self.known(edge.midpoint, side).unwrap_or_else(|| {
+                        let crossed = crossed.get_or_init(|| self.through(edge.midpoint));
+                        let opening = crossed.iter().filter(|arc| {
+                            !dbg.has(arc.0, arc.1) && self.blocks(arc, edge.midpoint, side)
+                        });
+                        dbg.clone().with(opening.copied())
                     });
                     let site = Site {
                         point: edge.midpoint,
@@ -173,7 +217,7 @@ impl Crossing<'_> {
                         kind: CellKind::Face,
                         cell: face_of[h],
                         site,
-                        dbg: dbg.clone().with(opening.copied()),
+                        dbg,
                     }
                 })
             })
@@ -189,7 +233,7 @@ impl Crossing<'_> {
                     side: Vec3::ZERO,
                     reach: 0.0,
                 },
-                dbg: self.at(p),
+                dbg: self.known(p, Vec3::ZERO).unwrap_or_else(|| self.at(p)),
             });
         }
         faces
@@ -209,11 +253,14 @@ pub struct Sampled {
 /// each edge), with the DBG of the included regions there, by the crossing rule: a
 /// DBG changes between neighbouring cells only in the arcs whose union has a boundary
 /// through the point where they meet, so only those are re-decided.
+/// Sites `known` from an earlier round take their DBG then with the arcs of the
+/// regions since, and are not walked.
 pub fn walk(
     arrangement: &Arrangement,
     regions: &[Region],
     index: &ConeIndex,
     tol: &Tolerance,
+    known: &Known,
 ) -> Vec<Sampled> {
     let mut by_arc: FastMap<PartPair, Vec<u32>> = FastMap::default();
     for (k, r) in regions.iter().enumerate() {
@@ -222,12 +269,19 @@ pub fn walk(
             .or_default()
             .push(k as u32);
     }
+    let since = &regions[known.regions..];
+    let since = (!known.dbgs.is_empty() && !since.is_empty()).then(|| {
+        let cones: Vec<&Cone> = since.iter().map(|r| &r.cone).collect();
+        ConeIndex::build(&cones, tol.box_margin(), tol.near_boundary())
+    });
     let crossing = Crossing {
         regions,
         index,
         by_arc,
         angle: tol.angle(),
         near: tol.near_boundary(),
+        known,
+        since,
     };
     let edge_dbgs = crossing.edges(arrangement);
     let at = |kind, cell: usize, point, reach, dbg| Sampled {
