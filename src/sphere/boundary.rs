@@ -45,8 +45,8 @@ impl Boundaries {
         let (circles, members) = distinct_circles(cones, angle_tol);
         let frames: Vec<(Vec3, Vec3)> = circles.iter().map(|n| basis(*n)).collect();
         let regions: Vec<[Vec3; 2]> = cones.iter().map(|c| c.region_bounds(angle_tol)).collect();
-        let unions = Unions::of(union, &regions, tol);
         let earlier = earlier.filter(|e| e.cone_count <= cones.len());
+        let unions = Unions::of(union, &regions, tol, earlier.map_or(0, |e| e.cone_count));
         let (arcs, residues): (Vec<Arcs>, Vec<Vec<Arcs>>) = (0..circles.len())
             .into_par_iter()
             .map_init(Coverers::default, |coverers, c| {
@@ -78,6 +78,14 @@ impl Boundaries {
             residues,
             cone_count: cones.len(),
         }
+    }
+
+    /// Whether circle `c` is one of `earlier`'s with the same boundary arcs: its
+    /// crossings with another such circle are those `earlier` found.
+    pub(super) fn kept_from(&self, earlier: &Boundaries, c: usize) -> bool {
+        c < earlier.circles.len()
+            && earlier.circles[c] == self.circles[c]
+            && earlier.arcs[c].0 == self.arcs[c].0
     }
 
     pub(super) fn on_arc(&self, c: usize, p: Vec3) -> bool {
@@ -196,27 +204,33 @@ impl Arcs {
     }
 
     /// Removes the open set `other` (given by its closure's intervals, ends excluded).
-    fn remove_open(&self, other: &Arcs) -> Arcs {
-        let mut pieces = self.0.clone();
+    /// Most mates tried on an arc miss it: they leave it as it is, with no copy.
+    fn remove_open(mut self, other: &Arcs) -> Arcs {
         for &(o0, o1) in &other.0 {
             // ±π are one point: an end there is where the interval wraps, not an end.
             let o0 = if o0 <= -PI { f64::NEG_INFINITY } else { o0 };
             let o1 = if o1 >= PI { f64::INFINITY } else { o1 };
-            pieces = pieces
-                .into_iter()
-                .flat_map(|(a0, a1)| {
-                    if o1 <= a0 || o0 >= a1 {
-                        return vec![(a0, a1)];
-                    }
-                    // The ends o0, o1 are not in the open set: they stay.
-                    [(a0, o0), (o1, a1)]
-                        .into_iter()
-                        .filter(|(lo, hi)| lo <= hi)
-                        .collect()
-                })
-                .collect();
+            let apart = |&(a0, a1): &(f64, f64)| o1 <= a0 || o0 >= a1;
+            if self.0.iter().all(apart) {
+                continue;
+            }
+            let mut pieces = Vec::with_capacity(self.0.len() + 1);
+            for &(a0, a1) in &self.0 {
+                if apart(&(a0, a1)) {
+                    pieces.push((a0, a1));
+                    continue;
+                }
+                // The ends o0, o1 are not in the open set: they stay.
+                if a0 <= o0 {
+                    pieces.push((a0, o0));
+                }
+                if o1 <= a1 {
+                    pieces.push((o1, a1));
+                }
+            }
+            self.0 = pieces;
         }
-        Arcs(pieces)
+        self
     }
 
     fn union(mut self, other: Arcs) -> Arcs {
@@ -290,44 +304,70 @@ impl Arcs {
 
 /// The cones of each union, indexed by their region boxes (grown by the box margin),
 /// so that a cone's mates are found by the boxes they meet, not by a scan: deep
-/// overlaps accepted as contact give thousands of cones to one part pair.
+/// overlaps accepted as contact give thousands of cones to one part pair. The cones
+/// from `first_new` on (those after an earlier arrangement's) are indexed apart too:
+/// a residue that arrangement found loses only what they cover, and a round adds a
+/// few cones to unions of thousands.
 struct Unions<'a> {
     union: &'a [u32],
     /// Per union, the tree over its cones' boxes, and the cones by leaf.
     trees: HashMap<u32, (Bvh, Vec<u32>)>,
+    /// The same over the cones from `first_new` on.
+    newer: HashMap<u32, (Bvh, Vec<u32>)>,
 }
 
 impl<'a> Unions<'a> {
-    fn of(union: &'a [u32], regions: &[[Vec3; 2]], tol: &Tolerance) -> Unions<'a> {
-        let mut members: HashMap<u32, Vec<u32>> = HashMap::new();
-        for (k, &g) in union.iter().enumerate() {
-            members.entry(g).or_default().push(k as u32);
-        }
+    fn of(
+        union: &'a [u32],
+        regions: &[[Vec3; 2]],
+        tol: &Tolerance,
+        first_new: usize,
+    ) -> Unions<'a> {
         let margin = Vec3::splat(tol.box_margin());
-        let trees = members
-            .into_iter()
-            .map(|(g, ks)| {
-                // Leaves numbered from 0: parry's small trees assume it.
-                let boxes: Vec<Aabb> = ks
-                    .iter()
-                    .map(|&k| {
-                        let [lo, hi] = regions[k as usize];
-                        Aabb::new(lo - margin, hi + margin)
-                    })
-                    .collect();
-                (g, (Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes), ks))
-            })
-            .collect();
-        Unions { union, trees }
+        let trees = |from: usize| {
+            let mut members: HashMap<u32, Vec<u32>> = HashMap::new();
+            for (k, &g) in union.iter().enumerate().skip(from) {
+                members.entry(g).or_default().push(k as u32);
+            }
+            members
+                .into_iter()
+                .map(|(g, ks)| {
+                    // Leaves numbered from 0: parry's small trees assume it.
+                    let boxes: Vec<Aabb> = ks
+                        .iter()
+                        .map(|&k| {
+                            let [lo, hi] = regions[k as usize];
+                            Aabb::new(lo - margin, hi + margin)
+                        })
+                        .collect();
+                    (g, (Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes), ks))
+                })
+                .collect()
+        };
+        Unions {
+            union,
+            trees: trees(0),
+            newer: if first_new > 0 {
+                trees(first_new)
+            } else {
+                HashMap::new()
+            },
+        }
     }
 
-    /// The other cones of `k`'s union whose boxes meet `near` (a box about `k`'s
-    /// arcs), found as they are needed: most arcs are covered by the first few.
-    fn mates(&self, k: u32, near: [Vec3; 2]) -> impl Iterator<Item = u32> + '_ {
+    /// The other cones of `k`'s union (only the new ones, for `newer`) whose boxes
+    /// meet `near` (a box about `k`'s arcs), found as they are needed: most arcs are
+    /// covered by the first few.
+    fn mates(&self, k: u32, near: [Vec3; 2], newer: bool) -> impl Iterator<Item = u32> + '_ {
         let query = BvhNode::leaf(Aabb::new(near[0], near[1]), 0);
-        let (tree, cones) = &self.trees[&self.union[k as usize]];
-        tree.leaves(move |node| node.intersects(&query))
-            .map(|leaf| cones[leaf as usize])
+        let trees = if newer { &self.newer } else { &self.trees };
+        trees
+            .get(&self.union[k as usize])
+            .into_iter()
+            .flat_map(move |(tree, cones)| {
+                tree.leaves(move |node| node.intersects(&query))
+                    .map(|leaf| cones[leaf as usize])
+            })
             .filter(move |&o| o != k)
     }
 }
@@ -401,7 +441,7 @@ fn union_boundary(
             let inside = interiors
                 .entry(o)
                 .or_insert_with(|| on_circle(cones[o as usize], angle_tol));
-            *arc = arc.remove_open(inside);
+            *arc = std::mem::take(arc).remove_open(inside);
         };
         if !arc.0.is_empty() {
             let recent = coverers.0.entry(unions.union[k as usize]).or_default();
@@ -412,7 +452,7 @@ fn union_boundary(
                 recent[..=j].rotate_right(1);
             } else {
                 // Mates whose region box meets this one's arcs.
-                for o in unions.mates(k, arc.bounds((u, w))) {
+                for o in unions.mates(k, arc.bounds((u, w)), first_mate > 0) {
                     if recent.contains(&o) {
                         continue;
                     }

@@ -50,9 +50,14 @@ pub struct Arrangement {
     edges: Vec<Edge>,
     components: usize,
     faces: Vec<Vec<HalfEdge>>,
-    /// The union boundaries it was built from, for an arrangement of more cones.
+    /// The union boundaries it was built from, and where they cross (on S²), for an
+    /// arrangement of more cones.
     boundaries: std::sync::Arc<boundary::Boundaries>,
+    crossings: Vec<Crossing>,
 }
+
+/// Where the boundaries on two circles cross, with the two circles (the lower first).
+type Crossing = (Vec3, u32, u32);
 
 /// The circle of the edges of a one-dimensional arrangement: the direction circle.
 pub const DIRECTION_CIRCLE: u32 = u32::MAX;

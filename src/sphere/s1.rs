@@ -70,6 +70,7 @@ impl DirectionSpace for Circle {
             })
             .collect::<Vec<_>>();
         Arrangement {
+            crossings: Vec::new(),
             circles: b.circles.clone(),
             vertices,
             edges,

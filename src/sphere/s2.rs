@@ -4,7 +4,7 @@
 use super::boundary::Boundaries;
 use super::predicates::merge_vertices;
 use super::topology::face_cycles;
-use super::{count_components, Arrangement, DirectionSpace, Edge, Sphere, Vertex};
+use super::{count_components, Arrangement, Crossing, DirectionSpace, Edge, Sphere, Vertex};
 use crate::geom::{Cone, Vec3};
 use crate::model::Tolerance;
 use parry3d_f64::bounding_volume::Aabb;
@@ -23,7 +23,8 @@ impl DirectionSpace for Sphere {
         earlier: Option<&Arrangement>,
     ) -> Arrangement {
         let b = Boundaries::of(cones, union, tol, earlier.map(|e| &*e.boundaries));
-        let mut vertices = merge_vertices(&crossings(&b, tol), tol.angle());
+        let crossings = crossings(&b, tol, earlier);
+        let mut vertices = merge_vertices(&crossings, tol.angle());
         let mut on_circle: Vec<Vec<u32>> = vec![Vec::new(); b.circles.len()];
         for (i, v) in vertices.iter().enumerate() {
             for &c in &v.circles {
@@ -42,6 +43,7 @@ impl DirectionSpace for Sphere {
             components,
             faces: Vec::new(),
             boundaries: Arc::new(b),
+            crossings,
         };
         arrangement.faces = face_cycles(&arrangement);
         debug_assert!(
@@ -68,8 +70,10 @@ fn euler_holds(a: &Arrangement) -> bool {
 /// the order of the circles (merging takes the first of near points as the vertex: it
 /// must not depend on how the boxes lie). Arcs meet only where their boxes overlap:
 /// each arc's box is looked up in a tree over all of them, so that the cost follows
-/// the pairs of arcs that come near, not the pairs of circles.
-fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
+/// the pairs of arcs that come near, not the pairs of circles. Two circles `earlier`
+/// had with the same arcs cross where they did there: only the arcs of the others
+/// are looked up (a round adds a few cones, and changes the arcs of a few circles).
+fn crossings(b: &Boundaries, tol: &Tolerance, earlier: Option<&Arrangement>) -> Vec<Crossing> {
     let angle_tol = tol.angle();
     let circles = &b.circles;
     let margin = Vec3::splat(tol.box_margin());
@@ -99,23 +103,63 @@ fn crossings(b: &Boundaries, tol: &Tolerance) -> Vec<(Vec3, u32, u32)> {
             })
             .map(move |p| (p, a as u32, c as u32))
     };
-    let (tree, boxes, of_box, meet) = (&tree, &boxes, &of_box, &meet);
+    let kept: Vec<bool> = (0..circles.len())
+        .map(|c| earlier.is_some_and(|e| b.kept_from(&e.boundaries, c)))
+        .collect();
+    let (tree, boxes, of_box, meet, kept) = (&tree, &boxes, &of_box, &meet, &kept);
+    // Each pair of arcs once, from the lower circle's unless only the other changed.
     let mut found = (0..boxes.len())
         .into_par_iter()
+        .filter(|&i| !kept[of_box[i] as usize])
         .flat_map_iter(|i| {
-            tree.intersect_aabb(&boxes[i])
-                .filter(move |&k| of_box[k as usize] > of_box[i])
-                .flat_map(move |k| meet(i, k as usize))
+            tree.intersect_aabb(&boxes[i]).filter_map(move |k| {
+                let (a, c) = (of_box[i], of_box[k as usize]);
+                match (a < c, kept[c as usize]) {
+                    (true, _) => Some((i, k as usize)),
+                    (false, true) if a > c => Some((k as usize, i)),
+                    _ => None,
+                }
+            })
         })
+        .flat_map_iter(|(i, k)| meet(i, k))
         .collect::<Vec<_>>();
-    found.sort_by(|x, y| {
+    let order = |x: &Crossing, y: &Crossing| {
         (x.1, x.2)
             .cmp(&(y.1, y.2))
             .then_with(|| x.0.to_array().partial_cmp(&y.0.to_array()).expect("finite"))
-    });
+    };
+    found.sort_by(order);
+    if let Some(e) = earlier {
+        let before = e
+            .crossings
+            .iter()
+            .filter(|x| kept[x.1 as usize] && kept[x.2 as usize]);
+        found = merged(before.copied(), found, order);
+    }
     // A point near the end of two arcs of one circle is found from both their boxes.
     found.dedup();
     found
+}
+
+/// Two sorted lists as one.
+fn merged<T>(
+    a: impl Iterator<Item = T>,
+    b: Vec<T>,
+    order: impl Fn(&T, &T) -> std::cmp::Ordering,
+) -> Vec<T> {
+    let mut out = Vec::with_capacity(b.len());
+    let (mut a, mut b) = (a.peekable(), b.into_iter().peekable());
+    while let (Some(x), Some(y)) = (a.peek(), b.peek()) {
+        let next = if order(x, y).is_le() {
+            a.next()
+        } else {
+            b.next()
+        };
+        out.extend(next);
+    }
+    out.extend(a);
+    out.extend(b);
+    out
 }
 
 /// The edges on circle `c` between consecutive vertices `on` it, where a boundary arc
@@ -167,4 +211,50 @@ fn edges_along(
         }
     }
     edges
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{ring_of_normals, uniform, unit_vector};
+
+    /// An arrangement of more cones built on an earlier one (whose crossings of
+    /// circles with unchanged arcs it keeps) is the arrangement built from scratch,
+    /// to the bit: the same crossings, so the same vertices and edges.
+    #[test]
+    fn an_arrangement_grown_from_an_earlier_one_is_that_from_scratch() {
+        let tol = Tolerance::new(1e-6, 1.0, 1.0);
+        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
+        let cones: Vec<Cone> = (0..160)
+            .map(|_| {
+                let axis = unit_vector(&mut rnd);
+                let tilt = 1.2 + 0.3 * rnd();
+                let sides = 3 + (rnd() * 4.0) as usize;
+                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
+            })
+            .collect();
+        let union: Vec<u32> = (0..cones.len() as u32).map(|k| k % 5).collect();
+        let all: Vec<&Cone> = cones.iter().collect();
+        let scratch = Sphere.arrange(&all, &union, &tol, None);
+        for first in [100, 150, 158] {
+            let earlier = Sphere.arrange(&all[..first], &union[..first], &tol, None);
+            let grown = Sphere.arrange(&all, &union, &tol, Some(&earlier));
+            let kept = (0..grown.circles.len())
+                .filter(|&c| grown.boundaries.kept_from(&earlier.boundaries, c))
+                .count();
+            assert!(3 * kept > grown.circles.len(), "{kept} circles kept");
+            assert_eq!(scratch.crossings, grown.crossings, "{first} cones first");
+            let bits = |v: Vec3| v.to_array().map(f64::to_bits);
+            let vertices = |a: &Arrangement| {
+                let v = a.vertices.iter();
+                v.map(|v| (bits(v.direction), v.circles.clone())).collect::<Vec<_>>()
+            };
+            let edges = |a: &Arrangement| {
+                let e = a.edges.iter();
+                e.map(|e| (e.circle, e.ends, bits(e.midpoint))).collect::<Vec<_>>()
+            };
+            assert_eq!(vertices(&scratch), vertices(&grown));
+            assert_eq!(edges(&scratch), edges(&grown));
+        }
+    }
 }
