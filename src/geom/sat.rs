@@ -83,33 +83,33 @@ pub fn least_axes(
     within: f64,
 ) -> Option<(Axis, Vec<Axis>)> {
     let axes = candidate_axes(moving, staying, parallel);
-    let (a, b) = (extremes(moving.vertices), extremes(staying.vertices));
-    let sampled = (
-        Polytope {
-            vertices: &a,
-            ..moving
-        },
-        Polytope {
-            vertices: &b,
-            ..staying
-        },
-    );
     // Where the extreme vertices are not much fewer than all, the bound costs what a
-    // support does: every axis is taken, in order (a bound of −∞ never stops).
-    let bounded = 4 * (a.len() + b.len()) < moving.vertices.len() + staying.vertices.len();
+    // support does: every axis is taken, in order (a bound of −∞ never stops). Each
+    // piece has one at least, so 8 vertices or fewer (two triangles) never pay.
+    let total = moving.vertices.len() + staying.vertices.len();
+    let sampled = (total > 8)
+        .then(|| (extremes(moving.vertices), extremes(staying.vertices)))
+        .filter(|(a, b)| 4 * (a.len() + b.len()) < total);
+    let bound = |n: Vec3| match &sampled {
+        Some((a, b)) => support(
+            Polytope {
+                vertices: a,
+                ..moving
+            },
+            Polytope {
+                vertices: b,
+                ..staying
+            },
+            n,
+        ),
+        None => f64::NEG_INFINITY,
+    };
     let mut order: Vec<(f64, u32)> = axes
         .iter()
         .enumerate()
-        .map(|(k, (n, _))| {
-            let bound = if bounded {
-                support(sampled.0, sampled.1, *n)
-            } else {
-                f64::NEG_INFINITY
-            };
-            (bound, k as u32)
-        })
+        .map(|(k, (n, _))| (bound(*n), k as u32))
         .collect();
-    if bounded {
+    if sampled.is_some() {
         order.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
     }
     // The least support so far, with its axis's position (the first of equal ones).

@@ -247,11 +247,13 @@ mod tests {
             let bits = |v: Vec3| v.to_array().map(f64::to_bits);
             let vertices = |a: &Arrangement| {
                 let v = a.vertices.iter();
-                v.map(|v| (bits(v.direction), v.circles.clone())).collect::<Vec<_>>()
+                v.map(|v| (bits(v.direction), v.circles.clone()))
+                    .collect::<Vec<_>>()
             };
             let edges = |a: &Arrangement| {
                 let e = a.edges.iter();
-                e.map(|e| (e.circle, e.ends, bits(e.midpoint))).collect::<Vec<_>>()
+                e.map(|e| (e.circle, e.ends, bits(e.midpoint)))
+                    .collect::<Vec<_>>()
             };
             assert_eq!(vertices(&scratch), vertices(&grown));
             assert_eq!(edges(&scratch), edges(&grown));
