@@ -89,3 +89,22 @@ pub(crate) fn ring_of_normals(
         })
         .collect()
 }
+
+/// `count` cones of [`ring_of_normals`] about random axes, each at a tilt of
+/// `tilt.0` plus up to `tilt.1`, with `sides.0` sides plus up to `sides.1`.
+#[cfg(test)]
+pub(crate) fn ring_cones(
+    rnd: &mut impl FnMut() -> f64,
+    count: usize,
+    tilt: (f64, f64),
+    sides: (usize, usize),
+) -> Vec<Cone> {
+    (0..count)
+        .map(|_| {
+            let axis = unit_vector(rnd);
+            let tilt = tilt.0 + tilt.1 * rnd();
+            let sides = sides.0 + (rnd() * sides.1 as f64) as usize;
+            Cone::from_normals(ring_of_normals(rnd, axis, tilt, sides, 0.5))
+        })
+        .collect()
+}

@@ -474,7 +474,7 @@ fn union_boundary(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::{ring_of_normals, uniform, unit_vector};
+    use crate::geom::{ring_cones, ring_of_normals, uniform, unit_vector};
 
     /// Boundaries built on those of a prefix of the cones (an earlier round's) are
     /// the boundaries built from scratch: a residue loses only what the newer cones
@@ -483,14 +483,7 @@ mod tests {
     fn boundaries_grown_from_a_prefix_are_those_from_scratch() {
         let tol = Tolerance::new(1e-6, 1.0, 1.0);
         let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
-        let cones: Vec<Cone> = (0..150)
-            .map(|_| {
-                let axis = unit_vector(&mut rnd);
-                let tilt = 1.25 + 0.25 * rnd();
-                let sides = 3 + (rnd() * 3.0) as usize;
-                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
-            })
-            .collect();
+        let cones = ring_cones(&mut rnd, 150, (1.25, 0.25), (3, 3));
         let union: Vec<u32> = (0..cones.len() as u32).map(|k| k % 3).collect();
         let all: Vec<&Cone> = cones.iter().collect();
         let scratch = Boundaries::of(&all, &union, &tol, None);

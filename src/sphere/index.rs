@@ -248,7 +248,7 @@ impl ConeIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::{ring_of_normals, uniform, unit_vector};
+    use crate::geom::{ring_cones, ring_of_normals, uniform, unit_vector};
 
     /// Checks both lists of `index` (over `cones`) at `d`: every cone whose closure
     /// holds `d` within `margin` is near it, and every near cone not listed as
@@ -282,14 +282,7 @@ mod tests {
     #[test]
     fn cones_left_off_the_crossing_list_hold_the_direction_deep_inside() {
         let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
-        let cones: Vec<Cone> = (0..300)
-            .map(|_| {
-                let axis = unit_vector(&mut rnd);
-                let tilt = 0.05 + 1.45 * rnd();
-                let sides = 3 + (rnd() * 200.0) as usize;
-                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
-            })
-            .collect();
+        let cones = ring_cones(&mut rnd, 300, (0.05, 1.45), (3, 200));
         let refs: Vec<&Cone> = cones.iter().collect();
         let tolerances = (0.02, 0.05);
         let index = ConeIndex::build(&refs, tolerances.0, tolerances.1);

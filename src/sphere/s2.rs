@@ -216,7 +216,7 @@ fn edges_along(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geom::{ring_of_normals, uniform, unit_vector};
+    use crate::geom::{ring_cones, uniform};
 
     /// An arrangement of more cones built on an earlier one (whose crossings of
     /// circles with unchanged arcs it keeps) is the arrangement built from scratch,
@@ -225,14 +225,7 @@ mod tests {
     fn an_arrangement_grown_from_an_earlier_one_is_that_from_scratch() {
         let tol = Tolerance::new(1e-6, 1.0, 1.0);
         let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
-        let cones: Vec<Cone> = (0..160)
-            .map(|_| {
-                let axis = unit_vector(&mut rnd);
-                let tilt = 1.2 + 0.3 * rnd();
-                let sides = 3 + (rnd() * 4.0) as usize;
-                Cone::from_normals(ring_of_normals(&mut rnd, axis, tilt, sides, 0.5))
-            })
-            .collect();
+        let cones = ring_cones(&mut rnd, 160, (1.2, 0.3), (3, 4));
         let union: Vec<u32> = (0..cones.len() as u32).map(|k| k % 5).collect();
         let all: Vec<&Cone> = cones.iter().collect();
         let scratch = Sphere.arrange(&all, &union, &tol, None);
