@@ -11,7 +11,7 @@ use crate::geom::{
     separation, separation_by_axes, Cone, ConvexPiece, FastMap, FastSet, PairRelation, Separation,
     Vec3,
 };
-use crate::model::tolerance::PARALLEL;
+use crate::model::tolerance::{COORDINATE_ROUNDING, PARALLEL};
 use crate::model::{Assembly, PartSet, Tolerance};
 use crate::sphere::ConeIndex;
 use foldhash::fast::FixedState;
@@ -180,9 +180,12 @@ struct Outline {
 
 impl Outline {
     /// The outline of `points`; `rounding` (a length) is added to a slack to cover the
-    /// rounding of the distances it comes from.
+    /// rounding of the distances it comes from. Where every kept point lies within the
+    /// slack of the part's bounding sphere (a ball, a knob), the kept points bound the
+    /// part no better than the sphere does, along any axis: the outline is then the
+    /// sphere's centre, with its radius as the slack, one point to project instead of
+    /// [`OUTLINE_POINTS`].
     fn of(points: Vec<Vec3>, rounding: f64) -> Outline {
-        use parry3d_f64::query::{gjk::VoronoiSimplex, point};
         if points.len() <= OUTLINE_POINTS {
             return Outline { points, slack: 0.0 };
         }
@@ -199,10 +202,43 @@ impl Outline {
                 *g = g.min(q.distance_squared(p));
             }
         }
-        // GJK's nearest point is a combination of hull points, so its distance is at
-        // least the distance to the hull: an upper bound, as the slack must be.
-        let hull = PointHull(&kept);
-        let slack = points
+        let slack = beyond_hull(&points, &kept);
+        let centre = points.iter().sum::<Vec3>() / points.len() as f64;
+        let radius = points
+            .iter()
+            .map(|p| p.distance(centre))
+            .fold(0.0, f64::max);
+        let nearest = kept
+            .iter()
+            .map(|p| p.distance(centre))
+            .fold(f64::INFINITY, f64::min);
+        if radius - nearest <= slack {
+            Outline {
+                points: vec![centre],
+                slack: radius + rounding,
+            }
+        } else {
+            Outline {
+                points: kept,
+                slack: slack + rounding,
+            }
+        }
+    }
+}
+
+/// How far the farthest of `points` lies outside the hull of `kept` (an upper bound).
+/// From outside, the nearest point of a hull is on a facet whose plane `p` is beyond,
+/// so the distance is the least over the facets whose planes `p` is not behind by more
+/// than rounding (a facet is part of the hull, so any of them bounds it; rounding may
+/// put a point of one plane on either side of it); where the kept points span no
+/// volume, by GJK, whose nearest point is a combination of hull points (at least as
+/// far as the hull).
+fn beyond_hull(points: &[Vec3], kept: &[Vec3]) -> f64 {
+    use parry3d_f64::query::{gjk::VoronoiSimplex, point, PointQuery};
+    use parry3d_f64::shape::Triangle;
+    let Some((vertices, triangles)) = crate::geom::convex::convex_hull(kept) else {
+        let hull = PointHull(kept);
+        return points
             .iter()
             .map(|&p| {
                 let simplex = &mut VoronoiSimplex::new();
@@ -210,11 +246,34 @@ impl Outline {
                 p.distance(near.point)
             })
             .fold(0.0, f64::max);
-        Outline {
-            points: kept,
-            slack: slack + rounding,
-        }
-    }
+    };
+    // Planes through the hull's centre, so that rounding is relative to its size.
+    let inside = vertices.iter().sum::<Vec3>() / vertices.len() as f64;
+    let (lo, hi) = crate::geom::convex::bounds(&vertices);
+    let rounding = (hi - lo).max_element() * COORDINATE_ROUNDING;
+    let facets: Vec<(Vec3, f64, Triangle)> = triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|k| vertices[k as usize]);
+            let n = (b - a).cross(c - a).normalize_or_zero();
+            let n = if n.dot(a - inside) < 0.0 { -n } else { n };
+            (n, n.dot(a - inside) - rounding, Triangle::new(a, b, c))
+        })
+        .collect();
+    points
+        .iter()
+        .map(|&p| {
+            let beyond = facets.iter().filter(|f| f.0.dot(p - inside) >= f.1);
+            let least = beyond
+                .map(|f| f.2.distance_to_local_point(p, true))
+                .fold(f64::INFINITY, f64::min);
+            if least.is_finite() {
+                least
+            } else {
+                0.0
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The rounding of the sums of facet normals by which cones are put in buckets to
@@ -597,7 +656,6 @@ impl Distant {
             |p, i, j| (0..points[p].1.len()).any(|k| !skip(p, k, i, j)),
             |p, m, s, c, sign| {
                 let (i, j) = (self.nodes[m as usize].part, self.nodes[s as usize].part);
-                let Some(c) = c else { return false };
                 let (d, sides) = points[p];
                 let found = &mut found[p];
                 let mut done = true;
@@ -716,11 +774,8 @@ impl Distant {
                             .is_none_or(|(deepest, _)| depth(c, sign) <= deepest)
                 };
                 self.descend(i, j, &[d], 1, slack, &enter, &mut |_, m, s, c, sign| {
-                    let found = c
-                        .filter(|c| c.contains_beside(d * sign, side * sign, angle))
-                        .map(|c| depth(c, sign));
-                    if let Some(depth) = found {
-                        let pair = (depth, (m.min(s), m.max(s)));
+                    if c.contains_beside(d * sign, side * sign, angle) {
+                        let pair = (depth(c, sign), (m.min(s), m.max(s)));
                         best.set(Some(best.get().map_or(pair, |b| b.min(pair))));
                     }
                     false
@@ -770,7 +825,7 @@ impl Distant {
                 let slack = self.slack();
                 let enter = |_, c: &Cone, sign: f64| c.touches(d * sign, slack);
                 self.descend(i, j, &[d], 1, slack, &enter, &mut |_, _, _, c, sign| {
-                    hit = c.is_some_and(|c| c.contains(d * sign, angle));
+                    hit = c.contains(d * sign, angle);
                     hit
                 });
                 hit
@@ -789,9 +844,7 @@ impl Distant {
             &|_, c: &Cone, sign: f64| c.touches(d * sign, least.get()),
             |_, _, _| true,
             |_, _, _, c, _| {
-                if let Some(b) = c.map(|c| c.boundary_distance(d)) {
-                    least.set(least.get().min(b));
-                }
+                least.set(least.get().min(c.boundary_distance(d)));
                 false
             },
         );
@@ -808,8 +861,9 @@ impl Distant {
     /// Calls `visit(point, moving, staying, cone, sign)` (the position of a direction
     /// of `ds`, at most [`BATCH`] of them; the pair's cone, and the sign that turns the
     /// direction to its order) for distant pairs of pieces of different parts
-    /// `want`ed there (point, moving part, staying part) that may block along the
-    /// direction, until it says it is done with their part pair there: per part pair
+    /// `want`ed there (point, moving part, staying part) whose cones `enter` takes
+    /// there, as it took the bounds above them, until it says it is done with their
+    /// part pair there: per part pair
     /// whose projections across the direction overlap (by [`ACROSS`] axes spread over
     /// the half turn, every extent grown by what the tolerance lets a blocked
     /// direction lean) with the staying part reaching ahead of the moving one's back,
@@ -823,7 +877,7 @@ impl Distant {
         reach: f64,
         enter: &impl Fn(usize, &Cone, f64) -> bool,
         want: impl Fn(usize, u32, u32) -> bool,
-        mut visit: impl FnMut(usize, u32, u32, Option<&Cone>, f64) -> bool,
+        mut visit: impl FnMut(usize, u32, u32, &Cone, f64) -> bool,
     ) {
         if !self.motion.reaches_apart() {
             return;
@@ -902,7 +956,7 @@ impl Distant {
         mask: Mask,
         reach: f64,
         enter: &impl Fn(usize, &Cone, f64) -> bool,
-        visit: &mut impl FnMut(usize, u32, u32, Option<&Cone>, f64) -> bool,
+        visit: &mut impl FnMut(usize, u32, u32, &Cone, f64) -> bool,
     ) {
         let (Some(a), Some(b)) = (self.roots[moving as usize], self.roots[staying as usize]) else {
             return;
@@ -911,7 +965,8 @@ impl Distant {
         if self.nodes[a as usize].children.is_none() && self.nodes[b as usize].children.is_none() {
             if !self.included.contains(&(a.min(b), a.max(b))) {
                 self.with_cone(a, b, |c, sign| {
-                    for p in bits(mask) {
+                    let Some(c) = c else { return };
+                    for p in bits(mask).filter(|&p| enter(p, c, sign)) {
                         visit(p, a, b, c, sign);
                     }
                 });
@@ -944,8 +999,13 @@ impl Distant {
             if m == 0 {
                 continue;
             }
-            // The frontier's pair has passed `enter` here: its children are next.
-            stack.push((&frontier.pairs[k as usize], m, true));
+            // The frontier's pair has passed `enter` here with its cone (for the lower
+            // part moving), which a pair of pieces then gives as it is.
+            stack.push((
+                &frontier.pairs[k as usize],
+                m,
+                Some(&frontier.cones[k as usize]),
+            ));
             while let Some((below, m, entered)) = stack.pop() {
                 let m = m & going;
                 if m == 0 {
@@ -960,12 +1020,25 @@ impl Distant {
                 let Some((cl, cu)) = self.open_pair(lower, upper) else {
                     continue;
                 };
-                // Its cone as the cache has it: for the lower node moving.
-                let cone = || below.cone.get_or_init(|| self.cone(a.min(b), a.max(b)));
                 let node_sign = if a < b { 1.0 } else { -1.0 };
+                // The frontier's pair has entered its directions already; below, a
+                // group without a bound lets them all through.
+                let (c, c_sign, m) = match entered {
+                    Some(c) => (Some(c), sign, m),
+                    None => {
+                        // Its cone as the cache has it: for the lower node moving.
+                        let c = below.cone.get_or_init(|| self.cone(a.min(b), a.max(b)));
+                        let c = c.as_ref();
+                        (c, node_sign, c.map_or(m, |c| entering(m, c, node_sign)))
+                    }
+                };
+                if m == 0 {
+                    continue;
+                }
                 if cl.is_none() && cu.is_none() {
+                    let Some(c) = c else { continue };
                     for p in bits(m) {
-                        if visit(p, a, b, cone().as_ref(), node_sign) {
+                        if visit(p, a, b, c, c_sign) {
                             going &= !(1 << p);
                         }
                     }
@@ -974,18 +1047,10 @@ impl Distant {
                     }
                     continue;
                 }
-                let m = if entered {
-                    m
-                } else {
-                    cone().as_ref().map_or(m, |c| entering(m, c, node_sign))
-                };
-                if m == 0 {
-                    continue;
-                }
                 let children = below.children.get_or_init(|| {
                     Box::new(self.split_pair(lower, upper, cl, cu).map(Below::new))
                 });
-                stack.extend(children.iter().map(|below| (below, m, false)));
+                stack.extend(children.iter().map(|below| (below, m, None)));
             }
         }
     }
@@ -1304,5 +1369,76 @@ impl Shapes {
         let shift = offset - (self.of[b0 as usize].1 - self.of[a0 as usize].1);
         let bits = offset.to_array().map(f64::to_bits);
         (ConeKey::Translates(ca, cb, bits), (a0, b0), shift)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{uniform, unit_vector};
+
+    /// The extent of `points` along `axis`.
+    fn extent(points: &[Vec3], axis: Vec3) -> (f64, f64) {
+        points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.dot(axis)), hi.max(p.dot(axis)))
+            })
+    }
+
+    #[test]
+    fn an_outline_holds_its_part_along_every_axis_and_a_ball_is_its_sphere() {
+        use parry3d_f64::query::{gjk::VoronoiSimplex, point};
+        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
+        let at = Vec3::new(3.0, -2.0, 5.0);
+        let mut cloud = |f: &dyn Fn(&mut dyn FnMut() -> f64) -> Vec3| -> Vec<Vec3> {
+            (0..2000).map(|_| at + f(&mut rnd)).collect()
+        };
+        let ball = cloud(&|r| unit_vector(&mut || r()) * 0.5);
+        let slab = cloud(&|r| Vec3::new(r() * 2.0, r() * 0.5, r() * 0.1));
+        let needle = cloud(&|r| Vec3::new(r() * 3.0, r() * 0.01, r() * 0.01));
+        let flat = cloud(&|r| Vec3::new(r(), r(), 0.0));
+        // A tessellated cylinder's vertices: the corners of each quad lie in one plane.
+        use parry3d_f64::glamx::{DQuat, EulerRot};
+        let turned = DQuat::from_euler(EulerRot::XYZ, 0.3, -1.1, 2.2);
+        let lattice: Vec<Vec3> = (0..21 * 64)
+            .map(|k| {
+                let turn = (k % 64) as f64 / 64.0 * std::f64::consts::TAU;
+                let p = Vec3::new(0.5 * turn.cos(), 0.5 * turn.sin(), (k / 64) as f64 / 10.0);
+                at + turned * p
+            })
+            .collect();
+        let clouds = [
+            (ball, true),
+            (slab, false),
+            (needle, false),
+            (flat, false),
+            (lattice, false),
+        ];
+        for (points, round) in clouds {
+            let outline = Outline::of(points.clone(), 0.0);
+            assert_eq!(outline.points.len() == 1, round);
+            for _ in 0..100 {
+                let axis = unit_vector(&mut rnd);
+                let (lo, hi) = extent(&outline.points, axis);
+                let (plo, phi) = extent(&points, axis);
+                assert!(plo >= lo - outline.slack - 1e-12 && phi <= hi + outline.slack + 1e-12);
+            }
+            // The slack from the kept points' facets is the distance GJK finds to their
+            // hull, not a looser bound.
+            if !round {
+                let hull = PointHull(&outline.points);
+                let gjk = points
+                    .iter()
+                    .map(|&p| {
+                        let simplex = &mut VoronoiSimplex::new();
+                        let near =
+                            point::local_point_projection_on_support_map(&hull, simplex, p, true);
+                        p.distance(near.point)
+                    })
+                    .fold(0.0, f64::max);
+                assert!(gjk > 1e-3 && (outline.slack - gjk).abs() <= 1e-9 * gjk);
+            }
+        }
     }
 }

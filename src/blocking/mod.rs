@@ -84,10 +84,35 @@ impl Evaluated {
                 far[k] = a;
             }
         }
+        // Distant arcs the included ones already imply change no free set: the reach
+        // of each distinct included DBG, once for all the sites that have it.
+        let mut sharing: FastMap<&Dbg, Vec<usize>> = FastMap::default();
+        for (k, s) in sampled.iter().enumerate() {
+            if !far[k].is_empty() {
+                sharing.entry(&s.dbg).or_default().push(k);
+            }
+        }
+        let sharing: Vec<(&Dbg, Vec<usize>)> = sharing.into_iter().collect();
+        let unimplied: Vec<(usize, Vec<PartPair>)> = sharing
+            .par_iter()
+            .flat_map_iter(|(included, ks)| {
+                let mut reach = graph::Reach::of(parts, included.arcs());
+                let far = &far;
+                ks.iter().map(move |&k| {
+                    let open = far[k].iter().filter(|f| !reach.reaches(f.0, f.1));
+                    (k, open.copied().collect())
+                })
+            })
+            .collect();
+        let mut open: Vec<Vec<PartPair>> = vec![Vec::new(); sampled.len()];
+        for (k, arcs) in unimplied {
+            open[k] = arcs;
+        }
         let mut evaluated: Vec<Evaluated> = sampled
             .into_par_iter()
             .zip(far)
-            .map(|(s, far)| Evaluated::of(s, far, parts))
+            .zip(open)
+            .map(|((s, far), open)| Evaluated::of(s, far, open))
             .collect();
         Evaluated::bring_in(&mut evaluated, distant);
         evaluated
@@ -126,21 +151,10 @@ impl Evaluated {
         }
     }
 
-    /// The site `sampled` where the distant pairs give the arcs `far` (of `parts`),
-    /// with the arcs the included ones do not imply.
-    fn of(sampled: Sampled, far: Vec<PartPair>, parts: usize) -> Evaluated {
-        let included = &sampled.dbg;
-        // Distant arcs the included ones already imply change no free set.
-        let open: Vec<PartPair> = if far.is_empty() {
-            Vec::new()
-        } else {
-            let mut reach = graph::Reach::of(parts, included.arcs());
-            far.iter()
-                .filter(|f| !reach.reaches(f.0, f.1))
-                .copied()
-                .collect()
-        };
-        let dbg = included.clone().with(far.iter().copied());
+    /// The site `sampled` where the distant pairs give the arcs `far`, of which the
+    /// included ones do not imply `open`.
+    fn of(sampled: Sampled, far: Vec<PartPair>, open: Vec<PartPair>) -> Evaluated {
+        let dbg = sampled.dbg.clone().with(far.iter().copied());
         Evaluated {
             sampled,
             dbg,

@@ -10,37 +10,42 @@ use crate::model::tolerance::{PARALLEL, UNIT_ROUNDING};
 /// An open convex cone `{d : m·d > 0 for every normal m}` of blocked directions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cone {
-    normals: Vec<Vec3>,
-    /// Per facet, a box (min, max corners) holding the facet's arc on the unit sphere:
-    /// the arc between two extreme rays for a pointed cone, the whole circle otherwise.
-    arc_bounds: Vec<[Vec3; 2]>,
+    /// The facets' inward unit normals, then per facet a box (min, max corners)
+    /// holding the facet's arc on the unit sphere: the arc between two extreme rays
+    /// for a pointed cone, the whole circle otherwise. One allocation: the distant
+    /// pairs keep their cones by the million.
+    facets: Box<[Vec3]>,
 }
 
 impl Cone {
     /// The facets' inward unit normals.
     pub fn normals(&self) -> &[Vec3] {
-        &self.normals
+        &self.facets[..self.facets.len() / 3]
+    }
+
+    /// Per facet, the box (min, max corners) holding its arc on the unit sphere.
+    fn arc_bounds(&self) -> impl Iterator<Item = [Vec3; 2]> + '_ {
+        self.facets[self.facets.len() / 3..]
+            .chunks_exact(2)
+            .map(|b| [b[0], b[1]])
     }
 
     /// Each facet's normal with a box (min, max corners) holding its arc on the unit
     /// sphere.
     pub fn facets(&self) -> impl Iterator<Item = (Vec3, [Vec3; 2])> + '_ {
-        self.normals
-            .iter()
-            .copied()
-            .zip(self.arc_bounds.iter().copied())
+        self.normals().iter().copied().zip(self.arc_bounds())
     }
 
     /// Whether `d` is blocked, deeper than `angle_tol` inside every facet.
     pub fn contains(&self, d: Vec3, angle_tol: f64) -> bool {
-        self.normals.iter().all(|m| m.dot(d) > angle_tol)
+        self.normals().iter().all(|m| m.dot(d) > angle_tol)
     }
 
     /// Whether `d + δ·s` is blocked for every small enough δ > 0: facets on which `d`
     /// lies (within `angle_tol`) are decided by the side `s`. This is the crossing rule
     /// that gives the cell beside an edge or vertex.
     pub fn contains_beside(&self, d: Vec3, s: Vec3, angle_tol: f64) -> bool {
-        self.normals.iter().all(|m| {
+        self.normals().iter().all(|m| {
             let v = m.dot(d);
             v > angle_tol || (v >= -angle_tol && m.dot(s) > 0.0)
         })
@@ -48,14 +53,14 @@ impl Cone {
 
     /// Whether `d` is in the closure of the cone (within `angle_tol`).
     pub fn touches(&self, d: Vec3, angle_tol: f64) -> bool {
-        self.normals.iter().all(|m| m.dot(d) >= -angle_tol)
+        self.normals().iter().all(|m| m.dot(d) >= -angle_tol)
     }
 
     /// Whether `d` is in the closure of the cone and within `near` of a facet's
     /// plane, in one pass that stops at the first facet `d` is outside of.
     pub fn on_boundary(&self, d: Vec3, near: f64) -> bool {
         let mut on = false;
-        for m in &self.normals {
+        for m in self.normals() {
             let v = m.dot(d);
             if v < -near {
                 return false;
@@ -68,7 +73,7 @@ impl Cone {
     /// How far `d` is from the nearest of the cone's facet planes: a lower bound on
     /// the angle from `d` to the cone's boundary.
     pub fn boundary_distance(&self, d: Vec3) -> f64 {
-        self.normals
+        self.normals()
             .iter()
             .map(|m| m.dot(d).abs())
             .fold(f64::INFINITY, f64::min)
@@ -76,7 +81,7 @@ impl Cone {
 
     /// How far `d` is outside the cone: the largest `-m·d` (negative when inside).
     pub fn clearance(&self, d: Vec3) -> f64 {
-        self.normals
+        self.normals()
             .iter()
             .map(|m| -m.dot(d))
             .fold(f64::NEG_INFINITY, f64::max)
@@ -104,14 +109,14 @@ impl Cone {
     pub fn essential(self, angle_tol: f64) -> Option<Cone> {
         use parry3d_f64::query::{gjk::VoronoiSimplex, point};
         let bits = |m: Vec3| m.to_array().map(f64::to_bits);
-        let known: super::FastSet<[u64; 3]> = self.normals.iter().map(|m| bits(*m)).collect();
-        if self.normals.iter().any(|m| known.contains(&bits(-*m))) {
+        let known: super::FastSet<[u64; 3]> = self.normals().iter().map(|m| bits(*m)).collect();
+        if self.normals().iter().any(|m| known.contains(&bits(-*m))) {
             return None;
         }
-        if self.normals.len() < 4 {
+        if self.normals().len() < 4 {
             return Some(self);
         }
-        let hull = super::convex::PointHull(&self.normals);
+        let hull = super::convex::PointHull(self.normals());
         let nearest = point::local_point_projection_on_support_map(
             &hull,
             &mut VoronoiSimplex::new(),
@@ -123,7 +128,7 @@ impl Cone {
         }
         let c = nearest.point.normalize_or_zero();
         let seen = self
-            .normals
+            .normals()
             .iter()
             .map(|m| m.dot(c))
             .fold(f64::INFINITY, f64::min);
@@ -132,33 +137,30 @@ impl Cone {
         }
         let (u, w) = super::basis(c);
         let projected: Vec<[f64; 2]> = self
-            .normals
+            .normals()
             .iter()
             .map(|m| [m.dot(u) / m.dot(c), m.dot(w) / m.dot(c)])
             .collect();
-        let mut kept = vec![false; self.normals.len()];
+        let mut kept = vec![false; self.normals().len()];
         for k in super::convex::hull_2d(&projected) {
             kept[k] = true;
         }
         let (normals, arc_bounds) = self
-            .normals
-            .into_iter()
-            .zip(self.arc_bounds)
+            .facets()
             .zip(kept)
             .filter_map(|(facet, kept)| kept.then_some(facet))
             .unzip();
-        Some(Cone {
-            normals,
-            arc_bounds,
-        })
+        Some(Cone::with_arcs(normals, arc_bounds))
     }
 
     /// Whether two cones have the same facets (to [`UNIT_ROUNDING`]), in any order.
     pub fn same_as(&self, other: &Cone) -> bool {
         let covers = |a: &Cone, b: &Cone| {
-            a.normals
-                .iter()
-                .all(|m| b.normals.iter().any(|n| (*m - *n).length() < UNIT_ROUNDING))
+            a.normals().iter().all(|m| {
+                b.normals()
+                    .iter()
+                    .any(|n| (*m - *n).length() < UNIT_ROUNDING)
+            })
         };
         covers(self, other) && covers(other, self)
     }
@@ -168,9 +170,9 @@ impl Cone {
     pub fn region_bounds(&self, angle_tol: f64) -> [Vec3; 2] {
         let mut lo = Vec3::splat(f64::INFINITY);
         let mut hi = Vec3::splat(f64::NEG_INFINITY);
-        for [a, b] in &self.arc_bounds {
-            lo = lo.min(*a);
-            hi = hi.max(*b);
+        for [a, b] in self.arc_bounds() {
+            lo = lo.min(a);
+            hi = hi.max(b);
         }
         for axis in [
             Vec3::X,
@@ -190,32 +192,29 @@ impl Cone {
 
     /// The cone of the reversed pair (`b` moving, `a` staying): `-C`.
     pub fn reversed(&self) -> Cone {
-        Cone {
-            normals: self.normals.iter().map(|m| -*m).collect(),
-            arc_bounds: self
-                .arc_bounds
-                .iter()
-                .map(|[lo, hi]| [-*hi, -*lo])
-                .collect(),
-        }
+        let (normals, bounds) = self.facets.split_at(self.normals().len());
+        let facets = normals
+            .iter()
+            .map(|m| -*m)
+            .chain(bounds.chunks_exact(2).flat_map(|b| [-b[1], -b[0]]))
+            .collect();
+        Cone { facets }
     }
 
     /// A cone whose facets' arcs are not known: each may span its whole circle.
-    pub(crate) fn with_arcs(normals: Vec<Vec3>, arc_bounds: Vec<[Vec3; 2]>) -> Cone {
+    pub(crate) fn with_arcs(mut normals: Vec<Vec3>, arc_bounds: Vec<[Vec3; 2]>) -> Cone {
         debug_assert_eq!(normals.len(), arc_bounds.len());
+        normals.reserve_exact(2 * arc_bounds.len());
+        normals.extend(arc_bounds.into_iter().flatten());
         Cone {
-            normals,
-            arc_bounds,
+            facets: normals.into_boxed_slice(),
         }
     }
 
     /// A cone whose facets' arcs are not known: each may span its whole circle.
     pub fn from_normals(normals: Vec<Vec3>) -> Cone {
         let arc_bounds = normals.iter().map(|m| circle_bounds(*m)).collect();
-        Cone {
-            normals,
-            arc_bounds,
-        }
+        Cone::with_arcs(normals, arc_bounds)
     }
 }
 

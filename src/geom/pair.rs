@@ -282,7 +282,8 @@ fn pointed_cone(moving: &impl Support, staying: &impl Support, s: Vec3) -> Cone 
         }
     }
     let centre = hull.iter().map(|h| h.1.normalize()).sum::<Vec3>();
-    let mut normals = Vec::with_capacity(hull.len());
+    // Room for the arcs too: the cone keeps them after the normals.
+    let mut normals = Vec::with_capacity(3 * hull.len());
     let mut arc_bounds = Vec::with_capacity(hull.len());
     for k in 0..hull.len() {
         let (a, b) = (hull[k].1, hull[(k + 1) % hull.len()].1);
