@@ -7,11 +7,12 @@ use super::dbg::{site_key, SiteKey};
 use super::{Dbg, Motion, PartPair, Region};
 use crate::error::{Error, Overlap, Result};
 use crate::geom::convex::{spread_apart, PointHull};
+use crate::geom::grid::{cell_key, cells_near};
 use crate::geom::{
     separation, separation_by_axes, Cone, ConvexPiece, FastMap, FastSet, PairRelation, Separation,
     Vec3,
 };
-use crate::model::tolerance::{COORDINATE_ROUNDING, PARALLEL};
+use crate::model::tolerance::{COORDINATE_ROUNDING, PARALLEL, PLACEMENT_ROUNDING};
 use crate::model::{Assembly, PartSet, Tolerance};
 use crate::sphere::ConeIndex;
 use foldhash::fast::FixedState;
@@ -373,7 +374,7 @@ impl Distant {
             .flat_map(|(i, p)| p.pieces.iter().map(move |c| (i as u32, c)))
             .collect();
         let piece_count = pieces.len();
-        let shapes = Shapes::of(&pieces);
+        let shapes = Shapes::of(&pieces, PLACEMENT_ROUNDING * tolerance.size());
         let centres: Vec<Vec3> = pieces.iter().map(|(_, c)| c.centroid()).collect();
         // The hierarchies' shape first (median splits of the pieces' centres), then
         // every group's points at once.
@@ -1307,68 +1308,105 @@ impl<K: Hash, V> Shards<K, V> {
 }
 
 /// What a cone is cached by: two nodes; or, for two pieces that have translates
-/// elsewhere, their shapes' classes and the offset between their origins (by its
-/// bits), so that translates of one pair of pieces (a grid of parts, a row of
-/// bolts) share one cone.
+/// elsewhere, their shapes' classes and the offset between their origins in steps of
+/// [`Shapes::step`], so that translates of one pair of pieces (a grid of parts, a row
+/// of bolts) share one cone.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum ConeKey {
     Nodes(u32, u32),
-    Translates(u32, u32, [u64; 3]),
+    Translates(u32, u32, [i64; 3]),
 }
 
 /// The pieces' shape classes: pieces whose vertices less their origin (the least
-/// corner of their box), as sets, agree to the bit are translates of one shape, and
-/// the first of them stands for the class. To the bit, not to a rounding: a cone
-/// from a stand-in moved by more than rounding would decide the exact fits of a
-/// model's own pose otherwise than its own pieces do.
+/// corner of their box) agree one to one within the rounding of a placement are
+/// translates of one shape, and the first of them stands for the class. Within that
+/// rounding, not within a tolerance: a stand-in moved by more would decide the close
+/// pairs of a model's own pose otherwise than its own pieces do, while the rounding
+/// is what any change of pose brings anyway.
 struct Shapes {
     /// Per piece, its class and origin.
     of: Vec<(u32, Vec3)>,
     /// Per class, its first piece and how many pieces it has.
     classes: Vec<(u32, u32)>,
+    /// The power of two nearest twice the rounding: offsets are taken in its steps,
+    /// so that a stand-in lies within the rounding of where it stands in, and a
+    /// model placed to the bit keeps its offsets exact.
+    step: f64,
 }
 
 impl Shapes {
-    fn of(pieces: &[(u32, &ConvexPiece)]) -> Shapes {
-        let mut index: FastMap<Vec<[u64; 3]>, u32> = FastMap::default();
+    /// The classes of `pieces`, whose vertices may be off by `rounding` (model units).
+    fn of(pieces: &[(u32, &ConvexPiece)], rounding: f64) -> Shapes {
+        // A vertex less its origin is off by twice the rounding.
+        let reach = 2.0 * rounding;
+        let cell = 2.0 * reach;
+        // Per vertex count and cell of the box's extent, the classes there; per
+        // class, its first piece's vertices less its origin by cell (empty where two
+        // share a cell, so that nothing else joins it).
+        let mut by_extent: FastMap<(usize, [i64; 3]), Vec<u32>> = FastMap::default();
+        let mut grids: Vec<FastMap<[i64; 3], Vec3>> = Vec::new();
         let mut classes: Vec<(u32, u32)> = Vec::new();
         let of = pieces
             .iter()
             .enumerate()
             .map(|(k, (_, piece))| {
-                let origin = piece.bounds().0;
-                let mut relative: Vec<[u64; 3]> = piece
-                    .vertices()
-                    .iter()
-                    .map(|v| (*v - origin).to_array().map(f64::to_bits))
-                    .collect();
-                relative.sort_unstable();
-                let next = classes.len() as u32;
-                let class = *index.entry(relative).or_insert(next);
-                if class == next {
-                    classes.push((k as u32, 0));
-                }
+                let (origin, top) = piece.bounds();
+                let relative: Vec<Vec3> = piece.vertices().iter().map(|v| *v - origin).collect();
+                let extent = (relative.len(), top - origin);
+                let class = cells_near(extent.1, cell, reach)
+                    .find_map(|g| {
+                        by_extent.get(&(extent.0, g))?.iter().copied().find(|&c| {
+                            let grid = &grids[c as usize];
+                            let mut used = FastSet::default();
+                            relative.iter().all(|&u| {
+                                cells_near(u, cell, reach)
+                                    .find(|g| {
+                                        grid.get(g)
+                                            .is_some_and(|w| (*w - u).abs().max_element() <= reach)
+                                    })
+                                    .is_some_and(|g| used.insert(g))
+                            })
+                        })
+                    })
+                    .unwrap_or_else(|| {
+                        let mut grid = FastMap::default();
+                        for &u in &relative {
+                            if grid.insert(cell_key(u, cell), u).is_some() {
+                                grid.clear();
+                                break;
+                            }
+                        }
+                        grids.push(grid);
+                        classes.push((k as u32, 0));
+                        let c = classes.len() as u32 - 1;
+                        by_extent
+                            .entry((extent.0, cell_key(extent.1, cell)))
+                            .or_default()
+                            .push(c);
+                        c
+                    });
                 classes[class as usize].1 += 1;
                 (class, origin)
             })
             .collect();
-        Shapes { of, classes }
+        let step = (2.0 * rounding).log2().round().exp2();
+        Shapes { of, classes, step }
     }
 
     /// The key of the cone of pieces `a` (moving) and `b`, with the stand-ins that
     /// give it (the first pieces of their classes) and the shift that puts the second
-    /// where `b` lies from `a` (zero when `a` and `b` stand for themselves: a class
-    /// of one piece shares no cone).
+    /// where `b` lies from `a`, to a step (zero when `a` and `b` stand for
+    /// themselves: a class of one piece shares no cone).
     fn key(&self, a: u32, b: u32) -> (ConeKey, (u32, u32), Vec3) {
         let ((ca, oa), (cb, ob)) = (self.of[a as usize], self.of[b as usize]);
         let ((a0, na), (b0, nb)) = (self.classes[ca as usize], self.classes[cb as usize]);
         if na < 2 || nb < 2 {
             return (ConeKey::Nodes(a, b), (a, b), Vec3::ZERO);
         }
-        let offset = ob - oa;
-        let shift = offset - (self.of[b0 as usize].1 - self.of[a0 as usize].1);
-        let bits = offset.to_array().map(f64::to_bits);
-        (ConeKey::Translates(ca, cb, bits), (a0, b0), shift)
+        let steps = ((ob - oa) / self.step).round();
+        let shift = steps * self.step - (self.of[b0 as usize].1 - self.of[a0 as usize].1);
+        let steps = steps.as_i64vec3().to_array();
+        (ConeKey::Translates(ca, cb, steps), (a0, b0), shift)
     }
 }
 
@@ -1440,5 +1478,48 @@ mod tests {
                 assert!(gjk > 1e-3 && (outline.slack - gjk).abs() <= 1e-9 * gjk);
             }
         }
+    }
+
+    #[test]
+    fn copies_placed_with_rounding_share_a_class_and_their_cone_key_but_a_nudged_one_not() {
+        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
+        let shape: Vec<Vec3> = (0..40).map(|_| unit_vector(&mut rnd) * 0.3).collect();
+        let at = |c: Vec3, shape: &[Vec3]| {
+            ConvexPiece::hull(&shape.iter().map(|v| c + *v).collect::<Vec<_>>()).unwrap()
+        };
+        // 0.1 steps are not representable: the copies' vertices less their origins
+        // differ in the last bits.
+        let places: Vec<Vec3> = (0..4).map(|k| Vec3::splat(0.1 * k as f64 + 0.05)).collect();
+        let mut pieces: Vec<ConvexPiece> = places.iter().map(|c| at(*c, &shape)).collect();
+        let mut nudged = shape.clone();
+        nudged[7].x += 1e-9;
+        pieces.push(at(places[1] + Vec3::X, &nudged));
+        let relative = |p: &ConvexPiece| {
+            let mut bits: Vec<[u64; 3]> = p
+                .vertices()
+                .iter()
+                .map(|v| (*v - p.bounds().0).to_array().map(f64::to_bits))
+                .collect();
+            bits.sort_unstable();
+            bits
+        };
+        assert!((1..4).any(|k| relative(&pieces[k]) != relative(&pieces[0])));
+        let listed: Vec<(u32, &ConvexPiece)> = pieces.iter().map(|p| (0, p)).collect();
+        let rounding = PLACEMENT_ROUNDING * 2.0;
+        let shapes = Shapes::of(&listed, rounding);
+        let classes: Vec<u32> = shapes.of.iter().map(|o| o.0).collect();
+        assert_eq!(classes, vec![0, 0, 0, 0, 1]);
+        // Equal offsets, one key; the stand-ins placed within the rounding of the pair.
+        let keys: Vec<ConeKey> = (0..3).map(|k| shapes.key(k, k + 1).0).collect();
+        assert!(keys
+            .iter()
+            .all(|k| *k == keys[0] && matches!(k, ConeKey::Translates(..))));
+        for (a, b) in [(0, 1), (1, 2), (2, 3), (0, 3), (3, 1)] {
+            let (_, (a0, b0), shift) = shapes.key(a, b);
+            let offset = |a: u32, b: u32| shapes.of[b as usize].1 - shapes.of[a as usize].1;
+            let off = offset(a0, b0) + shift - offset(a, b);
+            assert!(off.abs().max_element() <= rounding, "{a} {b}: {off}");
+        }
+        assert!(matches!(shapes.key(0, 4).0, ConeKey::Nodes(0, 4)));
     }
 }

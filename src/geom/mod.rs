@@ -9,6 +9,7 @@ pub mod cone;
 pub mod contact;
 pub mod convex;
 pub mod decompose;
+pub mod grid;
 pub mod mesh;
 pub mod pair;
 pub mod sat;

@@ -34,6 +34,13 @@ pub const UNIT_ROUNDING: f64 = 1e-12;
 /// to the extent of the points: such points are one.
 pub const COORDINATE_ROUNDING: f64 = 1e-10;
 
+/// Rounding of a coordinate placed once more (a copy of a part translated, then
+/// brought into the model frame), relative to the model size: a few units in the last
+/// place of a coordinate, which the frame keeps near the size. Pieces whose vertices
+/// agree this closely are translates of one shape: far below the tolerance, as is
+/// the rounding any change of pose brings.
+pub const PLACEMENT_ROUNDING: f64 = 16.0 * f64::EPSILON;
+
 /// A cross product of unit vectors shorter than this has no reliable direction: the
 /// two are parallel for every test built on the product (separating axes).
 pub const PARALLEL: f64 = 1e-9;
