@@ -25,6 +25,10 @@ pub struct ConeIndex {
     /// The cones' facet normals, cone `k`'s at `normals[offsets[k]..offsets[k + 1]]`.
     normals: Vec<Vec3>,
     offsets: Vec<u32>,
+    /// Per cone, a cap about its facets' mean: the axis, and the sine and cosine of
+    /// the least angle α from the axis to a facet plane (negative where the axis is
+    /// outside a facet).
+    inner: Vec<(Vec3, f64, f64)>,
     cells: Vec<Cell>,
 }
 
@@ -51,6 +55,28 @@ const CROWDED: usize = 64;
 /// quartered: a query costs about what listing a quarter's cones does, so a cell
 /// few queries reach is not worth quartering.
 const QUARTERED_AT: u32 = 4;
+
+/// The angle above a plane that a direction is tested to lie beyond, `asin` of a
+/// level of `m·d` with [`PARALLEL`] added for rounding: its sine and cosine (a sine
+/// no cap reaches where the angle passes a right angle).
+struct Level {
+    sin: f64,
+    cos: f64,
+}
+
+impl Level {
+    fn of(level: f64) -> Level {
+        let angle = level.clamp(-1.0, 1.0).asin() + PARALLEL;
+        Level {
+            sin: if angle < std::f64::consts::FRAC_PI_2 {
+                angle.sin()
+            } else {
+                f64::INFINITY
+            },
+            cos: angle.cos(),
+        }
+    }
+}
 
 /// How many times finer than the grid a cell may be.
 const FINEST: f64 = 1.0 / 1024.0;
@@ -139,12 +165,27 @@ impl ConeIndex {
             normals.extend_from_slice(cone.normals());
             offsets.push(normals.len() as u32);
         }
+        // About the facets' mean, the least sine to a facet plane is the radius.
+        let inner = cones
+            .iter()
+            .map(|cone| {
+                let axis = cone.normals().iter().sum::<Vec3>().normalize_or_zero();
+                let sine = cone
+                    .normals()
+                    .iter()
+                    .map(|m| m.dot(axis))
+                    .fold(1.0, f64::min)
+                    .max(-1.0);
+                (axis, sine, (1.0 - sine * sine).sqrt())
+            })
+            .collect();
         ConeIndex {
             resolution,
             margin,
             depth,
             normals,
             offsets,
+            inner,
             cells,
         }
     }
@@ -181,7 +222,10 @@ impl ConeIndex {
         cell.near.get_or_init(|| {
             let (c, sine) = cell.cap;
             let s = sine + self.margin;
-            let meets = |k: &u32| self.facets(*k).iter().all(|m| m.dot(c) > -s);
+            let above = Level::of(-s);
+            let meets = |k: &u32| {
+                self.inner_above(*k, c, &above) || self.facets(*k).iter().all(|m| m.dot(c) > -s)
+            };
             match within {
                 Some(outer) => outer.iter().copied().filter(meets).collect(),
                 None => (0..self.offsets.len() as u32 - 1).filter(meets).collect(),
@@ -195,12 +239,27 @@ impl ConeIndex {
         cell.crossing.get_or_init(|| {
             let (c, sine) = cell.cap;
             let bound = sine + self.depth;
+            let above = Level::of(bound);
             self.near_cell(cell, within)
                 .iter()
                 .copied()
-                .filter(|&k| self.facets(k).iter().any(|m| m.dot(c) <= bound))
+                .filter(|&k| {
+                    !self.inner_above(k, c, &above)
+                        && self.facets(k).iter().any(|m| m.dot(c) <= bound)
+                })
                 .collect()
         })
+    }
+
+    /// Whether cone `k`'s cap shows every facet's normal `m` to have `m·c` above
+    /// `level`, without a look at the facets: at an angle φ from the axis, `c` is at
+    /// least α − φ above every facet plane, so `φ < α − asin level` is enough (with
+    /// the level's margin, and rounding of the cosines: where this says so, so do the
+    /// facets; where not, they decide).
+    fn inner_above(&self, k: u32, c: Vec3, level: &Level) -> bool {
+        let (axis, sin_a, cos_a) = self.inner[k as usize];
+        sin_a > level.sin
+            && c.dot(axis) > cos_a * level.cos + sin_a * level.sin + 8.0 * f64::EPSILON
     }
 
     fn facets(&self, k: u32) -> &[Vec3] {
