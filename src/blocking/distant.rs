@@ -1356,16 +1356,7 @@ impl Shapes {
                 let class = cells_near(extent.1, cell, reach)
                     .find_map(|g| {
                         by_extent.get(&(extent.0, g))?.iter().copied().find(|&c| {
-                            let grid = &grids[c as usize];
-                            let mut used = FastSet::default();
-                            relative.iter().all(|&u| {
-                                cells_near(u, cell, reach)
-                                    .find(|g| {
-                                        grid.get(g)
-                                            .is_some_and(|w| (*w - u).abs().max_element() <= reach)
-                                    })
-                                    .is_some_and(|g| used.insert(g))
-                            })
+                            matches_one_to_one(&grids[c as usize], &relative, cell, reach)
                         })
                     })
                     .unwrap_or_else(|| {
@@ -1408,6 +1399,26 @@ impl Shapes {
         let steps = steps.as_i64vec3().to_array();
         (ConeKey::Translates(ca, cb, steps), (a0, b0), shift)
     }
+}
+
+/// Whether each of `points` lies within `reach` (per coordinate) of its own point of
+/// `grid` (points by cells of side `cell`), none of them shared: with as many points
+/// as the grid holds, the two sets are one within the reach.
+fn matches_one_to_one(
+    grid: &FastMap<[i64; 3], Vec3>,
+    points: &[Vec3],
+    cell: f64,
+    reach: f64,
+) -> bool {
+    let mut used = FastSet::default();
+    points.iter().all(|&u| {
+        cells_near(u, cell, reach)
+            .find(|g| {
+                grid.get(g)
+                    .is_some_and(|w| (*w - u).abs().max_element() <= reach)
+            })
+            .is_some_and(|g| used.insert(g))
+    })
 }
 
 #[cfg(test)]
