@@ -439,7 +439,10 @@ fn subdivided(m: &TriMesh) -> TriMesh {
 #[test]
 fn a_surfaces_culled_pairs_give_the_blocking_of_every_piece_pair() {
     use ndbg::geom::{blocking_cone_apart, separation, separation_by_axes, PairRelation};
-    // Every part open and finely cut: hundreds of faces near each other.
+    // Every part open and finely cut, its corners moved by up to 1e-6 along each axis
+    // (within the tolerance; its faces then tilt by more than the angle, so they are
+    // not merged into polygons): hundreds of faces near each other, nearly coplanar
+    // ones among them.
     let dir = std::env::temp_dir().join(format!("ndbg-dirty-culled-{}", std::process::id()));
     let parts: Vec<(&str, TriMesh)> = product()
         .into_iter()
@@ -447,6 +450,9 @@ fn a_surfaces_culled_pairs_give_the_blocking_of_every_piece_pair() {
             let mut fine = subdivided(&subdivided(&m));
             let cut = fine.triangles.len() / 8;
             fine.triangles.drain(..cut);
+            for (k, v) in fine.vertices.iter_mut().enumerate() {
+                *v += Vec3::new(noise(k, 1), noise(k, 2), noise(k, 3)) * 1e-6;
+            }
             (name, fine)
         })
         .collect();

@@ -184,9 +184,15 @@ impl ConvexPiece {
 
     /// The index of a vertex farthest along `n`, climbing from vertex `from` to better
     /// neighbours: on a convex polytope, a vertex none of its neighbours improves on is
-    /// a farthest one.
+    /// a farthest one. A flat polygon's corners lie in its plane only within the
+    /// tolerance (a surface's merged faces), so along a direction near its normal a
+    /// corner may beat its neighbours and not the corner across: its corners are
+    /// scanned, all of them.
     pub fn support(&self, n: Vec3, from: u32) -> u32 {
         debug_assert!(!self.triangles.is_empty(), "support needs hull triangles");
+        if self.is_flat() {
+            return Points(&self.vertices).support(n, from);
+        }
         let neighbours = self
             .neighbours
             .get_or_init(|| Neighbours::of(self.vertices.len(), &self.triangles));

@@ -375,7 +375,8 @@ mod tests {
 
     /// Apart pieces: every vertex difference lies in the closure of the cone found
     /// from support queries, and every extreme ray of the cone is a vertex difference
-    /// on its boundary (so the cone is the cone over M, no more, no less).
+    /// on its boundary (so the cone is the cone over M, no more, no less); for flat
+    /// pieces also the same cone, reversed, whichever of them moves.
     #[test]
     fn the_cone_of_apart_pieces_is_the_cone_over_all_differences() {
         let mut rnd = uniform(11);
@@ -390,8 +391,44 @@ mod tests {
                 .collect();
             ConvexPiece::hull(&corners).unwrap()
         };
-        for k in 0..600 {
-            let (a, b) = if k % 2 == 0 {
+        // A flat triangle and quad nearly in one plane (corners off it by up to 1e-6, as
+        // a surface's merged faces are), apart within it: their difference is a sliver
+        // along the plane through the origin, whose cone's facets come from supports
+        // along directions near the pieces' normal.
+        let sliver = |rnd: &mut dyn FnMut() -> f64| {
+            let n = Vec3::new(rnd(), rnd(), rnd()).normalize();
+            let (u, w) = crate::geom::basis(n);
+            let along = (u * rnd() + w * rnd()).normalize() * (0.3 + 0.2 * rnd());
+            let mut polygon = |at: Vec3, sides: usize| {
+                let corners: Vec<Vec3> = (0..sides)
+                    .map(|k| {
+                        let phi =
+                            2.0 * std::f64::consts::PI * (k as f64 + 0.3 * rnd()) / sides as f64;
+                        at + (u * phi.cos() + w * phi.sin()) * 0.05 + n * (2e-6 * rnd())
+                    })
+                    .collect();
+                ConvexPiece::flat(&corners, n)
+            };
+            (polygon(Vec3::ZERO, 3), polygon(along, 4))
+        };
+        for k in 0..900 {
+            let (a, b) = if k % 3 == 2 {
+                let (a, b) = sliver(&mut rnd);
+                let tol = Tolerance::new(1e-9, 1.0, 1.0);
+                let there = blocking_cone_apart(&a, &b, &tol, separation_by_axes(&a, &b, &tol));
+                let back = blocking_cone_apart(&b, &a, &tol, separation_by_axes(&b, &a, &tol));
+                let (Some(PairRelation::Blocks(there)), Some(PairRelation::Blocks(back))) =
+                    (there, back)
+                else {
+                    panic!("flat pieces apart block");
+                };
+                // The same cone either way round, reversed.
+                for _ in 0..200 {
+                    let d = Vec3::new(rnd(), rnd(), rnd()).normalize();
+                    assert_eq!(there.contains(d, 1e-9), back.contains(-d, 1e-9));
+                }
+                (a, b)
+            } else if k % 3 == 0 {
                 let a = random_piece(&mut rnd, Vec3::ZERO);
                 let dir = Vec3::new(rnd(), rnd(), rnd()).normalize();
                 let far = 1.1 + 2.0 * rnd().abs();
@@ -404,9 +441,13 @@ mod tests {
                 );
                 (cube(Vec3::ZERO, sa), cube((third() * 24.0).round(), sb))
             };
-            let Some(PairRelation::Blocks(cone)) =
-                blocking_cone(&a, &b, &Tolerance::new(1e-9, 1.0, 1.0))
-            else {
+            let tol = Tolerance::new(1e-9, 1.0, 1.0);
+            let relation = if a.is_flat() {
+                blocking_cone_apart(&a, &b, &tol, separation_by_axes(&a, &b, &tol))
+            } else {
+                blocking_cone(&a, &b, &tol)
+            };
+            let Some(PairRelation::Blocks(cone)) = relation else {
                 continue;
             };
             let differences: Vec<Vec3> = b
