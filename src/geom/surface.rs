@@ -24,13 +24,6 @@ pub fn surface_pieces(mesh: &TriMesh, tol: &Tolerance) -> (Vec<ConvexPiece>, usi
     let normals: Vec<Option<Vec3>> = mesh.triangles.iter().map(normal).collect();
     // Union-find over edges two coplanar triangles share.
     let mut parent: Vec<usize> = (0..mesh.triangles.len()).collect();
-    fn root(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        x
-    }
     let mut by_edge: FastMap<(u32, u32), Vec<usize>> = FastMap::default();
     for (k, t) in mesh.triangles.iter().enumerate() {
         for e in 0..3 {
@@ -76,6 +69,15 @@ pub fn surface_pieces(mesh: &TriMesh, tol: &Tolerance) -> (Vec<ConvexPiece>, usi
     (pieces, flat)
 }
 
+/// The root of `x` in the union-find forest `parent` (paths halved on the way).
+fn root(parent: &mut [usize], mut x: usize) -> usize {
+    while parent[x] != x {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    x
+}
+
 /// Convex polygons that together are a coplanar group whose union is not convex (a
 /// panel's face around a hole, an L): its triangles merged greedily across the edges
 /// they share, each merge kept where the union stays convex, as Hertel and Mehlhorn
@@ -91,33 +93,43 @@ fn convex_cover(mesh: &TriMesh, members: &[usize], n: Vec3, tol: &Tolerance) -> 
             by_edge.insert((t[e], t[(e + 1) % 3]), i);
         }
     }
-    // Per member, the group it is in (its root's list holds the group's triangles).
-    let mut root: Vec<usize> = (0..members.len()).collect();
-    let mut merged: Vec<Vec<usize>> = members.iter().map(|&k| vec![k]).collect();
+    // Union-find over the members; a root's slot holds its group's triangles and
+    // their polygon.
+    let mut parent: Vec<usize> = (0..members.len()).collect();
+    let mut merged: Vec<Option<(Vec<usize>, Vec<Vec3>)>> = members
+        .iter()
+        .map(|&k| {
+            Some((
+                vec![k],
+                mesh.triangles[k]
+                    .map(|i| mesh.vertices[i as usize])
+                    .to_vec(),
+            ))
+        })
+        .collect();
     for (i, &k) in members.iter().enumerate() {
         let t = mesh.triangles[k];
         for e in 0..3 {
             let Some(&j) = by_edge.get(&(t[(e + 1) % 3], t[e])) else {
                 continue;
             };
-            let (ri, rj) = (root[i], root[j]);
+            let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
             if ri == rj {
                 continue;
             }
-            let union: Vec<usize> = merged[ri].iter().chain(&merged[rj]).copied().collect();
-            if convex_union(mesh, &union, n, tol).is_some() {
-                for r in root.iter_mut().filter(|r| **r == rj) {
-                    *r = ri;
-                }
-                merged[ri] = union;
-                merged[rj].clear();
+            let group = |r: usize| &merged[r].as_ref().expect("a root has its group").0;
+            let union: Vec<usize> = group(ri).iter().chain(group(rj)).copied().collect();
+            if let Some(polygon) = convex_union(mesh, &union, n, tol) {
+                parent[rj] = ri;
+                merged[ri] = Some((union, polygon));
+                merged[rj] = None;
             }
         }
     }
     merged
-        .iter()
-        .filter(|group| !group.is_empty())
-        .map(|group| convex_union(mesh, group, n, tol).expect("each merged group is convex"))
+        .into_iter()
+        .flatten()
+        .map(|(_, polygon)| polygon)
         .collect()
 }
 
@@ -249,13 +261,13 @@ mod tests {
         mesh
     }
 
-    /// Whether `p` is inside the flat convex piece (its polygon, counter-clockwise
-    /// about `n`) deeper than `margin`.
-    fn holds(piece: &ConvexPiece, n: Vec3, p: Vec3, margin: f64) -> bool {
+    /// Whether `p` is strictly inside the flat convex piece (its polygon,
+    /// counter-clockwise about `n`).
+    fn holds(piece: &ConvexPiece, n: Vec3, p: Vec3) -> bool {
         let v = piece.vertices();
         (0..v.len()).all(|k| {
             let (a, b) = (v[k], v[(k + 1) % v.len()]);
-            (b - a).cross(p - a).dot(n) > margin * (b - a).length()
+            (b - a).cross(p - a).dot(n) > 0.0
         })
     }
 
@@ -297,7 +309,7 @@ mod tests {
             for _ in 0..200 {
                 let (a, b) = (1.0 + 2.0 * rnd(), 1.0 + 2.0 * rnd());
                 let p = origin + (u * a + w * b) * scale;
-                assert!(pieces.iter().all(|q| !holds(q, n, p, 0.0)));
+                assert!(pieces.iter().all(|q| !holds(q, n, p)));
             }
         }
     }
@@ -324,7 +336,7 @@ mod tests {
         let (pieces, _) = surface_pieces(&mesh, &tol);
         assert!(pieces.len() > 1);
         let notch = Vec3::new(5.0, 1.0 - 3.0 * tol.length(), 0.0);
-        assert!(pieces.iter().all(|q| !holds(q, Vec3::Z, notch, 0.0)));
+        assert!(pieces.iter().all(|q| !holds(q, Vec3::Z, notch)));
         // A square: one triangle above its diagonal, two below it meeting at its middle.
         let square = TriMesh {
             vertices: vec![
